@@ -1,0 +1,17 @@
+# The VTK layer: thin vtkAlgorithm subclasses over the plain C++ core (Filters/Core).
+# Every vtk*.h here is a wrapped class; other sources are private helpers.
+file(GLOB ligament_vtk_headers CONFIGURE_DEPENDS RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}"
+  "${CMAKE_CURRENT_SOURCE_DIR}/vtk*.h")
+list(SORT ligament_vtk_headers)
+set(ligament_classes)
+foreach(h IN LISTS ligament_vtk_headers)
+  get_filename_component(c "${h}" NAME_WE)
+  list(APPEND ligament_classes "${c}")
+endforeach()
+
+vtk_module_add_module(LigamentModeling::Filters
+  FORCE_STATIC
+  CLASSES ${ligament_classes}
+  SOURCES MeshConversion.cxx
+  PRIVATE_HEADERS MeshConversion.h)
+vtk_module_link(LigamentModeling::Filters PRIVATE LigamentCore)

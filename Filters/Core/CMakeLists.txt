@@ -1,0 +1,16 @@
+# LigamentCore: the method's algorithms in plain C++ (Eigen, CGAL, TetGen, nanoflann).
+# No VTK here: the vtkAlgorithm layer in Filters/ converts and calls in.
+file(GLOB ligament_core_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cxx")
+list(SORT ligament_core_sources)
+add_library(LigamentCore STATIC ${ligament_core_sources})
+target_include_directories(LigamentCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(LigamentCore
+  PUBLIC Eigen3::Eigen
+  PRIVATE CGAL::CGAL nanoflann::nanoflann TetGen::TetGen)
+# CGAL in release with CGAL_NDEBUG: CGAL's debug preconditions abort on real bone meshes
+# (see ../shared/reference/platform-notes.md); errors are caught at the filter boundary.
+target_compile_definitions(LigamentCore PRIVATE CGAL_NDEBUG)
+if(LIGAMENT_ENABLE_SANITIZERS)
+  target_compile_options(LigamentCore PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(LigamentCore PUBLIC -fsanitize=address,undefined)
+endif()

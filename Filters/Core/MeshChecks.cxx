@@ -1,0 +1,183 @@
+#include "MeshChecks.h"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <sstream>
+#include <unordered_map>
+
+namespace ligament
+{
+
+namespace
+{
+std::uint64_t edgeKey(int a, int b)
+{
+  const auto lo = static_cast<std::uint64_t>(std::min(a, b));
+  const auto hi = static_cast<std::uint64_t>(std::max(a, b));
+  return (lo << 32) | hi;
+}
+} // namespace
+
+double surfaceArea(const TriMesh& m)
+{
+  double a = 0;
+  for (const auto& t : m.triangles)
+  {
+    a += 0.5 * (m.points[t[1]] - m.points[t[0]]).cross(m.points[t[2]] - m.points[t[0]]).norm();
+  }
+  return a;
+}
+
+double signedVolume(const TriMesh& m)
+{
+  double v = 0;
+  for (const auto& t : m.triangles)
+  {
+    v += m.points[t[0]].dot(m.points[t[1]].cross(m.points[t[2]])) / 6.0;
+  }
+  return v;
+}
+
+SurfaceReport analyseSurface(const TriMesh& m)
+{
+  SurfaceReport r;
+  r.points = m.points.size();
+  r.triangles = m.triangles.size();
+  if (!m.points.empty())
+  {
+    r.boundsMin = r.boundsMax = m.points[0];
+    for (const auto& p : m.points)
+    {
+      r.boundsMin = r.boundsMin.cwiseMin(p);
+      r.boundsMax = r.boundsMax.cwiseMax(p);
+    }
+  }
+  // For each undirected edge: number of triangles, and the sum of +1/-1 for the direction
+  // in which each triangle traverses it (0 for a consistently oriented interior edge).
+  struct EdgeUse
+  {
+    int count = 0;
+    int direction = 0;
+  };
+  std::unordered_map<std::uint64_t, EdgeUse> edges;
+  edges.reserve(m.triangles.size() * 2);
+  const int n = static_cast<int>(m.points.size());
+  for (const auto& t : m.triangles)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      if (t[k] < 0 || t[k] >= n)
+      {
+        throw InputError("triangle references vertex " + std::to_string(t[k]) +
+          " but the mesh has " + std::to_string(n) + " vertices");
+      }
+    }
+    const Vec3 c = (m.points[t[1]] - m.points[t[0]]).cross(m.points[t[2]] - m.points[t[0]]);
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || !(c.norm() > 0))
+    {
+      ++r.degenerateTriangles;
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (a == b)
+      {
+        continue;
+      }
+      auto& e = edges[edgeKey(a, b)];
+      ++e.count;
+      e.direction += (a < b) ? 1 : -1;
+    }
+  }
+  for (const auto& kv : edges)
+  {
+    if (kv.second.count == 1)
+    {
+      ++r.boundaryEdges;
+    }
+    else if (kv.second.count > 2)
+    {
+      ++r.nonManifoldEdges;
+    }
+    else if (kv.second.direction != 0)
+    {
+      ++r.inconsistentEdges;
+    }
+  }
+  r.area = surfaceArea(m);
+  r.signedVolume = signedVolume(m);
+  return r;
+}
+
+void requireFinitePoints(const std::vector<Vec3>& points, const std::string& what)
+{
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    if (!points[i].allFinite())
+    {
+      std::ostringstream os;
+      os << what << ": point " << i << " has a non-finite coordinate (NaN or Inf); "
+         << "clean the mesh (for example remove or fix the point) and try again";
+      throw InputError(os.str());
+    }
+  }
+}
+
+void requireValidSurface(const TriMesh& m, const std::string& what)
+{
+  if (m.points.empty() || m.triangles.empty())
+  {
+    throw InputError(what + " is empty (" + std::to_string(m.points.size()) + " points, " +
+      std::to_string(m.triangles.size()) +
+      " triangles): connect a triangle surface mesh to this input");
+  }
+  requireFinitePoints(m.points, what);
+  SurfaceReport r;
+  try
+  {
+    r = analyseSurface(m);
+  }
+  catch (const InputError& e)
+  {
+    throw InputError(what + ": " + e.what());
+  }
+  if (r.degenerateTriangles == r.triangles)
+  {
+    throw InputError(what + ": all " + std::to_string(r.triangles) +
+      " triangles are degenerate (zero area): the surface has no usable geometry");
+  }
+}
+
+SurfaceReport requireBoneSurface(
+  const TriMesh& bone, const std::string& what, std::vector<std::string>* warnings)
+{
+  requireValidSurface(bone, what);
+  SurfaceReport r = analyseSurface(bone);
+  const double extent = r.maxExtent();
+  if (extent < kMinBoneExtentMM)
+  {
+    std::ostringstream os;
+    os << what << ": the bone is only " << extent
+       << " units long in its largest extent; LigamentModeling works in millimetres and "
+       << "this looks like metres (scale by 1000) or centimetres (scale by 10). Scale the mesh "
+       << "to millimetres (for example with the Transform filter) and try again";
+    throw InputError(os.str());
+  }
+  if (warnings)
+  {
+    if (r.boundaryEdges > 0)
+    {
+      warnings->push_back(what + " is open (" + std::to_string(r.boundaryEdges) +
+        " boundary edges); accepted, ligament vertices are still projected onto it");
+    }
+    if (r.nonManifoldEdges > 0)
+    {
+      warnings->push_back(what + " has " + std::to_string(r.nonManifoldEdges) +
+        " non-manifold edges; accepted, ligament vertices are still projected onto it");
+    }
+  }
+  return r;
+}
+
+} // namespace ligament

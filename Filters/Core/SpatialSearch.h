@@ -1,0 +1,65 @@
+// Nearest-vertex and closest-point-on-surface queries, behind small interfaces:
+// PointIndex wraps a nanoflann k-d tree, SurfaceIndex a CGAL AABB tree of triangles.
+#pragma once
+
+#include "Mesh.h"
+
+#include <memory>
+#include <utility>
+#include <vector>
+
+namespace ligament
+{
+
+/// Nearest vertex of a fixed point set (nanoflann k-d tree). Queries are thread-safe.
+class PointIndex
+{
+public:
+  /// Keeps a reference to `points`: they must outlive the index.
+  explicit PointIndex(const std::vector<Vec3>& points);
+  ~PointIndex();
+  PointIndex(const PointIndex&) = delete;
+  PointIndex& operator=(const PointIndex&) = delete;
+
+  /// Index of the nearest point and the squared distance to it.
+  std::pair<int, double> nearest(const Vec3& query) const;
+  /// Indices of the k nearest points, nearest first.
+  std::vector<int> kNearest(const Vec3& query, int k) const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Closest point on a triangle surface (CGAL AABB tree). Queries are thread-safe.
+class SurfaceIndex
+{
+public:
+  /// Copies the mesh: `mesh` need not outlive the index.
+  explicit SurfaceIndex(const TriMesh& mesh);
+  ~SurfaceIndex();
+  SurfaceIndex(const SurfaceIndex&) = delete;
+  SurfaceIndex& operator=(const SurfaceIndex&) = delete;
+
+  struct Hit
+  {
+    Vec3 point;        ///< closest point on the surface
+    int triangle = -1; ///< the triangle it lies on
+    double distance = 0;
+  };
+  Hit closest(const Vec3& query) const;
+
+  /// True if the open segment (a,b) crosses the surface (end points on it are ignored
+  /// when they lie within `tolerance` of it).
+  bool segmentCrosses(const Vec3& a, const Vec3& b, double tolerance) const;
+
+  /// Number of triangles the ray from `origin` along `direction` crosses (for inside tests
+  /// on closed surfaces: odd means inside).
+  int rayCrossings(const Vec3& origin, const Vec3& direction) const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+} // namespace ligament

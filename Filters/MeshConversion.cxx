@@ -1,0 +1,152 @@
+#include "MeshConversion.h"
+
+#include <vtkCellArray.h>
+#include <vtkCellArrayIterator.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdList.h>
+#include <vtkIdTypeArray.h>
+#include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+#include <vtkUnstructuredGrid.h>
+
+namespace ligament
+{
+namespace vtk
+{
+
+std::vector<Vec3> toPoints(vtkPointSet* input, const std::string& what)
+{
+  if (!input)
+  {
+    throw InputError(what + " is missing: connect a data set to this input");
+  }
+  std::vector<Vec3> pts(static_cast<std::size_t>(input->GetNumberOfPoints()));
+  for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
+  {
+    input->GetPoint(i, pts[static_cast<std::size_t>(i)].data());
+  }
+  return pts;
+}
+
+TriMesh toTriMesh(vtkPolyData* input, const std::string& what)
+{
+  if (!input)
+  {
+    throw InputError(what + " is missing: connect a triangle surface (vtkPolyData) to it");
+  }
+  TriMesh m;
+  m.points = toPoints(input, what);
+  const vtkIdType n = input->GetNumberOfPoints();
+  auto addPolygon = [&](vtkIdType npts, const vtkIdType* ids) {
+    for (vtkIdType k = 1; k + 1 < npts; ++k)
+    {
+      if (ids[0] < 0 || ids[0] >= n || ids[k] < 0 || ids[k] >= n || ids[k + 1] < 0 ||
+        ids[k + 1] >= n)
+      {
+        throw InputError(what + ": a polygon references a point id outside 0.." +
+          std::to_string(n - 1) + "; the file is corrupt");
+      }
+      m.triangles.push_back(
+        { static_cast<int>(ids[0]), static_cast<int>(ids[k]), static_cast<int>(ids[k + 1]) });
+    }
+  };
+  if (vtkCellArray* polys = input->GetPolys())
+  {
+    auto it = ::vtk::TakeSmartPointer(polys->NewIterator());
+    for (it->GoToFirstCell(); !it->IsDoneWithTraversal(); it->GoToNextCell())
+    {
+      vtkIdType npts;
+      const vtkIdType* ids;
+      it->GetCurrentCell(npts, ids);
+      addPolygon(npts, ids);
+    }
+  }
+  if (vtkCellArray* strips = input->GetStrips())
+  {
+    auto it = ::vtk::TakeSmartPointer(strips->NewIterator());
+    for (it->GoToFirstCell(); !it->IsDoneWithTraversal(); it->GoToNextCell())
+    {
+      vtkIdType npts;
+      const vtkIdType* ids;
+      it->GetCurrentCell(npts, ids);
+      for (vtkIdType k = 0; k + 2 < npts; ++k)
+      {
+        const vtkIdType tri[3] = { ids[k], ids[k + 1 + (k % 2)], ids[k + 2 - (k % 2)] };
+        addPolygon(3, tri);
+      }
+    }
+  }
+  return m;
+}
+
+vtkSmartPointer<vtkPolyData> toPolyData(const TriMesh& mesh)
+{
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(static_cast<vtkIdType>(mesh.points.size()));
+  for (std::size_t i = 0; i < mesh.points.size(); ++i)
+  {
+    pts->SetPoint(static_cast<vtkIdType>(i), mesh.points[i].data());
+  }
+  vtkNew<vtkCellArray> polys;
+  polys->AllocateExact(static_cast<vtkIdType>(mesh.triangles.size()),
+    static_cast<vtkIdType>(3 * mesh.triangles.size()));
+  for (const auto& t : mesh.triangles)
+  {
+    const vtkIdType ids[3] = { t[0], t[1], t[2] };
+    polys->InsertNextCell(3, ids);
+  }
+  pd->SetPoints(pts);
+  pd->SetPolys(polys);
+  return pd;
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> toUnstructuredGrid(const TetMesh& mesh)
+{
+  auto ug = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(static_cast<vtkIdType>(mesh.points.size()));
+  for (std::size_t i = 0; i < mesh.points.size(); ++i)
+  {
+    pts->SetPoint(static_cast<vtkIdType>(i), mesh.points[i].data());
+  }
+  ug->SetPoints(pts);
+  ug->Allocate(static_cast<vtkIdType>(mesh.tets.size()));
+  for (const auto& t : mesh.tets)
+  {
+    const vtkIdType ids[4] = { t[0], t[1], t[2], t[3] };
+    ug->InsertNextCell(VTK_TETRA, 4, ids);
+  }
+  return ug;
+}
+
+void addField(vtkFieldData* fd, const char* name, double value)
+{
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfTuples(1);
+  a->SetValue(0, value);
+  fd->AddArray(a);
+}
+
+void addField(vtkFieldData* fd, const char* name, const std::string& value)
+{
+  vtkNew<vtkStringArray> a;
+  a->SetName(name);
+  a->SetNumberOfTuples(1);
+  a->SetValue(0, value);
+  fd->AddArray(a);
+}
+
+ProgressFn progressOf(vtkAlgorithm* self, double from, double to)
+{
+  return [self, from, to](double f) { self->UpdateProgress(from + (to - from) * f); };
+}
+
+} // namespace vtk
+} // namespace ligament

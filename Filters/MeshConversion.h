@@ -1,0 +1,66 @@
+// Conversions between VTK data sets and the plain meshes of LigamentCore, and the small
+// pieces every LigamentModeling vtkAlgorithm shares (error guard, field-data helpers).
+#pragma once
+
+#include "Mesh.h"
+
+#include <vtkAlgorithm.h>
+#include <vtkSmartPointer.h>
+
+#include <string>
+#include <vector>
+
+class vtkDataSet;
+class vtkFieldData;
+class vtkPolyData;
+class vtkPointSet;
+class vtkUnstructuredGrid;
+
+namespace ligament
+{
+namespace vtk
+{
+
+/// Triangle surface from a vtkPolyData (polygons fan-triangulated, strips split; vertices and
+/// lines ignored). Throws InputError naming `what` when the input is missing or not a surface.
+TriMesh toTriMesh(vtkPolyData* input, const std::string& what);
+
+/// Points of any point set (for landmark sets and similarity inputs).
+std::vector<Vec3> toPoints(vtkPointSet* input, const std::string& what);
+
+/// vtkPolyData with the mesh's points and triangles.
+vtkSmartPointer<vtkPolyData> toPolyData(const TriMesh& mesh);
+
+/// vtkUnstructuredGrid of VTK_TETRA cells.
+vtkSmartPointer<vtkUnstructuredGrid> toUnstructuredGrid(const TetMesh& mesh);
+
+/// Field-data helpers: one-tuple arrays of a double, an int or a string.
+void addField(vtkFieldData* fd, const char* name, double value);
+void addField(vtkFieldData* fd, const char* name, const std::string& value);
+
+/// Runs `body`, turning InputError / AlgorithmError / any std::exception into a VTK error on
+/// `self` (shown in ParaView's Output Messages, raised in pvpython) and a 0 return, so that a
+/// failing filter never crashes the application.
+template <class Body>
+int guarded(vtkAlgorithm* self, Body&& body)
+{
+  try
+  {
+    return body();
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorWithObjectMacro(self, << e.what());
+  }
+  catch (...)
+  {
+    vtkErrorWithObjectMacro(self, << "unexpected non-standard exception");
+  }
+  return 0;
+}
+
+/// Reports progress on `self` from a LigamentCore progress callback.
+ProgressFn progressOf(vtkAlgorithm* self, double from = 0.0, double to = 1.0);
+
+} // namespace vtk
+} // namespace ligament

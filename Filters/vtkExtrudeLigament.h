@@ -1,0 +1,46 @@
+/**
+ * @class vtkExtrudeLigament
+ * @brief Closes a ligament sheet into a watertight solid of a given thickness (mm).
+ *
+ * Input: an open, consistently oriented triangle sheet (typically vtkLigamentSheet's output).
+ * Output: a closed, manifold, outward-oriented triangle surface made of the sheet (bottom),
+ * its offset along the vertex normals by Thickness (top) and side walls. All point arrays of
+ * the sheet (BoneContact, BoneVertexId, ...) are copied to both layers; a point array `Layer`
+ * (0 bottom, 1 top) is added, and field data Thickness, Volume and SheetArea.
+ * The algorithm is ligament::extrudeSheet (Filters/Core/Extrusion.h).
+ */
+#pragma once
+
+#include "LigamentModelingFiltersModule.h"
+
+#include <vtkPolyDataAlgorithm.h>
+
+class LIGAMENTMODELINGFILTERS_EXPORT vtkExtrudeLigament : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkExtrudeLigament* New();
+  vtkTypeMacro(vtkExtrudeLigament, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Ligament thickness in mm (default 1.3, Noda et al. 2009 for the IOM central band).
+  vtkSetMacro(Thickness, double);
+  vtkGetMacro(Thickness, double);
+
+  /// Off (default): the sheet is the bottom face, so bone-contact nodes stay on bone vertices.
+  /// On: the sheet is the mid-surface.
+  vtkSetMacro(Centered, bool);
+  vtkGetMacro(Centered, bool);
+  vtkBooleanMacro(Centered, bool);
+
+protected:
+  vtkExtrudeLigament() = default;
+  ~vtkExtrudeLigament() override = default;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  double Thickness = 1.3;
+  bool Centered = false;
+
+private:
+  vtkExtrudeLigament(const vtkExtrudeLigament&) = delete;
+  void operator=(const vtkExtrudeLigament&) = delete;
+};

@@ -1,0 +1,49 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="ExtrudeLigament" class="vtkExtrudeLigament" label="Extrude Ligament">
+      <Documentation
+        long_help="Closes a ligament sheet into a watertight solid of a given thickness (mm)."
+        short_help="Ligament sheet to closed solid.">
+        Closes an open, consistently oriented ligament sheet (the output of Ligament Sheet)
+        into a watertight, manifold, outward-oriented solid: the sheet, its offset by
+        Thickness millimetres along the vertex normals, and side walls. The bone-contact point
+        arrays (BoneContact, BoneVertexId) are kept on both layers and a Layer array (0 sheet,
+        1 offset) is added. Field data: Thickness, SheetArea and Volume (= area x thickness
+        for a flat sheet). A thickness that folds the offset surface is refused.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Documentation>The ligament sheet (triangle surface with a boundary).</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="Thickness" command="SetThickness" number_of_elements="1"
+        default_values="1.3">
+        <DoubleRangeDomain name="range" min="0.1" max="10" />
+        <Documentation>
+          Ligament thickness in millimetres (IOM central band 1.3 +/- 0.2 mm, Noda et al. 2009;
+          the modelling paper uses 1 to 4 mm).
+        </Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Centered" command="SetCentered" number_of_elements="1"
+        default_values="0" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Off: the sheet is the bottom face, so its bone-contact vertices stay exactly on the
+          bone vertices (for FE boundary conditions). On: the sheet is the mid-surface.
+        </Documentation>
+      </IntVectorProperty>
+      <PropertyGroup label="Thickness">
+        <Property name="Thickness" />
+        <Property name="Centered" />
+      </PropertyGroup>
+      <Hints>
+        <ShowInMenu category="Ligament Modeling" />
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>

@@ -1,0 +1,47 @@
+# CTest: C++ tests of the core algorithms (GoogleTest) and Python tests that load the built
+# plugin in pvpython / pvbatch and use the filters through paraview.simple.
+find_package(GTest REQUIRED)
+
+# Real bone meshes live beside the project root (../shared/data), never inside it.
+get_filename_component(LIGAMENT_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+set(LIGAMENT_SHARED_DATA "${LIGAMENT_SHARED_DATA}" CACHE PATH "Folder of the shared real bone meshes")
+
+file(GLOB ligament_cxx_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Cxx/test_*.cxx")
+list(SORT ligament_cxx_tests)
+add_executable(LigamentCoreTests ${ligament_cxx_tests})
+target_link_libraries(LigamentCoreTests PRIVATE LigamentCore GTest::gtest_main CGAL::CGAL)
+target_compile_definitions(LigamentCoreTests PRIVATE
+  CGAL_NDEBUG
+  LIGAMENT_SHARED_DATA="${LIGAMENT_SHARED_DATA}")
+include(GoogleTest)
+gtest_discover_tests(LigamentCoreTests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cxx)
+
+# Python tests: each Testing/Python/test_*.py runs under pvpython (and those named
+# test_batch_*.py under pvbatch), with the plugin path and the data folders in the environment.
+find_program(PVPYTHON_EXECUTABLE pvpython REQUIRED)
+find_program(PVBATCH_EXECUTABLE pvbatch REQUIRED)
+set(ligament_py_env
+  "LIGAMENT_PLUGIN=${LIGAMENT_PLUGIN_PATH}"
+  "LIGAMENT_SHARED_DATA=${LIGAMENT_SHARED_DATA}"
+  "LIGAMENT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "PYTHONPATH=${PROJECT_SOURCE_DIR}/Python"
+  "OMPI_ALLOW_RUN_AS_ROOT=1"
+  "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+file(GLOB ligament_py_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_*.py")
+list(SORT ligament_py_tests)
+foreach(t IN LISTS ligament_py_tests)
+  get_filename_component(name "${t}" NAME_WE)
+  if(name MATCHES "^test_batch_")
+    set(exe "${PVBATCH_EXECUTABLE}")
+  else()
+    set(exe "${PVPYTHON_EXECUTABLE}")
+  endif()
+  add_test(NAME py.${name} COMMAND "${exe}" --force-offscreen-rendering "${t}")
+  set_tests_properties(py.${name} PROPERTIES
+    ENVIRONMENT "${ligament_py_env}"
+    LABELS python
+    TIMEOUT 600
+    FAIL_REGULAR_EXPRESSION "Traceback|ERROR:")
+endforeach()
+
+add_subdirectory(Benchmarks)
