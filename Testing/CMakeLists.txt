@@ -41,7 +41,7 @@ foreach(t IN LISTS ligament_py_tests)
     ENVIRONMENT "${ligament_py_env}"
     LABELS python
     TIMEOUT 600
-    FAIL_REGULAR_EXPRESSION "Traceback|ERROR:")
+    FAIL_REGULAR_EXPRESSION "Traceback")
 endforeach()
 
 add_subdirectory(Benchmarks)

@@ -9,7 +9,8 @@ Units are millimetres throughout. Use from pvpython or pvbatch::
 
 import os
 
-__all__ = ["plugin_path", "load_plugin", "project_root", "LigamentError"]
+__all__ = ["plugin_path", "load_plugin", "project_root", "LigamentError", "update",
+           "fetch"]
 
 
 class LigamentError(RuntimeError):
@@ -45,5 +46,61 @@ def load_plugin():
             "LigamentModeling plugin not found at %s: build it first (./setup.sh) or set "
             "LIGAMENT_PLUGIN to the built LigamentModeling.so" % path)
     from paraview import simple
-    simple.LoadPlugin(path, remote=False, ns=globals())
+    # Register the filters in paraview.simple itself, so `from paraview.simple import *`
+    # and `simple.LigamentSheet(...)` both see them.
+    simple.LoadPlugin(path, remote=False, ns=vars(simple))
     _loaded = True
+
+
+def update(proxy, what=None):
+    """Update a pipeline proxy and raise LigamentError with the filter's own message if it
+    (or anything upstream) reported a VTK error. paraview.simple only logs such errors; the
+    command-line tools and tests use this so that a failure is an exception and an exit code.
+    Works in the builtin session of pvpython and pvbatch (also under MPI)."""
+    from paraview import servermanager
+    messages = []
+
+    def on_error(obj, event, data=None):
+        messages.append(str(data) if data is not None else obj.GetClassName())
+
+    from vtkmodules.util.vtkConstants import VTK_STRING
+    on_error.CallDataType = VTK_STRING  # receive the message text
+    observed = []
+    # Observe the proxy and all its upstream proxies.
+    stack, seen = [proxy], set()
+    while stack:
+        p = stack.pop()
+        if id(p) in seen or p is None:
+            continue
+        seen.add(id(p))
+        obj = p.GetClientSideObject()
+        if obj is not None:
+            observed.append((obj, obj.AddObserver("ErrorEvent", on_error)))
+        for name in p.ListProperties():
+            prop = p.GetProperty(name)
+            if isinstance(prop, servermanager.InputProperty):
+                for i in range(len(prop)):
+                    stack.append(prop[i])
+    try:
+        proxy.UpdatePipeline()
+    finally:
+        for obj, tag in observed:
+            obj.RemoveObserver(tag)
+    if messages:
+        label = what or proxy.GetXMLLabel()
+        raise LigamentError("%s failed: %s" % (label, _strip_vtk_prefix(messages[0])))
+    return proxy
+
+
+def _strip_vtk_prefix(message):
+    """'ERROR: In file, line N\nvtkClass (0x...): text' -> 'text'."""
+    import re
+    m = re.search(r"\(0x[0-9a-fA-F]+\):\s*(.*)", message, re.S)
+    return (m.group(1) if m else message).strip()
+
+
+def fetch(proxy, what=None):
+    """update() then return the output data object (builtin session)."""
+    from paraview import servermanager
+    update(proxy, what)
+    return servermanager.Fetch(proxy)
