@@ -89,6 +89,7 @@ K::Point_3 toCgal(const Vec3& v)
 struct SurfaceIndex::Impl
 {
   std::vector<Triangle> triangles;
+  std::vector<int> original; // input triangle index of each stored triangle
   Tree tree;
 };
 
@@ -96,12 +97,14 @@ SurfaceIndex::SurfaceIndex(const TriMesh& mesh)
   : impl_(std::make_unique<Impl>())
 {
   impl_->triangles.reserve(mesh.triangles.size());
-  for (const auto& t : mesh.triangles)
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
   {
+    const auto& t = mesh.triangles[i];
     Triangle tri(toCgal(mesh.points[t[0]]), toCgal(mesh.points[t[1]]), toCgal(mesh.points[t[2]]));
     if (!tri.is_degenerate())
     {
       impl_->triangles.push_back(tri);
+      impl_->original.push_back(static_cast<int>(i));
     }
   }
   if (impl_->triangles.empty())
@@ -120,7 +123,7 @@ SurfaceIndex::Hit SurfaceIndex::closest(const Vec3& q) const
   const auto pp = impl_->tree.closest_point_and_primitive(toCgal(q));
   Hit hit;
   hit.point = Vec3(pp.first.x(), pp.first.y(), pp.first.z());
-  hit.triangle = static_cast<int>(pp.second - impl_->triangles.cbegin());
+  hit.triangle = impl_->original[static_cast<std::size_t>(pp.second - impl_->triangles.cbegin())];
   hit.distance = (hit.point - q).norm();
   return hit;
 }

@@ -44,7 +44,7 @@ public:
   struct Hit
   {
     Vec3 point;        ///< closest point on the surface
-    int triangle = -1; ///< the triangle it lies on
+    int triangle = -1; ///< index (in the input mesh) of the triangle it lies on
     double distance = 0;
   };
   Hit closest(const Vec3& query) const;

@@ -1,0 +1,249 @@
+// LigamentSheet on analytic geometry: two parallel cylinders, where the sheet's width, length,
+// contact lines and plane are known exactly.
+#include "BoneAxis.h"
+#include "Extrusion.h"
+#include "LigamentSheet.h"
+#include "MeshChecks.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+using namespace ligament;
+
+namespace
+{
+/// Closed cylinder around the z axis through (cx, 0), radius r, z in [0, h], with `nt`
+/// vertices around (one column at angle 0, facing +x) and `nz` + 1 rings; capped by fans.
+TriMesh cylinder(double cx, double r, double h, int nt, int nz, double phase = 0.0)
+{
+  TriMesh m;
+  for (int k = 0; k <= nz; ++k)
+    for (int i = 0; i < nt; ++i)
+    {
+      const double t = phase + 2 * M_PI * i / nt;
+      m.points.emplace_back(cx + r * std::cos(t), r * std::sin(t), h * k / nz);
+    }
+  auto id = [&](int i, int k) { return k * nt + (i % nt); };
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nt; ++i)
+    {
+      m.triangles.push_back({ id(i, k), id(i + 1, k), id(i + 1, k + 1) });
+      m.triangles.push_back({ id(i, k), id(i + 1, k + 1), id(i, k + 1) });
+    }
+  const int bottom = static_cast<int>(m.points.size());
+  m.points.emplace_back(cx, 0, 0);
+  const int top = static_cast<int>(m.points.size());
+  m.points.emplace_back(cx, 0, h);
+  for (int i = 0; i < nt; ++i)
+  {
+    m.triangles.push_back({ bottom, id(i + 1, 0), id(i, 0) });
+    m.triangles.push_back({ top, id(i, nz), id(i + 1, nz) });
+  }
+  return m;
+}
+
+constexpr double kRA = 8.0, kRB = 7.0, kD = 30.0, kH = 100.0;
+
+struct TwoCylinders : ::testing::Test
+{
+  // Bone A around x = 0, bone B around x = 30; 0.5 mm rings, 96 vertices around.
+  Bone a{ cylinder(0, kRA, kH, 96, 200), "bone A" };
+  Bone b{ cylinder(kD, kRB, kH, 96, 200, M_PI), "bone B" };
+  SheetCorners corners()
+  {
+    return { Vec3(kRA, 0, 55), Vec3(kRA, 0, 45), Vec3(kD - kRB, 0, 55), Vec3(kD - kRB, 0, 45) };
+  }
+};
+} // namespace
+
+TEST(BoneAxis, CylinderAxisAndLength)
+{
+  const BoneFrame f = boneMainAxis(cylinder(0, 5, 120, 48, 60));
+  EXPECT_NEAR(std::abs(f.axis.z()), 1.0, 1e-9);
+  EXPECT_NEAR(f.length, 120.0, 1e-9);
+  EXPECT_NEAR(f.centroid.z(), 60.0, 1e-6);
+}
+
+TEST_F(TwoCylinders, SheetHasKnownWidthLengthAndContactLines)
+{
+  SheetOptions opt;
+  const LigamentSheetResult r = buildLigamentSheet(a, b, corners(), opt);
+  ASSERT_EQ(r.sheet.points.size(), 10u * 12u);
+  EXPECT_EQ(r.sheet.triangles.size(), 2u * 9u * 11u);
+  EXPECT_NEAR(r.widthA, 10.0, 0.5 + 1e-9); // rings every 0.5 mm
+  EXPECT_NEAR(r.widthB, 10.0, 0.5 + 1e-9);
+  EXPECT_NEAR(r.length, kD - kRA - kRB, 1e-9);
+
+  int contactA = 0, contactB = 0;
+  for (std::size_t k = 0; k < r.sheet.points.size(); ++k)
+  {
+    const Vec3& p = r.sheet.points[k];
+    EXPECT_NEAR(p.y(), 0.0, 1e-9); // the sheet lies in the plane of the two axes
+    // Never inside either cylinder.
+    EXPECT_GE(std::hypot(p.x(), p.y()), kRA - 1e-9);
+    EXPECT_GE(std::hypot(p.x() - kD, p.y()), kRB - 1e-9);
+    if (r.boneContact[k] == 0)
+    {
+      EXPECT_EQ(r.boneVertexId[k], -1);
+      continue;
+    }
+    // Every contact vertex is a bone vertex, exactly.
+    const Bone& bone = r.boneContact[k] == 1 ? a : b;
+    const int id = r.boneVertexId[k];
+    ASSERT_GE(id, 0);
+    EXPECT_EQ(bone.mesh().points[static_cast<std::size_t>(id)], p);
+    (r.boneContact[k] == 1 ? contactA : contactB)++;
+  }
+  EXPECT_EQ(contactA, 10);
+  EXPECT_EQ(contactB, 10);
+
+  const SurfaceReport rep = analyseSurface(r.sheet);
+  EXPECT_TRUE(rep.manifold());
+  EXPECT_TRUE(rep.consistentlyOriented());
+  EXPECT_EQ(rep.degenerateTriangles, 0u);
+  EXPECT_NEAR(rep.area, r.widthA * r.length, 1e-6); // a rectangle
+  // Orientation: normals along (A2 - A1) x (B1 - A1) = (-z) x (+x) = -y.
+  const auto& t = r.sheet.triangles[0];
+  const Vec3 n = (r.sheet.points[t[1]] - r.sheet.points[t[0]])
+                   .cross(r.sheet.points[t[2]] - r.sheet.points[t[0]]);
+  EXPECT_LT(n.y(), 0);
+}
+
+TEST_F(TwoCylinders, MidPointAndWidthGiveTheSameSheet)
+{
+  const SheetCorners c =
+    cornersFromMidPoints(Vec3(kRA, 0, 50), 10.0, Vec3(0, 0, 1), Vec3(kD - kRB, 0, 50), 10.0,
+      Vec3(0, 0, -1)); // opposite axis signs are reconciled
+  const LigamentSheetResult r1 = buildLigamentSheet(a, b, c, SheetOptions{});
+  const LigamentSheetResult r2 = buildLigamentSheet(a, b, corners(), SheetOptions{});
+  ASSERT_EQ(r1.sheet.points.size(), r2.sheet.points.size());
+  for (std::size_t k = 0; k < r1.sheet.points.size(); ++k)
+    EXPECT_LT((r1.sheet.points[k] - r2.sheet.points[k]).norm(), 1e-9);
+}
+
+TEST_F(TwoCylinders, SampleCountsAreHonoured)
+{
+  SheetOptions opt;
+  opt.intraBoneSamples = 5;
+  opt.interBoneSamples = 3;
+  const LigamentSheetResult r = buildLigamentSheet(a, b, corners(), opt);
+  EXPECT_EQ(r.sheet.points.size(), 15u);
+  EXPECT_EQ(r.sheet.triangles.size(), 16u);
+}
+
+TEST_F(TwoCylinders, WithoutSnappingContactPointsLieOnTheSurface)
+{
+  SheetOptions opt;
+  opt.snapToBoneVertices = false;
+  SheetCorners c = corners();
+  c.a1 = Vec3(kRA * std::cos(0.01), kRA * std::sin(0.01), 55.2);
+  const LigamentSheetResult r = buildLigamentSheet(a, b, c, opt);
+  EXPECT_NEAR(r.widthA, 10.2, 0.01);
+  for (std::size_t k = 0; k < r.sheet.points.size(); ++k)
+    if (r.boneContact[k] != 0)
+      EXPECT_EQ(r.boneVertexId[k], -1);
+}
+
+TEST_F(TwoCylinders, SheetExtrudesToSolidOfAreaTimesThickness)
+{
+  const LigamentSheetResult r = buildLigamentSheet(a, b, corners(), SheetOptions{});
+  ExtrusionOptions eo;
+  eo.thickness = 1.3;
+  const ExtrudedSolid s = extrudeSheet(r.sheet, eo);
+  const SurfaceReport rep = analyseSurface(s.surface);
+  EXPECT_TRUE(rep.closed());
+  EXPECT_TRUE(rep.consistentlyOriented());
+  EXPECT_NEAR(rep.signedVolume, surfaceArea(r.sheet) * 1.3, 1e-6);
+}
+
+TEST_F(TwoCylinders, BadLandmarksAreRefused)
+{
+  SheetOptions opt;
+  opt.cornerLabels = { "CBP_R", "CBD_R", "CBP_U", "CBD_U" };
+  SheetCorners far = corners();
+  far.a1.x() += 20; // 20 mm off the bone
+  try
+  {
+    buildLigamentSheet(a, b, far, opt);
+    FAIL() << "no error";
+  }
+  catch (const InputError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("CBP_R"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("mm from bone A"), std::string::npos) << e.what();
+  }
+  // On the far side of bone A: the sheet would cross it.
+  SheetCorners wrongSide = corners();
+  wrongSide.a1 = Vec3(-kRA, 0, 55);
+  wrongSide.a2 = Vec3(-kRA, 0, 45);
+  EXPECT_THROW(buildLigamentSheet(a, b, wrongSide, opt), InputError);
+  SheetCorners nan = corners();
+  nan.b2.z() = std::nan("");
+  EXPECT_THROW(buildLigamentSheet(a, b, nan, opt), InputError);
+  SheetCorners same = corners();
+  same.a2 = same.a1;
+  EXPECT_THROW(buildLigamentSheet(a, b, same, opt), InputError);
+  opt.intraBoneSamples = 1;
+  EXPECT_THROW(buildLigamentSheet(a, b, corners(), opt), InputError);
+  EXPECT_THROW(cornersFromMidPoints(Vec3::Zero(), 0.0, Vec3::UnitZ(), Vec3::UnitX(), 5, Vec3::UnitZ()),
+    InputError);
+  EXPECT_THROW(cornersFromMidPoints(Vec3::Zero(), 5.0, Vec3::Zero(), Vec3::UnitX(), 5, Vec3::UnitZ()),
+    InputError);
+}
+
+TEST(LigamentSheetBones, CoarseBoneIsRefusedWithAdvice)
+{
+  // 10 mm rings: 10 samples over 10 mm cannot snap to distinct vertices.
+  Bone a{ cylinder(0, kRA, kH, 24, 10), "bone A" };
+  Bone b{ cylinder(kD, kRB, kH, 24, 10, M_PI), "bone B" };
+  const SheetCorners c{ Vec3(kRA, 0, 55), Vec3(kRA, 0, 45), Vec3(kD - kRB, 0, 55),
+    Vec3(kD - kRB, 0, 45) };
+  try
+  {
+    buildLigamentSheet(a, b, c, SheetOptions{});
+    FAIL() << "no error";
+  }
+  catch (const InputError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("too coarse"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LigamentSheetBones, BadBonesAreRefused)
+{
+  EXPECT_THROW(Bone(TriMesh{}, "empty bone"), InputError);
+  TriMesh metres = cylinder(0, 0.008, 0.1, 24, 10); // a bone in metres
+  try
+  {
+    Bone bone(metres, "bone A");
+    FAIL() << "no error";
+  }
+  catch (const InputError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("metres"), std::string::npos) << e.what();
+  }
+  TriMesh nan = cylinder(0, 8, 100, 24, 10);
+  nan.points[5].y() = std::nan("");
+  EXPECT_THROW(Bone(nan, "bone A"), InputError);
+  TriMesh badIndex = cylinder(0, 8, 100, 24, 10);
+  badIndex.triangles[3][1] = 100000;
+  EXPECT_THROW(Bone(badIndex, "bone A"), InputError);
+}
+
+TEST(LigamentSheetBones, OpenBoneIsAcceptedWithWarning)
+{
+  TriMesh open = cylinder(0, kRA, kH, 96, 200);
+  open.triangles.resize(open.triangles.size() - 2 * 96); // drop both caps: a cut shaft
+  Bone a(open, "bone A");
+  Bone b{ cylinder(kD, kRB, kH, 96, 200, M_PI), "bone B" };
+  ASSERT_FALSE(a.warnings().empty());
+  EXPECT_NE(a.warnings()[0].find("open"), std::string::npos);
+  const SheetCorners c{ Vec3(kRA, 0, 55), Vec3(kRA, 0, 45), Vec3(kD - kRB, 0, 55),
+    Vec3(kD - kRB, 0, 45) };
+  const LigamentSheetResult r = buildLigamentSheet(a, b, c, SheetOptions{});
+  EXPECT_NEAR(r.length, kD - kRA - kRB, 1e-9);
+  EXPECT_TRUE(a.contains(Vec3(0, 0, 50), 1e-3));
+  EXPECT_FALSE(a.contains(Vec3(20, 0, 50), 1e-3));
+}
