@@ -1,0 +1,208 @@
+#include "vtkLigamentSheet.h"
+
+#include "LigamentSheet.h"
+#include "MeshConversion.h"
+
+#include <vtkAbstractArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkPointSet.h>
+#include <vtkPolyData.h>
+#include <vtkVariant.h>
+
+#include <map>
+#include <sstream>
+
+vtkStandardNewMacro(vtkLigamentSheet);
+
+vtkLigamentSheet::vtkLigamentSheet()
+{
+  this->SetNumberOfInputPorts(3);
+  this->SetLigamentName("Ligament");
+}
+
+vtkLigamentSheet::~vtkLigamentSheet()
+{
+  for (char** s : { &this->LigamentName, &this->BoneALandmark1, &this->BoneALandmark2,
+         &this->BoneBLandmark1, &this->BoneBLandmark2, &this->BoneAMidLandmark,
+         &this->BoneBMidLandmark })
+  {
+    delete[] * s;
+    *s = nullptr;
+  }
+}
+
+void vtkLigamentSheet::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  auto str = [](const char* s) { return s ? s : "(none)"; };
+  os << indent << "LigamentName: " << str(this->LigamentName) << "\n"
+     << indent << "EndPointMode: " << this->EndPointMode << "\n"
+     << indent << "Landmarks: " << str(this->BoneALandmark1) << " " << str(this->BoneALandmark2)
+     << " " << str(this->BoneBLandmark1) << " " << str(this->BoneBLandmark2) << "\n"
+     << indent << "MidLandmarks: " << str(this->BoneAMidLandmark) << " "
+     << str(this->BoneBMidLandmark) << "\n"
+     << indent << "Widths (mm): " << this->BoneAWidth << " " << this->BoneBWidth << "\n"
+     << indent << "Samples: " << this->IntraBoneSamples << " x " << this->InterBoneSamples
+     << "\n"
+     << indent << "SnapToBoneVertices: " << this->SnapToBoneVertices << "\n";
+}
+
+int vtkLigamentSheet::FillInputPortInformation(int port, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port < 2 ? "vtkPolyData" : "vtkPointSet");
+  return 1;
+}
+
+namespace
+{
+/// Landmark positions by label, from a point set with a `Label` point array.
+std::map<std::string, ligament::Vec3> readLandmarks(vtkPointSet* landmarks)
+{
+  if (!landmarks || landmarks->GetNumberOfPoints() == 0)
+  {
+    throw ligament::InputError("LigamentSheet: the Landmarks input is empty; connect a point "
+                               "set with a string point array 'Label' (for example a landmark file)");
+  }
+  vtkAbstractArray* labels = landmarks->GetPointData()->GetAbstractArray("Label");
+  if (!labels)
+  {
+    throw ligament::InputError("LigamentSheet: the Landmarks input has no point array 'Label'; "
+                               "name each landmark point with a string array called Label");
+  }
+  std::map<std::string, ligament::Vec3> out;
+  for (vtkIdType i = 0; i < landmarks->GetNumberOfPoints(); ++i)
+  {
+    const std::string label = labels->GetVariantValue(i).ToString();
+    ligament::Vec3 p;
+    landmarks->GetPoint(i, p.data());
+    if (!out.emplace(label, p).second)
+    {
+      throw ligament::InputError("LigamentSheet: landmark label '" + label +
+        "' appears more than once in the Landmarks input; labels must be unique");
+    }
+  }
+  return out;
+}
+
+ligament::Vec3 landmark(const std::map<std::string, ligament::Vec3>& all, const char* label,
+  const char* property)
+{
+  if (!label || !*label)
+  {
+    throw ligament::InputError(std::string("LigamentSheet: property ") + property +
+      " is not set; give the label of a landmark in the Landmarks input");
+  }
+  const auto it = all.find(label);
+  if (it == all.end())
+  {
+    std::ostringstream os;
+    os << "LigamentSheet: landmark '" << label << "' (" << property
+       << ") is not in the Landmarks input; it has:";
+    for (const auto& kv : all)
+    {
+      os << " " << kv.first;
+    }
+    throw ligament::InputError(os.str());
+  }
+  return it->second;
+}
+
+void addVector(vtkFieldData* fd, const char* name, const ligament::Vec3& v)
+{
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(3);
+  a->InsertNextTuple(v.data());
+  fd->AddArray(a);
+}
+} // namespace
+
+int vtkLigamentSheet::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  return ligament::vtk::guarded(this, [&]() {
+    vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+    const std::string name = this->LigamentName ? this->LigamentName : "Ligament";
+    this->UpdateProgress(0.0);
+    ligament::Bone boneA(
+      ligament::vtk::toTriMesh(vtkPolyData::GetData(inputVector[0], 0), "BoneA"), "BoneA");
+    this->UpdateProgress(0.3);
+    ligament::Bone boneB(
+      ligament::vtk::toTriMesh(vtkPolyData::GetData(inputVector[1], 0), "BoneB"), "BoneB");
+    this->UpdateProgress(0.6);
+    const auto all = readLandmarks(vtkPointSet::GetData(inputVector[2], 0));
+
+    ligament::SheetOptions opt;
+    opt.name = name;
+    opt.intraBoneSamples = this->IntraBoneSamples;
+    opt.interBoneSamples = this->InterBoneSamples;
+    opt.snapToBoneVertices = this->SnapToBoneVertices;
+    opt.maxLandmarkDistance = this->MaxLandmarkDistance;
+
+    ligament::SheetCorners corners;
+    ligament::Vec3 axisA = boneA.mainAxis(), axisB = boneB.mainAxis();
+    if (this->EndPointMode == FOUR_LANDMARKS)
+    {
+      corners.a1 = landmark(all, this->BoneALandmark1, "BoneALandmark1");
+      corners.a2 = landmark(all, this->BoneALandmark2, "BoneALandmark2");
+      corners.b1 = landmark(all, this->BoneBLandmark1, "BoneBLandmark1");
+      corners.b2 = landmark(all, this->BoneBLandmark2, "BoneBLandmark2");
+      opt.cornerLabels = { this->BoneALandmark1, this->BoneALandmark2, this->BoneBLandmark1,
+        this->BoneBLandmark2 };
+    }
+    else
+    {
+      if (!this->ComputeBoneAxes)
+      {
+        axisA = ligament::Vec3(this->BoneAAxis);
+        axisB = ligament::Vec3(this->BoneBAxis);
+      }
+      const ligament::Vec3 midA = landmark(all, this->BoneAMidLandmark, "BoneAMidLandmark");
+      const ligament::Vec3 midB = landmark(all, this->BoneBMidLandmark, "BoneBMidLandmark");
+      corners = ligament::cornersFromMidPoints(
+        midA, this->BoneAWidth, axisA, midB, this->BoneBWidth, axisB);
+      const std::string a = this->BoneAMidLandmark, b = this->BoneBMidLandmark;
+      opt.cornerLabels = { a + " (end 1)", a + " (end 2)", b + " (end 1)", b + " (end 2)" };
+    }
+
+    const ligament::LigamentSheetResult r =
+      ligament::buildLigamentSheet(boneA, boneB, corners, opt);
+    for (const auto& w : r.warnings)
+    {
+      vtkWarningMacro(<< w);
+    }
+
+    output->ShallowCopy(ligament::vtk::toPolyData(r.sheet));
+    vtkNew<vtkIntArray> contact;
+    contact->SetName("BoneContact");
+    vtkNew<vtkIntArray> vertexId;
+    vertexId->SetName("BoneVertexId");
+    contact->SetNumberOfTuples(output->GetNumberOfPoints());
+    vertexId->SetNumberOfTuples(output->GetNumberOfPoints());
+    for (vtkIdType i = 0; i < output->GetNumberOfPoints(); ++i)
+    {
+      contact->SetValue(i, r.boneContact[static_cast<std::size_t>(i)]);
+      vertexId->SetValue(i, r.boneVertexId[static_cast<std::size_t>(i)]);
+    }
+    output->GetPointData()->AddArray(contact);
+    output->GetPointData()->AddArray(vertexId);
+    output->GetPointData()->SetActiveScalars("BoneContact");
+
+    vtkFieldData* fd = output->GetFieldData();
+    ligament::vtk::addField(fd, "LigamentName", name);
+    ligament::vtk::addField(fd, "WidthA", r.widthA);
+    ligament::vtk::addField(fd, "WidthB", r.widthB);
+    ligament::vtk::addField(fd, "Length", r.length);
+    addVector(fd, "BoneAAxis", axisA);
+    addVector(fd, "BoneBAxis", axisB);
+    this->UpdateProgress(1.0);
+    return 1;
+  });
+}

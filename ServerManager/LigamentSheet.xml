@@ -1,0 +1,181 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="LigamentSheet" class="vtkLigamentSheet" label="Ligament Sheet">
+      <Documentation
+        long_help="Ligament sheet spanned between two bone surfaces from insertion landmarks (mm)."
+        short_help="Ligament sheet between two bones.">
+        Builds a ligament surface between two bone meshes (millimetres). Four end vertices,
+        given as landmark labels (A1, A2 on bone A; B1, B2 on bone B; A1 and B1 at the same
+        end) or as one mid-point label per bone plus a width along the bone's main axis, span
+        a quadrilateral. Its bone sides are sampled (Intra Bone Samples points each), every
+        sample is projected onto the nearest bone triangle and snapped to the nearest bone
+        vertex, so that the contact lines run over real bone vertices (for FE boundary
+        conditions); the interior (Inter Bone Samples rows from bone A to bone B) is
+        interpolated and triangulated with CGAL, consistently oriented. Output point arrays:
+        BoneContact (0 none, 1 bone A, 2 bone B), BoneVertexId (snapped bone vertex id or -1).
+        Field data: LigamentName, WidthA, WidthB, Length (mm), BoneAAxis, BoneBAxis.
+        Landmarks far from their bone, or a sheet that would pass through a bone, are refused.
+      </Documentation>
+      <InputProperty name="BoneA" port_index="0" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Documentation>First bone surface (for the IOM: the radius), in mm.</Documentation>
+      </InputProperty>
+      <InputProperty name="BoneB" port_index="1" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Documentation>Second bone surface (for the IOM: the ulna), in mm.</Documentation>
+      </InputProperty>
+      <InputProperty name="Landmarks" port_index="2" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet" />
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" optional="1" />
+        <Documentation>Landmark points with a string point array named Label.</Documentation>
+      </InputProperty>
+
+      <StringVectorProperty name="LigamentName" command="SetLigamentName"
+        number_of_elements="1" default_values="Ligament">
+        <Documentation>Name stored in the output's field data (for example CB).</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="EndPointMode" command="SetEndPointMode" number_of_elements="1"
+        default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Four landmarks" />
+          <Entry value="1" text="Mid-point and width" />
+        </EnumerationDomain>
+        <Documentation>
+          How the four end vertices are given: four landmark labels, or one mid-point label per
+          bone with a width along the bone's main axis.
+        </Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="BoneALandmark1" command="SetBoneALandmark1"
+        number_of_elements="1" default_values="">
+        <Documentation>Label of end vertex A1 on bone A (for the CB: CBP_R).</Documentation>
+        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+          property="EndPointMode" value="0" /></Hints>
+      </StringVectorProperty>
+      <StringVectorProperty name="BoneALandmark2" command="SetBoneALandmark2"
+        number_of_elements="1" default_values="">
+        <Documentation>Label of end vertex A2 on bone A (for the CB: CBD_R).</Documentation>
+        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+          property="EndPointMode" value="0" /></Hints>
+      </StringVectorProperty>
+      <StringVectorProperty name="BoneBLandmark1" command="SetBoneBLandmark1"
+        number_of_elements="1" default_values="">
+        <Documentation>Label of end vertex B1 on bone B, same end as A1 (CB: CBP_U).</Documentation>
+        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+          property="EndPointMode" value="0" /></Hints>
+      </StringVectorProperty>
+      <StringVectorProperty name="BoneBLandmark2" command="SetBoneBLandmark2"
+        number_of_elements="1" default_values="">
+        <Documentation>Label of end vertex B2 on bone B, same end as A2 (CB: CBD_U).</Documentation>
+        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+          property="EndPointMode" value="0" /></Hints>
+      </StringVectorProperty>
+      <StringVectorProperty name="BoneAMidLandmark" command="SetBoneAMidLandmark"
+        number_of_elements="1" default_values="">
+        <Documentation>Label of the attachment mid-point on bone A (for example AB_R).</Documentation>
+        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+          property="EndPointMode" value="1" /></Hints>
+      </StringVectorProperty>
+      <StringVectorProperty name="BoneBMidLandmark" command="SetBoneBMidLandmark"
+        number_of_elements="1" default_values="">
+        <Documentation>Label of the attachment mid-point on bone B (for example AB_U).</Documentation>
+        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+          property="EndPointMode" value="1" /></Hints>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="BoneAWidth" command="SetBoneAWidth" number_of_elements="1"
+        default_values="9.7">
+        <DoubleRangeDomain name="range" min="0.5" max="60" />
+        <Documentation>Attachment width on bone A in mm, along its main axis (CB 9.7, DOAC 3.2, DOB 4.4, AB 7).</Documentation>
+        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+          property="EndPointMode" value="1" /></Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="BoneBWidth" command="SetBoneBWidth" number_of_elements="1"
+        default_values="9.7">
+        <DoubleRangeDomain name="range" min="0.5" max="60" />
+        <Documentation>Attachment width on bone B in mm, along its main axis.</Documentation>
+        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+          property="EndPointMode" value="1" /></Hints>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="ComputeBoneAxes" command="SetComputeBoneAxes"
+        number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Compute each bone's main axis from its mesh (principal axis); off: use BoneAAxis and BoneBAxis.</Documentation>
+        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+          property="EndPointMode" value="1" /></Hints>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="BoneAAxis" command="SetBoneAAxis" number_of_elements="3"
+        default_values="0 0 1" panel_visibility="advanced">
+        <Documentation>Main axis of bone A, used when ComputeBoneAxes is off.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="BoneBAxis" command="SetBoneBAxis" number_of_elements="3"
+        default_values="0 0 1" panel_visibility="advanced">
+        <Documentation>Main axis of bone B, used when ComputeBoneAxes is off.</Documentation>
+      </DoubleVectorProperty>
+
+      <IntVectorProperty name="IntraBoneSamples" command="SetIntraBoneSamples"
+        number_of_elements="1" default_values="10">
+        <IntRangeDomain name="range" min="2" max="100" />
+        <Documentation>Points along each bone contact line (the method uses 10).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="InterBoneSamples" command="SetInterBoneSamples"
+        number_of_elements="1" default_values="12">
+        <IntRangeDomain name="range" min="2" max="100" />
+        <Documentation>Points from bone A to bone B, both contact points included (the method uses 12).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="SnapToBoneVertices" command="SetSnapToBoneVertices"
+        number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Snap the projected contact samples to the nearest existing bone vertices.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MaxLandmarkDistance" command="SetMaxLandmarkDistance"
+        number_of_elements="1" default_values="5" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.01" max="100" />
+        <Documentation>Landmarks farther than this from their bone (mm) are refused as misplaced.</Documentation>
+      </DoubleVectorProperty>
+
+      <PropertyGroup label="Landmarks">
+        <Property name="LigamentName" />
+        <Property name="EndPointMode" />
+        <Property name="BoneALandmark1" />
+        <Property name="BoneALandmark2" />
+        <Property name="BoneBLandmark1" />
+        <Property name="BoneBLandmark2" />
+        <Property name="BoneAMidLandmark" />
+        <Property name="BoneBMidLandmark" />
+        <Property name="MaxLandmarkDistance" />
+      </PropertyGroup>
+      <PropertyGroup label="Width and axes">
+        <Property name="BoneAWidth" />
+        <Property name="BoneBWidth" />
+        <Property name="ComputeBoneAxes" />
+        <Property name="BoneAAxis" />
+        <Property name="BoneBAxis" />
+      </PropertyGroup>
+      <PropertyGroup label="Sampling">
+        <Property name="IntraBoneSamples" />
+        <Property name="InterBoneSamples" />
+        <Property name="SnapToBoneVertices" />
+      </PropertyGroup>
+      <Hints>
+        <ShowInMenu category="Ligament Modeling" />
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>

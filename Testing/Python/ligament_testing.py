@@ -1,0 +1,162 @@
+"""Shared helpers of the Python tests (run under pvpython / pvbatch by CTest).
+
+Real bones come from $LIGAMENT_SHARED_DATA (../shared/data beside the project); they are read
+there and never copied into the project.
+"""
+
+import os
+import sys
+
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+
+import ligament_modeling as lm
+
+SHARED = os.environ.get("LIGAMENT_SHARED_DATA",
+                        os.path.join(lm.project_root(), "..", "shared", "data"))
+FOREARM = os.path.join(SHARED, "forearm")
+
+
+def setup():
+    """Load the plugin; return paraview.simple."""
+    lm.load_plugin()
+    from paraview import simple
+    return simple
+
+
+def check(cond, message):
+    """Assertion that survives python -O and prints what failed."""
+    if not cond:
+        raise AssertionError(message)
+
+
+def close(a, b, tol, what):
+    check(abs(a - b) <= tol, "%s: %r differs from %r by more than %g" % (what, a, b, tol))
+
+
+def producer(data):
+    """A paraview.simple source proxy serving an in-memory VTK data object."""
+    from paraview import simple
+    p = simple.TrivialProducer()
+    p.GetClientSideObject().SetOutput(data)
+    p.UpdatePipeline()
+    return p
+
+
+def polydata(points, triangles):
+    pd = vtkPolyData()
+    pts = vtkPoints()
+    pts.SetData(numpy_to_vtk(np.ascontiguousarray(points, dtype=float), deep=True))
+    pd.SetPoints(pts)
+    cells = vtkCellArray()
+    for t in triangles:
+        cells.InsertNextCell(3, [int(i) for i in t])
+    pd.SetPolys(cells)
+    return pd
+
+
+def landmarks(named):
+    """Point set with a string point array Label from {label: (x, y, z)}."""
+    pd = vtkPolyData()
+    pts = vtkPoints()
+    labels = vtkStringArray()
+    labels.SetName("Label")
+    verts = vtkCellArray()
+    for i, (label, xyz) in enumerate(named.items()):
+        pts.InsertNextPoint(*[float(v) for v in xyz])
+        labels.InsertNextValue(label)
+        verts.InsertNextCell(1, [i])
+    pd.SetPoints(pts)
+    pd.SetVerts(verts)
+    pd.GetPointData().AddArray(labels)
+    return pd
+
+
+def points_of(data):
+    return vtk_to_numpy(data.GetPoints().GetData()).astype(float)
+
+
+def triangles_of(data):
+    """(M, 3) triangle indices of a triangulated vtkPolyData."""
+    conn = vtk_to_numpy(data.GetPolys().GetConnectivityArray())
+    offs = vtk_to_numpy(data.GetPolys().GetOffsetsArray())
+    check(np.all(np.diff(offs) == 3), "mesh is not all triangles")
+    return conn.reshape(-1, 3)
+
+
+def cylinder(cx, r, h, nt, nz, phase=0.0):
+    """Closed cylinder along z through (cx, 0), as numpy points and triangles."""
+    t = phase + 2 * np.pi * np.arange(nt) / nt
+    z = h * np.arange(nz + 1) / nz
+    pts = [(cx + r * np.cos(a), r * np.sin(a), zz) for zz in z for a in t]
+    tris = []
+    for k in range(nz):
+        for i in range(nt):
+            a, b = k * nt + i, k * nt + (i + 1) % nt
+            tris += [(a, b, b + nt), (a, b + nt, a + nt)]
+    bottom, top = len(pts), len(pts) + 1
+    pts += [(cx, 0, 0), (cx, 0, h)]
+    for i in range(nt):
+        tris += [(bottom, (i + 1) % nt, i), (top, nz * nt + i, nz * nt + (i + 1) % nt)]
+    return np.array(pts), np.array(tris)
+
+
+def read_bone(relpath, scale=1.0, subdivisions=0):
+    """A shared bone mesh, triangulated and merged, scaled to mm and optionally refined by
+    Loop subdivision (only for the closed, manifold ones). Returns a vtkPolyData."""
+    from paraview import simple
+    from paraview import servermanager as sm
+    path = os.path.join(FOREARM, relpath)
+    check(os.path.exists(path), "shared bone mesh missing: %s (is ../shared/data there?)" % path)
+    src = simple.OpenDataFile(path)
+    mesh = simple.ExtractSurface(Input=src)
+    mesh = simple.Triangulate(Input=mesh)
+    mesh = simple.Clean(Input=mesh, Tolerance=0.0)
+    if scale != 1.0:
+        mesh = simple.Transform(Input=mesh)
+        mesh.Transform.Scale = [scale, scale, scale]
+    if subdivisions:
+        mesh = simple.LoopSubdivision(Input=mesh, NumberofSubdivisions=subdivisions)
+    mesh.UpdatePipeline()
+    out = vtkPolyData()
+    out.DeepCopy(sm.Fetch(mesh))
+    out.GetPointData().Initialize()
+    out.GetCellData().Initialize()
+    return out
+
+
+def facing_landmarks(bone_a, bone_b, fractions, prefix_a="A", prefix_b="B"):
+    """Landmarks on the borders of two roughly parallel bones that face each other: for each
+    fraction of bone A's length along its principal axis, the vertex of A (in a 2 mm slab)
+    closest to B's vertices, and the vertex of B closest to that one."""
+    pa, pb = points_of(bone_a), points_of(bone_b)
+    c = pa.mean(axis=0)
+    w, v = np.linalg.eigh(np.cov((pa - c).T))
+    axis = v[:, -1]
+    s = (pa - c) @ axis
+    lo, hi = s.min(), s.max()
+    out = {}
+    for name, f in fractions.items():
+        target = lo + f * (hi - lo)
+        slab = np.where(np.abs(s - target) < 2.0)[0]
+        check(len(slab) > 0, "no vertices of bone A near fraction %g" % f)
+        d = np.linalg.norm(pa[slab][:, None, :] - pb[None, :, :], axis=2)
+        ia, ib = np.unravel_index(np.argmin(d), d.shape)
+        out[prefix_a + name] = pa[slab[ia]]
+        out[prefix_b + name] = pb[ib]
+    return out, axis
+
+
+def run_main(fn):
+    """Run a test function; print a clear failure and exit non-zero on any error."""
+    try:
+        fn()
+    except Exception as e:  # noqa: BLE001 - the test harness reports every failure
+        import traceback
+        traceback.print_exc()
+        print("FAILED: %s" % e)
+        sys.exit(1)
+    print("PASSED")
+    sys.exit(0)

@@ -1,0 +1,106 @@
+"""LigamentSheet and ExtrudeLigament through paraview.simple on two parallel cylinders,
+where width, length, contact lines and volume are known; and the filters' error messages."""
+
+import numpy as np
+
+import ligament_modeling as lm
+from ligament_testing import (check, close, cylinder, landmarks, points_of, polydata,
+                              producer, run_main, setup)
+
+RA, RB, D, H = 8.0, 7.0, 30.0, 100.0
+
+
+def main():
+    simple = setup()
+    a = producer(polydata(*cylinder(0, RA, H, 96, 200)))
+    b = producer(polydata(*cylinder(D, RB, H, 96, 200, np.pi)))
+    lms = producer(landmarks({
+        "CBP_R": (RA, 0, 55), "CBD_R": (RA, 0, 45), "CBP_U": (D - RB, 0, 55),
+        "CBD_U": (D - RB, 0, 45), "MID_R": (RA, 0, 50), "MID_U": (D - RB, 0, 50),
+        "FAR": (RA + 25, 0, 50)}))
+
+    sheet = simple.LigamentSheet(BoneA=a, BoneB=b, Landmarks=lms, LigamentName="CB",
+                                 BoneALandmark1="CBP_R", BoneALandmark2="CBD_R",
+                                 BoneBLandmark1="CBP_U", BoneBLandmark2="CBD_U")
+    s = lm.fetch(sheet)
+    check(s.GetNumberOfPoints() == 120, "10 x 12 samples expected, got %d" % s.GetNumberOfPoints())
+    fd = s.GetFieldData()
+    close(fd.GetArray("Length").GetValue(0), D - RA - RB, 1e-9, "Length")
+    close(fd.GetArray("WidthA").GetValue(0), 10.0, 0.5, "WidthA")
+    check(fd.GetAbstractArray("LigamentName").GetValue(0) == "CB", "LigamentName")
+    contact = np.array([s.GetPointData().GetArray("BoneContact").GetValue(i)
+                        for i in range(s.GetNumberOfPoints())])
+    vid = np.array([s.GetPointData().GetArray("BoneVertexId").GetValue(i)
+                    for i in range(s.GetNumberOfPoints())])
+    pa = points_of(a.GetClientSideObject().GetOutputDataObject(0))
+    pts = points_of(s)
+    check((contact == 1).sum() == 10 and (contact == 2).sum() == 10, "contact counts")
+    check(np.all(pa[vid[contact == 1]] == pts[contact == 1]), "contact vertices are bone A vertices")
+
+    # Mid-point mode with a width gives the same sheet.
+    mid = simple.LigamentSheet(BoneA=a, BoneB=b, Landmarks=lms, EndPointMode=1,
+                               BoneAMidLandmark="MID_R", BoneBMidLandmark="MID_U",
+                               BoneAWidth=10.0, BoneBWidth=10.0)
+    m = lm.fetch(mid)
+    check(np.abs(points_of(m) - pts).max() < 1e-9, "mid-point mode differs from four-landmark mode")
+
+    # Solid: volume = area x thickness (flat sheet: exact).
+    solid = lm.fetch(simple.ExtrudeLigament(Input=sheet, Thickness=1.3))
+    sfd = solid.GetFieldData()
+    close(sfd.GetArray("Volume").GetValue(0), sfd.GetArray("SheetArea").GetValue(0) * 1.3, 1e-6,
+          "Volume")
+    check(solid.GetPointData().GetArray("BoneContact") is not None, "BoneContact kept")
+
+    # Errors: a clear LigamentError each, never a crash.
+    def expect_error(proxy, words):
+        try:
+            lm.update(proxy)
+        except lm.LigamentError as e:
+            for w in words:
+                check(w in str(e), "message %r lacks %r" % (str(e), w))
+            return
+        raise AssertionError("no error for %s" % words)
+
+    expect_error(simple.LigamentSheet(BoneA=a, BoneB=b, Landmarks=lms, BoneALandmark1="NOPE",
+                                      BoneALandmark2="CBD_R", BoneBLandmark1="CBP_U",
+                                      BoneBLandmark2="CBD_U"), ["'NOPE'", "CBP_R"])
+    expect_error(simple.LigamentSheet(BoneA=a, BoneB=b, Landmarks=lms), ["BoneALandmark1"])
+    expect_error(simple.LigamentSheet(BoneA=a, BoneB=b, Landmarks=lms, BoneALandmark1="FAR",
+                                      BoneALandmark2="CBD_R", BoneBLandmark1="CBP_U",
+                                      BoneBLandmark2="CBD_U"), ["FAR", "mm from BoneA"])
+    expect_error(simple.LigamentSheet(BoneA=a, BoneB=b, Landmarks=lms, EndPointMode=1,
+                                      BoneAMidLandmark="MID_R", BoneBMidLandmark="MID_U",
+                                      BoneAWidth=0.0), ["width"])
+    expect_error(simple.ExtrudeLigament(Input=sheet, Thickness=0.0), ["Thickness"])
+    expect_error(simple.ExtrudeLigament(Input=sheet, Thickness=-2.0), ["Thickness"])
+    empty = producer(polydata(np.zeros((0, 3)), []))
+    expect_error(simple.LigamentSheet(BoneA=empty, BoneB=b, Landmarks=lms,
+                                      BoneALandmark1="CBP_R", BoneALandmark2="CBD_R",
+                                      BoneBLandmark1="CBP_U", BoneBLandmark2="CBD_U"),
+                 ["BoneA is empty"])
+    p, t = cylinder(0, RA, H, 96, 200)
+    metres = producer(polydata(p / 1000.0, t))
+    expect_error(simple.LigamentSheet(BoneA=metres, BoneB=b, Landmarks=lms,
+                                      BoneALandmark1="CBP_R", BoneALandmark2="CBD_R",
+                                      BoneBLandmark1="CBP_U", BoneBLandmark2="CBD_U"),
+                 ["metres"])
+    p2 = p.copy()
+    p2[7, 0] = np.nan
+    expect_error(simple.LigamentSheet(BoneA=producer(polydata(p2, t)), BoneB=b, Landmarks=lms,
+                                      BoneALandmark1="CBP_R", BoneALandmark2="CBD_R",
+                                      BoneBLandmark1="CBP_U", BoneBLandmark2="CBD_U"),
+                 ["NaN"])
+    nolabel = producer(polydata(np.array([[RA, 0, 50.0]]), []))
+    expect_error(simple.LigamentSheet(BoneA=a, BoneB=b, Landmarks=nolabel,
+                                      BoneALandmark1="CBP_R", BoneALandmark2="CBD_R",
+                                      BoneBLandmark1="CBP_U", BoneBLandmark2="CBD_U"),
+                 ["Label"])
+    # Wrong side: landmarks on the far side of bone A -> the sheet would pass through it.
+    wrong = producer(landmarks({"P_R": (-RA, 0, 55), "D_R": (-RA, 0, 45),
+                                "P_U": (D - RB, 0, 55), "D_U": (D - RB, 0, 45)}))
+    expect_error(simple.LigamentSheet(BoneA=a, BoneB=b, Landmarks=wrong, BoneALandmark1="P_R",
+                                      BoneALandmark2="D_R", BoneBLandmark1="P_U",
+                                      BoneBLandmark2="D_U"), ["pass through BoneA"])
+
+
+run_main(main)
