@@ -74,8 +74,54 @@ ExtrudedSolid extrudeSheet(const TriMesh& sheet, const ExtrusionOptions& opt)
     throw InputError(os.str());
   }
 
-  const std::vector<Vec3> normals = vertexNormals(sheet);
+  // Extrusion directions: area-weighted vertex normals, smoothed over the one-ring a few
+  // times, so that a sheet made rough by snapping to a coarse bone does not fold when offset.
+  std::vector<Vec3> normals = vertexNormals(sheet);
   const int n = static_cast<int>(sheet.points.size());
+  {
+    std::vector<std::vector<int>> ring(static_cast<std::size_t>(n));
+    for (const auto& t : sheet.triangles)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        ring[t[k]].push_back(t[(k + 1) % 3]);
+        ring[t[k]].push_back(t[(k + 2) % 3]);
+      }
+    }
+    for (int iteration = 0; iteration < opt.normalSmoothing; ++iteration)
+    {
+      std::vector<Vec3> next(normals.size());
+      for (int i = 0; i < n; ++i)
+      {
+        Vec3 sum = 2.0 * normals[i];
+        for (int j : ring[i])
+        {
+          sum += normals[j];
+        }
+        next[i] = sum.normalized();
+      }
+      normals.swap(next);
+    }
+  }
+  // Thickness-preserving offset: where the vertex normal is tilted against its faces (at the
+  // snapped contact rows the sheet is not smooth), move by t / cos so that every face keeps
+  // the requested thickness along its own normal; cos is the area-weighted mean of
+  // n_vertex . n_face, clamped at 0.7 (45 degrees).
+  std::vector<double> stretch(static_cast<std::size_t>(n), 0.0), weight(static_cast<std::size_t>(n), 0.0);
+  for (const auto& t : sheet.triangles)
+  {
+    const Vec3 c = (sheet.points[t[1]] - sheet.points[t[0]]).cross(sheet.points[t[2]] - sheet.points[t[0]]);
+    const double a = c.norm();
+    for (int k = 0; k < 3; ++k)
+    {
+      stretch[t[k]] += normals[t[k]].dot(c); // = a * cos
+      weight[t[k]] += a;
+    }
+  }
+  for (int i = 0; i < n; ++i)
+  {
+    stretch[i] = 1.0 / std::max(0.7, stretch[i] / weight[i]);
+  }
   const double lo = opt.centered ? -0.5 * opt.thickness : 0.0;
   const double hi = opt.centered ? 0.5 * opt.thickness : opt.thickness;
 
@@ -85,8 +131,8 @@ ExtrudedSolid extrudeSheet(const TriMesh& sheet, const ExtrusionOptions& opt)
   out.layer.resize(2 * n);
   for (int i = 0; i < n; ++i)
   {
-    out.surface.points[i] = sheet.points[i] + lo * normals[i];
-    out.surface.points[n + i] = sheet.points[i] + hi * normals[i];
+    out.surface.points[i] = sheet.points[i] + lo * stretch[i] * normals[i];
+    out.surface.points[n + i] = sheet.points[i] + hi * stretch[i] * normals[i];
     out.sourceVertex[i] = out.sourceVertex[n + i] = i;
     out.layer[i] = 0;
     out.layer[n + i] = 1;

@@ -15,6 +15,8 @@ struct ExtrusionOptions
   /// vertices) and the top face is offset by +thickness along the normals;
   /// true: the sheet is the mid-surface (offsets -t/2 and +t/2).
   bool centered = false;
+  /// Smoothing iterations of the extrusion directions (one-ring averages of vertex normals).
+  int normalSmoothing = 10;
 };
 
 struct ExtrudedSolid

@@ -100,53 +100,65 @@ namespace
 
 struct ContactLine
 {
-  std::vector<Vec3> points;
-  std::vector<int> vertexIds;
+  std::vector<Vec3> projected; ///< samples projected onto the bone surface
+  std::vector<int> vertexIds;  ///< snapped bone vertex per sample, or -1 without snapping
+  std::vector<Vec3> contact;   ///< the contact positions: snapped vertices or projections
 };
 
 /// Steps 2-3 for one bone: sample the segment from `from` to `to`, project every sample onto
-/// the bone, and snap it to the nearest bone vertex not already taken by this line.
+/// the bone, and snap it to the nearest bone vertex. Where the bone is coarser than the
+/// sampling, neighbouring samples snap to the same vertex; the sheet then merges them (a
+/// fan at that vertex) instead of making zero-area triangles.
 ContactLine sampleContactLine(
   const Bone& bone, const Vec3& from, const Vec3& to, int samples, bool snap)
 {
   ContactLine line;
-  const double spacing = (to - from).norm() / (samples - 1);
-  std::set<int> used;
   for (int i = 0; i < samples; ++i)
   {
     const double s = static_cast<double>(i) / (samples - 1);
-    const Vec3 sample = (1 - s) * from + s * to;
-    const Vec3 onBone = bone.surface().closest(sample).point;
-    if (!snap)
+    const Vec3 onBone = bone.surface().closest((1 - s) * from + s * to).point;
+    line.projected.push_back(onBone);
+    if (snap)
     {
-      line.points.push_back(onBone);
+      const int id = bone.vertices().nearest(onBone).first;
+      line.vertexIds.push_back(id);
+      line.contact.push_back(bone.mesh().points[static_cast<std::size_t>(id)]);
+    }
+    else
+    {
       line.vertexIds.push_back(-1);
+      line.contact.push_back(onBone);
+    }
+  }
+  // A vertex may repeat only in consecutive samples; otherwise the contact line zig-zags.
+  std::set<int> seen;
+  int distinct = 0;
+  for (int i = 0; i < samples; ++i)
+  {
+    const int id = line.vertexIds[i];
+    if (id < 0 || (i > 0 && id == line.vertexIds[i - 1]))
+    {
+      distinct += id < 0 ? 1 : 0;
       continue;
     }
-    int chosen = -1;
-    for (int id : bone.vertices().kNearest(onBone, 8))
+    if (!seen.insert(id).second)
     {
-      if (!used.count(id))
-      {
-        chosen = id;
-        break;
-      }
+      throw InputError("LigamentSheet: the contact line on " + bone.name() +
+        " folds back on itself after snapping (bone vertex " + std::to_string(id) +
+        " is reached twice): the bone mesh is too irregular for the sampling. Refine the bone "
+        "(for example Loop Subdivision or PrepareBone), lower IntraBoneSamples, or turn "
+        "SnapToBoneVertices off");
     }
-    const double limit = std::max(1.0, 1.5 * spacing);
-    if (chosen < 0 || (bone.mesh().points[chosen] - onBone).norm() > limit)
-    {
-      std::ostringstream os;
-      os << "LigamentSheet: " << bone.name() << " is too coarse for " << samples
-         << " intra-bone samples over " << (to - from).norm() << " mm (sample spacing "
-         << spacing << " mm): no distinct bone vertex within " << limit
-         << " mm of sample " << i << ". Refine the bone mesh (for example Loop Subdivision "
-         << "or PrepareBone to about 3,000 vertices), lower IntraBoneSamples, or turn "
-         << "SnapToBoneVertices off";
-      throw InputError(os.str());
-    }
-    used.insert(chosen);
-    line.points.push_back(bone.mesh().points[chosen]);
-    line.vertexIds.push_back(chosen);
+    ++distinct;
+  }
+  if (distinct < 2)
+  {
+    std::ostringstream os;
+    os << "LigamentSheet: all " << samples << " contact samples on " << bone.name()
+       << " snap to one bone vertex: the bone mesh is far coarser than the ligament width ("
+       << (to - from).norm() << " mm). Refine the bone mesh (for example Loop Subdivision or "
+       << "PrepareBone to about 3,000 vertices) or turn SnapToBoneVertices off";
+    throw InputError(os.str());
   }
   return line;
 }
@@ -206,16 +218,17 @@ LigamentSheetResult buildLigamentSheet(
   // side of a bone, or bones in different frames, show up here.
   for (int i = 0; i < nI; ++i)
   {
-    const double len = (lb.points[i] - la.points[i]).norm();
+    const double len = (lb.contact[i] - la.contact[i]).norm();
     if (len < 1e-6)
     {
-      throw InputError("LigamentSheet: a contact point on " + boneA.name() + " coincides with one on " +
-        boneB.name() + "; the bones touch or overlap where the ligament should span");
+      throw InputError("LigamentSheet: a contact point on " + boneA.name() +
+        " coincides with one on " + boneB.name() +
+        "; the bones touch or overlap where the ligament should span");
     }
     const double tol = std::min(0.5, 0.1 * len);
     for (const Bone* bone : { &boneA, &boneB })
     {
-      if (bone->surface().segmentCrosses(la.points[i], lb.points[i], tol))
+      if (bone->surface().segmentCrosses(la.contact[i], lb.contact[i], tol))
       {
         std::ostringstream os;
         os << "LigamentSheet: the ligament " << opt.name << " would pass through "
@@ -228,54 +241,77 @@ LigamentSheetResult buildLigamentSheet(
     }
   }
 
-  // Step 4: grid vertices, interpolated between the contact lines. Vertex (i, j) has index
-  // j * nI + i; row j = 0 lies on bone A, row nJ - 1 on bone B.
+  // Step 4: sheet vertices. Grid node (i, j), row j = 0 on bone A and j = nJ - 1 on bone B;
+  // interior rows interpolated between the contact lines. Consecutive bone-row
+  // samples that snapped to the same bone vertex share one sheet vertex.
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   using SM = CGAL::Surface_mesh<K::Point_3>;
   SM sm;
-  std::vector<SM::Vertex_index> vid(static_cast<std::size_t>(nI * nJ));
-  res.boneContact.assign(vid.size(), 0);
-  res.boneVertexId.assign(vid.size(), -1);
+  std::vector<SM::Vertex_index> node(static_cast<std::size_t>(nI * nJ));
+  auto addVertex = [&](const Vec3& p, int contact, int boneVertex) {
+    res.boneContact.push_back(contact);
+    res.boneVertexId.push_back(boneVertex);
+    return sm.add_vertex(K::Point_3(p.x(), p.y(), p.z()));
+  };
   for (int j = 0; j < nJ; ++j)
   {
     const double v = static_cast<double>(j) / (nJ - 1);
     for (int i = 0; i < nI; ++i)
     {
-      const Vec3 p = (1 - v) * la.points[i] + v * lb.points[i];
       const std::size_t k = static_cast<std::size_t>(j * nI + i);
-      vid[k] = sm.add_vertex(K::Point_3(p.x(), p.y(), p.z()));
-      if (j == 0)
+      const ContactLine* line = j == 0 ? &la : (j == nJ - 1 ? &lb : nullptr);
+      if (line)
       {
-        res.boneContact[k] = 1;
-        res.boneVertexId[k] = la.vertexIds[i];
-      }
-      else if (j == nJ - 1)
-      {
-        res.boneContact[k] = 2;
-        res.boneVertexId[k] = lb.vertexIds[i];
-      }
-      else
-      {
-        for (const Bone* bone : { &boneA, &boneB })
+        const int id = line->vertexIds[i];
+        if (i > 0 && id >= 0 && id == line->vertexIds[i - 1])
         {
-          if (bone->contains(p, 1e-3))
-          {
-            throw InputError("LigamentSheet: an interior vertex of ligament " + opt.name +
-              " lies inside " + bone->name() +
-              "; the landmarks should lie on the borders of the bones that face each other");
-          }
+          node[k] = node[k - 1];
+        }
+        else
+        {
+          node[k] = addVertex(line->contact[i], j == 0 ? 1 : 2, id);
+        }
+        continue;
+      }
+      // Linear between the projected lines, plus the snapping offsets of both contact points
+      // fading out quadratically, so that the rows next to a bone follow its snapped
+      // vertices (no skewed triangles there) and the middle stays smooth.
+      const Vec3 p = (1 - v) * la.projected[i] + v * lb.projected[i] +
+        (1 - v) * (1 - v) * (la.contact[i] - la.projected[i]) +
+        v * v * (lb.contact[i] - lb.projected[i]);
+      for (const Bone* bone : { &boneA, &boneB })
+      {
+        if (bone->contains(p, 1e-3))
+        {
+          throw InputError("LigamentSheet: an interior vertex of ligament " + opt.name +
+            " lies inside " + bone->name() +
+            "; the landmarks should lie on the borders of the bones that face each other");
         }
       }
+      node[k] = addVertex(p, 0, -1);
     }
   }
-  // Step 5: quads (consistently oriented by construction) triangulated by CGAL.
+  // Step 5: quads (consistently oriented by construction; a quad with a merged bone-row edge
+  // is a triangle) triangulated by CGAL along the shorter diagonal.
   for (int j = 0; j + 1 < nJ; ++j)
   {
     for (int i = 0; i + 1 < nI; ++i)
     {
-      const auto f = sm.add_face(vid[j * nI + i], vid[j * nI + i + 1], vid[(j + 1) * nI + i + 1],
-        vid[(j + 1) * nI + i]);
-      if (f == SM::null_face())
+      std::vector<SM::Vertex_index> face;
+      for (const std::size_t k : { static_cast<std::size_t>(j * nI + i),
+             static_cast<std::size_t>(j * nI + i + 1), static_cast<std::size_t>((j + 1) * nI + i + 1),
+             static_cast<std::size_t>((j + 1) * nI + i) })
+      {
+        if (face.empty() || (node[k] != face.back() && node[k] != face.front()))
+        {
+          face.push_back(node[k]);
+        }
+      }
+      if (face.size() < 3)
+      {
+        continue; // both bone sides merged in a two-row sheet: nothing to span
+      }
+      if (sm.add_face(face) == SM::null_face())
       {
         throw AlgorithmError("LigamentSheet: could not build the sheet's halfedge structure");
       }
@@ -283,11 +319,11 @@ LigamentSheetResult buildLigamentSheet(
   }
   CGAL::Polygon_mesh_processing::triangulate_faces(sm);
 
-  res.sheet.points.resize(vid.size());
-  for (std::size_t k = 0; k < vid.size(); ++k)
+  res.sheet.points.reserve(sm.number_of_vertices());
+  for (const auto v : sm.vertices())
   {
-    const auto& p = sm.point(vid[k]);
-    res.sheet.points[k] = Vec3(p.x(), p.y(), p.z());
+    const auto& p = sm.point(v);
+    res.sheet.points.emplace_back(p.x(), p.y(), p.z());
   }
   const Vec3 quadNormal = (c.a2 - c.a1).cross(c.b1 - c.a1) + (c.b2 - c.b1).cross(c.b1 - c.a1);
   for (const auto f : sm.faces())
@@ -298,24 +334,37 @@ LigamentSheetResult buildLigamentSheet(
     {
       tri[static_cast<std::size_t>(n++)] = static_cast<int>(v.idx());
     }
-    const Vec3 e =
-      (res.sheet.points[tri[1]] - res.sheet.points[tri[0]])
-        .cross(res.sheet.points[tri[2]] - res.sheet.points[tri[0]]);
+    const Vec3 e = (res.sheet.points[tri[1]] - res.sheet.points[tri[0]])
+                     .cross(res.sheet.points[tri[2]] - res.sheet.points[tri[0]]);
     if (!(e.norm() > 1e-12) || e.dot(quadNormal) <= 0)
     {
       throw InputError("LigamentSheet: the sheet of " + opt.name +
-        " folds over itself (the snapped contact vertices zig-zag): the bone mesh is too coarse or "
-        "irregular for the sampling. Refine the bones or lower IntraBoneSamples");
+        " folds over itself (the snapped contact vertices zig-zag): the bone mesh is too "
+        "coarse or irregular for the sampling. Refine the bones or lower IntraBoneSamples");
     }
     res.sheet.triangles.push_back(tri);
   }
 
-  res.widthA = (la.points.front() - la.points.back()).norm();
-  res.widthB = (lb.points.front() - lb.points.back()).norm();
+  int merged = 0;
+  for (const ContactLine* line : { &la, &lb })
+  {
+    for (int i = 1; i < nI; ++i)
+    {
+      merged += (line->vertexIds[i] >= 0 && line->vertexIds[i] == line->vertexIds[i - 1]) ? 1 : 0;
+    }
+  }
+  if (merged > 0)
+  {
+    res.warnings.push_back("LigamentSheet: " + std::to_string(merged) +
+      " contact samples of " + opt.name + " snapped to a bone vertex already taken by the "
+      "previous sample (the bone mesh is coarser than the sampling); they share that vertex");
+  }
+  res.widthA = (la.contact.front() - la.contact.back()).norm();
+  res.widthB = (lb.contact.front() - lb.contact.back()).norm();
   double sum = 0;
   for (int i = 0; i < nI; ++i)
   {
-    sum += (lb.points[i] - la.points[i]).norm();
+    sum += (lb.contact[i] - la.contact[i]).norm();
   }
   res.length = sum / nI;
   return res;

@@ -193,13 +193,39 @@ TEST_F(TwoCylinders, BadLandmarksAreRefused)
     InputError);
 }
 
-TEST(LigamentSheetBones, CoarseBoneIsRefusedWithAdvice)
+TEST(LigamentSheetBones, CoarseBoneSharesSnappedVertices)
 {
-  // 10 mm rings: 10 samples over 10 mm cannot snap to distinct vertices.
-  Bone a{ cylinder(0, kRA, kH, 24, 10), "bone A" };
-  Bone b{ cylinder(kD, kRB, kH, 24, 10, M_PI), "bone B" };
+  // 2.5 mm rings: 10 samples over 10 mm snap to 5 distinct ring vertices, shared by
+  // neighbouring samples; the sheet stays manifold, oriented and free of zero-area triangles.
+  Bone a{ cylinder(0, kRA, kH, 24, 40), "bone A" };
+  Bone b{ cylinder(kD, kRB, kH, 24, 40, M_PI), "bone B" };
   const SheetCorners c{ Vec3(kRA, 0, 55), Vec3(kRA, 0, 45), Vec3(kD - kRB, 0, 55),
     Vec3(kD - kRB, 0, 45) };
+  const LigamentSheetResult r = buildLigamentSheet(a, b, c, SheetOptions{});
+  std::set<int> idsA;
+  for (std::size_t k = 0; k < r.sheet.points.size(); ++k)
+    if (r.boneContact[k] == 1)
+    {
+      idsA.insert(r.boneVertexId[k]);
+      EXPECT_EQ(a.mesh().points[static_cast<std::size_t>(r.boneVertexId[k])], r.sheet.points[k]);
+    }
+  EXPECT_EQ(idsA.size(), 5u); // rings at z = 45, 47.5, 50, 52.5, 55
+  EXPECT_NEAR(r.widthA, 10.0, 1e-9);
+  EXPECT_FALSE(r.warnings.empty());
+  const SurfaceReport rep = analyseSurface(r.sheet);
+  EXPECT_TRUE(rep.manifold());
+  EXPECT_TRUE(rep.consistentlyOriented());
+  EXPECT_EQ(rep.degenerateTriangles, 0u);
+  EXPECT_NEAR(rep.area, 10.0 * (kD - kRA - kRB), 1e-6);
+}
+
+TEST(LigamentSheetBones, FarTooCoarseBoneIsRefusedWithAdvice)
+{
+  // One ring every 100 mm: the whole contact line snaps to a single vertex.
+  Bone a{ cylinder(0, kRA, kH, 24, 1), "bone A" };
+  Bone b{ cylinder(kD, kRB, kH, 24, 1, M_PI), "bone B" };
+  const SheetCorners c{ Vec3(kRA, 0, 30), Vec3(kRA, 0, 20), Vec3(kD - kRB, 0, 30),
+    Vec3(kD - kRB, 0, 20) };
   try
   {
     buildLigamentSheet(a, b, c, SheetOptions{});
@@ -207,7 +233,7 @@ TEST(LigamentSheetBones, CoarseBoneIsRefusedWithAdvice)
   }
   catch (const InputError& e)
   {
-    EXPECT_NE(std::string(e.what()).find("too coarse"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("one bone vertex"), std::string::npos) << e.what();
   }
 }
 

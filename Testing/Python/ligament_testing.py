@@ -127,20 +127,26 @@ def read_bone(relpath, scale=1.0, subdivisions=0):
     return out
 
 
-def facing_landmarks(bone_a, bone_b, fractions, prefix_a="A", prefix_b="B"):
+def facing_landmarks(bone_a, bone_b, fractions, prefix_a="A", prefix_b="B", axis=None):
     """Landmarks on the borders of two roughly parallel bones that face each other: for each
-    fraction of bone A's length along its principal axis, the vertex of A (in a 2 mm slab)
-    closest to B's vertices, and the vertex of B closest to that one."""
+    fraction of bone A's length along its principal axis (or `axis`), the vertex of A (in a
+    2 mm slab) closest to B's vertices, and the vertex of B closest to that one."""
     pa, pb = points_of(bone_a), points_of(bone_b)
     c = pa.mean(axis=0)
-    w, v = np.linalg.eigh(np.cov((pa - c).T))
-    axis = v[:, -1]
+    if axis is None:
+        w, v = np.linalg.eigh(np.cov((pa - c).T))
+        axis = v[:, -1]
+    axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
     s = (pa - c) @ axis
     lo, hi = s.min(), s.max()
     out = {}
     for name, f in fractions.items():
         target = lo + f * (hi - lo)
-        slab = np.where(np.abs(s - target) < 2.0)[0]
+        half = 2.0  # widened for coarse meshes until the slab holds a few vertices
+        slab = np.where(np.abs(s - target) < half)[0]
+        while len(slab) < 3 and half < 0.5 * (hi - lo):
+            half *= 2
+            slab = np.where(np.abs(s - target) < half)[0]
         check(len(slab) > 0, "no vertices of bone A near fraction %g" % f)
         d = np.linalg.norm(pa[slab][:, None, :] - pb[None, :, :], axis=2)
         ia, ib = np.unravel_index(np.argmin(d), d.shape)
