@@ -1,0 +1,362 @@
+#include "Similarity.h"
+
+#include "MeshChecks.h"
+#include "SpatialSearch.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+namespace ligament
+{
+
+namespace
+{
+const char* const kMeshName = "MeshSimilarity input Mesh";
+const char* const kReferenceName = "MeshSimilarity input Reference";
+
+int threadCount(int requested)
+{
+  if (requested > 0)
+  {
+    return requested;
+  }
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw > 0 ? static_cast<int>(hw) : 1;
+}
+
+/// Runs fn(i) for i in [0, n) on `threads` threads (the calling thread is one of them), in
+/// chunks taken from a shared counter. Progress is reported from the calling thread only.
+/// The first exception thrown by fn is rethrown here after all threads have stopped.
+template <class Fn>
+void parallelFor(std::size_t n, int threads, const ProgressFn& progress, double from,
+  double to, const Fn& fn)
+{
+  constexpr std::size_t chunk = 1024;
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  const int nt = static_cast<int>(std::max<std::size_t>(
+    1, std::min<std::size_t>(static_cast<std::size_t>(threads), chunks)));
+  std::atomic<std::size_t> next{ 0 };
+  std::atomic<std::size_t> done{ 0 };
+  std::exception_ptr error;
+  std::mutex errorMutex;
+  auto work = [&](bool caller) {
+    try
+    {
+      for (;;)
+      {
+        const std::size_t b = next.fetch_add(chunk);
+        if (b >= n)
+        {
+          break;
+        }
+        const std::size_t e = std::min(n, b + chunk);
+        for (std::size_t i = b; i < e; ++i)
+        {
+          fn(i);
+        }
+        const std::size_t d = done.fetch_add(e - b) + (e - b);
+        if (caller && progress)
+        {
+          progress(from + (to - from) * static_cast<double>(d) / static_cast<double>(n));
+        }
+      }
+    }
+    catch (...)
+    {
+      std::lock_guard<std::mutex> lock(errorMutex);
+      if (!error)
+      {
+        error = std::current_exception();
+      }
+      next.store(n);
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(nt - 1));
+  for (int t = 1; t < nt; ++t)
+  {
+    pool.emplace_back(work, false);
+  }
+  work(true);
+  for (auto& t : pool)
+  {
+    t.join();
+  }
+  if (error)
+  {
+    std::rethrow_exception(error);
+  }
+}
+
+/// Builds a(), then b(), concurrently when threads > 1 (exceptions rethrown in order a, b).
+template <class A, class B>
+void buildBoth(int threads, const A& a, const B& b)
+{
+  if (threads < 2)
+  {
+    a();
+    b();
+    return;
+  }
+  std::exception_ptr errorB;
+  std::thread tb([&]() {
+    try
+    {
+      b();
+    }
+    catch (...)
+    {
+      errorB = std::current_exception();
+    }
+  });
+  std::exception_ptr errorA;
+  try
+  {
+    a();
+  }
+  catch (...)
+  {
+    errorA = std::current_exception();
+  }
+  tb.join();
+  if (errorA)
+  {
+    std::rethrow_exception(errorA);
+  }
+  if (errorB)
+  {
+    std::rethrow_exception(errorB);
+  }
+}
+
+void requireNonEmpty(const std::vector<Vec3>& points, const char* what)
+{
+  if (points.empty())
+  {
+    throw InputError(std::string(what) +
+      " is empty (0 points): connect a mesh or point set with at least one point to it");
+  }
+}
+
+void requireTriangles(const TriMesh& m, const char* what)
+{
+  if (m.triangles.empty())
+  {
+    throw InputError(std::string(what) + " has no triangles (" +
+      std::to_string(m.points.size()) +
+      " points only): point-to-surface distance (TargetDistanceMethod = 1) needs a triangle "
+      "surface on both inputs; use point-to-point distance (TargetDistanceMethod = 0) or "
+      "connect a triangulated surface (for example through the Triangulate filter)");
+  }
+  const int n = static_cast<int>(m.points.size());
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const int v = m.triangles[t][k];
+      if (v < 0 || v >= n)
+      {
+        throw InputError(std::string(what) + ": triangle " + std::to_string(t) +
+          " references vertex " + std::to_string(v) + " but there are " + std::to_string(n) +
+          " vertices; the mesh is corrupt, re-export it");
+      }
+    }
+  }
+}
+
+void summarise(DirectedDistances& d, double p)
+{
+  const std::vector<double>& v = d.distance;
+  double sum = 0, sum2 = 0, mx = 0;
+  for (double x : v)
+  {
+    sum += x;
+    sum2 += x * x;
+    mx = std::max(mx, x);
+  }
+  const double n = static_cast<double>(v.size());
+  d.sum = sum;
+  d.sumOfSquares = sum2;
+  d.mean = sum / n;
+  d.rms = std::sqrt(sum2 / n);
+  d.max = mx;
+  d.percentile = percentile(v, p);
+}
+
+SimilarityResult combine(DirectedDistances mr, DirectedDistances rm, double p)
+{
+  summarise(mr, p);
+  summarise(rm, p);
+  SimilarityResult r;
+  const double n = static_cast<double>(mr.distance.size() + rm.distance.size());
+  r.meanEuclideanDistance = mr.mean;
+  r.averageSymmetricSurfaceDistance = (mr.sum + rm.sum) / n;
+  r.rmsSymmetricSurfaceDistance = std::sqrt((mr.sumOfSquares + rm.sumOfSquares) / n);
+  r.hausdorffDistance = std::max(mr.max, rm.max);
+  r.hausdorff95 = std::max(mr.percentile, rm.percentile);
+  r.meshToReference = std::move(mr);
+  r.referenceToMesh = std::move(rm);
+  return r;
+}
+
+void checkOptions(const SimilarityOptions& o)
+{
+  if (!(o.percentile > 0 && o.percentile <= 100))
+  {
+    std::ostringstream os;
+    os << "MeshSimilarity: the percentile for Hausdorff95 is " << o.percentile
+       << "; it must be in (0, 100] (95 for the usual HD95)";
+    throw InputError(os.str());
+  }
+}
+
+/// Directed point-to-point distances of `query` to the points indexed by `index`.
+std::vector<double> pointToPoint(const std::vector<Vec3>& query, const std::vector<Vec3>& target,
+  const PointIndex& index, int threads, const ProgressFn& progress, double from, double to)
+{
+  std::vector<double> d(query.size());
+  parallelFor(query.size(), threads, progress, from, to, [&](std::size_t i) {
+    const Vec3& q = query[i];
+    const Vec3& c = target[static_cast<std::size_t>(index.nearest(q).first)];
+    // Same expression as vtkHausdorffDistancePointSetFilter, so the numbers are identical.
+    const double dx = q[0] - c[0], dy = q[1] - c[1], dz = q[2] - c[2];
+    d[i] = std::sqrt(dx * dx + dy * dy + dz * dz);
+  });
+  return d;
+}
+
+std::vector<double> pointToSurface(const std::vector<Vec3>& query, const SurfaceIndex& index,
+  int threads, const ProgressFn& progress, double from, double to)
+{
+  std::vector<double> d(query.size());
+  parallelFor(query.size(), threads, progress, from, to,
+    [&](std::size_t i) { d[i] = index.closest(query[i]).distance; });
+  return d;
+}
+
+} // namespace
+
+double percentile(std::vector<double> v, double p)
+{
+  if (v.empty())
+  {
+    throw InputError("percentile of an empty set of distances");
+  }
+  if (!(p >= 0 && p <= 100))
+  {
+    throw InputError("percentile: p = " + std::to_string(p) + " is outside [0, 100]");
+  }
+  const double h = (p / 100.0) * static_cast<double>(v.size() - 1);
+  const std::size_t lo = std::min(static_cast<std::size_t>(std::floor(h)), v.size() - 1);
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(lo), v.end());
+  const double a = v[lo];
+  const double t = h - static_cast<double>(lo);
+  if (lo + 1 >= v.size() || t <= 0)
+  {
+    return a;
+  }
+  const double b = *std::min_element(v.begin() + static_cast<long>(lo) + 1, v.end());
+  return a + t * (b - a);
+}
+
+SimilarityResult computeSimilarity(const std::vector<Vec3>& mesh,
+  const std::vector<Vec3>& reference, const SimilarityOptions& options)
+{
+  if (options.method != DistanceMethod::PointToPoint)
+  {
+    throw InputError("MeshSimilarity: point-to-surface distance needs triangle surfaces; "
+                     "pass TriMesh inputs or use point-to-point distance");
+  }
+  checkOptions(options);
+  requireNonEmpty(mesh, kMeshName);
+  requireNonEmpty(reference, kReferenceName);
+  requireFinitePoints(mesh, kMeshName);
+  requireFinitePoints(reference, kReferenceName);
+  const int threads = threadCount(options.threads);
+  if (options.progress)
+  {
+    options.progress(0.0);
+  }
+
+  std::unique_ptr<PointIndex> meshIndex, referenceIndex;
+  buildBoth(
+    threads, [&]() { referenceIndex = std::make_unique<PointIndex>(reference); },
+    [&]() { meshIndex = std::make_unique<PointIndex>(mesh); });
+  const double total = static_cast<double>(mesh.size() + reference.size());
+  const double split = 0.05 + 0.9 * static_cast<double>(mesh.size()) / total;
+  DirectedDistances mr, rm;
+  mr.distance =
+    pointToPoint(mesh, reference, *referenceIndex, threads, options.progress, 0.05, split);
+  rm.distance = pointToPoint(reference, mesh, *meshIndex, threads, options.progress, split, 0.95);
+  SimilarityResult r = combine(std::move(mr), std::move(rm), options.percentile);
+  if (options.progress)
+  {
+    options.progress(1.0);
+  }
+  return r;
+}
+
+SimilarityResult computeSimilarity(
+  const TriMesh& mesh, const TriMesh& reference, const SimilarityOptions& options)
+{
+  if (options.method == DistanceMethod::PointToPoint)
+  {
+    SimilarityOptions o = options;
+    return computeSimilarity(mesh.points, reference.points, o);
+  }
+  if (options.method != DistanceMethod::PointToSurface)
+  {
+    throw InputError("MeshSimilarity: unknown distance method " +
+      std::to_string(static_cast<int>(options.method)) +
+      "; use 0 (point-to-point) or 1 (point-to-surface)");
+  }
+  checkOptions(options);
+  requireNonEmpty(mesh.points, kMeshName);
+  requireNonEmpty(reference.points, kReferenceName);
+  requireFinitePoints(mesh.points, kMeshName);
+  requireFinitePoints(reference.points, kReferenceName);
+  requireTriangles(mesh, kMeshName);
+  requireTriangles(reference, kReferenceName);
+  const int threads = threadCount(options.threads);
+  if (options.progress)
+  {
+    options.progress(0.0);
+  }
+
+  auto buildSurface = [](const TriMesh& m, const char* what) {
+    try
+    {
+      return std::make_unique<SurfaceIndex>(m);
+    }
+    catch (const InputError&)
+    {
+      throw InputError(std::string(what) +
+        ": all its triangles are degenerate (zero area), so there is no surface to measure "
+        "the distance to; use point-to-point distance (TargetDistanceMethod = 0) or fix "
+        "the mesh");
+    }
+  };
+  std::unique_ptr<SurfaceIndex> meshIndex, referenceIndex;
+  buildBoth(
+    threads, [&]() { referenceIndex = buildSurface(reference, kReferenceName); },
+    [&]() { meshIndex = buildSurface(mesh, kMeshName); });
+  const double total = static_cast<double>(mesh.points.size() + reference.points.size());
+  const double split = 0.1 + 0.85 * static_cast<double>(mesh.points.size()) / total;
+  DirectedDistances mr, rm;
+  mr.distance = pointToSurface(mesh.points, *referenceIndex, threads, options.progress, 0.1, split);
+  rm.distance = pointToSurface(reference.points, *meshIndex, threads, options.progress, split, 0.95);
+  SimilarityResult r = combine(std::move(mr), std::move(rm), options.percentile);
+  if (options.progress)
+  {
+    options.progress(1.0);
+  }
+  return r;
+}
+
+} // namespace ligament
