@@ -188,6 +188,48 @@ def bench(label, a, b):
     return row
 
 
+def bench_surface(label, a, b, vtk_repeats):
+    """Point-to-surface: MeshSimilarity (CGAL AABB tree, threads) vs VTK's POINT_TO_CELL
+    (vtkCellLocator, one thread). Numbers agree to rounding (different closest-point code)."""
+    global REPEATS
+    pa, pb = producer(a), producer(b)
+    sim = simple.MeshSimilarity(Mesh=pa, Reference=pb)
+    sim.TargetDistanceMethod = "Point to Surface"
+    algo = sim.GetClientSideObject()
+    lm.update(sim, "MeshSimilarity point-to-surface " + label)
+
+    def run():
+        algo.Modified()
+        algo.Update()
+    ours = timed(run)
+    out = algo.GetOutputDataObject(0)
+    h = vtkHausdorffDistancePointSetFilter()
+    h.SetInputData(0, a)
+    h.SetInputData(1, b)
+    h.SetTargetDistanceMethodToPointToCell()
+
+    def run_vtk():
+        h.Modified()
+        h.Update()
+    saved, REPEATS = REPEATS, vtk_repeats
+    vtk_t = timed(run_vtk)
+    REPEATS = saved
+    d_vtk = vtk_to_numpy(h.GetOutput(0).GetPointData().GetArray("Distance"))
+    d_ours = vtk_to_numpy(out.GetPointData().GetArray("Distance"))
+    worst = float(np.max(np.abs(d_ours - d_vtk) / np.maximum(np.abs(d_vtk), 1e-3)))
+    hd_vtk = h.GetOutput(0).GetFieldData().GetArray("HausdorffDistance").GetTuple1(0)
+    hd = out.GetFieldData().GetArray("HausdorffDistance").GetTuple1(0)
+    worst = max(worst, rel(hd, hd_vtk))
+    print("%-22s %7d vs %7d  point-to-surface: VTK point-to-cell %.3f s  ours %.4f s  "
+          "ratio %.1fx  HD %.6f mm (VTK %.6f)  max rel diff %.1e" % (
+              label, a.GetNumberOfPoints(), b.GetNumberOfPoints(), vtk_t[0], ours[0],
+              vtk_t[0] / ours[0], hd, hd_vtk, worst))
+    for p in (sim, pa, pb):
+        simple.Delete(p)
+    return dict(label=label, na=a.GetNumberOfPoints(), nb=b.GetNumberOfPoints(), vtk=vtk_t,
+                ours=ours, worst=worst, ok=worst <= 1e-9, vtk_repeats=vtk_repeats)
+
+
 print("machine:", machine())
 print("repeats per timing: %d (min reported, median in parentheses in the table)" % REPEATS)
 cs1 = read("ControlSample1_R_Radius_Mesh.vtk")
@@ -196,10 +238,16 @@ c1 = vtk_to_numpy(cs1.GetPoints().GetData()).astype(np.float64).mean(axis=0)
 c2 = vtk_to_numpy(cs2_raw.GetPoints().GetData()).astype(np.float64).mean(axis=0)
 cs2 = translated(cs2_raw, c1 - c2)
 
+small = (decimated(cs1, 30), decimated(cs2, 30))
+large = (subdivided(cs1, 0.27), subdivided(cs2, 0.27))
 rows = [
-    bench("~3k (clustered 30^3)", decimated(cs1, 30), decimated(cs2, 30)),
+    bench("~3k (clustered 30^3)", *small),
     bench("original (~35k)", cs1, cs2),
-    bench("~100k (subdivided)", subdivided(cs1, 0.27), subdivided(cs2, 0.27)),
+    bench("~100k (subdivided)", *large),
+]
+surface_rows = [
+    bench_surface("~3k (clustered 30^3)", *small, vtk_repeats=REPEATS),
+    bench_surface("original (~35k)", cs1, cs2, vtk_repeats=1),
 ]
 
 print()
@@ -212,4 +260,13 @@ for r in rows:
         r["label"], r["na"], r["nb"], r["vtk"][0], r["vtk"][1], r["ours2"][0], r["ours2"][1],
         r["ours1"][0], r["ours1"][1], r["vtk"][0] / r["ours2"][0], r["vtk"][0] / r["ours1"][0],
         r["worst"], r["ties"]))
-sys.exit(0 if all(r["ok"] for r in rows) else 1)
+print()
+print("| Mesh pair (point-to-surface) | Vertices M / R | VTK point-to-cell [s] "
+      "| MeshSimilarity point-to-surface [s] | Speed-up | Max rel. difference |")
+print("|---|---|---|---|---|---|")
+for r in surface_rows:
+    print("| %s | %d / %d | %.3f%s | %.4f (%.4f) | %.1fx | %.1e |" % (
+        r["label"], r["na"], r["nb"], r["vtk"][0],
+        " (%.3f)" % r["vtk"][1] if r["vtk_repeats"] > 1 else " (1 run)",
+        r["ours"][0], r["ours"][1], r["vtk"][0] / r["ours"][0], r["worst"]))
+sys.exit(0 if all(r["ok"] for r in rows + surface_rows) else 1)
