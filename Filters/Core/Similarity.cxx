@@ -150,9 +150,10 @@ void requireTriangles(const TriMesh& m, const char* what)
   {
     throw InputError(std::string(what) + " has no triangles (" +
       std::to_string(m.points.size()) +
-      " points only): point-to-surface distance (TargetDistanceMethod = 1) needs a triangle "
-      "surface on both inputs; use point-to-point distance (TargetDistanceMethod = 0) or "
-      "connect a triangulated surface (for example through the Triangulate filter)");
+      " points, no surface cells): point-to-surface distance (TargetDistanceMethod = 1) "
+      "needs a triangle surface on both inputs; use point-to-point distance "
+      "(TargetDistanceMethod = 0) or connect a surface (for a volume mesh, Extract Surface "
+      "first)");
   }
   const int n = static_cast<int>(m.points.size());
   for (std::size_t t = 0; t < m.triangles.size(); ++t)

@@ -155,6 +155,23 @@ check(worst < 1e-9, "point-to-surface equals vtkCellLocator on every 97th vertex
 print("   point-to-surface: HD %.4f mm, ASSD %.4f" % (
     field(ours_ps, "HausdorffDistance"), field(ours_ps, "AverageSymmetricSurfaceDistance")))
 
+# Any vtkPointSet: the same surfaces as unstructured grids give the same numbers.
+from vtkmodules.vtkFiltersCore import vtkAppendFilter  # noqa: E402
+
+
+def as_grid(pd):
+    ap = vtkAppendFilter()
+    ap.AddInputData(pd)
+    ap.Update()
+    return ap.GetOutput()
+
+
+sim_ug = simple.MeshSimilarity(Mesh=producer(as_grid(cs1)), Reference=producer(as_grid(cs2)))
+sim_ug.TargetDistanceMethod = "Point to Surface"
+ours_ug = lm.fetch(sim_ug, "MeshSimilarity on unstructured grids")
+check(ours_ug.IsA("vtkUnstructuredGrid"), "unstructured-grid Mesh gives an unstructured grid")
+for name in ("HausdorffDistance", "AverageSymmetricSurfaceDistance", "Hausdorff95"):
+    close(field(ours_ug, name), field(ours_ps, name), "unstructured grids, point-to-surface " + name)
 
 # --- 4. Error cases: LigamentError with a clear message ------------------------------------
 def expect_error(mesh, ref, method, words, what):
