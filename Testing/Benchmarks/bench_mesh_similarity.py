@@ -109,7 +109,7 @@ def machine():
         pass
     return "%s, %d logical CPUs, %s %s, Python %s, ParaView %s, load average %s" % (
         cpu, os.cpu_count(), platform.system(), platform.release(), platform.python_version(),
-        str(simple.GetParaViewVersion()),
+        "%d.%d" % (simple.GetParaViewVersion().major, simple.GetParaViewVersion().minor),
         " ".join("%.2f" % x for x in os.getloadavg()))
 
 
