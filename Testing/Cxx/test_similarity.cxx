@@ -220,9 +220,10 @@ TEST(Similarity, PointToSurfaceAboveAPlaneIsAnalytic)
 
 TEST(Similarity, PointsAboveAPlaneAtRandomHeights)
 {
-  // Random points over the middle of a plane: point-to-surface distance = |z|.
+  // Random points over the middle of a plane: point-to-surface distance = |z|. Enough
+  // points (6561) that both threads query the CGAL tree concurrently.
   const TriMesh R = gridSheet(-10, 10, -10, 10, 0, 4);
-  TriMesh M = gridSheet(-5, 5, -5, 5, 0, 30);
+  TriMesh M = gridSheet(-5, 5, -5, 5, 0, 80);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-3, 3);
   for (auto& p : M.points)
@@ -233,6 +234,10 @@ TEST(Similarity, PointsAboveAPlaneAtRandomHeights)
   const SimilarityResult r = computeSimilarity(M, R, opt);
   for (std::size_t i = 0; i < M.points.size(); ++i)
     EXPECT_NEAR(r.meshToReference.distance[i], std::abs(M.points[i].z()), 1e-12);
+  opt.threads = 1;
+  const SimilarityResult one = computeSimilarity(M, R, opt);
+  EXPECT_EQ(one.meshToReference.distance, r.meshToReference.distance);
+  EXPECT_EQ(one.referenceToMesh.distance, r.referenceToMesh.distance);
 }
 
 TEST(Similarity, ProgressIsMonotoneAndEndsAtOne)
