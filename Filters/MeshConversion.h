@@ -15,6 +15,7 @@ class vtkFieldData;
 class vtkPolyData;
 class vtkPointSet;
 class vtkUnstructuredGrid;
+class vtkInformationVector;
 
 namespace ligament
 {
@@ -58,6 +59,15 @@ int guarded(vtkAlgorithm* self, Body&& body)
   }
   return 0;
 }
+
+/// LigamentModeling filters are not data parallel: a ligament needs whole bones. Under MPI
+/// (pvbatch --symmetric), piece 0 asks every input for the whole data set and computes the
+/// result; the other pieces are left empty. Call from RequestUpdateExtent.
+int requestWholeInputs(vtkAlgorithm* self, vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector);
+
+/// True when this execution is for a piece other than 0 (nothing to compute, see above).
+bool isSecondaryPiece(vtkInformationVector* outputVector);
 
 /// Reports progress on `self` from a LigamentCore progress callback.
 ProgressFn progressOf(vtkAlgorithm* self, double from = 0.0, double to = 1.0);

@@ -23,10 +23,20 @@ void vtkExtrudeLigament::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Centered: " << this->Centered << "\n";
 }
 
+int vtkExtrudeLigament::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
+}
+
 int vtkExtrudeLigament::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   return ligament::vtk::guarded(this, [&]() {
+    if (ligament::vtk::isSecondaryPiece(outputVector))
+    {
+      return 1; // not data parallel: piece 0 computes the whole result
+    }
     vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
     vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
     const ligament::TriMesh sheet = ligament::vtk::toTriMesh(input, "ExtrudeLigament input sheet");

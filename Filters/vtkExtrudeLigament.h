@@ -36,6 +36,7 @@ protected:
   vtkExtrudeLigament() = default;
   ~vtkExtrudeLigament() override = default;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double Thickness = 1.3;
   bool Centered = false;

@@ -124,10 +124,20 @@ void addVector(vtkFieldData* fd, const char* name, const ligament::Vec3& v)
 }
 } // namespace
 
+int vtkLigamentSheet::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
+}
+
 int vtkLigamentSheet::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   return ligament::vtk::guarded(this, [&]() {
+    if (ligament::vtk::isSecondaryPiece(outputVector))
+    {
+      return 1; // not data parallel: piece 0 computes the whole result
+    }
     vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
     const std::string name = this->LigamentName ? this->LigamentName : "Ligament";
     this->UpdateProgress(0.0);

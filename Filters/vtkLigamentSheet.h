@@ -85,6 +85,7 @@ protected:
   ~vtkLigamentSheet() override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   char* LigamentName = nullptr;
   int EndPointMode = FOUR_LANDMARKS;

@@ -78,10 +78,20 @@ int vtkMeshSimilarity::FillInputPortInformation(int port, vtkInformation* info)
   return 0;
 }
 
+int vtkMeshSimilarity::ComputeInputUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
+}
+
 int vtkMeshSimilarity::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   return ligament::vtk::guarded(this, [&]() {
+    if (ligament::vtk::isSecondaryPiece(outputVector))
+    {
+      return 1; // not data parallel: piece 0 computes the whole result
+    }
     vtkPointSet* mesh = vtkPointSet::GetData(inputVector[0], 0);
     vtkPointSet* reference = vtkPointSet::GetData(inputVector[1], 0);
     vtkPointSet* output = vtkPointSet::GetData(outputVector, 0);

@@ -62,6 +62,7 @@ protected:
   ~vtkMeshSimilarity() override = default;
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int ComputeInputUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int TargetDistanceMethod = POINT_TO_POINT;
   int NumberOfThreads = 0;

@@ -45,3 +45,14 @@ foreach(t IN LISTS ligament_py_tests)
 endforeach()
 
 add_subdirectory(Benchmarks)
+
+# The filters inside ParaView's parallel engine: mpirun -np 2 pvbatch --symmetric.
+find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec)
+if(MPIEXEC_EXECUTABLE)
+  add_test(NAME py.mpi_pipeline
+    COMMAND "${MPIEXEC_EXECUTABLE}" --allow-run-as-root --oversubscribe -np 2
+      "${PVBATCH_EXECUTABLE}" --symmetric "${CMAKE_CURRENT_SOURCE_DIR}/Python/mpi_pipeline.py")
+  set_tests_properties(py.mpi_pipeline PROPERTIES
+    ENVIRONMENT "${ligament_py_env}" LABELS "python;mpi" TIMEOUT 300
+    FAIL_REGULAR_EXPRESSION "Traceback")
+endif()
