@@ -164,5 +164,4 @@ def run_main(fn):
         traceback.print_exc()
         print("FAILED: %s" % e)
         sys.exit(1)
-    print("PASSED")
-    sys.exit(0)
+    print("PASSED")  # normal end: pvbatch under MPI must finalize, so no sys.exit here
