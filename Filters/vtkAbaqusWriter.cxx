@@ -1,0 +1,5 @@
+#include "vtkAbaqusWriter.h"
+
+#include <vtkObjectFactory.h>
+
+vtkStandardNewMacro(vtkAbaqusWriter);

@@ -1,0 +1,5 @@
+#include "vtkFEBioWriter.h"
+
+#include <vtkObjectFactory.h>
+
+vtkStandardNewMacro(vtkFEBioWriter);

@@ -1,0 +1,71 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="writers">
+    <WriterProxy name="FEBioWriter" class="vtkFEBioWriter" label="FEBio model">
+      <Documentation
+        long_help="Writes a tetrahedral ligament mesh as an FEBio 4.0 model (.feb) with bone-contact node sets and the outer surface."
+        short_help="Tetrahedral ligament mesh to FEBio 4.0 model (.feb).">
+        Writes the tetrahedral ligament mesh (the output of Tetrahedralize Ligament) as the
+        &lt;Mesh&gt; section of an FEBio model (febio_spec version 4.0): &lt;Nodes&gt;,
+        &lt;Elements type="tet4"&gt;, one &lt;NodeSet&gt; per bone with the bone-contact
+        nodes (BoneContact 1 and 2) and the outer boundary as a &lt;Surface&gt; of outward
+        tri3 facets. Ids are 1-based; coordinates in mm, written exactly. Materials, domains
+        and boundary conditions are left to the FE model.
+        The file is written to a temporary file in the same folder and then renamed, so an
+        existing file is replaced only by a complete one. Node set names: BoneAName and
+        BoneBName (else the field data BoneAName / BoneBName, else BoneA / BoneB) followed
+        by _contact. Serial (builtin) sessions only.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection" panel_visibility="never">
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkUnstructuredGrid" />
+        </DataTypeDomain>
+        <Documentation>The tetrahedral mesh (VTK_TETRA cells).</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1"
+        panel_visibility="never">
+        <FileListDomain name="files" />
+        <Documentation>The file to write (.feb).</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="BoneAName" command="SetBoneAName" number_of_elements="1"
+        default_values="">
+        <Documentation>
+          Name of bone A (label 1); its node set is NAME_contact. Empty: the field data
+          BoneAName, else BoneA.
+        </Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="BoneBName" command="SetBoneBName" number_of_elements="1"
+        default_values="">
+        <Documentation>
+          Name of bone B (label 2); its node set is NAME_contact. Empty: the field data
+          BoneBName, else BoneB.
+        </Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="LabelArrayName" command="SetLabelArrayName"
+        number_of_elements="1" default_values="BoneContact" panel_visibility="advanced">
+        <Documentation>Integer point array of the bone-contact labels (1 bone A, 2 bone B).</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="PartName" command="SetPartName" number_of_elements="1"
+        default_values="" panel_visibility="advanced">
+        <Documentation>
+          Name of the part (element set). Empty: the field data LigamentName, else Ligament.
+        </Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="SurfaceName" command="SetSurfaceName" number_of_elements="1"
+        default_values="OuterSurface" panel_visibility="advanced">
+        <Documentation>Name of the outer boundary surface.</Documentation>
+      </StringVectorProperty>
+      <PropertyGroup label="Names">
+        <Property name="BoneAName" />
+        <Property name="BoneBName" />
+        <Property name="PartName" />
+        <Property name="SurfaceName" />
+        <Property name="LabelArrayName" />
+      </PropertyGroup>
+      <Hints>
+        <Property name="Input" show="0" />
+        <Property name="FileName" show="0" />
+        <WriterFactory extensions="feb" file_description="FEBio model" />
+      </Hints>
+    </WriterProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>
