@@ -1,0 +1,144 @@
+"""Plane -> Triangulate -> ExtrudeLigament -> TetrahedralizeLigament through paraview.simple,
+then SaveData to .feb and .inp and read the files back. Run by CTest under pvpython."""
+import os
+import re
+import shutil
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+
+import numpy as np
+
+import ligament_modeling as lm
+
+lm.load_plugin()
+from paraview.simple import *  # noqa: E402,F401,F403
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
+
+W, H, T = 9.7, 30.0, 1.3
+RATIO = 1.5
+
+
+def field(data, name):
+    return data.GetFieldData().GetAbstractArray(name).GetVariantValue(0).ToDouble()
+
+
+def tets_of(grid):
+    pts = vtk_to_numpy(grid.GetPoints().GetData()).astype(float)
+    conn = vtk_to_numpy(grid.GetCells().GetConnectivityArray()).reshape(-1, 4)
+    types = vtk_to_numpy(grid.GetCellTypesArray())
+    assert (types == 10).all(), "non-tetra cells in the output"
+    return pts, conn
+
+
+def radius_edge(pts, conn):
+    p = pts[conn]
+    a, b, c = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], p[:, 3] - p[:, 0]
+    det = np.einsum("ij,ij->i", a, np.cross(b, c))
+    num = (np.einsum("ij,ij->i", a, a)[:, None] * np.cross(b, c)
+           + np.einsum("ij,ij->i", b, b)[:, None] * np.cross(c, a)
+           + np.einsum("ij,ij->i", c, c)[:, None] * np.cross(a, b))
+    R = np.linalg.norm(num, axis=1) / (2 * np.abs(det))
+    edges = [p[:, i] - p[:, j] for i, j in ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3))]
+    lmin = np.min([np.linalg.norm(e, axis=1) for e in edges], axis=0)
+    return det / 6.0, R / lmin
+
+
+def expect_error(make, what):
+    try:
+        lm.fetch(make())
+    except lm.LigamentError as e:
+        print("refused as expected (%s): %s" % (what, e))
+        return
+    raise AssertionError("no LigamentError for " + what)
+
+
+plane = Plane(Origin=[0, 0, 0], Point1=[W, 0, 0], Point2=[0, H, 0], XResolution=10,
+              YResolution=12)
+sheet = Triangulate(Input=plane)
+solid = ExtrudeLigament(Input=sheet, Thickness=T)
+lm.fetch(solid)
+t0 = time.time()
+tet = TetrahedralizeLigament(Input=solid, MaxRadiusEdgeRatio=RATIO)
+grid = lm.fetch(tet)
+print("TetrahedralizeLigament (10x12 sheet, 1.3 mm): %.3f s, %d tets, %d nodes"
+      % (time.time() - t0, grid.GetNumberOfCells(), grid.GetNumberOfPoints()))
+
+pts, conn = tets_of(grid)
+vol, ratio = radius_edge(pts, conn)
+assert (vol > 0).all(), "%d inverted tetrahedra" % int((vol <= 0).sum())
+assert field(grid, "InvertedTetrahedra") == 0
+assert ratio.max() <= RATIO + 1e-9, "radius-edge ratio %g above %g" % (ratio.max(), RATIO)
+assert abs(field(grid, "MaxRadiusEdgeRatio") - ratio.max()) < 1e-9
+assert abs(vol.sum() - W * H * T) <= 1e-6 * W * H * T, (vol.sum(), W * H * T)
+assert abs(field(grid, "Volume") - W * H * T) <= 1e-6 * W * H * T
+assert int(field(grid, "NumberOfTetrahedra")) == len(conn)
+# The surface points keep their ids: SurfacePointId is the identity on them.
+sid = vtk_to_numpy(grid.GetPointData().GetArray("SurfacePointId"))
+nsurf = lm.fetch(solid).GetNumberOfPoints()
+assert (sid[:nsurf] == np.arange(nsurf)).all()
+
+# FE export through SaveData, read back.
+folder = tempfile.mkdtemp(prefix="ligament_tet_")
+try:
+    feb = os.path.join(folder, "ligament.feb")
+    inp = os.path.join(folder, "ligament.inp")
+    SaveData(feb, proxy=tet)
+    SaveData(inp, proxy=tet)
+    assert sorted(os.listdir(folder)) == ["ligament.feb", "ligament.inp"], os.listdir(folder)
+
+    root = ET.parse(feb).getroot()
+    assert root.tag == "febio_spec" and root.get("version") == "4.0"
+    nodes = root.findall("./Mesh/Nodes/node")
+    elems = root.findall("./Mesh/Elements[@type='tet4']/elem")
+    tris = root.findall("./Mesh/Surface/tri3")
+    assert len(nodes) == grid.GetNumberOfPoints(), (len(nodes), grid.GetNumberOfPoints())
+    assert len(elems) == grid.GetNumberOfCells()
+    xyz = np.array([[float(v) for v in n.text.split(",")] for n in nodes])
+    assert (xyz == pts).all(), "coordinates do not read back exactly"
+    tri = np.array([[int(v) for v in t.text.split(",")] for t in tris]) - 1
+    # Outward closed surface: the divergence theorem gives the mesh volume.
+    enclosed = np.einsum("ij,ij->i", xyz[tri[:, 0]], np.cross(xyz[tri[:, 1]], xyz[tri[:, 2]])).sum() / 6
+    assert abs(enclosed - W * H * T) < 1e-6 * W * H * T, enclosed
+
+    text = open(inp).read()
+    blocks = re.split(r"^\*(?!\*)", text, flags=re.M)
+    def data_lines(keyword):
+        out = []
+        for b in blocks:
+            head, _, body = b.partition("\n")
+            if head.upper().startswith(keyword):
+                out += [l for l in body.splitlines() if l.strip() and not l.startswith("**")]
+        return out
+    assert len(data_lines("NODE")) == grid.GetNumberOfPoints()
+    assert len(data_lines("ELEMENT, TYPE=C3D4")) == grid.GetNumberOfCells()
+    faces = 0
+    for b in blocks:
+        head, _, body = b.partition("\n")
+        if head.startswith("ELSET, ELSET=OuterSurface_S"):
+            faces += sum(len(l.split(",")) for l in body.splitlines() if l.strip())
+    assert faces == len(tris), (faces, len(tris))
+    print("SaveData: %d nodes, %d tets, %d surface facets in .feb and .inp"
+          % (len(nodes), len(elems), len(tris)))
+
+    # A writer error (missing folder) raises through lm.update.
+    try:
+        lm.update(CreateWriter(os.path.join(folder, "missing", "x.feb"), tet))
+        raise AssertionError("writing into a missing folder did not fail")
+    except lm.LigamentError as e:
+        print("refused as expected (missing folder):", e)
+    assert sorted(os.listdir(folder)) == ["ligament.feb", "ligament.inp"]
+finally:
+    shutil.rmtree(folder)
+
+# Errors raise LigamentError with the filter's message.
+expect_error(lambda: TetrahedralizeLigament(Input=PolyLineSource()), "no triangles")
+expect_error(lambda: TetrahedralizeLigament(Input=sheet), "open sheet")
+expect_error(lambda: TetrahedralizeLigament(Input=ExtrudeLigament(Input=sheet, Thickness=0)),
+             "zero thickness")
+expect_error(lambda: TetrahedralizeLigament(Input=solid, MaxRadiusEdgeRatio=0.5), "ratio 0.5")
+expect_error(lambda: TetrahedralizeLigament(Input=solid, MaxRadiusEdgeRatio=-1), "ratio -1")
+expect_error(lambda: TetrahedralizeLigament(Input=solid, MinDihedralAngle=-5), "angle -5")
+expect_error(lambda: TetrahedralizeLigament(Input=solid, MaxVolume=-1), "volume -1")
+expect_error(lambda: TetrahedralizeLigament(Input=solid, TargetEdgeLength=-1), "edge -1")
+print("test_tetrahedralize: OK")
