@@ -56,7 +56,10 @@ def expect_error(make, what):
 plane = Plane(Origin=[0, 0, 0], Point1=[W, 0, 0], Point2=[0, H, 0], XResolution=10,
               YResolution=12)
 sheet = Triangulate(Input=plane)
-solid = ExtrudeLigament(Input=sheet, Thickness=T)
+# Bone contact labels as LigamentSheet makes them: 1 along x=0 (bone A), 2 along x=W (bone B).
+labelled = Calculator(Input=sheet, ResultArrayName="BoneContact", ResultArrayType="Int",
+                      Function="(coordsX < 0.001) + 2*(coordsX > %g)" % (W - 0.001))
+solid = ExtrudeLigament(Input=labelled, Thickness=T)
 lm.fetch(solid)
 t0 = time.time()
 tet = TetrahedralizeLigament(Input=solid, MaxRadiusEdgeRatio=RATIO)
@@ -77,13 +80,34 @@ assert int(field(grid, "NumberOfTetrahedra")) == len(conn)
 sid = vtk_to_numpy(grid.GetPointData().GetArray("SurfacePointId"))
 nsurf = lm.fetch(solid).GetNumberOfPoints()
 assert (sid[:nsurf] == np.arange(nsurf)).all()
+# Bone contact labels: exactly the nodes on the walls x=0 (1) and x=W (2), Steiner points too.
+contact = vtk_to_numpy(grid.GetPointData().GetArray("BoneContact"))
+xmax = pts[:, 0].max()
+expected = np.where(pts[:, 0] == 0, 1, np.where(np.abs(pts[:, 0] - xmax) < 1e-9, 2, 0))
+assert (contact == expected).all(), np.nonzero(contact != expected)
+surface_contact = vtk_to_numpy(lm.fetch(solid).GetPointData().GetArray("BoneContact"))
+assert (contact[:nsurf] == surface_contact).all()
+
+# Surface remeshing (CGAL) + preserved boundary: the contact nodes stay, the mesh is finer.
+t0 = time.time()
+fine = lm.fetch(TetrahedralizeLigament(Input=solid, TargetEdgeLength=0.65, PreserveBoundary=1))
+print("TargetEdgeLength 0.65 + PreserveBoundary: %.3f s, %d tets, radius-edge max %.3f"
+      % (time.time() - t0, fine.GetNumberOfCells(), field(fine, "MaxRadiusEdgeRatio")))
+fpts, fconn = tets_of(fine)
+fvol, _ = radius_edge(fpts, fconn)
+assert (fvol > 0).all() and field(fine, "InvertedTetrahedra") == 0
+assert abs(fvol.sum() - W * H * T) <= 1e-6 * W * H * T, fvol.sum()
+assert fine.GetNumberOfCells() > 2 * grid.GetNumberOfCells()
+fsid = vtk_to_numpy(fine.GetPointData().GetArray("SurfacePointId"))
+kept = set(fsid[fsid >= 0].tolist())
+assert set(np.nonzero(surface_contact)[0].tolist()) <= kept, "contact vertices moved"
 
 # FE export through SaveData, read back.
 folder = tempfile.mkdtemp(prefix="ligament_tet_")
 try:
     feb = os.path.join(folder, "ligament.feb")
     inp = os.path.join(folder, "ligament.inp")
-    SaveData(feb, proxy=tet)
+    SaveData(feb, proxy=tet, BoneAName="Radius", BoneBName="Ulna")
     SaveData(inp, proxy=tet)
     assert sorted(os.listdir(folder)) == ["ligament.feb", "ligament.inp"], os.listdir(folder)
 
@@ -100,6 +124,11 @@ try:
     # Outward closed surface: the divergence theorem gives the mesh volume.
     enclosed = np.einsum("ij,ij->i", xyz[tri[:, 0]], np.cross(xyz[tri[:, 1]], xyz[tri[:, 2]])).sum() / 6
     assert abs(enclosed - W * H * T) < 1e-6 * W * H * T, enclosed
+    sets = {n.get("name"): [int(v) - 1 for v in n.text.split(",")]
+            for n in root.findall("./Mesh/NodeSet")}
+    assert sorted(sets) == ["Radius_contact", "Ulna_contact"], sorted(sets)
+    assert sets["Radius_contact"] == list(np.nonzero(expected == 1)[0])
+    assert sets["Ulna_contact"] == list(np.nonzero(expected == 2)[0])
 
     text = open(inp).read()
     blocks = re.split(r"^\*(?!\*)", text, flags=re.M)
@@ -118,6 +147,14 @@ try:
         if head.startswith("ELSET, ELSET=OuterSurface_S"):
             faces += sum(len(l.split(",")) for l in body.splitlines() if l.strip())
     assert faces == len(tris), (faces, len(tris))
+    nsets = {}
+    for b in blocks:
+        head, _, body = b.partition("\n")
+        if head.startswith("NSET, NSET="):
+            nsets[head.split("=")[1].strip()] = [int(v) - 1 for v in body.replace("\n", ",").split(",")
+                                                 if v.strip()]
+    assert sorted(nsets) == ["BoneA_contact", "BoneB_contact"], sorted(nsets)
+    assert nsets["BoneB_contact"] == list(np.nonzero(expected == 2)[0])
     print("SaveData: %d nodes, %d tets, %d surface facets in .feb and .inp"
           % (len(nodes), len(elems), len(tris)))
 
