@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -355,6 +356,12 @@ TetrahedralizeResult tetrahedralizeSurface(const TriMesh& input, const std::vect
     if (progress)
       progress(f);
   };
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
+  TetrahedralizeResult::Timings seconds;
+  Clock::time_point t0 = Clock::now();
   validateOptions(options);
   requireValidSurface(input, what);
   if (!labels.empty() && labels.size() != input.points.size())
@@ -432,6 +439,8 @@ TetrahedralizeResult tetrahedralizeSurface(const TriMesh& input, const std::vect
                             "ligament sheet so that the offset surface does not fold.");
   }
   report(0.1);
+  seconds.checks = since(t0);
+  t0 = Clock::now();
 
   // Optional isotropic remeshing; tetSurface is what TetGen gets, tetSource its vertices'
   // origin in `surface` (-1 for new vertices).
@@ -454,6 +463,8 @@ TetrahedralizeResult tetrahedralizeSurface(const TriMesh& input, const std::vect
   }
   const TriMesh& tetSurface = options.targetEdgeLength > 0 ? remeshed : surface;
   report(0.3);
+  seconds.remeshing = since(t0);
+  t0 = Clock::now();
 
   // TetGen: piecewise linear complex, zero-based, quiet.
   std::string switches = "pzQ";
@@ -534,6 +545,8 @@ TetrahedralizeResult tetrahedralizeSurface(const TriMesh& input, const std::vect
     throw AlgorithmError("TetrahedralizeLigament: TetGen (switches '" + switches +
       "') returned no tetrahedra (or lost input points); check the input surface");
 
+  seconds.tetgen = since(t0);
+  t0 = Clock::now();
   TetrahedralizeResult res;
   res.switches = switches;
   res.surfaceVolume = signedVolume(tetSurface);
@@ -621,7 +634,11 @@ TetrahedralizeResult tetrahedralizeSurface(const TriMesh& input, const std::vect
           compactToInput[static_cast<std::size_t>(tri[static_cast<std::size_t>(j)])];
   }
   res.labels = carryValues(res.origin, labels, 0);
+  seconds.labels = since(t0);
+  t0 = Clock::now();
   res.quality = tetQuality(res.mesh);
+  seconds.quality = since(t0);
+  res.seconds = seconds;
   report(1.0);
   return res;
 }

@@ -64,6 +64,12 @@ struct TetrahedralizeResult
   double surfaceVolume = 0;   ///< enclosed volume of the surface given to TetGen
   std::string switches;       ///< the TetGen switches used
   std::size_t steinerPoints = 0; ///< nodes that are not input vertices
+  /// Wall-clock seconds of the steps: checks (validation + self-intersection), remeshing,
+  /// TetGen, labels (node origins), quality.
+  struct Timings
+  {
+    double checks = 0, remeshing = 0, tetgen = 0, labels = 0, quality = 0;
+  } seconds;
 };
 
 /// Tetrahedralizes a closed, manifold, consistently oriented triangle surface.

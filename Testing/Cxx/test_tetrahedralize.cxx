@@ -172,17 +172,33 @@ TEST(Tetrahedralize, ExtrudedSheetKeepsLabelledVerticesAndMeetsTheBound)
 
 TEST(Tetrahedralize, TimingOfTenByTwelveSheetExtrudedBy1_3mm)
 {
-  const auto t0 = std::chrono::steady_clock::now();
-  const LabelledSolid s = labelledSlab(10, 12, 9.7, 30.0, 1.3);
-  const auto t1 = std::chrono::steady_clock::now();
-  TetrahedralizeOptions opt;
-  const TetrahedralizeResult r = tetrahedralizeSurface(s.surface, s.labels, opt);
-  const auto t2 = std::chrono::steady_clock::now();
-  const double ext = std::chrono::duration<double>(t1 - t0).count();
-  const double tet = std::chrono::duration<double>(t2 - t1).count();
-  std::cout << "10x12 sheet: extrusion " << ext * 1e3 << " ms, tetrahedralization " << tet * 1e3
-            << " ms (" << r.mesh.tets.size() << " tets, " << r.mesh.points.size() << " nodes)\n";
-  EXPECT_LT(ext + tet, 0.5);
+  // Performance goal of the chain: sheet + extrusion + TetGen of one ligament of ~10x12
+  // samples under 0.5 s. Reports the first (cold) run and the median of 5.
+  using Clock = std::chrono::steady_clock;
+  std::vector<double> total, tetgen;
+  std::size_t tets = 0, nodes = 0;
+  for (int run = 0; run < 5; ++run)
+  {
+    const auto t0 = Clock::now();
+    const LabelledSolid s = labelledSlab(10, 12, 9.7, 30.0, 1.3);
+    const TetrahedralizeResult r = tetrahedralizeSurface(s.surface, s.labels, {});
+    total.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    tetgen.push_back(r.seconds.tetgen);
+    tets = r.mesh.tets.size();
+    nodes = r.mesh.points.size();
+    if (run == 0)
+      std::cout << "10x12 sheet, 1.3 mm, first run: extrusion + tetrahedralization "
+                << total[0] * 1e3 << " ms (TetGen " << r.seconds.tetgen * 1e3 << ", checks "
+                << r.seconds.checks * 1e3 << ", labels " << r.seconds.labels * 1e3
+                << ", quality " << r.seconds.quality * 1e3 << " ms)\n";
+  }
+  const double first = total[0];
+  std::sort(total.begin(), total.end());
+  std::sort(tetgen.begin(), tetgen.end());
+  std::cout << "10x12 sheet, 1.3 mm, median of 5: " << total[2] * 1e3 << " ms (TetGen "
+            << tetgen[2] * 1e3 << " ms), " << tets << " tets, " << nodes << " nodes\n";
+  EXPECT_LT(total[2], 0.5);
+  EXPECT_LT(first, 0.5);
 }
 
 TEST(Tetrahedralize, RemeshingKeepsLabelledVerticesAndRefinesTheSurface)
