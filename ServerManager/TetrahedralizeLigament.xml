@@ -42,7 +42,8 @@
         <DoubleRangeDomain name="range" min="0" max="20" />
         <Documentation>
           TetGen -q.../d: lower bound of the dihedral angles in degrees. 0 keeps TetGen's
-          default (no bound); at most 20.
+          default (no bound); at most 20. TetGen does not guarantee it: see MinDihedralAngle
+          in the field data. With Maximum Radius-Edge Ratio 0, TetGen's ratio 2.0 applies.
         </Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MaxVolume" command="SetMaxVolume" number_of_elements="1"

@@ -17,7 +17,8 @@ struct TetrahedralizeOptions
   /// 0 = no quality refinement; otherwise >= 1.0 (TetGen does not terminate below about 1).
   double maxRadiusEdgeRatio = 1.5;
   /// TetGen -q.../d: lower bound of the dihedral angles in degrees, 0 = TetGen's own (none).
-  /// At most 20 (larger bounds may make TetGen's refinement run forever).
+  /// At most 20 (larger bounds may make TetGen's refinement run forever). Not guaranteed by
+  /// TetGen. With maxRadiusEdgeRatio 0 the switch is "q/d" (TetGen's ratio bound 2.0).
   double minDihedralAngle = 0.0;
   /// TetGen -a: upper bound of every tetrahedron's volume (mm^3), 0 = none.
   double maxVolume = 0.0;
