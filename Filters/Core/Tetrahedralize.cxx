@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <ctime>
 #include <limits>
+#include <memory>
 #include <map>
 
 namespace ligament
