@@ -86,6 +86,10 @@ xmax = pts[:, 0].max()
 expected = np.where(pts[:, 0] == 0, 1, np.where(np.abs(pts[:, 0] - xmax) < 1e-9, 2, 0))
 assert (contact == expected).all(), np.nonzero(contact != expected)
 surface_contact = vtk_to_numpy(lm.fetch(solid).GetPointData().GetArray("BoneContact"))
+# Other integer arrays: the common value of the simplex, else -1 (Layer: 0 bottom, 1 top).
+layer = vtk_to_numpy(grid.GetPointData().GetArray("Layer"))
+expected_layer = np.where(np.abs(pts[:, 2]) < 1e-9, 0, np.where(np.abs(pts[:, 2] - T) < 1e-9, 1, -1))
+assert (layer == expected_layer).all(), np.nonzero(layer != expected_layer)
 assert (contact[:nsurf] == surface_contact).all()
 
 # Surface remeshing (CGAL) + preserved boundary: the contact nodes stay, the mesh is finer.
