@@ -570,8 +570,8 @@ TetrahedralizeResult tetrahedralizeSurface(const TriMesh& input, const std::vect
     if (v < 0)
       ++negative;
   }
-  // TetGen orders tetrahedra with the opposite handedness of VTK / Abaqus / FEBio: flip
-  // (decided on the majority, so a consistent mesh always comes out positive).
+  // TetGen 1.5's tetrahedra already have the VTK / Abaqus / FEBio orientation (checked);
+  // should a TetGen build give them the other handedness, flip them (majority vote).
   if (2 * negative > nTet)
     for (auto& tet : res.mesh.tets)
       std::swap(tet[2], tet[3]);
