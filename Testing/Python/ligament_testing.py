@@ -165,3 +165,20 @@ def run_main(fn):
         print("FAILED: %s" % e)
         sys.exit(1)
     print("PASSED")  # normal end: pvbatch under MPI must finalize, so no sys.exit here
+
+
+def tet_quality(grid):
+    """(signed volumes, radius-edge ratios) of the VTK_TETRA cells of an unstructured grid,
+    computed here independently of the filter's own statistics."""
+    pts = points_of(grid)
+    conn = vtk_to_numpy(grid.GetCells().GetConnectivityArray()).reshape(-1, 4)
+    p = pts[conn]
+    a, b, c = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], p[:, 3] - p[:, 0]
+    det = np.einsum("ij,ij->i", a, np.cross(b, c))
+    num = (np.einsum("ij,ij->i", a, a)[:, None] * np.cross(b, c)
+           + np.einsum("ij,ij->i", b, b)[:, None] * np.cross(c, a)
+           + np.einsum("ij,ij->i", c, c)[:, None] * np.cross(a, b))
+    radius = np.linalg.norm(num, axis=1) / (2 * np.abs(det))
+    edges = [p[:, i] - p[:, j] for i, j in ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3))]
+    shortest = np.min([np.linalg.norm(e, axis=1) for e in edges], axis=0)
+    return det / 6.0, radius / shortest

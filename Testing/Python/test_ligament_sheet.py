@@ -5,7 +5,7 @@ import numpy as np
 
 import ligament_modeling as lm
 from ligament_testing import (check, close, cylinder, landmarks, points_of, polydata,
-                              producer, run_main, setup)
+                              producer, run_main, setup, tet_quality)
 
 RA, RB, D, H = 8.0, 7.0, 30.0, 100.0
 
@@ -50,6 +50,22 @@ def main():
     close(sfd.GetArray("Volume").GetValue(0), sfd.GetArray("SheetArea").GetValue(0) * 1.3, 1e-6,
           "Volume")
     check(solid.GetPointData().GetArray("BoneContact") is not None, "BoneContact kept")
+
+    # Tetrahedra: none inverted, the requested radius-edge ratio met, volume kept, and the
+    # bone-contact nodes carried over.
+    for ratio in (1.5, 2.0):
+        tets = lm.fetch(simple.TetrahedralizeLigament(Input=simple.ExtrudeLigament(
+            Input=sheet, Thickness=1.3), MaxRadiusEdgeRatio=ratio))
+        vol, rer = tet_quality(tets)
+        check(vol.min() > 0, "inverted tetrahedra")
+        check(rer.max() <= ratio + 1e-9, "radius-edge ratio %g above %g" % (rer.max(), ratio))
+        close(vol.sum(), sfd.GetArray("Volume").GetValue(0), 1e-9, "tet volume")
+        tc = tets.GetPointData().GetArray("BoneContact")
+        tp = points_of(tets)
+        for code in (1, 2):
+            nodes = {tuple(tp[i]) for i in range(len(tp)) if tc.GetValue(i) == code}
+            for i in np.where(contact == code)[0]:
+                check(tuple(pts[i]) in nodes, "contact vertex %d lost by TetGen" % i)
 
     # Errors: a clear LigamentError each, never a crash.
     def expect_error(proxy, words):

@@ -19,7 +19,7 @@ from vtkmodules.vtkCommonCore import mutable, reference
 
 import ligament_modeling as lm
 from ligament_testing import (check, close, facing_landmarks, landmarks, points_of, producer,
-                              read_bone, run_main, setup)
+                              read_bone, run_main, setup, tet_quality)
 
 CASES = [
     # name, radius, ulna, scale to mm, Loop subdivisions, closed, length axis (None: computed).
@@ -129,6 +129,26 @@ def check_case(simple, name, ra, ul, scale, sub, closed, axis):
         area = solid.GetFieldData().GetArray("SheetArea").GetValue(0)
         close(mp.GetVolume() / (area * t), 1.0, 0.02, "%s: volume / (area x %g)" % (name, t))
         check(solid.GetFieldData().GetArray("Volume").GetValue(0) > 0, "outward orientation")
+
+    # Tetrahedra (TetGen, ratio bound 1.5): none inverted, volume kept, contact nodes carried.
+    # On these curved, snapped sheets TetGen leaves boundary tetrahedra above the bound (see
+    # README, Limits): the statistics are reported and checked against our own computation.
+    solid = simple.ExtrudeLigament(Input=sheet, Thickness=thicknesses[0])
+    tets = lm.fetch(simple.TetrahedralizeLigament(Input=solid, MaxRadiusEdgeRatio=1.5),
+                    "TetrahedralizeLigament on %s" % name)
+    vol, rer = tet_quality(tets)
+    check(vol.min() > 0, "%s: inverted tetrahedra" % name)
+    close(vol.sum(), lm.fetch(solid).GetFieldData().GetArray("Volume").GetValue(0),
+          1e-5 * vol.sum(), "%s: tet volume" % name)
+    tfd = tets.GetFieldData()
+    close(tfd.GetArray("MaxRadiusEdgeRatio").GetValue(0), rer.max(), 1e-9, "reported max ratio")
+    tc = tets.GetPointData().GetArray("BoneContact")
+    tp = points_of(tets)
+    nodes = {tuple(tp[i]) for i in range(len(tp)) if tc.GetValue(i) == 1}
+    for i in np.where(contact == 1)[0]:
+        check(tuple(pts[i]) in nodes, "%s: contact vertex lost by TetGen" % name)
+    print("%s: %d tets, radius-edge ratio max %.2f, %.1f %% within 1.5" % (
+        name, len(vol), rer.max(), 100.0 * (rer <= 1.5).mean()))
 
     # Mid-point mode along the main axis (an AB-like 7 mm attachment; 3 mm on the short
     # manske segments).
