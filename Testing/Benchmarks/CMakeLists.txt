@@ -8,3 +8,13 @@ add_custom_target(bench_mesh_similarity
   DEPENDS LigamentModeling
   USES_TERMINAL
   COMMENT "Benchmark: MeshSimilarity vs vtkHausdorffDistancePointSetFilter")
+
+# LigamentSheet + ExtrudeLigament + TetrahedralizeLigament for one CB; not a CTest test.
+add_custom_target(bench_ligament_chain
+  COMMAND "${CMAKE_COMMAND}" -E env ${ligament_py_env}
+    "PYTHONPATH=${PROJECT_SOURCE_DIR}/Python:${PROJECT_SOURCE_DIR}/Testing/Python"
+    "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+    "${CMAKE_CURRENT_SOURCE_DIR}/bench_ligament_chain.py"
+  DEPENDS LigamentModeling
+  USES_TERMINAL
+  COMMENT "Benchmark: sheet + extrusion + TetGen for one ligament")
