@@ -2,51 +2,14 @@
 #include "Extrusion.h"
 #include "MeshChecks.h"
 
+#include "TestMeshes.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 using namespace ligament;
-
-namespace
-{
-/// A flat nx x ny grid sheet of size w x h in the z=0 plane, normals +z.
-TriMesh gridSheet(int nx, int ny, double w, double h)
-{
-  TriMesh m;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i)
-      m.points.emplace_back(w * i / nx, h * j / ny, 0.0);
-  auto id = [&](int i, int j) { return j * (nx + 1) + i; };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i)
-    {
-      m.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
-      m.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
-    }
-  return m;
-}
-
-/// A cylindrical patch of radius R (angle span a, height h), normals pointing outward.
-TriMesh cylinderPatch(double R, double a, double h, int nu, int nv)
-{
-  TriMesh m;
-  for (int j = 0; j <= nv; ++j)
-    for (int i = 0; i <= nu; ++i)
-    {
-      const double t = a * i / nu;
-      m.points.emplace_back(R * std::cos(t), R * std::sin(t), h * j / nv);
-    }
-  auto id = [&](int i, int j) { return j * (nu + 1) + i; };
-  for (int j = 0; j < nv; ++j)
-    for (int i = 0; i < nu; ++i)
-    {
-      m.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
-      m.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
-    }
-  return m;
-}
-} // namespace
+using namespace ligament::testing;
 
 TEST(Extrusion, FlatSheetIsClosedOutwardPrismOfExactVolume)
 {

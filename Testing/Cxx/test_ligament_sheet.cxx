@@ -5,45 +5,18 @@
 #include "LigamentSheet.h"
 #include "MeshChecks.h"
 
+#include "TestMeshes.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <set>
 
 using namespace ligament;
+using namespace ligament::testing;
 
 namespace
 {
-/// Closed cylinder around the z axis through (cx, 0), radius r, z in [0, h], with `nt`
-/// vertices around (one column at angle 0, facing +x) and `nz` + 1 rings; capped by fans.
-TriMesh cylinder(double cx, double r, double h, int nt, int nz, double phase = 0.0)
-{
-  TriMesh m;
-  for (int k = 0; k <= nz; ++k)
-    for (int i = 0; i < nt; ++i)
-    {
-      const double t = phase + 2 * M_PI * i / nt;
-      m.points.emplace_back(cx + r * std::cos(t), r * std::sin(t), h * k / nz);
-    }
-  auto id = [&](int i, int k) { return k * nt + (i % nt); };
-  for (int k = 0; k < nz; ++k)
-    for (int i = 0; i < nt; ++i)
-    {
-      m.triangles.push_back({ id(i, k), id(i + 1, k), id(i + 1, k + 1) });
-      m.triangles.push_back({ id(i, k), id(i + 1, k + 1), id(i, k + 1) });
-    }
-  const int bottom = static_cast<int>(m.points.size());
-  m.points.emplace_back(cx, 0, 0);
-  const int top = static_cast<int>(m.points.size());
-  m.points.emplace_back(cx, 0, h);
-  for (int i = 0; i < nt; ++i)
-  {
-    m.triangles.push_back({ bottom, id(i + 1, 0), id(i, 0) });
-    m.triangles.push_back({ top, id(i, nz), id(i + 1, nz) });
-  }
-  return m;
-}
-
 constexpr double kRA = 8.0, kRB = 7.0, kD = 30.0, kH = 100.0;
 
 struct TwoCylinders : ::testing::Test

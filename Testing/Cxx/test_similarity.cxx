@@ -2,6 +2,8 @@
 // analytic distances, brute force on random sets, threads, and the error cases.
 #include "Similarity.h"
 
+#include "TestMeshes.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,26 +13,10 @@
 #include <string>
 
 using namespace ligament;
+using namespace ligament::testing;
 
 namespace
 {
-/// A flat grid sheet over [x0,x1] x [y0,y1] at height z, n x n cells.
-TriMesh gridSheet(double x0, double x1, double y0, double y1, double z, int n)
-{
-  TriMesh m;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i)
-      m.points.emplace_back(x0 + (x1 - x0) * i / n, y0 + (y1 - y0) * j / n, z);
-  auto id = [&](int i, int j) { return j * (n + 1) + i; };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i)
-    {
-      m.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
-      m.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
-    }
-  return m;
-}
-
 std::vector<Vec3> randomPoints(std::size_t n, unsigned seed, double scale)
 {
   std::mt19937 rng(seed);

@@ -4,6 +4,8 @@
 #include "Tetrahedralize.h"
 
 #include <Eigen/Geometry>
+#include "TestMeshes.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -13,25 +15,10 @@
 #include <set>
 
 using namespace ligament;
+using namespace ligament::testing;
 
 namespace
 {
-TriMesh gridSheet(int nx, int ny, double w, double h)
-{
-  TriMesh m;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i)
-      m.points.emplace_back(w * i / nx, h * j / ny, 0.0);
-  auto id = [&](int i, int j) { return j * (nx + 1) + i; };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i)
-    {
-      m.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
-      m.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
-    }
-  return m;
-}
-
 /// Unit-ish box [0,a]x[0,b]x[0,c], outward, 12 triangles.
 TriMesh box(double a, double b, double c)
 {

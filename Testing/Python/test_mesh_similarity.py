@@ -10,6 +10,7 @@ import sys
 import numpy as np
 
 import ligament_modeling as lm
+from ligament_testing import producer
 
 lm.load_plugin()
 from paraview.simple import *  # noqa: E402,F401,F403
@@ -34,14 +35,6 @@ def check(ok, what):
 def close(a, b, what, rtol=RTOL):
     ok = abs(a - b) <= rtol * max(abs(a), abs(b), 1e-300)
     check(ok, "%s: %.15g vs %.15g" % (what, a, b))
-
-
-def producer(data):
-    """A pipeline source that outputs the given in-memory data set."""
-    p = simple.PVTrivialProducer()
-    p.GetClientSideObject().SetOutput(data)
-    p.UpdatePipeline()
-    return p
 
 
 def field(data, name):

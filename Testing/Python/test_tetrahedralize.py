@@ -10,6 +10,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 import ligament_modeling as lm
+from ligament_testing import tet_quality
 
 lm.load_plugin()
 from paraview.simple import *  # noqa: E402,F401,F403
@@ -29,19 +30,6 @@ def tets_of(grid):
     types = vtk_to_numpy(grid.GetCellTypesArray())
     assert (types == 10).all(), "non-tetra cells in the output"
     return pts, conn
-
-
-def radius_edge(pts, conn):
-    p = pts[conn]
-    a, b, c = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], p[:, 3] - p[:, 0]
-    det = np.einsum("ij,ij->i", a, np.cross(b, c))
-    num = (np.einsum("ij,ij->i", a, a)[:, None] * np.cross(b, c)
-           + np.einsum("ij,ij->i", b, b)[:, None] * np.cross(c, a)
-           + np.einsum("ij,ij->i", c, c)[:, None] * np.cross(a, b))
-    R = np.linalg.norm(num, axis=1) / (2 * np.abs(det))
-    edges = [p[:, i] - p[:, j] for i, j in ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3))]
-    lmin = np.min([np.linalg.norm(e, axis=1) for e in edges], axis=0)
-    return det / 6.0, R / lmin
 
 
 def expect_error(make, what):
@@ -68,7 +56,7 @@ print("TetrahedralizeLigament (10x12 sheet, 1.3 mm): %.3f s, %d tets, %d nodes"
       % (time.time() - t0, grid.GetNumberOfCells(), grid.GetNumberOfPoints()))
 
 pts, conn = tets_of(grid)
-vol, ratio = radius_edge(pts, conn)
+vol, ratio = tet_quality(grid)
 assert (vol > 0).all(), "%d inverted tetrahedra" % int((vol <= 0).sum())
 assert field(grid, "InvertedTetrahedra") == 0
 assert ratio.max() <= RATIO + 1e-9, "radius-edge ratio %g above %g" % (ratio.max(), RATIO)
@@ -98,7 +86,7 @@ fine = lm.fetch(TetrahedralizeLigament(Input=solid, TargetEdgeLength=0.65, Prese
 print("TargetEdgeLength 0.65 + PreserveBoundary: %.3f s, %d tets, radius-edge max %.3f"
       % (time.time() - t0, fine.GetNumberOfCells(), field(fine, "MaxRadiusEdgeRatio")))
 fpts, fconn = tets_of(fine)
-fvol, _ = radius_edge(fpts, fconn)
+fvol, _ = tet_quality(fine)
 assert (fvol > 0).all() and field(fine, "InvertedTetrahedra") == 0
 assert abs(fvol.sum() - W * H * T) <= 1e-6 * W * H * T, fvol.sum()
 assert fine.GetNumberOfCells() > 2 * grid.GetNumberOfCells()

@@ -1,0 +1,93 @@
+// Analytic test geometry shared by the C++ tests (exact areas, volumes and normals known).
+#pragma once
+
+#include "Mesh.h"
+
+#include <cmath>
+
+namespace ligament
+{
+namespace testing
+{
+
+/// Flat grid sheet over [x0,x1] x [y0,y1] at height z, nx x ny cells, normals +z.
+inline TriMesh gridSheet(double x0, double x1, double y0, double y1, double z, int nx, int ny)
+{
+  TriMesh m;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i)
+      m.points.emplace_back(x0 + (x1 - x0) * i / nx, y0 + (y1 - y0) * j / ny, z);
+  auto id = [&](int i, int j) { return j * (nx + 1) + i; };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+    {
+      m.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
+      m.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
+    }
+  return m;
+}
+
+/// Square grid over [x0,x1] x [y0,y1] at height z with n x n cells.
+inline TriMesh gridSheet(double x0, double x1, double y0, double y1, double z, int n)
+{
+  return gridSheet(x0, x1, y0, y1, z, n, n);
+}
+
+/// nx x ny grid of size w x h in the z = 0 plane.
+inline TriMesh gridSheet(int nx, int ny, double w, double h)
+{
+  return gridSheet(0.0, w, 0.0, h, 0.0, nx, ny);
+}
+
+/// Cylindrical patch of radius R (angle span a, height h), normals pointing outward.
+inline TriMesh cylinderPatch(double R, double a, double h, int nu, int nv)
+{
+  TriMesh m;
+  for (int j = 0; j <= nv; ++j)
+    for (int i = 0; i <= nu; ++i)
+    {
+      const double t = a * i / nu;
+      m.points.emplace_back(R * std::cos(t), R * std::sin(t), h * j / nv);
+    }
+  auto id = [&](int i, int j) { return j * (nu + 1) + i; };
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i)
+    {
+      m.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
+      m.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
+    }
+  return m;
+}
+
+/// Closed cylinder around the z axis through (cx, 0), radius r, z in [0, h], with `nt`
+/// vertices around (one column at angle `phase`) and `nz` + 1 rings; capped by fans; outward.
+inline TriMesh cylinder(double cx, double r, double h, int nt, int nz, double phase = 0.0)
+{
+  TriMesh m;
+  for (int k = 0; k <= nz; ++k)
+    for (int i = 0; i < nt; ++i)
+    {
+      const double t = phase + 2 * M_PI * i / nt;
+      m.points.emplace_back(cx + r * std::cos(t), r * std::sin(t), h * k / nz);
+    }
+  auto id = [&](int i, int k) { return k * nt + (i % nt); };
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nt; ++i)
+    {
+      m.triangles.push_back({ id(i, k), id(i + 1, k), id(i + 1, k + 1) });
+      m.triangles.push_back({ id(i, k), id(i + 1, k + 1), id(i, k + 1) });
+    }
+  const int bottom = static_cast<int>(m.points.size());
+  m.points.emplace_back(cx, 0, 0);
+  const int top = static_cast<int>(m.points.size());
+  m.points.emplace_back(cx, 0, h);
+  for (int i = 0; i < nt; ++i)
+  {
+    m.triangles.push_back({ bottom, id(i + 1, 0), id(i, 0) });
+    m.triangles.push_back({ top, id(i, nz), id(i + 1, nz) });
+  }
+  return m;
+}
+
+} // namespace testing
+} // namespace ligament
