@@ -9,6 +9,7 @@
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkInformation.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkPointData.h>
 #include <vtkStringArray.h>
 #include <vtkUnsignedCharArray.h>
@@ -88,6 +89,14 @@ int vtkLigamentFEWriter::FillInputPortInformation(int, vtkInformation* info)
 
 void vtkLigamentFEWriter::WriteData()
 {
+  // Under MPI only piece 0 holds the mesh (the LigamentModeling filters are not data
+  // parallel): the other ranks write nothing instead of clobbering the file.
+  vtkInformation* inInfo = this->GetInputInformation();
+  if (inInfo && inInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) &&
+    inInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) > 0)
+  {
+    return;
+  }
   const int ok = ligament::vtk::guarded(this, [&]() {
     const std::string what = this->Format() == 0 ? "FEBio writer" : "Abaqus writer";
     vtkUnstructuredGrid* input = vtkUnstructuredGrid::SafeDownCast(this->GetInput());

@@ -76,10 +76,20 @@ int vtkTetrahedralizeLigament::FillInputPortInformation(int, vtkInformation* inf
   return 1;
 }
 
+int vtkTetrahedralizeLigament::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
+}
+
 int vtkTetrahedralizeLigament::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   return ligament::vtk::guarded(this, [&]() {
+    if (ligament::vtk::isSecondaryPiece(outputVector))
+    {
+      return 1; // not data parallel: piece 0 computes the whole result
+    }
     vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
     vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
     const ligament::TriMesh surface =

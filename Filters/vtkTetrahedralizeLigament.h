@@ -60,6 +60,7 @@ protected:
   ~vtkTetrahedralizeLigament() override = default;
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double MaxRadiusEdgeRatio = 1.5;
   double MinDihedralAngle = 0.0;

@@ -1,6 +1,7 @@
 <ServerManagerConfiguration>
   <ProxyGroup name="writers">
-    <WriterProxy name="AbaqusWriter" class="vtkAbaqusWriter" label="Abaqus input file">
+    <WriterProxy name="AbaqusWriter" class="vtkAbaqusWriter" label="Abaqus input file"
+      supports_parallel="1">
       <Documentation
         long_help="Writes a tetrahedral ligament mesh as an Abaqus input file (.inp) with bone-contact node sets and the outer surface."
         short_help="Tetrahedral ligament mesh to Abaqus input file (.inp).">

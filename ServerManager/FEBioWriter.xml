@@ -1,6 +1,7 @@
 <ServerManagerConfiguration>
   <ProxyGroup name="writers">
-    <WriterProxy name="FEBioWriter" class="vtkFEBioWriter" label="FEBio model">
+    <WriterProxy name="FEBioWriter" class="vtkFEBioWriter" label="FEBio model"
+      supports_parallel="1">
       <Documentation
         long_help="Writes a tetrahedral ligament mesh as an FEBio 4.0 model (.feb) with bone-contact node sets and the outer surface."
         short_help="Tetrahedral ligament mesh to FEBio 4.0 model (.feb).">

@@ -53,6 +53,7 @@ if(MPIEXEC_EXECUTABLE)
     COMMAND "${MPIEXEC_EXECUTABLE}" --allow-run-as-root --oversubscribe -np 2
       "${PVBATCH_EXECUTABLE}" --symmetric "${CMAKE_CURRENT_SOURCE_DIR}/Python/mpi_pipeline.py")
   set_tests_properties(py.mpi_pipeline PROPERTIES
-    ENVIRONMENT "${ligament_py_env}" LABELS "python;mpi" TIMEOUT 300
+    ENVIRONMENT "${ligament_py_env};LIGAMENT_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}"
+    LABELS "python;mpi" TIMEOUT 300
     FAIL_REGULAR_EXPRESSION "Traceback")
 endif()

@@ -1,6 +1,8 @@
 """Run by CTest under `mpirun -np 2 pvbatch --symmetric`: the filters run in ParaView's parallel
 engine without errors; piece 0 holds the whole result (the filters are not data parallel), the
-other ranks' pieces are empty."""
+other ranks' pieces are empty; the FE writers write the file once (from piece 0)."""
+
+import os
 
 import numpy as np
 
@@ -29,6 +31,17 @@ def main():
     if rank == 0:  # data information is gathered to the root
         info = solid.GetDataInformation()
         check(info.GetNumberOfPoints() == 240, "gathered point count %d" % info.GetNumberOfPoints())
+    tets = simple.TetrahedralizeLigament(Input=solid)
+    lm.update(tets)
+    out = os.path.join(os.environ.get("LIGAMENT_TEST_TMP", "."), "mpi_cb.feb")
+    if rank == 0 and os.path.exists(out):
+        os.remove(out)
+    lm.update(simple.CreateWriter(out, tets))
+    if rank == 0:
+        text = open(out).read()
+        n = tets.GetClientSideObject().GetOutputDataObject(0).GetNumberOfCells()
+        check(text.count("<elem id=") == n, "the .feb holds %d elements, the mesh %d"
+              % (text.count("<elem id="), n))
     print("rank %d ok" % rank)
 
 
