@@ -93,8 +93,8 @@ def parse_args(argv):
                          "(0 disables it)")
     ap.add_argument("--seed", type=int, default=2009, help="seed of the labelling error")
     ap.add_argument("--max-radius-edge-ratio", type=float, default=None,
-                    help="TetGen quality bound passed to TetrahedralizeLigament (default: the "
-                         "filter's own default)")
+                    help="TetGen quality bound passed to TetrahedralizeLigament; None = the "
+                         "filter's own default")
     ap.add_argument("--snap", choices=("auto", "on", "off"), default="auto",
                     help="SnapToBoneVertices: on, off, or auto = on, but when LigamentSheet "
                          "reports the bone mesh too coarse for the samples of a narrow "

@@ -1,0 +1,167 @@
+"""Runs the main job (Python/ligament_demo.py) on the built-in SYNTHETIC demo subject into a
+temporary folder and checks its files and metrics; also its failure exits. Run by pvbatch."""
+import csv
+import io
+import contextlib
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+SRC = os.environ.get("LIGAMENT_SOURCE_DIR",
+                     os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+sys.path.insert(0, os.path.join(SRC, "Python"))
+
+import ligament_modeling as lm  # noqa: E402
+import ligament_demo  # noqa: E402
+from ligament_modeling.definition import load_definition  # noqa: E402
+
+
+def check(cond, message):
+    if not cond:
+        raise AssertionError(message)
+
+
+def read_xml(path):
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLUnstructuredGridReader
+    with open(path, "rb") as f:
+        head = f.read(400000)
+    check(b"<AppendedData" not in head, "%s is in appended mode" % path)
+    check(b'format="binary"' in head, "%s is not inline binary" % path)
+    r = vtkXMLPolyDataReader() if path.endswith(".vtp") else vtkXMLUnstructuredGridReader()
+    r.SetFileName(path)
+    r.Update()
+    out = r.GetOutput()
+    check(out.GetNumberOfPoints() > 0, "%s reads back empty" % path)
+    return out
+
+
+def num(row, key):
+    v = row.get(key, "")
+    return float(v) if v != "" else None
+
+
+def run(argv):
+    """ligament_demo.main in this process; returns (exit status, stdout+stderr text)."""
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
+        try:
+            rc = ligament_demo.main(argv)
+        except SystemExit as e:
+            rc = e.code
+    text = buf.getvalue()
+    sys.stdout.write(text)
+    return rc, text
+
+
+def main():
+    lm.load_plugin()
+    from paraview import simple
+    has_tets = hasattr(simple, "TetrahedralizeLigament")
+    has_sim = hasattr(simple, "MeshSimilarity")
+    definition = load_definition(os.path.join(SRC, "Data", "iom_definition.json"))
+    landmarks = {}
+    with open(os.path.join(SRC, "Data", "demo", "demo01_landmarks.csv")) as f:
+        for row in csv.DictReader(f):
+            landmarks[row["label"]] = np.array([float(row[k]) for k in "xyz"])
+
+    rc, text = run(["--help"])
+    check(rc == 0 and "--output" in text, "--help")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "out")
+        rc, text = run(["--output", out])
+        check(rc == 0, "main job failed (%s):\n%s" % (rc, text))
+        check("[demo] CB:" in text and "finished" in text, "progress lines missing")
+        names = sorted(os.listdir(out))
+        check(not [n for n in names if n.startswith(".")], "temporary files left: %s" % names)
+        for f in ("metrics.csv", "metrics.md", "run.json"):
+            check(f in names, "%s missing" % f)
+        with open(os.path.join(out, "metrics.csv")) as f:
+            rows = {r["ligament"]: r for r in csv.DictReader(f)}
+        check(sorted(rows) == sorted(definition.names()), "metrics rows %s" % sorted(rows))
+        md = open(os.path.join(out, "metrics.md")).read()
+        for lig in definition.ligaments:
+            check("| %s |" % lig.name in md, "metrics.md lacks %s" % lig.name)
+            r = rows[lig.name]
+            check(r["status"] == "ok", "%s: %s" % (lig.name, r["note"]))
+            sheet = read_xml(os.path.join(out, "%s_sheet.vtp" % lig.name))
+            solid = read_xml(os.path.join(out, "%s_solid.vtp" % lig.name))
+            check(sheet.GetPointData().GetArray("BoneContact") is not None, "BoneContact")
+            wa, wb, length = num(r, "width_a_mm"), num(r, "width_b_mm"), num(r, "length_mm")
+            if lig.mode == "four_landmarks":
+                ea = np.linalg.norm(landmarks[lig.landmark("BoneA1").label]
+                                    - landmarks[lig.landmark("BoneA2").label])
+                eb = np.linalg.norm(landmarks[lig.landmark("BoneB1").label]
+                                    - landmarks[lig.landmark("BoneB2").label])
+            else:
+                ea, eb = lig.width_a, lig.width_b
+            check(abs(wa - ea) <= 0.15 * ea, "%s width on radius %.2f, expected %.2f" % (lig.name, wa, ea))
+            check(abs(wb - eb) <= 0.15 * eb, "%s width on ulna %.2f, expected %.2f" % (lig.name, wb, eb))
+            check(5 < length < 80, "%s length %.2f" % (lig.name, length))
+            if lig.name == "CB":
+                check(20 <= length <= 60, "CB length %.2f not in 20..60 mm" % length)
+            area, vol = num(r, "sheet_area_mm2"), num(r, "solid_volume_mm3")
+            check(area > 0 and vol > 0, "%s area/volume" % lig.name)
+            check(abs(vol - area * lig.thickness) <= 0.15 * area * lig.thickness,
+                  "%s volume %.1f vs area x thickness %.1f" % (lig.name, vol, area * lig.thickness))
+            check(abs(num(r, "thickness_mm") - lig.thickness) < 1e-6, "thickness")
+            check(solid.GetNumberOfPoints() == 2 * sheet.GetNumberOfPoints(), "solid layers")
+            if has_tets:
+                tets = read_xml(os.path.join(out, "%s_tets.vtu" % lig.name))
+                nt = num(r, "tetrahedra")
+                check(nt and nt == tets.GetNumberOfCells(), "%s tetrahedra %s" % (lig.name, nt))
+                rmin, rmax = num(r, "min_radius_edge_ratio"), num(r, "max_radius_edge_ratio")
+                check(0.6 <= rmin <= rmax < 20, "%s radius-edge %s..%s" % (lig.name, rmin, rmax))
+            else:
+                check(r["tetrahedra"] == "", "tetrahedra without the filter")
+            if has_sim:
+                h, m = num(r, "hausdorff_mm"), num(r, "mean_euclidean_mm")
+                a, q = num(r, "assd_mm"), num(r, "rmssd_mm")
+                check(None not in (h, m, a, q), "%s similarity missing: %s" % (lig.name, r["note"]))
+                check(0 < a <= q <= h < 25, "%s similarity %s %s %s" % (lig.name, a, q, h))
+                check(0 < m <= h, "%s mean distance %s" % (lig.name, m))
+                read_xml(os.path.join(out, "%s_perturbed_solid.vtp" % lig.name))
+            else:
+                check(r["hausdorff_mm"] == "", "similarity without the filter")
+        if has_sim:
+            with open(os.path.join(out, "perturbed_landmarks.csv")) as f:
+                disp = [float(r["displacement_mm"]) for r in csv.DictReader(f)]
+            check(len(disp) == 12 and all(1.2 < d < 2.3 for d in disp),
+                  "perturbation displacements %s" % disp)
+
+        # failures: clear message and non-zero status, nothing half-written
+        bad = os.path.join(tmp, "bad")
+        rc, text = run(["--output", bad, "--landmarks", os.path.join(tmp, "nope.vtp")])
+        check(rc == 2 and "landmarks not found" in text, "missing landmarks: %s %s" % (rc, text))
+        rc, text = run(["--output", bad, "--ligaments", "CB,XYZ"])
+        check(rc == 2 and "XYZ" in text, "unknown ligament: %s" % text)
+        broken = os.path.join(tmp, "broken.json")
+        with open(os.path.join(SRC, "Data", "iom_definition.json")) as f:
+            text_def = f.read().replace('"percent_of_length": 64,', '"percent_of_length": "64",', 1)
+        with open(broken, "w") as f:
+            f.write(text_def)
+        rc, text = run(["--output", bad, "--definition", broken])
+        check(rc == 2 and "broken.json" in text and "percent_of_length" in text,
+              "broken definition: %s" % text)
+        # a landmark file whose CB landmark sits far off the bone: the ligament fails, exit 1
+        far = os.path.join(tmp, "far.csv")
+        with open(far, "w") as f:
+            f.write("label,x,y,z\n")
+            for k, p in landmarks.items():
+                if k == "CBP_R":
+                    p = p + np.array([40.0, 0, 0])
+                f.write("%s,%f,%f,%f\n" % (k, p[0], p[1], p[2]))
+        rc, text = run(["--output", bad, "--landmarks", far, "--ligaments", "CB,DOB",
+                        "--labelling-error", "0"])
+        check(rc == 1 and "CBP_R" in text and "CB" in text, "far landmark: %s %s" % (rc, text))
+        with open(os.path.join(bad, "metrics.csv")) as f:
+            rows = {r["ligament"]: r for r in csv.DictReader(f)}
+        check(rows["CB"]["status"] == "failed" and rows["DOB"]["status"] == "ok",
+              "partial failure rows %s" % rows)
+    print("test_batch_demo: OK")
+
+
+if __name__ == "__main__":
+    main()
