@@ -144,16 +144,13 @@ def save_data(simple, path, proxy, xml=True):
 
 def writer_for(proxy, path):
     """Does ParaView have a writer for this proxy's data and the extension of path?"""
+    import re
     from paraview import servermanager
     factory = servermanager.vtkSMProxyManager.GetProxyManager().GetWriterFactory()
-    try:
-        w = factory.CreateWriter(path, proxy.SMProxy, 0)
-    except Exception:
-        return False
-    if w is None:
-        return False
-    w.UnRegister(None) if hasattr(w, "UnRegister") else None
-    return True
+    factory.UpdateAvailableWriters()
+    types = factory.GetSupportedFileTypes(proxy.SMProxy, 0) or ""
+    ext = os.path.splitext(path)[1].lstrip(".")
+    return re.search(r"\*\.%s\b" % re.escape(ext), types, re.I) is not None
 
 
 # ----------------------------------------------------------------------------------------
