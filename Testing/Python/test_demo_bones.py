@@ -193,6 +193,26 @@ class CommittedDemoData(unittest.TestCase):
             b = fa.bone(bone)
             self.assertLess(abs(got[label][2] - (b.z_distal + pct / 100 * b.length)), 1e-6)
 
+    def test_command_line_cohort(self):
+        import tempfile
+        import contextlib
+        import io
+        with tempfile.TemporaryDirectory() as tmp:
+            with contextlib.redirect_stdout(io.StringIO()):
+                rc = db.main(["--cohort", "2", "--seed", "5", "--output", tmp, "--definition",
+                              os.path.join(SRC, "Data", "iom_definition.json")])
+            self.assertEqual(rc, 0)
+            names = sorted(os.listdir(tmp))
+            self.assertFalse([n for n in names if n.startswith(".")], names)  # no temp files
+            fa = db.make_cohort(2, seed=5)[1]
+            r = vtkXMLPolyDataReader()
+            r.SetFileName(os.path.join(tmp, "synth002_ulna.vtp"))
+            r.Update()
+            np.testing.assert_allclose(vtk_to_numpy(r.GetOutput().GetPoints().GetData()),
+                                       fa.ulna.points, atol=1e-9)
+            self.assertIn("synth001_landmarks.csv", names)
+            self.assertIn("synth002_parameters.json", names)
+
 
 if __name__ == "__main__":
     res = unittest.main(exit=False, verbosity=2).result
