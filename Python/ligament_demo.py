@@ -95,11 +95,9 @@ def parse_args(argv):
     ap.add_argument("--max-radius-edge-ratio", type=float, default=None,
                     help="TetGen quality bound passed to TetrahedralizeLigament; None = the "
                          "filter's own default")
-    ap.add_argument("--snap", choices=("auto", "on", "off"), default="auto",
-                    help="SnapToBoneVertices: on, off, or auto = on, but when LigamentSheet "
-                         "reports the bone mesh too coarse for the samples of a narrow "
-                         "attachment, build that ligament again with contact points projected "
-                         "onto the bone surface instead (said in the output and metrics note)")
+    ap.add_argument("--snap", choices=("on", "off"), default="on",
+                    help="LigamentSheet SnapToBoneVertices: contact points on bone vertices "
+                         "(on, for FE boundary conditions) or projected onto the bone surface")
     ap.add_argument("--threads", type=int, default=2,
                     help="threads for MeshSimilarity (the filter's NumberOfThreads)")
     return ap.parse_args(argv)
@@ -322,33 +320,23 @@ def radius_edge_ratios(grid):
     return r / emin
 
 
-class quiet_vtk:
-    """Hold back VTK's console error lines (the executive's 'returned failure') while a
-    step whose failure is handled runs; the filter's own message still reaches lm.update."""
+def fetch_with_warnings(proxy, what):
+    """lm.fetch(), also collecting the filter's own VTK warnings (returned, and so not printed
+    as console WARN lines; the job prints them as progress lines and notes)."""
+    from vtkmodules.util.vtkConstants import VTK_STRING
+    warnings = []
 
-    def __init__(self, active=True):
-        self.active = active
+    def on_warning(obj, event, data=None):
+        warnings.append(lm._strip_vtk_prefix(str(data)) if data is not None else "warning")
 
-    def __enter__(self):
-        if self.active:
-            from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
-            self.old = vtkOutputWindow.GetInstance()
-            self.old.Register(None)
-            self.sink = vtkStringOutputWindow()
-            vtkOutputWindow.SetInstance(self.sink)
-            from vtkmodules.vtkCommonCore import vtkLogger
-            self.verbosity = vtkLogger.GetCurrentVerbosityCutoff()
-            vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_OFF)
-        return self
-
-    def __exit__(self, *exc):
-        if self.active:
-            from vtkmodules.vtkCommonCore import vtkOutputWindow
-            vtkOutputWindow.SetInstance(self.old)
-            self.old.UnRegister(None)
-            from vtkmodules.vtkCommonCore import vtkLogger
-            vtkLogger.SetStderrVerbosity(self.verbosity)
-        return False
+    on_warning.CallDataType = VTK_STRING
+    obj = proxy.GetClientSideObject()
+    tag = obj.AddObserver("WarningEvent", on_warning)
+    try:
+        data = lm.fetch(proxy, what)
+    finally:
+        obj.RemoveObserver(tag)
+    return data, warnings
 
 
 def fmt(v, digits=3):
@@ -487,23 +475,12 @@ class Job:
         row = {"ligament": lig.name, "mode": lig.mode, "thickness_mm": lig.thickness,
                "status": "ok", "note": ""}
         t0 = time.time()
-        snap = self.args.snap != "off"
+        snap = self.args.snap == "on"
         sheet = self.sheet(lig, self.landmarks, snap)
-        try:
-            with quiet_vtk(self.args.snap == "auto"):
-                sd = lm.fetch(sheet, "LigamentSheet %s" % lig.name)
-        except lm.LigamentError as e:
-            if self.args.snap != "auto" or "too coarse for" not in str(e):
-                raise
-            s.Delete(sheet)
-            snap = False
-            row["note"] = ("contact points projected onto the bone surface, not snapped to "
-                           "bone vertices: the bone mesh is too coarse for %d distinct contact "
-                           "vertices over this attachment" % lig.intra_samples)
-            log("%s: %s (LigamentSheet said: %s)" % (lig.name, row["note"], e))
-            sheet = self.sheet(lig, self.landmarks, snap)
-            sd = lm.fetch(sheet, "LigamentSheet %s" % lig.name)
-        self.snap = snap
+        sd, warnings = fetch_with_warnings(sheet, "LigamentSheet %s" % lig.name)
+        for w in warnings:
+            log("%s: warning: %s" % (lig.name, w))
+        row["note"] = "; ".join(warnings)
         row.update(width_a_mm=field(sd, "WidthA"), width_b_mm=field(sd, "WidthB"),
                    length_mm=field(sd, "Length"))
         save_data(s, os.path.join(self.out, "%s_sheet.vtp" % lig.name), sheet)
@@ -553,7 +530,7 @@ class Job:
 
     def similarity(self, lig, solid, row):
         s = self.simple
-        psheet = self.sheet(lig, self.perturbed_proxy, self.snap)
+        psheet = self.sheet(lig, self.perturbed_proxy, self.args.snap == "on")
         lm.update(psheet, "LigamentSheet %s (perturbed landmarks)" % lig.name)
         psolid = s.ExtrudeLigament(Input=psheet, Thickness=lig.thickness)
         lm.update(psolid, "ExtrudeLigament %s (perturbed landmarks)" % lig.name)

@@ -11,7 +11,8 @@ Shape (all in millimetres, one subject = one radius + one ulna):
     the distal tip of the radius (styloid) is at z = 0.
   * Each bone is a stack of horizontal (constant-z) rings of NTHETA vertices plus one pole
     vertex at each end: a closed, manifold, outward-oriented triangle mesh with
-    NTHETA * NRINGS + 2 = 2,990 vertices by default (the paper's ~3K resolution).
+    NTHETA * NRINGS + 2 = 2,978 vertices by default (the paper's ~3K resolution), edges of
+    about 2 mm both around and along the bone.
   * The ring centres follow a bowed centreline (radius: lateral bow, apex at ~60% of the
     length; ulna: a small bow, also away from the radius). The cross-section is four
     quarter-ellipses (semi-axes towards / away from the other bone, anterior, posterior)
@@ -51,8 +52,8 @@ __all__ = ["NTHETA", "NRINGS", "BoneParameters", "ForearmParameters", "Bone", "F
 SYNTHETIC_NOTE = ("SYNTHETIC data made by ligament_modeling.demo_bones (parametric shapes, "
                   "not from any person or image)")
 
-NTHETA = 36   # vertices per ring
-NRINGS = 83   # rings per bone (plus two poles): 36 * 83 + 2 = 2,990 vertices
+NTHETA = 24   # vertices per ring
+NRINGS = 124  # rings per bone (plus two poles): 24 * 124 + 2 = 2,978 vertices, edges ~2 mm
 
 # Cross-section profile tables, per bone, for the reference length. Columns:
 # t (0 distal tip .. 1 proximal tip), semi-axes in mm: facing (towards the other bone),

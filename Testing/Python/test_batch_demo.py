@@ -37,6 +37,29 @@ def read_xml(path):
     return out
 
 
+def bone_mesh(path):
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    pd = r.GetOutput()
+    pts = vtk_to_numpy(pd.GetPoints().GetData()).astype(float)
+    tris = vtk_to_numpy(pd.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+    return pts, tris
+
+
+def axial_spacing(mesh, near, radius=6.0):
+    """Largest extent along the bone's principal axis of a bone edge near a point."""
+    pts, tris = mesh
+    c = pts - pts.mean(axis=0)
+    axis = np.linalg.svd(c, full_matrices=False)[2][0]
+    edges = np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
+    close_ = np.linalg.norm(pts - near, axis=1) < radius
+    e = edges[close_[edges[:, 0]] & close_[edges[:, 1]]]
+    return float(np.abs((pts[e[:, 1]] - pts[e[:, 0]]) @ axis).max())
+
+
 def num(row, key):
     v = row.get(key, "")
     return float(v) if v != "" else None
@@ -65,6 +88,9 @@ def main():
     with open(os.path.join(SRC, "Data", "demo", "demo01_landmarks.csv")) as f:
         for row in csv.DictReader(f):
             landmarks[row["label"]] = np.array([float(row[k]) for k in "xyz"])
+
+    bones = {role: bone_mesh(os.path.join(SRC, "Data", "demo", "demo01_%s.vtp" % name))
+             for role, name in definition.bones.items()}
 
     rc, text = run(["--help"])
     check(rc == 0 and "--output" in text, "--help")
@@ -97,8 +123,15 @@ def main():
                                     - landmarks[lig.landmark("BoneB2").label])
             else:
                 ea, eb = lig.width_a, lig.width_b
-            check(abs(wa - ea) <= 0.15 * ea, "%s width on radius %.2f, expected %.2f" % (lig.name, wa, ea))
-            check(abs(wb - eb) <= 0.15 * eb, "%s width on ulna %.2f, expected %.2f" % (lig.name, wb, eb))
+            # LigamentSheet snaps the contact ends to bone vertices, so a width can be off by
+            # up to one vertex spacing along the bone (~2 mm at 3K vertices): the tolerance is
+            # 15% or that local spacing, whichever is larger.
+            for role, w, e in (("BoneA", wa, ea), ("BoneB", wb, eb)):
+                mids = [landmarks[l.label] for l in lig.landmarks if l.bone == role]
+                h = axial_spacing(bones[role], np.mean(mids, axis=0))
+                tol = max(0.15 * e, h)
+                check(abs(w - e) <= tol, "%s width on %s %.2f, expected %.2f +/- %.2f"
+                      % (lig.name, definition.bones[role], w, e, tol))
             check(5 < length < 80, "%s length %.2f" % (lig.name, length))
             if lig.name == "CB":
                 check(20 <= length <= 60, "CB length %.2f not in 20..60 mm" % length)
