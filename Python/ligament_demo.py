@@ -531,7 +531,10 @@ class Job:
     def similarity(self, lig, solid, row):
         s = self.simple
         psheet = self.sheet(lig, self.perturbed_proxy, self.args.snap == "on")
-        lm.update(psheet, "LigamentSheet %s (perturbed landmarks)" % lig.name)
+        _, warnings = fetch_with_warnings(psheet, "LigamentSheet %s (perturbed landmarks)"
+                                          % lig.name)
+        for w in warnings:
+            log("%s: warning (perturbed landmarks): %s" % (lig.name, w))
         psolid = s.ExtrudeLigament(Input=psheet, Thickness=lig.thickness)
         lm.update(psolid, "ExtrudeLigament %s (perturbed landmarks)" % lig.name)
         save_data(s, os.path.join(self.out, "%s_perturbed_solid.vtp" % lig.name), psolid)
@@ -629,4 +632,6 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    status = main()
+    if status:  # no sys.exit on success: pvbatch under MPI must finalize
+        sys.exit(status)

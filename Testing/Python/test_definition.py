@@ -115,4 +115,5 @@ class Definition(unittest.TestCase):
 
 if __name__ == "__main__":
     res = unittest.main(exit=False, verbosity=2).result
-    sys.exit(0 if res.wasSuccessful() else 1)
+    if not res.wasSuccessful():
+        sys.exit(1)

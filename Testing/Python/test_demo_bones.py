@@ -216,4 +216,5 @@ class CommittedDemoData(unittest.TestCase):
 
 if __name__ == "__main__":
     res = unittest.main(exit=False, verbosity=2).result
-    sys.exit(0 if res.wasSuccessful() else 1)
+    if not res.wasSuccessful():
+        sys.exit(1)
