@@ -123,18 +123,28 @@ def write_text(path, text):
             os.remove(tmp)
 
 
-def save_data(simple, path, proxy, xml=True):
-    """SaveData into a temporary name in the same folder, then os.replace."""
+def save_data(simple, path, proxy, xml=True, **props):
+    """Write proxy's output into a temporary name in the same folder, then os.replace.
+    XML files in inline binary mode; props are set on the writer where it has them."""
     tmp = tmp_name(path)
+    writer = None
     try:
+        writer = simple.CreateWriter(tmp, proxy)
+        if writer is None:
+            raise lm.LigamentError("no ParaView writer for %s" % path)
+        names = writer.ListProperties()
         if xml:
-            simple.SaveData(tmp, proxy, DataMode="Binary")
-        else:
-            simple.SaveData(tmp, proxy)
+            writer.DataMode = "Binary"
+        for key, value in props.items():
+            if key in names:
+                writer.SetPropertyWithName(key, value)
+        lm.update(writer, "writing %s" % os.path.basename(path))
         if not os.path.exists(tmp) or os.path.getsize(tmp) == 0:
             raise lm.LigamentError("writing %s failed (no output written)" % path)
         os.replace(tmp, path)
     finally:
+        if writer is not None:
+            simple.Delete(writer)
         if os.path.exists(tmp):
             os.remove(tmp)
     return path
@@ -513,7 +523,8 @@ class Job:
             for ext in (".feb", ".inp"):
                 path = os.path.join(self.out, lig.name + ext)
                 if writer_for(tets, path):
-                    save_data(s, path, tets, xml=False)
+                    save_data(s, path, tets, xml=False, BoneAName=self.definition.bones["BoneA"],
+                              BoneBName=self.definition.bones["BoneB"], PartName=lig.name)
                     written.append(os.path.basename(path))
             log("%s: %d tetrahedra, radius-edge ratio %s..%s -> %s"
                 % (lig.name, int(ntet), fmt(rmin), fmt(rmax), ", ".join(written)))

@@ -147,6 +147,15 @@ def main():
                 check(nt and nt == tets.GetNumberOfCells(), "%s tetrahedra %s" % (lig.name, nt))
                 rmin, rmax = num(r, "min_radius_edge_ratio"), num(r, "max_radius_edge_ratio")
                 check(0.6 <= rmin <= rmax < 20, "%s radius-edge %s..%s" % (lig.name, rmin, rmax))
+                reader = simple.XMLUnstructuredGridReader(
+                    FileName=[os.path.join(out, "%s_tets.vtu" % lig.name)])
+                for ext, word in ((".feb", b"febio_spec"), (".inp", b"*NODE")):
+                    if ligament_demo.writer_for(reader, "x" + ext):
+                        fe = os.path.join(out, lig.name + ext)
+                        check(os.path.exists(fe), "%s missing" % fe)
+                        with open(fe, "rb") as f:
+                            check(word.lower() in f.read().lower(), "%s lacks %s" % (fe, word))
+                simple.Delete(reader)
             else:
                 check(r["tetrahedra"] == "", "tetrahedra without the filter")
             if has_sim:
