@@ -265,6 +265,7 @@ def parse_definition(data, source="<definition>"):
         for key, v in (("intra_bone_samples", intra), ("inter_bone_samples", inter)):
             if not 2 <= v <= 1000:
                 c.fail("%s.%s" % (w, key), "must be an integer in 2..1000, got %d" % v)
+        check_source(lr, "samples_source", w)
         ligaments.append(Ligament(
             name=lname, full_name=c.get(lr, "full_name", w, "str", False, lname), mode=mode,
             landmarks=lms, width_a=wa, width_b=wb, thickness=thick, intra_samples=intra,

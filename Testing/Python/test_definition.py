@@ -39,7 +39,9 @@ class Definition(unittest.TestCase):
             for lm in lig.landmarks:
                 self.assertEqual(d.bones[lm.bone][0].upper(), lm.label[-1])
                 self.assertEqual(lm.source, "noda2009")
-            self.assertEqual((lig.intra_samples, lig.inter_samples), (10, 12))
+            # 10 x 12 for the CB (paper); narrow bundles: round(width / 2 mm) + 1 (project)
+            expected = 10 if lig.name == "CB" else int(round(lig.width_a / 2.0)) + 1
+            self.assertEqual((lig.intra_samples, lig.inter_samples), (expected, 12), lig.name)
         cb = d.ligament("CB")
         self.assertEqual(cb.end_point_mode, 0)
         self.assertEqual([cb.landmark(r).label for r in ("BoneA1", "BoneA2", "BoneB1", "BoneB2")],
@@ -93,6 +95,8 @@ class Definition(unittest.TestCase):
             (lambda d: d.__setitem__("format_version", 7), "format_version"),
             (lambda d: d["defaults"].__setitem__("inter_bone_samples", 1.5),
              "defaults.inter_bone_samples"),
+            (lambda d: d["ligaments"][3].__setitem__("intra_bone_samples", 1),
+             "ligaments[3].intra_bone_samples"),
         ]
         for mutate, field in cases:
             msg = self.broken(mutate)
