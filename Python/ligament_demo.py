@@ -49,6 +49,7 @@ METRIC_COLUMNS = [
     ("ligament", "ligament", ""),
     ("status", "status", ""),
     ("mode", "end points", ""),
+    ("samples", "samples (intra x inter)", ""),
     ("width_a_mm", "width on BoneA", "mm"),
     ("width_b_mm", "width on BoneB", "mm"),
     ("length_mm", "length", "mm"),
@@ -483,6 +484,7 @@ class Job:
         """Build one ligament; returns its metrics row."""
         s = self.simple
         row = {"ligament": lig.name, "mode": lig.mode, "thickness_mm": lig.thickness,
+               "samples": "%dx%d" % (lig.intra_samples, lig.inter_samples),
                "status": "ok", "note": ""}
         t0 = time.time()
         snap = self.args.snap == "on"
@@ -599,7 +601,8 @@ class Job:
                       "available).")
         md += ["", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         for r in rows:
-            md.append("| " + " | ".join((fmt(r.get(c[0]), 2) or "n/a").replace("|", "/")
+            md.append("| " + " | ".join((fmt(r.get(c[0]), 2) or
+                                          ("" if c[0] == "note" else "n/a")).replace("|", "/")
                                          for c in METRIC_COLUMNS) + " |")
         write_text(os.path.join(self.out, "metrics.md"), "\n".join(md) + "\n")
 
