@@ -641,6 +641,15 @@ def main(argv=None):
     except lm.LigamentError as e:
         print("[demo] error: %s" % e, file=sys.stderr, flush=True)
         return 1
+    except KeyboardInterrupt:
+        print("[demo] error: interrupted", file=sys.stderr, flush=True)
+        return 130
+    except Exception as e:  # a bug: say so, with the details for the report
+        import traceback
+        traceback.print_exc()
+        print("[demo] error: internal error %s: %s (please report it with the lines above)"
+              % (type(e).__name__, e), file=sys.stderr, flush=True)
+        return 1
     log("finished")
     return 0
 
