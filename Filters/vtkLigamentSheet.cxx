@@ -210,6 +210,7 @@ int vtkLigamentSheet::RequestData(
     ligament::vtk::addField(fd, "WidthA", r.widthA);
     ligament::vtk::addField(fd, "WidthB", r.widthB);
     ligament::vtk::addField(fd, "Length", r.length);
+    ligament::vtk::addField(fd, "IntraBoneSamples", static_cast<double>(r.intraBoneSamples));
     addVector(fd, "BoneAAxis", axisA);
     addVector(fd, "BoneBAxis", axisB);
     this->UpdateProgress(1.0);

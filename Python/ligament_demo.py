@@ -492,6 +492,9 @@ class Job:
         sd, warnings = fetch_with_warnings(sheet, "LigamentSheet %s" % lig.name)
         for w in warnings:
             log("%s: warning: %s" % (lig.name, w))
+        used = sd.GetFieldData().GetArray("IntraBoneSamples")
+        if used is not None:  # the samples LigamentSheet used (fewer on coarse bones)
+            row["samples"] = "%dx%d" % (int(used.GetValue(0)), lig.inter_samples)
         row["note"] = "; ".join(warnings)
         row.update(width_a_mm=field(sd, "WidthA"), width_b_mm=field(sd, "WidthB"),
                    length_mm=field(sd, "Length"))

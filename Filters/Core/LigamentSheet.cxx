@@ -106,9 +106,7 @@ struct ContactLine
 };
 
 /// Steps 2-3 for one bone: sample the segment from `from` to `to`, project every sample onto
-/// the bone, and snap it to the nearest bone vertex. Where the bone is coarser than the
-/// sampling, neighbouring samples snap to the same vertex; the sheet then merges them (a
-/// fan at that vertex) instead of making zero-area triangles.
+/// the bone, and (with `snap`) snap it to the nearest bone vertex.
 ContactLine sampleContactLine(
   const Bone& bone, const Vec3& from, const Vec3& to, int samples, bool snap)
 {
@@ -130,37 +128,21 @@ ContactLine sampleContactLine(
       line.contact.push_back(onBone);
     }
   }
-  // A vertex may repeat only in consecutive samples; otherwise the contact line zig-zags.
-  std::set<int> seen;
-  int distinct = 0;
-  for (int i = 0; i < samples; ++i)
-  {
-    const int id = line.vertexIds[i];
-    if (id < 0 || (i > 0 && id == line.vertexIds[i - 1]))
-    {
-      distinct += id < 0 ? 1 : 0;
-      continue;
-    }
-    if (!seen.insert(id).second)
-    {
-      throw InputError("LigamentSheet: the contact line on " + bone.name() +
-        " folds back on itself after snapping (bone vertex " + std::to_string(id) +
-        " is reached twice): the bone mesh is too irregular for the sampling. Refine the bone "
-        "(for example Loop Subdivision or PrepareBone), lower IntraBoneSamples, or turn "
-        "SnapToBoneVertices off");
-    }
-    ++distinct;
-  }
-  if (distinct < 2)
-  {
-    std::ostringstream os;
-    os << "LigamentSheet: all " << samples << " contact samples on " << bone.name()
-       << " snap to one bone vertex: the bone mesh is far coarser than the ligament width ("
-       << (to - from).norm() << " mm). Refine the bone mesh (for example Loop Subdivision or "
-       << "PrepareBone to about 3,000 vertices) or turn SnapToBoneVertices off";
-    throw InputError(os.str());
-  }
   return line;
+}
+
+/// True when every snapped sample has a bone vertex of its own.
+bool distinctVertices(const ContactLine& line)
+{
+  std::set<int> seen;
+  for (const int id : line.vertexIds)
+  {
+    if (id >= 0 && !seen.insert(id).second)
+    {
+      return false;
+    }
+  }
+  return true;
 }
 
 void requireNearBone(const Bone& bone, const Vec3& p, const std::string& label, double limit)
@@ -211,12 +193,44 @@ LigamentSheetResult buildLigamentSheet(
   res.warnings.insert(res.warnings.end(), boneB.warnings().begin(), boneB.warnings().end());
 
   // Steps 2-3: contact lines on both bones.
-  const ContactLine la = sampleContactLine(boneA, c.a1, c.a2, nI, opt.snapToBoneVertices);
-  const ContactLine lb = sampleContactLine(boneB, c.b1, c.b2, nI, opt.snapToBoneVertices);
+  // Where a bone is coarser than the sampling, neighbouring samples would snap to the same
+  // bone vertex (zero-area or sliver triangles, which TetGen turns into thousands of bad
+  // tetrahedra): use fewer samples along the bones until each has a vertex of its own.
+  int columns = nI;
+  ContactLine la, lb;
+  for (;; --columns)
+  {
+    la = sampleContactLine(boneA, c.a1, c.a2, columns, opt.snapToBoneVertices);
+    lb = sampleContactLine(boneB, c.b1, c.b2, columns, opt.snapToBoneVertices);
+    const bool okA = distinctVertices(la), okB = distinctVertices(lb);
+    if (okA && okB)
+    {
+      break;
+    }
+    if (columns == 2)
+    {
+      const Bone& bone = okA ? boneB : boneA;
+      const double width = okA ? (c.b2 - c.b1).norm() : (c.a2 - c.a1).norm();
+      std::ostringstream os;
+      os << "LigamentSheet: both ends of ligament " << opt.name << " snap to the same vertex of "
+         << bone.name() << ": the bone mesh is far coarser than the attachment (" << width
+         << " mm). Refine the bone mesh (for example Loop Subdivision or PrepareBone to about "
+         << "3,000 vertices) or turn SnapToBoneVertices off";
+      throw InputError(os.str());
+    }
+  }
+  if (columns < nI)
+  {
+    res.warnings.push_back("LigamentSheet: " + opt.name + " uses " + std::to_string(columns) +
+      " intra-bone samples instead of " + std::to_string(nI) +
+      ": the bone mesh is coarser than the sampling, and with more samples some would snap "
+      "to the same bone vertex");
+  }
+  res.intraBoneSamples = columns;
 
   // The free (inter-bone) segments must not run through either bone: landmarks on the far
   // side of a bone, or bones in different frames, show up here.
-  for (int i = 0; i < nI; ++i)
+  for (int i = 0; i < columns; ++i)
   {
     const double len = (lb.contact[i] - la.contact[i]).norm();
     if (len < 1e-6)
@@ -247,7 +261,7 @@ LigamentSheetResult buildLigamentSheet(
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   using SM = CGAL::Surface_mesh<K::Point_3>;
   SM sm;
-  std::vector<SM::Vertex_index> node(static_cast<std::size_t>(nI * nJ));
+  std::vector<SM::Vertex_index> node(static_cast<std::size_t>(columns * nJ));
   auto addVertex = [&](const Vec3& p, int contact, int boneVertex) {
     res.boneContact.push_back(contact);
     res.boneVertexId.push_back(boneVertex);
@@ -256,21 +270,13 @@ LigamentSheetResult buildLigamentSheet(
   for (int j = 0; j < nJ; ++j)
   {
     const double v = static_cast<double>(j) / (nJ - 1);
-    for (int i = 0; i < nI; ++i)
+    for (int i = 0; i < columns; ++i)
     {
-      const std::size_t k = static_cast<std::size_t>(j * nI + i);
+      const std::size_t k = static_cast<std::size_t>(j * columns + i);
       const ContactLine* line = j == 0 ? &la : (j == nJ - 1 ? &lb : nullptr);
       if (line)
       {
-        const int id = line->vertexIds[i];
-        if (i > 0 && id >= 0 && id == line->vertexIds[i - 1])
-        {
-          node[k] = node[k - 1];
-        }
-        else
-        {
-          node[k] = addVertex(line->contact[i], j == 0 ? 1 : 2, id);
-        }
+        node[k] = addVertex(line->contact[i], j == 0 ? 1 : 2, line->vertexIds[i]);
         continue;
       }
       // Linear between the projected lines, plus the snapping offsets of both contact points
@@ -295,12 +301,12 @@ LigamentSheetResult buildLigamentSheet(
   // is a triangle) triangulated by CGAL along the shorter diagonal.
   for (int j = 0; j + 1 < nJ; ++j)
   {
-    for (int i = 0; i + 1 < nI; ++i)
+    for (int i = 0; i + 1 < columns; ++i)
     {
       std::vector<SM::Vertex_index> face;
-      for (const std::size_t k : { static_cast<std::size_t>(j * nI + i),
-             static_cast<std::size_t>(j * nI + i + 1), static_cast<std::size_t>((j + 1) * nI + i + 1),
-             static_cast<std::size_t>((j + 1) * nI + i) })
+      for (const std::size_t k : { static_cast<std::size_t>(j * columns + i),
+             static_cast<std::size_t>(j * columns + i + 1), static_cast<std::size_t>((j + 1) * columns + i + 1),
+             static_cast<std::size_t>((j + 1) * columns + i) })
       {
         if (face.empty() || (node[k] != face.back() && node[k] != face.front()))
         {
@@ -345,28 +351,14 @@ LigamentSheetResult buildLigamentSheet(
     res.sheet.triangles.push_back(tri);
   }
 
-  int merged = 0;
-  for (const ContactLine* line : { &la, &lb })
-  {
-    for (int i = 1; i < nI; ++i)
-    {
-      merged += (line->vertexIds[i] >= 0 && line->vertexIds[i] == line->vertexIds[i - 1]) ? 1 : 0;
-    }
-  }
-  if (merged > 0)
-  {
-    res.warnings.push_back("LigamentSheet: " + std::to_string(merged) +
-      " contact samples of " + opt.name + " snapped to a bone vertex already taken by the "
-      "previous sample (the bone mesh is coarser than the sampling); they share that vertex");
-  }
   res.widthA = (la.contact.front() - la.contact.back()).norm();
   res.widthB = (lb.contact.front() - lb.contact.back()).norm();
   double sum = 0;
-  for (int i = 0; i < nI; ++i)
+  for (int i = 0; i < columns; ++i)
   {
     sum += (lb.contact[i] - la.contact[i]).norm();
   }
-  res.length = sum / nI;
+  res.length = sum / columns;
   return res;
 }
 

@@ -6,7 +6,8 @@
 //      InterBoneSamples points across from bone A to bone B;
 //   3. bone-side samples projected onto the nearest bone triangle, then snapped to the
 //      nearest existing bone vertex (so the contact line runs over real bone vertices, for
-//      FE boundary conditions); samples that snap to the same vertex share it;
+//      FE boundary conditions); on a bone coarser than the sampling, fewer samples are
+//      used so that each has a vertex of its own;
 //   4. interior vertices interpolated between the two projected contact lines;
 //   5. triangulated with CGAL (Surface_mesh, quads split along the shorter diagonal), with a
 //      consistent orientation: normals along (A2 - A1) x (B1 - A1).
@@ -85,6 +86,7 @@ struct LigamentSheetResult
   double widthA = 0;             ///< realised width on bone A: |A1' - A2'| (mm)
   double widthB = 0;             ///< realised width on bone B (mm)
   double length = 0;             ///< mean distance between matching contact points (mm)
+  int intraBoneSamples = 0;      ///< samples used along the bones (see buildLigamentSheet)
   std::vector<std::string> warnings;
 };
 
@@ -94,11 +96,12 @@ struct LigamentSheetResult
 SheetCorners cornersFromMidPoints(const Vec3& midA, double widthA, const Vec3& axisA,
   const Vec3& midB, double widthB, const Vec3& axisB);
 
-/// Builds the sheet. Where a bone is coarser than the sampling, neighbouring samples that snap
-/// to the same bone vertex share it (with a warning). Throws InputError when the end vertices
-/// are far from their bones, the sample counts are out of range, the contact line collapses
-/// to one vertex or folds back, or the sheet would pass through a bone (landmarks not on the
-/// borders facing each other).
+/// Builds the sheet. Where a bone is coarser than the sampling (with snapping, some samples
+/// would share a bone vertex), fewer samples are used along the bones, with a warning, until
+/// every contact sample has a bone vertex of its own. Throws InputError when the end vertices
+/// are far from their bones, the sample counts are out of range, both ends snap to one
+/// vertex, or the sheet would pass through a bone (landmarks not on the borders facing each
+/// other).
 LigamentSheetResult buildLigamentSheet(
   const Bone& boneA, const Bone& boneB, const SheetCorners& corners, const SheetOptions& options);
 

@@ -166,15 +166,17 @@ TEST_F(TwoCylinders, BadLandmarksAreRefused)
     InputError);
 }
 
-TEST(LigamentSheetBones, CoarseBoneSharesSnappedVertices)
+TEST(LigamentSheetBones, CoarseBoneGetsFewerSamplesEachOnItsOwnVertex)
 {
-  // 2.5 mm rings: 10 samples over 10 mm snap to 5 distinct ring vertices, shared by
-  // neighbouring samples; the sheet stays manifold, oriented and free of zero-area triangles.
+  // 2.5 mm rings: 10 samples over 10 mm cannot each have a ring vertex; 5 samples (z = 45,
+  // 47.5, 50, 52.5, 55) can. The sheet is 5 x 12, manifold, oriented, without slivers.
   Bone a{ cylinder(0, kRA, kH, 24, 40), "bone A" };
   Bone b{ cylinder(kD, kRB, kH, 24, 40, M_PI), "bone B" };
   const SheetCorners c{ Vec3(kRA, 0, 55), Vec3(kRA, 0, 45), Vec3(kD - kRB, 0, 55),
     Vec3(kD - kRB, 0, 45) };
   const LigamentSheetResult r = buildLigamentSheet(a, b, c, SheetOptions{});
+  EXPECT_EQ(r.intraBoneSamples, 5);
+  EXPECT_EQ(r.sheet.points.size(), 5u * 12u);
   std::set<int> idsA;
   for (std::size_t k = 0; k < r.sheet.points.size(); ++k)
     if (r.boneContact[k] == 1)
@@ -182,9 +184,10 @@ TEST(LigamentSheetBones, CoarseBoneSharesSnappedVertices)
       idsA.insert(r.boneVertexId[k]);
       EXPECT_EQ(a.mesh().points[static_cast<std::size_t>(r.boneVertexId[k])], r.sheet.points[k]);
     }
-  EXPECT_EQ(idsA.size(), 5u); // rings at z = 45, 47.5, 50, 52.5, 55
+  EXPECT_EQ(idsA.size(), 5u);
   EXPECT_NEAR(r.widthA, 10.0, 1e-9);
-  EXPECT_FALSE(r.warnings.empty());
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.back().find("5 intra-bone samples instead of 10"), std::string::npos);
   const SurfaceReport rep = analyseSurface(r.sheet);
   EXPECT_TRUE(rep.manifold());
   EXPECT_TRUE(rep.consistentlyOriented());
@@ -194,7 +197,7 @@ TEST(LigamentSheetBones, CoarseBoneSharesSnappedVertices)
 
 TEST(LigamentSheetBones, FarTooCoarseBoneIsRefusedWithAdvice)
 {
-  // One ring every 100 mm: the whole contact line snaps to a single vertex.
+  // One ring every 100 mm: even the two ends of the contact line snap to a single vertex.
   Bone a{ cylinder(0, kRA, kH, 24, 1), "bone A" };
   Bone b{ cylinder(kD, kRB, kH, 24, 1, M_PI), "bone B" };
   const SheetCorners c{ Vec3(kRA, 0, 30), Vec3(kRA, 0, 20), Vec3(kD - kRB, 0, 30),
@@ -206,7 +209,7 @@ TEST(LigamentSheetBones, FarTooCoarseBoneIsRefusedWithAdvice)
   }
   catch (const InputError& e)
   {
-    EXPECT_NE(std::string(e.what()).find("one bone vertex"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("snap to the same vertex"), std::string::npos) << e.what();
   }
 }
 

@@ -115,6 +115,18 @@ def main():
             sheet = read_xml(os.path.join(out, "%s_sheet.vtp" % lig.name))
             solid = read_xml(os.path.join(out, "%s_solid.vtp" % lig.name))
             check(sheet.GetPointData().GetArray("BoneContact") is not None, "BoneContact")
+            # The samples used: 10 x 12 for the CB; fewer along the narrow bundles on these
+            # ~2 mm bones, each contact sample on a bone vertex of its own.
+            used = int(sheet.GetFieldData().GetArray("IntraBoneSamples").GetValue(0))
+            check(r["samples"] == "%dx12" % used, "%s: samples %s vs %d" % (lig.name, r["samples"], used))
+            check(used == 10 if lig.name == "CB" else 2 <= used < 10, "%s: %d samples" % (lig.name, used))
+            vid = [sheet.GetPointData().GetArray("BoneVertexId").GetValue(i)
+                   for i in range(sheet.GetNumberOfPoints())]
+            bc = [sheet.GetPointData().GetArray("BoneContact").GetValue(i)
+                  for i in range(sheet.GetNumberOfPoints())]
+            for code in (1, 2):
+                ids = [v for v, c in zip(vid, bc) if c == code]
+                check(len(ids) == used == len(set(ids)), "%s: contact vertices %s" % (lig.name, ids))
             wa, wb, length = num(r, "width_a_mm"), num(r, "width_b_mm"), num(r, "length_mm")
             if lig.mode == "four_landmarks":
                 ea = np.linalg.norm(landmarks[lig.landmark("BoneA1").label]

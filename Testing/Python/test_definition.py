@@ -39,9 +39,9 @@ class Definition(unittest.TestCase):
             for lm in lig.landmarks:
                 self.assertEqual(d.bones[lm.bone][0].upper(), lm.label[-1])
                 self.assertEqual(lm.source, "noda2009")
-            # 10 x 12 for the CB (paper); narrow bundles: round(width / 2 mm) + 1 (project)
-            expected = 10 if lig.name == "CB" else int(round(lig.width_a / 2.0)) + 1
-            self.assertEqual((lig.intra_samples, lig.inter_samples), (expected, 12), lig.name)
+            # 10 x 12 (the paper's, for the CB) for every ligament: LigamentSheet uses fewer
+            # intra-bone samples on bones coarser than that (tested in test_batch_demo)
+            self.assertEqual((lig.intra_samples, lig.inter_samples), (10, 12), lig.name)
         cb = d.ligament("CB")
         self.assertEqual(cb.end_point_mode, 0)
         self.assertEqual([cb.landmark(r).label for r in ("BoneA1", "BoneA2", "BoneB1", "BoneB2")],
