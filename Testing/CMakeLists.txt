@@ -9,7 +9,8 @@ set(LIGAMENT_SHARED_DATA "${LIGAMENT_SHARED_DATA}" CACHE PATH "Folder of the sha
 file(GLOB ligament_cxx_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Cxx/test_*.cxx")
 list(SORT ligament_cxx_tests)
 add_executable(LigamentCoreTests ${ligament_cxx_tests})
-target_link_libraries(LigamentCoreTests PRIVATE LigamentCore GTest::gtest_main CGAL::CGAL)
+target_link_libraries(LigamentCoreTests PRIVATE LigamentCore GTest::gtest_main CGAL::CGAL
+  PkgConfig::LIGAMENT_HDF5) # the Statismo file tests inspect the files with HDF5 directly
 target_compile_definitions(LigamentCoreTests PRIVATE
   CGAL_NDEBUG
   LIGAMENT_SHARED_DATA="${LIGAMENT_SHARED_DATA}")

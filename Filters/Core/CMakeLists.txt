@@ -1,12 +1,18 @@
 # LigamentCore: the method's algorithms in plain C++ (Eigen, CGAL, TetGen, nanoflann).
 # No VTK here: the vtkAlgorithm layer in Filters/ converts and calls in.
+# HDF5 (Statismo shape-model files): exactly the library Debian's ParaView/VTK link, the
+# openmpi build (libhdf5_openmpi.so.103), through its pkg-config file. Not find_package(HDF5):
+# ParaView's CMake config already ran FindHDF5, which on Debian picks the serial build (h5cc).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIGAMENT_HDF5 REQUIRED IMPORTED_TARGET GLOBAL hdf5-openmpi)
+
 file(GLOB ligament_core_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cxx")
 list(SORT ligament_core_sources)
 add_library(LigamentCore STATIC ${ligament_core_sources})
 target_include_directories(LigamentCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(LigamentCore
   PUBLIC Eigen3::Eigen
-  PRIVATE CGAL::CGAL nanoflann::nanoflann TetGen::TetGen)
+  PRIVATE CGAL::CGAL nanoflann::nanoflann TetGen::TetGen PkgConfig::LIGAMENT_HDF5)
 # CGAL in release with CGAL_NDEBUG: CGAL's debug preconditions abort on real bone meshes
 # (see ../shared/reference/platform-notes.md); errors are caught at the filter boundary.
 target_compile_definitions(LigamentCore PRIVATE CGAL_NDEBUG)
