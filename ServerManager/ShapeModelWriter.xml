@@ -1,0 +1,45 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="writers">
+    <WriterProxy name="ShapeModelWriter" class="vtkShapeModelWriter"
+      label="Shape Model Writer">
+      <Documentation
+        long_help="Writes a shape model (mean mesh with Mode0.. point arrays and Variance field data) as a Statismo 0.9 .h5 file."
+        short_help="Write a Statismo shape model.">
+        Writes the input, a triangle mesh whose points are the model mean with 3-component
+        point arrays Mode0, Mode1, ... (each mode scaled by sqrt(variance)) and field data
+        Variance (one value per mode) and optionally NoiseVariance, BuildTime, BuilderName and
+        landmarks (LandmarkLabels, LandmarkPointIds, LandmarkPositions), as a Statismo HDF5
+        shape model, version 0.9, readable by Statismo and Scalismo. Landmarks go into a
+        /landmarks group and into the Scalismo landmark file NAME.landmarks.json next to it.
+        The file is written to a temporary file and renamed, so it is never half-written.
+        This is the output format of BuildShapeModel and of the Shape Model Reader (with every
+        Mode weight at 0).
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+      </InputProperty>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1">
+        <Documentation>The .h5 file to write.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="WriteLandmarkFile" command="SetWriteLandmarkFile"
+        number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Also write the landmarks as Scalismo landmark JSON (NAME.landmarks.json) when the
+          model has landmarks.
+        </Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <Property name="Input" show="0" />
+        <Property name="FileName" show="0" />
+        <WriterFactory extensions="h5" file_description="Statismo shape model" />
+      </Hints>
+    </WriterProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>
