@@ -542,3 +542,54 @@ TEST(StatismoIO, InvalidModelsAreRefusedBeforeWriting)
   refuse(m, "no modes");
   EXPECT_EQ(::access(tmp("refused.h5").c_str(), F_OK), -1);
 }
+
+TEST(StatismoIO, ReadsScalismoStyleVariants)
+{
+  // Scalismo writes noiseVariance as a one-element array and names the representer
+  // itkStandardMeshRepresenter; other writers may use float64 or signed cells.
+  ShapeModel m = makeModel();
+  m.landmarks.clear();
+  const std::string p = tmp("scalismo_style.h5");
+  writeStatismoModel(m, p);
+  editFile(p, [&](hid_t f) {
+    replaceFloats(f, "/model/noiseVariance", { 1 }, { 0.25f });
+    H5Adelete_by_name(f, "/representer", "name", H5P_DEFAULT);
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, 27);
+    hid_t s = H5Screate(H5S_SCALAR);
+    hid_t g = H5Gopen2(f, "/representer", H5P_DEFAULT);
+    hid_t a = H5Acreate2(g, "name", t, s, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, t, "itkStandardMeshRepresenter");
+    H5Aclose(a);
+    H5Gclose(g);
+    H5Sclose(s);
+    H5Tclose(t);
+    // float64 mean, int32 cells
+    H5Ldelete(f, "/model/mean", H5P_DEFAULT);
+    const hsize_t dm[1] = { 18 };
+    hid_t sm = H5Screate_simple(1, dm, nullptr);
+    hid_t d = H5Dcreate2(f, "/model/mean", H5T_IEEE_F64LE, sm, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.mean.data());
+    H5Dclose(d);
+    H5Sclose(sm);
+    std::vector<int> cells(24);
+    for (int t2 = 0; t2 < 8; ++t2)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        cells[static_cast<std::size_t>(c * 8 + t2)] = m.reference.triangles[static_cast<std::size_t>(t2)][static_cast<std::size_t>(c)];
+      }
+    }
+    H5Ldelete(f, "/representer/cells", H5P_DEFAULT);
+    const hsize_t dc[2] = { 3, 8 };
+    hid_t sc = H5Screate_simple(2, dc, nullptr);
+    d = H5Dcreate2(f, "/representer/cells", H5T_STD_I32LE, sc, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(d, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, cells.data());
+    H5Dclose(d);
+    H5Sclose(sc);
+  });
+  const ShapeModel r = readStatismoModel(p);
+  EXPECT_EQ(r.noiseVariance, 0.25);
+  EXPECT_EQ(r.mean, m.mean); // float64 in the file: full precision
+  EXPECT_EQ(r.reference.triangles, m.reference.triangles);
+}
