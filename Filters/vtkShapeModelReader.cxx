@@ -115,9 +115,15 @@ int vtkShapeModelReader::RequestData(
     }
     // Read once; again only when the file name or the file's modification time changes.
     struct stat st;
-    const long long mtime =
-      ::stat(this->FileName, &st) == 0 ? static_cast<long long>(st.st_mtime) : -1;
-    if (!this->Model || this->LoadedFile != this->FileName || this->LoadedMTime != mtime)
+    // Nanosecond modification time and size: a model re-saved within the same second reloads.
+    long long mtime = -1, size = -1;
+    if (::stat(this->FileName, &st) == 0)
+    {
+      mtime = static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+      size = static_cast<long long>(st.st_size);
+    }
+    if (!this->Model || this->LoadedFile != this->FileName || this->LoadedMTime != mtime ||
+      this->LoadedSize != size)
     {
       this->Model.reset();
       this->LoadWarnings.clear();
@@ -126,6 +132,7 @@ int vtkShapeModelReader::RequestData(
       this->Model = std::move(model);
       this->LoadedFile = this->FileName;
       this->LoadedMTime = mtime;
+      this->LoadedSize = size;
       for (const auto& w : this->LoadWarnings)
       {
         vtkWarningMacro(<< w);

@@ -84,6 +84,7 @@ private:
 
   std::unique_ptr<ligament::ShapeModel> Model; ///< cached model of LoadedFile
   std::string LoadedFile;
-  long long LoadedMTime = -1;
+  long long LoadedMTime = -1; ///< ns
+  long long LoadedSize = -1;
   std::vector<std::string> LoadWarnings;
 };
