@@ -193,7 +193,31 @@ except lm.LigamentError as e:
     check("no field data array Variance" in str(e), "writer without Variance: '%s'" % e)
 check(not os.path.exists(os.path.join(tmp, "bad.h5")), "nothing written on error")
 
-# --- 5. One HDF5: the plugin brings no second copy -------------------------------------------
+# --- 5. The numpy helpers (ligament_modeling.statismo) -------------------------------------
+from ligament_modeling import statismo  # noqa: E402
+
+p3 = os.path.join(tmp, "helper.h5")
+statismo.save_model(p3, pts, tris, basis, variance, noise_variance=noise,
+                    landmarks={"top_rim": 5 * 16 + 3, "free": (1.0, 2.0, 3.0)},
+                    build_time="2026-12-13T02:00:00Z", builder_name="test")
+model = statismo.load_model(p3)
+check(np.array_equal(model["mean_points"], f32(pts)) and
+      np.array_equal(model["triangles"], tris), "statismo.load_model: mean and triangles")
+check(np.max(np.abs(model["basis"] - basis32)) < 1e-12 and
+      np.array_equal(model["variance"], var32), "statismo.load_model: basis and variance")
+check(model["landmarks"]["top_rim"][0] == 5 * 16 + 3 and model["landmarks"]["free"][0] == -1,
+      "statismo.load_model: landmarks with point ids")
+check(model["builder_name"] == "test" and model["build_time"] == "2026-12-13T02:00:00Z",
+      "statismo.load_model: builder info")
+check(np.max(np.abs(statismo.instance(model, weights) - expected)) < 1e-9,
+      "statismo.instance equals the reader's instance")
+try:
+    statismo.save_model(os.path.join(tmp, "neg.h5"), pts, tris, basis, [1.0, -1.0])
+    check(False, "negative variance: no LigamentError")
+except lm.LigamentError as e:
+    check("Variance of mode 1" in str(e), "statismo.save_model negative variance: '%s'" % e)
+
+# --- 6. One HDF5: the plugin brings no second copy -------------------------------------------
 maps_after = hdf5_maps()
 print("   HDF5 libraries mapped before loading the plugin: %s" % sorted(maps_before))
 print("   HDF5 libraries mapped after reading and writing models: %s" % sorted(maps_after))
