@@ -1,7 +1,22 @@
 <ServerManagerConfiguration>
+  <ProxyGroup name="internal_writers">
+    <!-- The VTK writer itself; the "writers" proxy below wraps it in vtkParallelSerialWriter,
+         which gathers the data to rank 0 under MPI (pvbatch in symmetric mode) and writes one file. -->
+    <Proxy name="ShapeModelWriterCore" class="vtkShapeModelWriter">
+      <IntVectorProperty name="WriteLandmarkFile" command="SetWriteLandmarkFile"
+        number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Also write the landmarks as Scalismo landmark JSON (NAME.landmarks.json) when the
+          model has landmarks.
+        </Documentation>
+      </IntVectorProperty>
+    </Proxy>
+  </ProxyGroup>
   <ProxyGroup name="writers">
-    <WriterProxy name="ShapeModelWriter" class="vtkShapeModelWriter"
-      label="Shape Model Writer">
+    <PSWriterProxy name="ShapeModelWriter" class="vtkParallelSerialWriter"
+      file_name_method="SetFileName" label="Shape Model Writer"
+      base_proxygroup="internal_writers" base_proxyname="ParallelSerialWriter">
       <Documentation
         long_help="Writes a shape model (mean mesh with Mode0.. point arrays and Variance field data) as a Statismo 0.9 .h5 file."
         short_help="Write a Statismo shape model.">
@@ -15,31 +30,26 @@
         This is the output format of BuildShapeModel and of the Shape Model Reader (with every
         Mode weight at 0).
       </Documentation>
+      <SubProxy>
+        <Proxy name="Writer" proxygroup="internal_writers" proxyname="ShapeModelWriterCore" />
+        <ExposedProperties>
+          <Property name="WriteLandmarkFile" />
+        </ExposedProperties>
+      </SubProxy>
       <InputProperty name="Input" command="SetInputConnection">
-        <ProxyGroupDomain name="groups">
-          <Group name="sources" />
-          <Group name="filters" />
-        </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
           <DataType value="vtkPolyData" />
         </DataTypeDomain>
+        <Documentation>The shape model as a mean mesh with Mode arrays and Variance field data.</Documentation>
       </InputProperty>
       <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1">
         <Documentation>The .h5 file to write.</Documentation>
       </StringVectorProperty>
-      <IntVectorProperty name="WriteLandmarkFile" command="SetWriteLandmarkFile"
-        number_of_elements="1" default_values="1">
-        <BooleanDomain name="bool" />
-        <Documentation>
-          Also write the landmarks as Scalismo landmark JSON (NAME.landmarks.json) when the
-          model has landmarks.
-        </Documentation>
-      </IntVectorProperty>
       <Hints>
         <Property name="Input" show="0" />
         <Property name="FileName" show="0" />
         <WriterFactory extensions="h5" file_description="Statismo shape model" />
       </Hints>
-    </WriterProxy>
+    </PSWriterProxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

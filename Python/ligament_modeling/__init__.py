@@ -76,6 +76,10 @@ def update(proxy, what=None):
         obj = p.GetClientSideObject()
         if obj is not None:
             observed.append((obj, obj.AddObserver("ErrorEvent", on_error)))
+        # A writer wrapped in vtkParallelSerialWriter reports errors on its inner writer.
+        inner = obj.GetWriter() if obj is not None and hasattr(obj, "GetWriter") else None
+        if inner is not None:
+            observed.append((inner, inner.AddObserver("ErrorEvent", on_error)))
         for name in p.ListProperties():
             prop = p.GetProperty(name)
             if isinstance(prop, servermanager.InputProperty):
