@@ -56,4 +56,10 @@ if(MPIEXEC_EXECUTABLE)
   set_tests_properties(py.mpi_pipeline PROPERTIES
     ENVIRONMENT "${ligament_py_env}" LABELS "python;mpi" TIMEOUT 300
     FAIL_REGULAR_EXPRESSION "Traceback")
+  add_test(NAME py.mpi_shape_model
+    COMMAND "${MPIEXEC_EXECUTABLE}" --allow-run-as-root --oversubscribe -np 2
+      "${PVBATCH_EXECUTABLE}" --symmetric "${CMAKE_CURRENT_SOURCE_DIR}/Python/mpi_shape_model.py")
+  set_tests_properties(py.mpi_shape_model PROPERTIES
+    ENVIRONMENT "${ligament_py_env}" LABELS "python;mpi" TIMEOUT 300
+    FAIL_REGULAR_EXPRESSION "Traceback")
 endif()
