@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <dirent.h>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -22,9 +23,11 @@ using namespace ligament;
 namespace
 {
 
+/// A folder for this test process, removed at exit (the path lives on the heap, so it outlives
+/// static destruction).
 std::string tempDir()
 {
-  static std::string dir = [] {
+  static const std::string* dir = [] {
     std::string t = ::testing::TempDir() + "statismo_io_XXXXXX";
     std::vector<char> b(t.begin(), t.end());
     b.push_back('\0');
@@ -32,9 +35,11 @@ std::string tempDir()
     {
       std::abort();
     }
-    return std::string(b.data());
+    auto* path = new std::string(b.data());
+    std::atexit([] { std::filesystem::remove_all(tempDir()); });
+    return path;
   }();
-  return dir;
+  return *dir;
 }
 
 std::string tmp(const std::string& name) { return tempDir() + "/" + name; }

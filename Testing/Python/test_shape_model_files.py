@@ -249,6 +249,8 @@ check(h5syms and all("HDF5_MPI_" in l for l in h5syms),
       "plugin binds the HDF5_MPI-versioned symbols (never the serial build's HDF5_SERIAL_)")
 
 if failures:
-    print("%d check(s) failed" % len(failures))
+    print("%d check(s) failed; files kept in %s" % (len(failures), tmp))
     sys.exit(1)
+import shutil  # noqa: E402
+shutil.rmtree(tmp)
 print("all shape-model file checks passed")
