@@ -9,7 +9,8 @@ set(LIGAMENT_SHARED_DATA "${LIGAMENT_SHARED_DATA}" CACHE PATH "Folder of the sha
 file(GLOB ligament_cxx_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Cxx/test_*.cxx")
 list(SORT ligament_cxx_tests)
 add_executable(LigamentCoreTests ${ligament_cxx_tests})
-target_link_libraries(LigamentCoreTests PRIVATE LigamentCore GTest::gtest_main CGAL::CGAL)
+target_link_libraries(LigamentCoreTests PRIVATE LigamentCore GTest::gtest_main CGAL::CGAL
+  PkgConfig::LIGAMENT_HDF5) # the Statismo file tests inspect the files with HDF5 directly
 target_compile_definitions(LigamentCoreTests PRIVATE
   CGAL_NDEBUG
   LIGAMENT_SHARED_DATA="${LIGAMENT_SHARED_DATA}")
@@ -55,5 +56,11 @@ if(MPIEXEC_EXECUTABLE)
   set_tests_properties(py.mpi_pipeline PROPERTIES
     ENVIRONMENT "${ligament_py_env};LIGAMENT_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}"
     LABELS "python;mpi" TIMEOUT 300
+    FAIL_REGULAR_EXPRESSION "Traceback")
+  add_test(NAME py.mpi_shape_model
+    COMMAND "${MPIEXEC_EXECUTABLE}" --allow-run-as-root --oversubscribe -np 2
+      "${PVBATCH_EXECUTABLE}" --symmetric "${CMAKE_CURRENT_SOURCE_DIR}/Python/mpi_shape_model.py")
+  set_tests_properties(py.mpi_shape_model PROPERTIES
+    ENVIRONMENT "${ligament_py_env}" LABELS "python;mpi" TIMEOUT 300
     FAIL_REGULAR_EXPRESSION "Traceback")
 endif()
