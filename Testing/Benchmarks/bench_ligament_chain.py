@@ -14,7 +14,6 @@ or:   LIGAMENT_PLUGIN=<build>/lib/paraview-5.11/plugins/LigamentModeling/Ligamen
       pvpython --force-offscreen-rendering Testing/Benchmarks/bench_ligament_chain.py [repeats]
 """
 
-import glob
 import os
 import sys
 import time
@@ -78,6 +77,15 @@ def main():
         lms, _ = facing_landmarks(ra, ul, {"P": 0.55, "D": 0.45}, "R_", "U_")
         worst = max(worst, time_chain(simple, "openforge x50, Loop x3", ra, ul, lms,
                                       ("R_P", "R_D", "U_P", "U_D")))
+    demo = os.path.join(lm.project_root(), "Data", "demo")
+    if os.path.isdir(demo):
+        from paraview import servermanager as sm
+        read = lambda n: sm.Fetch(simple.XMLPolyDataReader(FileName=[os.path.join(demo, n)]))
+        ra, ul, pts = read("demo01_radius.vtp"), read("demo01_ulna.vtp"), read("demo01_landmarks.vtp")
+        labels = pts.GetPointData().GetAbstractArray("Label")
+        lms = {labels.GetValue(i): pts.GetPoint(i) for i in range(pts.GetNumberOfPoints())}
+        worst = max(worst, time_chain(simple, "demo01 (synthetic), CB", ra, ul, lms,
+                                      ("CBP_R", "CBD_R", "CBP_U", "CBD_U")))
     print("\nslowest chain %.4f s (goal < 0.5 s): %s" % (worst, "met" if worst < 0.5 else "NOT met"))
 
 
