@@ -14,3 +14,9 @@ if(LIGAMENT_ENABLE_SANITIZERS)
   target_compile_options(LigamentCore PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(LigamentCore PUBLIC -fsanitize=address,undefined)
 endif()
+# Shape models (GaussianProcess, ShapeModelFitting, ShapeModelBuilder): Spectra (Debian
+# libspectra-dev) for large eigen-problems; LBFGS++ (liblbfgspp-dev) is header-only in /usr/include.
+find_package(spectra REQUIRED)
+find_path(LBFGSPP_INCLUDE_DIR LBFGSB.h REQUIRED)
+target_include_directories(LigamentCore PRIVATE "${LBFGSPP_INCLUDE_DIR}")
+target_link_libraries(LigamentCore PRIVATE Spectra::Spectra)
