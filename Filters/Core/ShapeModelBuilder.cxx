@@ -1,0 +1,337 @@
+#include "ShapeModelBuilder.h"
+
+#include "MeshChecks.h"
+#include "SpatialSearch.h"
+
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace ligament
+{
+
+namespace
+{
+std::string num(double v)
+{
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::vector<ModelLandmark> toModelLandmarks(const TriMesh& reference, const LandmarkSet& set)
+{
+  std::vector<ModelLandmark> out;
+  if (set.empty())
+    return out;
+  const PointIndex index(reference.points);
+  for (const auto& [label, p] : set)
+  {
+    if (!p.allFinite())
+    {
+      throw InputError("shape model: reference landmark '" + label + "' has a non-finite position");
+    }
+    ModelLandmark m;
+    m.label = label;
+    m.pointId = index.nearest(p).first;
+    m.position = p;
+    out.push_back(m);
+  }
+  return out;
+}
+
+/// Position of `label` in `set`, or throws naming the shape.
+const Vec3& landmarkOf(const LandmarkSet& set, const std::string& label, int shape,
+  const LandmarkSet& reference)
+{
+  for (const auto& [l, p] : set)
+  {
+    if (l == label)
+      return p;
+  }
+  std::string have;
+  for (const auto& lp : set)
+    have += (have.empty() ? "" : ", ") + lp.first;
+  std::string want;
+  for (const auto& lp : reference)
+    want += (want.empty() ? "" : ", ") + lp.first;
+  throw InputError("shape model: landmark '" + label + "' is missing from shape " +
+    std::to_string(shape) + " (it has: " + (have.empty() ? "none" : have) +
+    "); every shape needs the reference's landmarks " + want);
+}
+} // namespace
+
+ShapeModel buildPcaModel(const std::vector<TriMesh>& meshes, const PcaOptions& o)
+{
+  const int n = static_cast<int>(meshes.size());
+  if (n < 2)
+  {
+    throw InputError("PCA shape model: needs at least 2 meshes in correspondence (got " +
+      std::to_string(n) + "); add training shapes");
+  }
+  if (o.referenceIndex < 0 || o.referenceIndex >= n)
+  {
+    throw InputError("PCA shape model: reference index " + std::to_string(o.referenceIndex) +
+      " is outside 0.." + std::to_string(n - 1));
+  }
+  if (!(o.noiseVariance >= 0) || !std::isfinite(o.noiseVariance))
+  {
+    throw InputError("PCA shape model: the noise variance must be >= 0 mm^2 (got " +
+      num(o.noiseVariance) + ")");
+  }
+  if (o.maxModes < 0)
+  {
+    throw InputError("PCA shape model: the number of modes must be >= 0 (0 = all)");
+  }
+  const std::size_t N = meshes[0].points.size();
+  for (int s = 0; s < n; ++s)
+  {
+    if (meshes[static_cast<std::size_t>(s)].points.size() != N)
+    {
+      throw InputError("PCA shape model: mesh " + std::to_string(s) + " has " +
+        std::to_string(meshes[static_cast<std::size_t>(s)].points.size()) + " vertices but mesh 0 has " +
+        std::to_string(N) + "; PCA needs meshes in correspondence (same vertex count and order): "
+        "register a reference to every shape first (BuildShapeModel does)");
+    }
+    requireFinitePoints(meshes[static_cast<std::size_t>(s)].points,
+      "PCA shape model mesh " + std::to_string(s));
+  }
+  if (N == 0)
+  {
+    throw InputError("PCA shape model: the meshes are empty");
+  }
+  const auto D = static_cast<Eigen::Index>(3 * N);
+  Eigen::MatrixXd X(n, D);
+  for (int s = 0; s < n; ++s)
+    for (std::size_t i = 0; i < N; ++i)
+      X.block<1, 3>(s, static_cast<Eigen::Index>(3 * i)) =
+        meshes[static_cast<std::size_t>(s)].points[i].transpose();
+  const Eigen::VectorXd mean = X.colwise().mean().transpose();
+  X.rowwise() -= mean.transpose();
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(X, Eigen::ComputeThinV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  const Eigen::VectorXd sampleVar = sv.array().square() / static_cast<double>(n - 1);
+  const double top = sampleVar.size() ? sampleVar(0) : 0.0;
+  int k = 0;
+  while (k < sampleVar.size() && k < n - 1 && sampleVar(k) > 1e-12 * top &&
+    sampleVar(k) - o.noiseVariance > 1e-12 * top && (o.maxModes == 0 || k < o.maxModes))
+    ++k;
+  if (!(top > 0) || k == 0)
+  {
+    throw InputError("PCA shape model: the training meshes do not vary" +
+      std::string(top > 0 ? " by more than the noise variance " + num(o.noiseVariance) + " mm^2"
+                          : " (all identical)") + "; nothing to model");
+  }
+  ShapeModel model;
+  model.reference = meshes[static_cast<std::size_t>(o.referenceIndex)];
+  model.mean = mean;
+  model.basis = svd.matrixV().leftCols(k);
+  model.variance = (sampleVar.head(k).array() - o.noiseVariance).matrix();
+  model.noiseVariance = o.noiseVariance;
+  model.landmarks = toModelLandmarks(model.reference, o.referenceLandmarks);
+  model.buildTime = isoTimeNow();
+  model.builderName = "LigamentModeling PCA model builder";
+  model.builderParameters = { { "numberOfShapes", std::to_string(n) },
+    { "noiseVariance", num(o.noiseVariance) }, { "referenceIndex", std::to_string(o.referenceIndex) },
+    { "rank", std::to_string(k) } };
+  return model;
+}
+
+ModelBuildingResult buildShapeModel(const std::vector<TriMesh>& shapes,
+  const std::vector<LandmarkSet>& landmarks, const ModelBuildingOptions& o)
+{
+  const int n = static_cast<int>(shapes.size());
+  if (n < 2)
+  {
+    throw InputError("shape model: needs at least 2 training shapes (got " + std::to_string(n) +
+      "); add shapes to the input collection");
+  }
+  const int ref = o.referenceIndex < 0 ? 0 : o.referenceIndex;
+  if (ref >= n)
+  {
+    throw InputError("shape model: reference index " + std::to_string(o.referenceIndex) +
+      " is outside 0.." + std::to_string(n - 1) + " (the number of shapes minus one)");
+  }
+  if (!landmarks.empty() && static_cast<int>(landmarks.size()) != n)
+  {
+    throw InputError("shape model: " + std::to_string(landmarks.size()) + " landmark sets for " +
+      std::to_string(n) + " shapes; give one landmark set per shape (same order) or none");
+  }
+  for (int s = 0; s < n; ++s)
+  {
+    requireValidSurface(shapes[static_cast<std::size_t>(s)], "shape model training shape " + std::to_string(s));
+  }
+  const KernelPtr kernel = makeMultiScaleKernel(o.kernel);
+  const TriMesh& reference = shapes[static_cast<std::size_t>(ref)];
+  const bool useLandmarks = !landmarks.empty() && !landmarks[static_cast<std::size_t>(ref)].empty();
+  const LandmarkSet refLandmarks = useLandmarks ? landmarks[static_cast<std::size_t>(ref)] : LandmarkSet{};
+  if (useLandmarks)
+  {
+    for (int s = 0; s < n; ++s)
+      for (const auto& lp : refLandmarks)
+        landmarkOf(landmarks[static_cast<std::size_t>(s)], lp.first, s, refLandmarks);
+  }
+  auto progress = [&](double f) {
+    if (o.progress)
+      o.progress(f);
+  };
+
+  ModelBuildingResult out;
+  out.referenceIndex = ref;
+  // 1. the GP model on the reference
+  LowRankOptions lr = o.lowRank;
+  lr.threads = o.threads;
+  lr.progress = [&](double f) { progress(0.2 * f); };
+  out.gpModel = lowRankApproximation(reference, *kernel, lr);
+  out.gpModel.landmarks = toModelLandmarks(reference, refLandmarks);
+  out.gpModel.builderParameters.emplace_back("landmarkScale", num(o.kernel.landmarkScale));
+  out.gpModel.builderParameters.emplace_back("landmarkSigma", num(o.kernel.landmarkSigma));
+  out.gpModel.builderParameters.emplace_back("boneScale", num(o.kernel.boneScale));
+  out.gpModel.builderParameters.emplace_back("boneSigma", num(o.kernel.boneSigma));
+
+  // 2. rigid alignment to the reference
+  out.motions.resize(static_cast<std::size_t>(n));
+  out.aligned.resize(static_cast<std::size_t>(n));
+  out.alignedLandmarks.resize(static_cast<std::size_t>(n));
+  for (int s = 0; s < n; ++s)
+  {
+    const auto us = static_cast<std::size_t>(s);
+    RigidMotion m;
+    if (s != ref && o.alignRigidly)
+    {
+      RigidMotion start;
+      const RigidMotion* startPtr = nullptr;
+      if (useLandmarks && refLandmarks.size() >= 3)
+      {
+        std::vector<Vec3> mv, fx;
+        for (const auto& lp : refLandmarks)
+        {
+          mv.push_back(landmarkOf(landmarks[us], lp.first, s, refLandmarks));
+          fx.push_back(lp.second);
+        }
+        try
+        {
+          start = alignPoints(mv, fx);
+          startPtr = &start;
+        }
+        catch (const InputError&)
+        {
+          // collinear landmarks: principal axes only
+        }
+      }
+      m = alignRigidly(shapes[us], reference, startPtr, o.threads).motion;
+    }
+    out.motions[us] = m;
+    out.aligned[us] = transformed(shapes[us], m);
+    if (!landmarks.empty())
+    {
+      for (const auto& [l, p] : landmarks[us])
+        out.alignedLandmarks[us].emplace_back(l, m.apply(p));
+    }
+    progress(0.2 + 0.1 * (s + 1) / n);
+  }
+
+  // 3. registration of the GP model to every shape
+  out.registered.resize(static_cast<std::size_t>(n));
+  out.registrationMeanDistance.assign(static_cast<std::size_t>(n), 0.0);
+  out.registrationRmsDistance.assign(static_cast<std::size_t>(n), 0.0);
+  for (int s = 0; s < n; ++s)
+  {
+    const auto us = static_cast<std::size_t>(s);
+    if (s == ref)
+    {
+      out.registered[us] = reference;
+      continue;
+    }
+    FittingOptions fo = o.fitting;
+    fo.threads = o.threads;
+    fo.landmarks.clear();
+    for (const auto& ml : out.gpModel.landmarks)
+    {
+      PointObservation ob;
+      ob.pointId = ml.pointId;
+      // Offset of the labelled landmark from its vertex on the reference is kept.
+      ob.position = landmarkOf(out.alignedLandmarks[us], ml.label, s, refLandmarks) -
+        (ml.position - reference.points[static_cast<std::size_t>(ml.pointId)]);
+      fo.landmarks.push_back(ob);
+    }
+    const double from = 0.3 + 0.65 * s / n, to = 0.3 + 0.65 * (s + 1) / n;
+    fo.progress = [&, from, to](double f) { progress(from + (to - from) * f); };
+    const FittingResult fit = fitShapeModel(out.gpModel, out.aligned[us], fo);
+    out.registered[us] = fit.fitted;
+    out.registrationMeanDistance[us] = fit.meanDistance;
+    out.registrationRmsDistance[us] = fit.rmsDistance;
+  }
+
+  // 4. PCA
+  PcaOptions po;
+  po.noiseVariance = o.noiseVariance;
+  po.maxModes = o.maxModes;
+  po.referenceIndex = ref;
+  po.referenceLandmarks = refLandmarks;
+  out.model = buildPcaModel(out.registered, po);
+  out.model.builderName = "LigamentModeling GPMM registration + PCA";
+  for (const auto& kv : out.gpModel.builderParameters)
+    out.model.builderParameters.emplace_back("gp." + kv.first, kv.second);
+  progress(1.0);
+  return out;
+}
+
+CrossValidationResult crossValidateShapeModel(const std::vector<TriMesh>& shapes,
+  const std::vector<LandmarkSet>& landmarks, const ModelBuildingOptions& o)
+{
+  const int n = static_cast<int>(shapes.size());
+  if (n < 3)
+  {
+    throw InputError("shape model cross-validation: leave-one-out needs at least 3 shapes (got " +
+      std::to_string(n) + "), so that every left-out model is built from 2 or more");
+  }
+  ModelBuildingOptions bo = o;
+  bo.progress = [&](double f) {
+    if (o.progress)
+      o.progress(0.6 * f);
+  };
+  const ModelBuildingResult all = buildShapeModel(shapes, landmarks, bo);
+  CrossValidationResult out;
+  for (const auto& ml : all.model.landmarks)
+    out.landmarkLabels.push_back(ml.label);
+  for (int i = 0; i < n; ++i)
+  {
+    std::vector<TriMesh> rest;
+    for (int s = 0; s < n; ++s)
+      if (s != i)
+        rest.push_back(all.registered[static_cast<std::size_t>(s)]);
+    PcaOptions po;
+    po.noiseVariance = o.noiseVariance;
+    po.maxModes = o.maxModes;
+    po.referenceIndex = 0;
+    ShapeModel m = buildPcaModel(rest, po);
+    m.landmarks = all.model.landmarks;
+    FittingOptions fo = o.fitting;
+    fo.threads = o.threads;
+    fo.landmarks.clear();
+    const FittingResult fit = fitShapeModel(m, all.aligned[static_cast<std::size_t>(i)], fo);
+    CrossValidationRow row;
+    row.shape = i;
+    row.meanDistance = fit.meanDistance;
+    row.rmsDistance = fit.rmsDistance;
+    row.maxDistance = fit.maxDistance;
+    for (const auto& ml : m.landmarks)
+    {
+      const Vec3 labelled =
+        landmarkOf(all.alignedLandmarks[static_cast<std::size_t>(i)], ml.label, i, {});
+      const Vec3 offset = ml.position - all.model.reference.points[static_cast<std::size_t>(ml.pointId)];
+      row.landmarkError.push_back(
+        (fit.fitted.points[static_cast<std::size_t>(ml.pointId)] + offset - labelled).norm());
+    }
+    out.rows.push_back(row);
+    if (o.progress)
+      o.progress(0.6 + 0.4 * (i + 1) / n);
+  }
+  return out;
+}
+
+} // namespace ligament
