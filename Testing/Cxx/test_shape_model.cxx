@@ -1,0 +1,413 @@
+// Gaussian process morphable models: kernels, low-rank approximation against the exact kernel
+// matrix, the posterior model, registration of a GP-deformed bone, PCA of known modes, the
+// model-building pipeline, leave-one-out, and the error cases. Synthetic meshes only.
+#include "GaussianProcess.h"
+#include "ShapeAlignment.h"
+#include "ShapeModelBuilder.h"
+#include "ShapeModelFitting.h"
+#include "SpatialSearch.h"
+
+#include "gpmm_synthetic.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+using namespace ligament;
+using namespace gpmm_test;
+
+namespace
+{
+template <class F>
+std::string messageOf(F&& f)
+{
+  try
+  {
+    f();
+  }
+  catch (const InputError& e)
+  {
+    return e.what();
+  }
+  return "<no InputError>";
+}
+
+bool contains(const std::string& s, const std::string& w)
+{
+  return s.find(w) != std::string::npos;
+}
+} // namespace
+
+TEST(GaussianProcess, GaussianKernelConvention)
+{
+  const GaussianKernel k(4.0, 10.0);
+  const Vec3 x(0, 0, 0), y(10, 0, 0);
+  // s * exp(-|x-y|^2 / sigma^2): at distance sigma, s / e.
+  EXPECT_NEAR(k(x, y)(0, 0), 4.0 / std::exp(1.0), 1e-14);
+  EXPECT_NEAR(k(x, y)(1, 1), 4.0 / std::exp(1.0), 1e-14);
+  EXPECT_EQ(k(x, y)(0, 1), 0.0);
+  EXPECT_DOUBLE_EQ(k(x, x)(2, 2), 4.0);
+  const KernelPtr sum = makeGaussianKernel(1.0, 5.0) + makeGaussianKernel(2.0, 50.0);
+  EXPECT_NEAR((*sum)(x, y)(0, 0), std::exp(-4.0) + 2.0 * std::exp(-0.04), 1e-14);
+  const KernelPtr scaled = 3.0 * sum;
+  EXPECT_NEAR((*scaled)(x, y)(2, 2), 3.0 * (std::exp(-4.0) + 2.0 * std::exp(-0.04)), 1e-14);
+  EXPECT_TRUE(scaled->isDiagonal());
+}
+
+TEST(GaussianProcess, SampleCovarianceKernelIsTheSampleCovariance)
+{
+  const std::vector<Vec3> pts = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 } };
+  std::vector<std::vector<Vec3>> defs = {
+    { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } },
+    { { -1, 0, 0 }, { 0, -1, 0 }, { 0, 0, -1 } },
+    { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } },
+  };
+  const SampleCovarianceKernel k(pts, defs);
+  // mean 0; cov(u(p0), u(p1)) = (1/2) [ (1,0,0)(0,1,0)^T + (-1,0,0)(0,-1,0)^T ] = e_x e_y^T.
+  const Mat3 c = k(pts[0], pts[1]);
+  EXPECT_NEAR(c(0, 1), 1.0, 1e-14);
+  EXPECT_NEAR(c.norm(), 1.0, 1e-14);
+  EXPECT_NEAR(k(pts[2], pts[2])(2, 2), 1.0, 1e-14);
+  // Nearest-neighbour lookup off the points.
+  EXPECT_NEAR(k(Vec3(0.1, 0, 0), Vec3(0.9, 0.05, 0))(0, 1), 1.0, 1e-14);
+  EXPECT_TRUE(contains(messageOf([&] { SampleCovarianceKernel(pts, { defs[0] }); }), "at least 2"));
+}
+
+TEST(GaussianProcess, LowRankMatchesExactKernelMatrix)
+{
+  const TriMesh ref = boneLike(2); // 162 vertices, 486 x 486 kernel matrix
+  const KernelPtr k = makeGaussianKernel(9.0, 30.0) + makeGaussianKernel(1.0, 10.0);
+  const Eigen::MatrixXd K = kernelMatrix(ref.points, *k);
+  const double tol = 1e-6;
+  for (auto method : { LowRankOptions::Method::PivotedCholesky, LowRankOptions::Method::Nystrom })
+  {
+    LowRankOptions o;
+    o.method = method;
+    o.rank = 486;
+    o.relativeTolerance = tol;
+    o.nystromPoints = 162;
+    double lastProgress = -1;
+    bool monotone = true;
+    o.progress = [&](double f) {
+      monotone = monotone && f >= lastProgress;
+      lastProgress = f;
+    };
+    const ShapeModel m = lowRankApproximation(ref, *k, o);
+    SCOPED_TRACE(method == LowRankOptions::Method::Nystrom ? "Nystrom" : "PivotedCholesky");
+    ASSERT_GE(m.rank(), 1);
+    EXPECT_LT(m.rank(), 486); // a smooth kernel has fast-decaying spectrum
+    const Eigen::MatrixXd approx = m.basis * m.variance.asDiagonal() * m.basis.transpose();
+    // Residual trace within the relative tolerance; entries within it too.
+    EXPECT_LE((K - approx).trace(), 1.01 * tol * K.trace());
+    // |R_ij| <= max_i R_ii <= trace R for the PSD residual R.
+    EXPECT_LE((K - approx).cwiseAbs().maxCoeff(), 1.01 * tol * K.trace());
+    // Orthonormal basis, non-increasing positive variances, mean = reference.
+    EXPECT_LT((m.basis.transpose() * m.basis - Eigen::MatrixXd::Identity(m.rank(), m.rank()))
+                .cwiseAbs().maxCoeff(), 1e-9);
+    for (int i = 1; i < m.rank(); ++i)
+      EXPECT_LE(m.variance(i), m.variance(i - 1) * (1 + 1e-12));
+    EXPECT_GT(m.variance.minCoeff(), 0.0);
+    EXPECT_NEAR((m.instance(Eigen::VectorXd()).points[7] - ref.points[7]).norm(), 0.0, 1e-12);
+    EXPECT_TRUE(monotone);
+    EXPECT_DOUBLE_EQ(lastProgress, 1.0);
+  }
+  // A rank stop (21: whole triples, the kernel is isotropic): the best rank-r approximation
+  // has the r largest eigenvalues of K.
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(K);
+  const Eigen::VectorXd ev = es.eigenvalues().reverse();
+  LowRankOptions o;
+  o.rank = 21;
+  const ShapeModel m = lowRankApproximation(ref, *k, o);
+  EXPECT_EQ(m.rank(), 21);
+  // Pivoted Cholesky gives a lower bound (K - approx is PSD): each variance is at most the
+  // exact eigenvalue, and with the oversampling close to it.
+  for (int i = 0; i < 21; ++i)
+  {
+    EXPECT_LE(m.variance(i), ev(i) * (1 + 1e-9)) << i;
+    EXPECT_GE(m.variance(i), 0.9 * ev(i)) << i;
+  }
+  EXPECT_GE(m.variance.sum(), 0.98 * ev.head(21).sum());
+  // Nystrom with the Spectra solver path (3m > 1500): farthest-point and random subsets.
+  const TriMesh big = boneLike(3); // 642 vertices
+  for (auto sampling : { LowRankOptions::Sampling::FarthestPoint, LowRankOptions::Sampling::Random })
+  {
+    LowRankOptions on;
+    on.method = LowRankOptions::Method::Nystrom;
+    on.sampling = sampling;
+    on.rank = 60;
+    on.nystromPoints = 520;
+    const ShapeModel mn = lowRankApproximation(big, *k, on);
+    LowRankOptions oc;
+    oc.rank = 60;
+    const ShapeModel mc = lowRankApproximation(big, *k, oc);
+    ASSERT_EQ(mn.rank(), 60);
+    EXPECT_NEAR(mn.variance(0), mc.variance(0), 1e-3 * mc.variance(0));
+    EXPECT_NEAR(mn.variance.sum(), mc.variance.sum(), 5e-3 * mc.variance.sum());
+  }
+}
+
+TEST(GaussianProcess, PosteriorHonoursObservedLandmarks)
+{
+  const TriMesh ref = boneLike(3);
+  const KernelPtr k = makeMultiScaleKernel({ 4.0, 15.0, 25.0, 80.0 });
+  LowRankOptions o;
+  o.rank = 80;
+  const ShapeModel prior = lowRankApproximation(ref, *k, o);
+  std::vector<PointObservation> obs;
+  const int ids[] = { 0, 50, 200, 400, 600 };
+  const Vec3 moves[] = { { 1, 0, 0 }, { 0, -1.5, 0 }, { 0, 0, 2 }, { -1, 1, 0 }, { 0.5, 0.5, -1 } };
+  for (int i = 0; i < 5; ++i)
+    obs.push_back({ ids[i], ref.points[static_cast<std::size_t>(ids[i])] + moves[i] });
+  const PosteriorResult post = posteriorModel(prior, obs, 1e-4);
+  ASSERT_EQ(post.model.rank(), prior.rank());
+  const TriMesh meanMesh = post.model.instance(Eigen::VectorXd());
+  for (const auto& ob : obs)
+    EXPECT_LT((meanMesh.points[static_cast<std::size_t>(ob.pointId)] - ob.position).norm(), 0.05)
+      << "point " << ob.pointId;
+  // The posterior's variance at an observed point is (close to) the noise; far away it keeps
+  // (most of) the prior's.
+  auto pointVariance = [](const ShapeModel& m, int id) {
+    const Eigen::MatrixXd rows = m.basis.middleRows(3 * id, 3);
+    return (rows * m.variance.asDiagonal() * rows.transpose()).trace();
+  };
+  EXPECT_LT(pointVariance(post.model, 200), 0.01 * pointVariance(prior, 200));
+  EXPECT_LT(pointVariance(post.model, 200), 3 * 3e-4);
+  EXPECT_LT((post.model.basis.transpose() * post.model.basis -
+              Eigen::MatrixXd::Identity(post.model.rank(), post.model.rank())).cwiseAbs().maxCoeff(), 1e-9);
+  // The coefficient covariance is s2 (Q^T Q + s2 I)^-1: symmetric positive definite.
+  EXPECT_LT((post.coefficientCovariance - post.coefficientCovariance.transpose()).norm(), 1e-12);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(post.coefficientCovariance);
+  EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
+  // Errors.
+  EXPECT_TRUE(contains(messageOf([&] { posteriorModel(prior, {}, 1e-4); }), "no observations"));
+  EXPECT_TRUE(contains(messageOf([&] { posteriorModel(prior, obs, 0.0); }), "noise variance"));
+  EXPECT_TRUE(contains(messageOf([&] { posteriorModel(prior, { { 99999, Vec3::Zero() } }, 1e-4); }),
+    "outside"));
+}
+
+TEST(ShapeModelFitting, RegistersAGpDeformedBoneBack)
+{
+  const TriMesh ref = boneLike(4); // 2562 vertices
+  LowRankOptions o;
+  o.rank = 100;
+  const ShapeModel model = lowRankApproximation(ref, *makeMultiScaleKernel({}), o);
+  const Eigen::VectorXd truth = randomCoefficients(model.rank(), 7, 2.0);
+  const TriMesh target = model.instance(truth);
+  FittingOptions fo;
+  const int lmIds[] = { 0, 300, 700, 1200, 1800, 2500 };
+  for (int id : lmIds)
+    fo.landmarks.push_back({ id, target.points[static_cast<std::size_t>(id)] });
+  double last = 0;
+  fo.progress = [&](double f) { last = f; };
+  const FittingResult fit = fitShapeModel(model, target, fo);
+  ASSERT_EQ(fit.fitted.points.size(), ref.points.size());
+  EXPECT_EQ(fit.fitted.triangles, ref.triangles);
+  double corr = 0;
+  for (std::size_t i = 0; i < ref.points.size(); ++i)
+    corr += (fit.fitted.points[i] - target.points[i]).norm();
+  corr /= static_cast<double>(ref.points.size());
+  std::cout << "registration: mean surface distance " << fit.meanDistance << " mm, RMS "
+            << fit.rmsDistance << ", max " << fit.maxDistance << "; mean vertex correspondence error "
+            << corr << " mm; iterations " << fit.iterations << ", evaluations " << fit.evaluations << "\n";
+  EXPECT_LT(fit.meanDistance, 0.1);
+  EXPECT_EQ(fit.landmarkDistance.size(), 6u);
+  for (double d : fit.landmarkDistance)
+    EXPECT_LT(d, 0.5);
+  // Tangential sliding along the surface is only held by the prior and the landmarks.
+  EXPECT_LT(corr, 2.0);
+  EXPECT_DOUBLE_EQ(last, 1.0);
+  ASSERT_EQ(fit.residual.size(), ref.points.size());
+
+  // Without landmarks the surface is still matched.
+  FittingOptions plain;
+  const FittingResult fit2 = fitShapeModel(model, target, plain);
+  EXPECT_LT(fit2.meanDistance, 0.1);
+}
+
+TEST(ShapeModelFitting, Errors)
+{
+  const TriMesh ref = boneLike(2);
+  LowRankOptions o;
+  o.rank = 10;
+  const ShapeModel model = lowRankApproximation(ref, *makeGaussianKernel(4, 20), o);
+  FittingOptions fo;
+  fo.iterations = { 10, 10 };
+  EXPECT_TRUE(contains(messageOf([&] { fitShapeModel(model, ref, fo); }), "same length"));
+  fo = {};
+  fo.coefficientBound = 0;
+  EXPECT_TRUE(contains(messageOf([&] { fitShapeModel(model, ref, fo); }), "bound"));
+  fo = {};
+  fo.landmarks = { { 5000, Vec3::Zero() } };
+  EXPECT_TRUE(contains(messageOf([&] { fitShapeModel(model, ref, fo); }), "outside"));
+  EXPECT_TRUE(contains(messageOf([&] { fitShapeModel(model, TriMesh{}, FittingOptions{}); }), "empty"));
+}
+
+TEST(ShapeModelBuilder, PcaRecoversKnownModesAndVariances)
+{
+  const TriMesh base = boneLike(3);
+  const int N = static_cast<int>(base.points.size());
+  const int n = 7;
+  // Three orthonormal 3N modes (smooth fields, orthonormalised) and known variances.
+  Eigen::MatrixXd U(3 * N, 3);
+  for (int i = 0; i < N; ++i)
+  {
+    const Vec3& p = base.points[static_cast<std::size_t>(i)];
+    U.block<3, 1>(3 * i, 0) = Vec3(p.z() / 40, 0, 0);
+    U.block<3, 1>(3 * i, 1) = Vec3(0, std::sin(p.z() / 20), 0);
+    U.block<3, 1>(3 * i, 2) = Vec3(0, 0, p.x() * p.y() / 100);
+  }
+  U = Eigen::HouseholderQR<Eigen::MatrixXd>(U).householderQ() * Eigen::MatrixXd::Identity(3 * N, 3);
+  const Eigen::Vector3d var(16.0, 4.0, 1.0);
+  // Coefficients: zero-mean, orthogonal columns with |c_j|^2 = var_j (n - 1).
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd C(n, 3);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < 3; ++j)
+      C(i, j) = g(rng);
+  C.rowwise() -= C.colwise().mean();
+  C = Eigen::HouseholderQR<Eigen::MatrixXd>(C).householderQ() * Eigen::MatrixXd::Identity(n, 3);
+  for (int j = 0; j < 3; ++j)
+    C.col(j) *= std::sqrt(var(j) * (n - 1)) / C.col(j).norm();
+  std::vector<TriMesh> meshes;
+  for (int s = 0; s < n; ++s)
+  {
+    TriMesh m = base;
+    const Eigen::VectorXd d = U * C.row(s).transpose();
+    for (int i = 0; i < N; ++i)
+      m.points[static_cast<std::size_t>(i)] += d.segment<3>(3 * i);
+    meshes.push_back(m);
+  }
+  PcaOptions po;
+  po.referenceLandmarks = { { "tip", base.points[5] + Vec3(0.01, 0, 0) } };
+  const ShapeModel model = buildPcaModel(meshes, po);
+  ASSERT_EQ(model.rank(), 3);
+  for (int j = 0; j < 3; ++j)
+  {
+    EXPECT_NEAR(model.variance(j), var(j), 1e-9 * var(0));
+    EXPECT_NEAR(std::abs(model.basis.col(j).dot(U.col(j))), 1.0, 1e-9) << "mode " << j;
+  }
+  for (int i = 0; i < N; ++i)
+    EXPECT_LT((model.mean.segment<3>(3 * i) - base.points[static_cast<std::size_t>(i)]).norm(), 1e-9);
+  ASSERT_EQ(model.landmarks.size(), 1u);
+  EXPECT_EQ(model.landmarks[0].pointId, 5);
+  EXPECT_EQ(model.landmarks[0].label, "tip");
+  // Noise variance: subtracted from the sample variances, stored.
+  po.noiseVariance = 0.5;
+  const ShapeModel noisy = buildPcaModel(meshes, po);
+  EXPECT_NEAR(noisy.variance(2), 0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(noisy.noiseVariance, 0.5);
+  po.noiseVariance = 0;
+  po.maxModes = 2;
+  EXPECT_EQ(buildPcaModel(meshes, po).rank(), 2);
+}
+
+TEST(ShapeModelBuilder, Errors)
+{
+  const TriMesh a = boneLike(2), b = boneLike(3);
+  EXPECT_TRUE(contains(messageOf([&] { buildPcaModel({ a }); }), "at least 2"));
+  const std::string diff = messageOf([&] { buildPcaModel({ a, b }); });
+  EXPECT_TRUE(contains(diff, "mesh 1 has 642 vertices but mesh 0 has 162")) << diff;
+  EXPECT_TRUE(contains(diff, "correspondence")) << diff;
+  EXPECT_TRUE(contains(messageOf([&] { buildPcaModel({ a, a }); }), "do not vary"));
+  EXPECT_TRUE(contains(messageOf([&] { buildShapeModel({ a }, {}); }), "at least 2"));
+  ModelBuildingOptions bad;
+  bad.kernel.landmarkSigma = 0;
+  EXPECT_TRUE(contains(messageOf([&] { buildShapeModel({ a, a }, {}, bad); }), "LandmarkSigma"));
+  bad = {};
+  bad.kernel.boneScale = -1;
+  EXPECT_TRUE(contains(messageOf([&] { buildShapeModel({ a, a }, {}, bad); }), "BoneScale"));
+  bad = {};
+  bad.lowRank.rank = 3 * 162 + 1;
+  const std::string rank = messageOf([&] { buildShapeModel({ a, a }, {}, bad); });
+  EXPECT_TRUE(contains(rank, "rank 487 is impossible")) << rank;
+  bad = {};
+  bad.referenceIndex = 5;
+  EXPECT_TRUE(contains(messageOf([&] { buildShapeModel({ a, a }, {}, bad); }), "reference index"));
+  const LandmarkSet la = { { "P", a.points[0] }, { "D", a.points[1] } };
+  const LandmarkSet lb = { { "P", a.points[0] } };
+  const std::string miss = messageOf([&] { buildShapeModel({ a, a }, { la, lb }); });
+  EXPECT_TRUE(contains(miss, "landmark 'D' is missing from shape 1")) << miss;
+  EXPECT_TRUE(contains(messageOf([&] { buildShapeModel({ a, a }, { la }); }), "one landmark set per shape"));
+  EXPECT_TRUE(contains(messageOf([&] { crossValidateShapeModel({ a, a }, {}); }), "at least 3"));
+  EXPECT_TRUE(contains(messageOf([&] { GaussianKernel(1.0, -2.0); }), "sigma"));
+}
+
+TEST(ShapeAlignment, RecoversARigidMotion)
+{
+  const TriMesh fixed = boneLike(3);
+  const RigidMotion m = smallMotion(Vec3(1, 2, 0.5), 0.5, Vec3(5, -3, 8));
+  const TriMesh moving = transformed(fixed, m);
+  const RigidAlignmentReport r = alignRigidly(moving, fixed);
+  EXPECT_LT(r.rmsDistance, 1e-3);
+  const RigidMotion back = r.motion.after(m);
+  EXPECT_LT((back.rotation - Eigen::Matrix3d::Identity()).norm(), 1e-3);
+  EXPECT_LT(back.translation.norm(), 1e-2);
+}
+
+TEST(ShapeModelBuilder, PipelineAndLeaveOneOut)
+{
+  // Training set: a reference bone and GP deformations of it, each moved rigidly; landmarks at
+  // known vertices (moved along).
+  const TriMesh ref = boneLike(3);
+  LowRankOptions o;
+  o.rank = 60;
+  const ShapeModel gen = lowRankApproximation(ref, *makeMultiScaleKernel({}), o);
+  const int lmIds[] = { 0, 100, 250, 400, 600 };
+  const char* names[] = { "A", "B", "C", "D", "E" };
+  std::vector<TriMesh> shapes;
+  std::vector<LandmarkSet> lms;
+  std::vector<TriMesh> truth;
+  for (int s = 0; s < 5; ++s)
+  {
+    const TriMesh d = s == 0 ? ref : gen.instance(randomCoefficients(gen.rank(), 100 + s, 2.0));
+    truth.push_back(d);
+    const RigidMotion m = s == 0 ? RigidMotion{} : smallMotion(Vec3(0.3, 1, 0.2), 0.1 * s, Vec3(s, -s, 2 * s));
+    shapes.push_back(transformed(d, m));
+    LandmarkSet l;
+    for (int j = 0; j < 5; ++j)
+      l.emplace_back(names[j], m.apply(d.points[static_cast<std::size_t>(lmIds[j])]));
+    lms.push_back(l);
+  }
+  ModelBuildingOptions bo;
+  bo.lowRank.rank = 60;
+  std::vector<double> progress;
+  bo.progress = [&](double f) { progress.push_back(f); };
+  const ModelBuildingResult r = buildShapeModel(shapes, lms, bo);
+  EXPECT_EQ(r.model.rank(), 4);
+  EXPECT_EQ(r.model.numberOfPoints(), static_cast<int>(ref.points.size()));
+  ASSERT_EQ(r.model.landmarks.size(), 5u);
+  for (int j = 0; j < 5; ++j)
+    EXPECT_EQ(r.model.landmarks[static_cast<std::size_t>(j)].pointId, lmIds[j]);
+  for (int s = 1; s < 5; ++s)
+  {
+    EXPECT_LT(r.registrationMeanDistance[static_cast<std::size_t>(s)], 0.2) << "shape " << s;
+    // Correspondence at the landmarks after alignment.
+    for (int j = 0; j < 5; ++j)
+      EXPECT_LT((r.registered[static_cast<std::size_t>(s)].points[static_cast<std::size_t>(lmIds[j])] -
+                  r.alignedLandmarks[static_cast<std::size_t>(s)][static_cast<std::size_t>(j)].second).norm(), 0.5);
+  }
+  ASSERT_FALSE(progress.empty());
+  for (std::size_t i = 1; i < progress.size(); ++i)
+    EXPECT_GE(progress[i], progress[i - 1] - 1e-12);
+  EXPECT_DOUBLE_EQ(progress.back(), 1.0);
+
+  ModelBuildingOptions co = bo;
+  co.progress = nullptr;
+  const CrossValidationResult cv = crossValidateShapeModel(shapes, lms, co);
+  ASSERT_EQ(cv.rows.size(), 5u);
+  ASSERT_EQ(cv.landmarkLabels.size(), 5u);
+  for (const auto& row : cv.rows)
+  {
+    EXPECT_EQ(row.landmarkError.size(), 5u);
+    EXPECT_TRUE(std::isfinite(row.meanDistance));
+    EXPECT_GE(row.meanDistance, 0.0);
+    std::cout << "LOO shape " << row.shape << ": mean " << row.meanDistance << " mm, RMS "
+              << row.rmsDistance << ", landmark A " << row.landmarkError[0] << " mm\n";
+  }
+}
