@@ -1,0 +1,223 @@
+// Private helpers of the shape-model filters (vtkRegisterShapeModel, vtkBuildShapeModel,
+// vtkCrossValidateShapeModel): collections of shapes and landmark sets from VTK, the common
+// parameters, and the model as a vtkPolyData. Header-only (inline).
+#pragma once
+
+#include "MeshConversion.h"
+#include "ShapeModelBuilder.h"
+
+#include <vtkAbstractArray.h>
+#include <vtkCompositeDataIterator.h>
+#include <vtkCompositeDataSet.h>
+#include <vtkDataObject.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPointSet.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace ligament
+{
+namespace vtk
+{
+
+/// The leaves of a collection (vtkMultiBlockDataSet, vtkPartitionedDataSetCollection, ...) in
+/// order, or the data set itself when it is not a collection. Empty leaves are skipped.
+inline std::vector<vtkDataObject*> leavesOf(vtkDataObject* input)
+{
+  std::vector<vtkDataObject*> out;
+  if (auto* cd = vtkCompositeDataSet::SafeDownCast(input))
+  {
+    vtkSmartPointer<vtkCompositeDataIterator> it;
+    it.TakeReference(cd->NewIterator());
+    it->SkipEmptyNodesOn();
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      out.push_back(it->GetCurrentDataObject());
+    }
+  }
+  else if (input)
+  {
+    out.push_back(input);
+  }
+  return out;
+}
+
+/// Training shapes: every leaf must be a vtkPolyData triangle surface.
+inline std::vector<TriMesh> shapesOf(vtkDataObject* input, const std::string& what)
+{
+  if (!input)
+  {
+    throw InputError(what + " is missing: connect a collection (multiblock or partitioned data "
+                            "set collection) of bone surfaces");
+  }
+  std::vector<TriMesh> shapes;
+  const auto leaves = leavesOf(input);
+  for (std::size_t i = 0; i < leaves.size(); ++i)
+  {
+    auto* pd = vtkPolyData::SafeDownCast(leaves[i]);
+    if (!pd)
+    {
+      throw InputError(what + ": block " + std::to_string(i) + " is a " +
+        leaves[i]->GetClassName() + ", not a surface (vtkPolyData); apply Extract Surface to the "
+        "shapes first");
+    }
+    shapes.push_back(toTriMesh(pd, what + " shape " + std::to_string(i)));
+  }
+  return shapes;
+}
+
+/// (label, position) pairs of a point set with a string point array `Label`.
+inline LandmarkSet labelledPoints(vtkPointSet* ps, const std::string& what)
+{
+  LandmarkSet out;
+  if (!ps || ps->GetNumberOfPoints() == 0)
+  {
+    return out;
+  }
+  vtkAbstractArray* labels = ps->GetPointData()->GetAbstractArray("Label");
+  if (!labels)
+  {
+    throw InputError(what + " has no point array 'Label'; name each landmark point with a "
+                            "string point array called Label");
+  }
+  std::set<std::string> seen;
+  for (vtkIdType i = 0; i < ps->GetNumberOfPoints(); ++i)
+  {
+    const std::string label = labels->GetVariantValue(i).ToString();
+    if (!seen.insert(label).second)
+    {
+      throw InputError(what + ": landmark label '" + label + "' appears more than once; labels "
+                              "must be unique in each set");
+    }
+    Vec3 p;
+    ps->GetPoint(i, p.data());
+    out.emplace_back(label, p);
+  }
+  return out;
+}
+
+/// One landmark set per leaf of the (optional) landmark collection.
+inline std::vector<LandmarkSet> landmarkSetsOf(vtkDataObject* input, const std::string& what)
+{
+  std::vector<LandmarkSet> out;
+  if (!input)
+  {
+    return out;
+  }
+  const auto leaves = leavesOf(input);
+  for (std::size_t i = 0; i < leaves.size(); ++i)
+  {
+    auto* ps = vtkPointSet::SafeDownCast(leaves[i]);
+    if (!ps)
+    {
+      throw InputError(what + ": block " + std::to_string(i) + " is a " +
+        leaves[i]->GetClassName() + ", not a point set with a Label array");
+    }
+    out.push_back(labelledPoints(ps, what + " block " + std::to_string(i)));
+  }
+  return out;
+}
+
+inline void addArray(vtkFieldData* fd, const char* name, const std::vector<double>& values)
+{
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
+  for (std::size_t i = 0; i < values.size(); ++i)
+    a->SetValue(static_cast<vtkIdType>(i), values[i]);
+  fd->AddArray(a);
+}
+
+/// The model as a mesh: mean points, reference triangles, point arrays Mode0.. (3 components,
+/// basis column * sqrt(variance), mm) and field data Variance, NoiseVariance, model landmarks
+/// (LandmarkLabels, LandmarkPointIds).
+inline vtkSmartPointer<vtkPolyData> modelToPolyData(const ShapeModel& model)
+{
+  auto pd = toPolyData(model.instance(Eigen::VectorXd()));
+  const int N = model.numberOfPoints();
+  for (int k = 0; k < model.rank(); ++k)
+  {
+    vtkNew<vtkDoubleArray> mode;
+    mode->SetName(("Mode" + std::to_string(k)).c_str());
+    mode->SetNumberOfComponents(3);
+    mode->SetNumberOfTuples(N);
+    const double sd = std::sqrt(model.variance(k));
+    for (int i = 0; i < N; ++i)
+      for (int c = 0; c < 3; ++c)
+        mode->SetComponent(i, c, sd * model.basis(3 * i + c, k));
+    pd->GetPointData()->AddArray(mode);
+  }
+  vtkFieldData* fd = pd->GetFieldData();
+  addArray(fd, "Variance", std::vector<double>(model.variance.data(), model.variance.data() + model.rank()));
+  addField(fd, "NoiseVariance", model.noiseVariance);
+  addField(fd, "Rank", static_cast<double>(model.rank()));
+  if (!model.landmarks.empty())
+  {
+    vtkNew<vtkStringArray> labels;
+    labels->SetName("LandmarkLabels");
+    vtkNew<vtkIntArray> ids;
+    ids->SetName("LandmarkPointIds");
+    for (const auto& l : model.landmarks)
+    {
+      labels->InsertNextValue(l.label);
+      ids->InsertNextValue(l.pointId);
+    }
+    fd->AddArray(labels);
+    fd->AddArray(ids);
+  }
+  return pd;
+}
+
+/// The parameters every shape-model filter shares (kernel, rank, fitting schedule, threads).
+template <class Filter>
+ModelBuildingOptions commonOptions(Filter* f)
+{
+  ModelBuildingOptions o;
+  o.kernel.landmarkScale = f->GetLandmarkScale();
+  o.kernel.landmarkSigma = f->GetLandmarkSigma();
+  o.kernel.boneScale = f->GetBoneScale();
+  o.kernel.boneSigma = f->GetBoneSigma();
+  o.lowRank.rank = f->GetRank();
+  if (f->GetLowRankMethod() != 0 && f->GetLowRankMethod() != 1)
+  {
+    throw InputError("LowRankMethod must be 0 (pivoted Cholesky) or 1 (Nystrom), got " +
+      std::to_string(f->GetLowRankMethod()));
+  }
+  o.lowRank.method =
+    f->GetLowRankMethod() == 1 ? LowRankOptions::Method::Nystrom : LowRankOptions::Method::PivotedCholesky;
+  o.fitting.regularisation.clear();
+  for (int i = 0; i < f->GetNumberOfRegularisationWeights(); ++i)
+    o.fitting.regularisation.push_back(f->GetRegularisationWeight(i));
+  o.fitting.iterations.clear();
+  for (int i = 0; i < f->GetNumberOfIterationCounts(); ++i)
+    o.fitting.iterations.push_back(f->GetIterationCount(i));
+  o.fitting.coefficientBound = f->GetCoefficientBound();
+  o.fitting.landmarkWeight = f->GetLandmarkWeight();
+  o.threads = f->GetNumberOfThreads();
+  o.fitting.threads = f->GetNumberOfThreads();
+  o.alignRigidly = f->GetAlignRigidly() != 0;
+  return o;
+}
+
+/// commonOptions plus the model-building ones (reference, noise, modes).
+template <class Filter>
+ModelBuildingOptions buildingOptions(Filter* f)
+{
+  ModelBuildingOptions o = commonOptions(f);
+  o.referenceIndex = f->GetReferenceIndex();
+  o.noiseVariance = f->GetNoiseVariance();
+  o.maxModes = f->GetNumberOfModes();
+  return o;
+}
+
+} // namespace vtk
+} // namespace ligament

@@ -1,0 +1,208 @@
+#include "vtkRegisterShapeModel.h"
+
+#include "SpatialSearch.h"
+#include "MeshChecks.h"
+#include "ShapeModelVtkUtilities.h"
+
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkPointSet.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+
+namespace lvtk = ligament::vtk;
+
+vtkStandardNewMacro(vtkRegisterShapeModel);
+
+vtkRegisterShapeModel::vtkRegisterShapeModel()
+{
+  this->SetNumberOfInputPorts(4);
+  this->SetNumberOfOutputPorts(1);
+}
+
+void vtkRegisterShapeModel::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "LandmarkScale: " << this->LandmarkScale << "\n";
+  os << indent << "LandmarkSigma: " << this->LandmarkSigma << "\n";
+  os << indent << "BoneScale: " << this->BoneScale << "\n";
+  os << indent << "BoneSigma: " << this->BoneSigma << "\n";
+  os << indent << "Rank: " << this->Rank << "\n";
+  os << indent << "LowRankMethod: " << this->LowRankMethod << "\n";
+  os << indent << "CoefficientBound: " << this->CoefficientBound << "\n";
+  os << indent << "LandmarkWeight: " << this->LandmarkWeight << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "AlignRigidly: " << this->AlignRigidly << "\n";
+}
+
+void vtkRegisterShapeModel::AddRegularisationWeight(double w)
+{
+  this->RegularisationWeights.push_back(w);
+  this->Modified();
+}
+
+void vtkRegisterShapeModel::RemoveAllRegularisationWeights()
+{
+  this->RegularisationWeights.clear();
+  this->Modified();
+}
+
+void vtkRegisterShapeModel::AddIterationCount(int n)
+{
+  this->IterationCounts.push_back(n);
+  this->Modified();
+}
+
+void vtkRegisterShapeModel::RemoveAllIterationCounts()
+{
+  this->IterationCounts.clear();
+  this->Modified();
+}
+
+int vtkRegisterShapeModel::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (port == 0 || port == 1)
+  {
+    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+    return 1;
+  }
+  if (port == 2 || port == 3)
+  {
+    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+    return 1;
+  }
+  return 0;
+}
+
+int vtkRegisterShapeModel::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
+}
+
+int vtkRegisterShapeModel::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  return ligament::vtk::guarded(this, [&]() {
+    if (ligament::vtk::isSecondaryPiece(outputVector))
+    {
+      return 1; // not data parallel: piece 0 computes the whole result
+    }
+    using namespace ligament;
+    vtkPolyData* refIn = vtkPolyData::GetData(inputVector[0], 0);
+    vtkPolyData* targetIn = vtkPolyData::GetData(inputVector[1], 0);
+    vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+    if (!targetIn)
+    {
+      throw InputError("RegisterShapeModel input Target is missing: connect the bone surface "
+                       "to register the reference to");
+    }
+    TriMesh reference = lvtk::toTriMesh(refIn, "RegisterShapeModel input Reference");
+    const TriMesh target = lvtk::toTriMesh(targetIn, "RegisterShapeModel input Target");
+    requireBoneSurface(reference, "RegisterShapeModel input Reference", nullptr);
+    requireBoneSurface(target, "RegisterShapeModel input Target", nullptr);
+    const LandmarkSet refLm = inputVector[2]->GetNumberOfInformationObjects() > 0
+      ? lvtk::labelledPoints(vtkPointSet::GetData(inputVector[2], 0), "RegisterShapeModel input ReferenceLandmarks")
+      : LandmarkSet{};
+    const LandmarkSet targetLm = inputVector[3]->GetNumberOfInformationObjects() > 0
+      ? lvtk::labelledPoints(vtkPointSet::GetData(inputVector[3], 0), "RegisterShapeModel input TargetLandmarks")
+      : LandmarkSet{};
+    ModelBuildingOptions opt = lvtk::commonOptions(this);
+    if (refLm.empty() != targetLm.empty())
+    {
+      throw InputError("RegisterShapeModel: landmarks are given for only one of Reference and "
+                       "Target; connect both ReferenceLandmarks and TargetLandmarks, or neither");
+    }
+    // Pairs by label (labels in both sets).
+    std::vector<std::pair<Vec3, Vec3>> pairs;
+    std::vector<std::string> labels;
+    for (const auto& [l, p] : refLm)
+      for (const auto& [m, q] : targetLm)
+        if (l == m)
+        {
+          pairs.emplace_back(p, q);
+          labels.push_back(l);
+        }
+    if (!refLm.empty() && pairs.empty())
+    {
+      throw InputError("RegisterShapeModel: no landmark label is in both ReferenceLandmarks and "
+                       "TargetLandmarks; use the same labels in both");
+    }
+    this->UpdateProgress(0.02);
+    if (opt.alignRigidly)
+    {
+      RigidMotion start;
+      const RigidMotion* startPtr = nullptr;
+      if (pairs.size() >= 3)
+      {
+        std::vector<Vec3> a, b;
+        for (const auto& pq : pairs)
+        {
+          a.push_back(pq.first);
+          b.push_back(pq.second);
+        }
+        start = alignPoints(a, b);
+        startPtr = &start;
+      }
+      const RigidMotion m = alignRigidly(reference, target, startPtr, opt.threads).motion;
+      reference = transformed(reference, m);
+      for (auto& pq : pairs)
+        pq.first = m.apply(pq.first);
+    }
+    this->UpdateProgress(0.05);
+    const KernelPtr kernel = makeMultiScaleKernel(opt.kernel);
+    LowRankOptions lr = opt.lowRank;
+    lr.threads = opt.threads;
+    lr.progress = lvtk::progressOf(this, 0.05, 0.3);
+    const ShapeModel model = lowRankApproximation(reference, *kernel, lr);
+    FittingOptions fo = opt.fitting;
+    const PointIndex refIndex(reference.points);
+    std::vector<Vec3> offsets;
+    for (const auto& pq : pairs)
+    {
+      const int id = refIndex.nearest(pq.first).first;
+      offsets.push_back(pq.first - reference.points[static_cast<std::size_t>(id)]);
+      fo.landmarks.push_back({ id, pq.second - offsets.back() });
+    }
+    fo.progress = lvtk::progressOf(this, 0.3, 0.98);
+    const FittingResult fit = fitShapeModel(model, target, fo);
+
+    output->ShallowCopy(lvtk::toPolyData(fit.fitted));
+    vtkNew<vtkDoubleArray> residual;
+    residual->SetName("ResidualDistance");
+    residual->SetNumberOfTuples(static_cast<vtkIdType>(fit.residual.size()));
+    std::copy(fit.residual.begin(), fit.residual.end(), residual->GetPointer(0));
+    output->GetPointData()->AddArray(residual);
+    output->GetPointData()->SetActiveScalars("ResidualDistance");
+    vtkFieldData* fd = output->GetFieldData();
+    lvtk::addField(fd, "RMSDistance", fit.rmsDistance);
+    lvtk::addField(fd, "MeanDistance", fit.meanDistance);
+    lvtk::addField(fd, "MaxDistance", fit.maxDistance);
+    lvtk::addField(fd, "Rank", static_cast<double>(model.rank()));
+    lvtk::addField(fd, "Iterations", static_cast<double>(fit.iterations));
+    lvtk::addField(fd, "Evaluations", static_cast<double>(fit.evaluations));
+    lvtk::addArray(fd, "Coefficients",
+      std::vector<double>(fit.coefficients.data(), fit.coefficients.data() + fit.coefficients.size()));
+    if (!pairs.empty())
+    {
+      std::vector<double> ld;
+      for (std::size_t l = 0; l < pairs.size(); ++l)
+        ld.push_back((fit.fitted.points[static_cast<std::size_t>(fo.landmarks[l].pointId)] + offsets[l] -
+          pairs[l].second).norm());
+      lvtk::addArray(fd, "LandmarkDistance", ld);
+      vtkNew<vtkStringArray> la;
+      la->SetName("LandmarkLabels");
+      for (const auto& l : labels)
+        la->InsertNextValue(l);
+      fd->AddArray(la);
+    }
+    this->UpdateProgress(1.0);
+    return 1;
+  });
+}
