@@ -15,6 +15,8 @@
 #include <vtkPolyData.h>
 #include <vtkStringArray.h>
 
+#include <chrono>
+
 namespace lvtk = ligament::vtk;
 
 vtkStandardNewMacro(vtkRegisterShapeModel);
@@ -160,7 +162,9 @@ int vtkRegisterShapeModel::RequestData(
     LowRankOptions lr = opt.lowRank;
     lr.threads = opt.threads;
     lr.progress = lvtk::progressOf(this, 0.05, 0.3);
+    const auto t0 = std::chrono::steady_clock::now();
     const ShapeModel model = lowRankApproximation(reference, *kernel, lr);
+    const auto t1 = std::chrono::steady_clock::now();
     FittingOptions fo = opt.fitting;
     const PointIndex refIndex(reference.points);
     std::vector<Vec3> offsets;
@@ -172,6 +176,7 @@ int vtkRegisterShapeModel::RequestData(
     }
     fo.progress = lvtk::progressOf(this, 0.3, 0.98);
     const FittingResult fit = fitShapeModel(model, target, fo);
+    const auto t2 = std::chrono::steady_clock::now();
 
     output->ShallowCopy(lvtk::toPolyData(fit.fitted));
     vtkNew<vtkDoubleArray> residual;
@@ -187,6 +192,8 @@ int vtkRegisterShapeModel::RequestData(
     lvtk::addField(fd, "Rank", static_cast<double>(model.rank()));
     lvtk::addField(fd, "Iterations", static_cast<double>(fit.iterations));
     lvtk::addField(fd, "Evaluations", static_cast<double>(fit.evaluations));
+    lvtk::addField(fd, "LowRankSeconds", std::chrono::duration<double>(t1 - t0).count());
+    lvtk::addField(fd, "FittingSeconds", std::chrono::duration<double>(t2 - t1).count());
     lvtk::addArray(fd, "Coefficients",
       std::vector<double>(fit.coefficients.data(), fit.coefficients.data() + fit.coefficients.size()));
     if (!pairs.empty())

@@ -11,7 +11,8 @@
  * target by L-BFGS-B in coarse-to-fine stages (RegularisationWeights, IterationCounts).
  * Output: the deformed reference (same vertices, order and triangles: correspondence) with
  * the point array `ResidualDistance` (distance of each vertex to the target, mm) and field
- * data RMSDistance, MeanDistance, MaxDistance, Rank, Iterations, Evaluations, Coefficients and,
+ * data RMSDistance, MeanDistance, MaxDistance, Rank, Iterations, Evaluations, Coefficients, LowRankSeconds,
+ * FittingSeconds (wall-clock times of the two steps) and,
  * with landmarks, LandmarkDistance and LandmarkLabels. With AlignRigidly the reference is
  * first aligned rigidly to the target. Core: ligament::fitShapeModel
  * (Filters/Core/ShapeModelFitting.h).

@@ -12,7 +12,8 @@
         of the reference landmarks (labels in both sets) to the target's. Output: the deformed
         reference (same vertices, order and triangles, so in correspondence with it) with the
         point array ResidualDistance (mm to the Target) and field data RMSDistance,
-        MeanDistance, MaxDistance, Rank, Iterations, Evaluations, Coefficients and, with
+        MeanDistance, MaxDistance, Rank, Iterations, Evaluations, Coefficients, LowRankSeconds and
+        FittingSeconds (wall-clock seconds of the two steps) and, with
         landmarks, LandmarkDistance and LandmarkLabels.
       </Documentation>
       <InputProperty name="Reference" port_index="0" command="SetInputConnection">
