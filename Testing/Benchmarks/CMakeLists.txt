@@ -8,3 +8,13 @@ add_custom_target(bench_mesh_similarity
   DEPENDS LigamentModeling
   USES_TERMINAL
   COMMENT "Benchmark: MeshSimilarity vs vtkHausdorffDistancePointSetFilter")
+
+# Shape models: RegisterShapeModel (rank 100, ~3k-vertex radius) and BuildShapeModel (18
+# synthetic bones of ~3k vertices); not a CTest test.
+add_custom_target(bench_shape_model
+  COMMAND "${CMAKE_COMMAND}" -E env ${ligament_py_env}
+    "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+    "${CMAKE_CURRENT_SOURCE_DIR}/bench_shape_model.py"
+  DEPENDS LigamentModeling
+  USES_TERMINAL
+  COMMENT "Benchmark: RegisterShapeModel and BuildShapeModel")
