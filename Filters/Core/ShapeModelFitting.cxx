@@ -172,11 +172,25 @@ FittingResult fitShapeModel(
     param.past = 1;
     param.max_linesearch = 20;
     LBFGSpp::LBFGSBSolver<double> solver(param);
+    // Diagonal preconditioning by a change of variables b = d .* alpha, with d_j^2 the
+    // approximate curvature of f along alpha_j: 2 variance_j / (3 N) (a third of an isotropic
+    // displacement is normal to the surface) + 2 eta. Box bounds stay box bounds.
+    const Eigen::VectorXd d =
+      (2.0 * model.variance / (3.0 * N)).array().max(1e-12).matrix() + Eigen::VectorXd::Constant(k, 2.0 * f.eta);
+    const Eigen::VectorXd scale = d.cwiseSqrt();
+    auto scaled = [&](const Eigen::VectorXd& b, Eigen::VectorXd& gb) {
+      const Eigen::VectorXd alpha = b.cwiseQuotient(scale);
+      Eigen::VectorXd ga(k);
+      const double v = f(alpha, ga);
+      gb = ga.cwiseQuotient(scale);
+      return v;
+    };
     double fx = 0;
-    Eigen::VectorXd x = a;
+    Eigen::VectorXd x = a.cwiseProduct(scale);
+    const Eigen::VectorXd lbs = lb.cwiseProduct(scale), ubs = ub.cwiseProduct(scale);
     try
     {
-      out.iterations += solver.minimize(f, x, fx, lb, ub);
+      out.iterations += solver.minimize(scaled, x, fx, lbs, ubs);
     }
     catch (const std::exception&)
     {
@@ -186,7 +200,7 @@ FittingResult fitShapeModel(
     }
     // Every point the solver accepted was evaluated, so the best evaluated one is at least
     // as good as its final x.
-    a = f.bestX.size() == k ? f.bestX : x;
+    a = f.bestX.size() == k ? f.bestX : Eigen::VectorXd(x.cwiseQuotient(scale));
     out.objective = f.bestF;
     done += o.iterations[s];
     if (o.progress)
