@@ -219,7 +219,7 @@ TEST(ShapeModelFitting, RegistersAGpDeformedBoneBack)
   for (double d : fit.landmarkDistance)
     EXPECT_LT(d, 0.5);
   // Tangential sliding along the surface is only held by the prior and the landmarks.
-  EXPECT_LT(corr, 2.0);
+  EXPECT_LT(corr, 1.0);
   EXPECT_DOUBLE_EQ(last, 1.0);
   ASSERT_EQ(fit.residual.size(), ref.points.size());
 
@@ -386,7 +386,7 @@ TEST(ShapeModelBuilder, PipelineAndLeaveOneOut)
     EXPECT_EQ(r.model.landmarks[static_cast<std::size_t>(j)].pointId, lmIds[j]);
   for (int s = 1; s < 5; ++s)
   {
-    EXPECT_LT(r.registrationMeanDistance[static_cast<std::size_t>(s)], 0.2) << "shape " << s;
+    EXPECT_LT(r.registrationMeanDistance[static_cast<std::size_t>(s)], 0.1) << "shape " << s;
     // Correspondence at the landmarks after alignment.
     for (int j = 0; j < 5; ++j)
       EXPECT_LT((r.registered[static_cast<std::size_t>(s)].points[static_cast<std::size_t>(lmIds[j])] -
