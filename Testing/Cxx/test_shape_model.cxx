@@ -307,6 +307,43 @@ TEST(ShapeModelBuilder, PcaRecoversKnownModesAndVariances)
   EXPECT_EQ(buildPcaModel(meshes, po).rank(), 2);
 }
 
+TEST(GaussianProcess, SampleCovarianceKernelLowRankEqualsPca)
+{
+  // The low-rank approximation of the sample-covariance kernel of training deformations is the
+  // PCA of the training shapes: same variances, same modes up to sign.
+  const TriMesh base = boneLike(2);
+  const int N = static_cast<int>(base.points.size());
+  std::vector<TriMesh> shapes;
+  std::vector<std::vector<Vec3>> defs;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g;
+  for (int s = 0; s < 6; ++s)
+  {
+    const double a = 2 * g(rng), b = g(rng), c = 0.5 * g(rng);
+    TriMesh m = base;
+    std::vector<Vec3> d(static_cast<std::size_t>(N));
+    for (int i = 0; i < N; ++i)
+    {
+      const Vec3& p = base.points[static_cast<std::size_t>(i)];
+      d[static_cast<std::size_t>(i)] = Vec3(a * p.z() / 40, b * std::sin(p.z() / 20), c * p.x() / 12);
+      m.points[static_cast<std::size_t>(i)] += d[static_cast<std::size_t>(i)];
+    }
+    shapes.push_back(m);
+    defs.push_back(d);
+  }
+  const ShapeModel pca = buildPcaModel(shapes);
+  ASSERT_EQ(pca.rank(), 3);
+  LowRankOptions o;
+  o.rank = 3;
+  const ShapeModel gp = lowRankApproximation(base, SampleCovarianceKernel(base.points, defs), o);
+  ASSERT_EQ(gp.rank(), 3);
+  for (int j = 0; j < 3; ++j)
+  {
+    EXPECT_NEAR(gp.variance(j), pca.variance(j), 1e-9 * pca.variance(0)) << j;
+    EXPECT_NEAR(std::abs(gp.basis.col(j).dot(pca.basis.col(j))), 1.0, 1e-8) << j;
+  }
+}
+
 TEST(ShapeModelBuilder, Errors)
 {
   const TriMesh a = boneLike(2), b = boneLike(3);
