@@ -155,6 +155,20 @@ def main():
     print("   with landmarks: landmark distances %s mm" % np.round(ld, 3))
     check(len(ld) == 5 and np.max(ld) < 0.5, "landmarks within 0.5 mm")
 
+    # AlignRigidly: the target moved by a rigid motion; Nystrom low-rank approximation.
+    p2 = vtk_to_numpy(SHAPES[2].GetPoints().GetData()).astype(float)
+    a = 0.15
+    rot = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+    moved = shape(*PARAMS[2])
+    pts = vtkPoints()
+    pts.SetData(numpy_to_vtk(np.ascontiguousarray(p2 @ rot.T + [5.0, -3.0, 2.0]), deep=True))
+    moved.SetPoints(pts)
+    rega = simple.RegisterShapeModel(Reference=ref_src, Target=producer(moved), Rank=60,
+                                     AlignRigidly=1, LowRankMethod="Nystrom")
+    outa = lm.fetch(rega, "RegisterShapeModel with AlignRigidly")
+    print("   AlignRigidly + Nystrom: mean %.4f mm" % field(outa, "MeanDistance")[0])
+    check(field(outa, "MeanDistance")[0] < 0.1, "rigidly moved target registered (< 0.1 mm)")
+
     # --- CrossValidateShapeModel ----------------------------------------------------------------
     cv = simple.CrossValidateShapeModel(Shapes=shapes_src, Landmarks=lms_src, **FAST)
     table = lm.fetch(cv, "CrossValidateShapeModel")
