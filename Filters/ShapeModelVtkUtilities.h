@@ -3,6 +3,7 @@
 // parameters, and the model as a vtkPolyData. Header-only (inline).
 #pragma once
 
+#include "MeshChecks.h"
 #include "MeshConversion.h"
 #include "ShapeModelBuilder.h"
 
@@ -12,6 +13,8 @@
 #include <vtkDataObject.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -178,6 +181,45 @@ inline vtkSmartPointer<vtkPolyData> modelToPolyData(const ShapeModel& model)
 }
 
 /// The parameters every shape-model filter shares (kernel, rank, fitting schedule, threads).
+/// The training collection of BuildShapeModel / CrossValidateShapeModel: port 0 the shapes
+/// (validated as bone surfaces), optional port 1 one landmark set per shape.
+struct TrainingSet
+{
+  std::vector<TriMesh> shapes;
+  std::vector<LandmarkSet> landmarks;
+};
+
+inline TrainingSet trainingSetOf(vtkInformationVector** inputVector, const std::string& filter)
+{
+  TrainingSet t;
+  t.shapes = shapesOf(vtkDataObject::GetData(inputVector[0], 0), filter + " input Shapes");
+  if (inputVector[1]->GetNumberOfInformationObjects() > 0)
+  {
+    t.landmarks =
+      landmarkSetsOf(vtkDataObject::GetData(inputVector[1], 0), filter + " input Landmarks");
+  }
+  for (std::size_t i = 0; i < t.shapes.size(); ++i)
+  {
+    requireBoneSurface(t.shapes[i], filter + " shape " + std::to_string(i), nullptr);
+  }
+  return t;
+}
+
+/// Input ports of the collection filters: 0 Shapes (any collection), 1 Landmarks (optional).
+inline int fillTrainingPortInformation(int port, vtkInformation* info)
+{
+  if (port > 1)
+  {
+    return 0;
+  }
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataObject");
+  if (port == 1)
+  {
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  }
+  return 1;
+}
+
 template <class Filter>
 ModelBuildingOptions commonOptions(Filter* f)
 {

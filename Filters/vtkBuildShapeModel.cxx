@@ -18,70 +18,23 @@ vtkBuildShapeModel::vtkBuildShapeModel()
 {
   this->SetNumberOfInputPorts(2);
   this->SetNumberOfOutputPorts(1);
+  this->AlignRigidly = 1;
 }
 
 void vtkBuildShapeModel::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "ReferenceIndex: " << this->ReferenceIndex << "\n";
-  os << indent << "NoiseVariance: " << this->NoiseVariance << "\n";
-  os << indent << "NumberOfModes: " << this->NumberOfModes << "\n";
-  os << indent << "LandmarkScale: " << this->LandmarkScale << "\n";
-  os << indent << "LandmarkSigma: " << this->LandmarkSigma << "\n";
-  os << indent << "BoneScale: " << this->BoneScale << "\n";
-  os << indent << "BoneSigma: " << this->BoneSigma << "\n";
-  os << indent << "Rank: " << this->Rank << "\n";
-  os << indent << "LowRankMethod: " << this->LowRankMethod << "\n";
-  os << indent << "CoefficientBound: " << this->CoefficientBound << "\n";
-  os << indent << "LandmarkWeight: " << this->LandmarkWeight << "\n";
-  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
-  os << indent << "AlignRigidly: " << this->AlignRigidly << "\n";
 }
 
-void vtkBuildShapeModel::AddRegularisationWeight(double w)
+int vtkBuildShapeModel::FillOutputPortInformation(int, vtkInformation* info)
 {
-  this->RegularisationWeights.push_back(w);
-  this->Modified();
-}
-
-void vtkBuildShapeModel::RemoveAllRegularisationWeights()
-{
-  this->RegularisationWeights.clear();
-  this->Modified();
-}
-
-void vtkBuildShapeModel::AddIterationCount(int n)
-{
-  this->IterationCounts.push_back(n);
-  this->Modified();
-}
-
-void vtkBuildShapeModel::RemoveAllIterationCounts()
-{
-  this->IterationCounts.clear();
-  this->Modified();
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkPolyData");
+  return 1;
 }
 
 int vtkBuildShapeModel::FillInputPortInformation(int port, vtkInformation* info)
 {
-  if (port == 0)
-  {
-    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataObject");
-    return 1;
-  }
-  if (port == 1)
-  {
-    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataObject");
-    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
-    return 1;
-  }
-  return 0;
-}
-
-int vtkBuildShapeModel::RequestUpdateExtent(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
-{
-  return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
+  return lvtk::fillTrainingPortInformation(port, info);
 }
 
 int vtkBuildShapeModel::RequestData(
@@ -93,13 +46,9 @@ int vtkBuildShapeModel::RequestData(
       return 1; // not data parallel: piece 0 computes the whole result
     }
     using namespace ligament;
-    const std::vector<TriMesh> shapes =
-      lvtk::shapesOf(vtkDataObject::GetData(inputVector[0], 0), "BuildShapeModel input Shapes");
-    const std::vector<LandmarkSet> landmarks = inputVector[1]->GetNumberOfInformationObjects() > 0
-      ? lvtk::landmarkSetsOf(vtkDataObject::GetData(inputVector[1], 0), "BuildShapeModel input Landmarks")
-      : std::vector<LandmarkSet>{};
-    for (std::size_t i = 0; i < shapes.size(); ++i)
-      requireBoneSurface(shapes[i], "BuildShapeModel shape " + std::to_string(i), nullptr);
+    const lvtk::TrainingSet training = lvtk::trainingSetOf(inputVector, "BuildShapeModel");
+    const std::vector<TriMesh>& shapes = training.shapes;
+    const std::vector<LandmarkSet>& landmarks = training.landmarks;
     ModelBuildingOptions opt = lvtk::buildingOptions(this);
     opt.progress = lvtk::progressOf(this, 0.02, 0.98);
     const ModelBuildingResult r = buildShapeModel(shapes, landmarks, opt);

@@ -6,6 +6,7 @@
 
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkDataObject.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkNew.h>
@@ -25,45 +26,18 @@ vtkRegisterShapeModel::vtkRegisterShapeModel()
 {
   this->SetNumberOfInputPorts(4);
   this->SetNumberOfOutputPorts(1);
+  this->AlignRigidly = 0;
 }
 
 void vtkRegisterShapeModel::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "LandmarkScale: " << this->LandmarkScale << "\n";
-  os << indent << "LandmarkSigma: " << this->LandmarkSigma << "\n";
-  os << indent << "BoneScale: " << this->BoneScale << "\n";
-  os << indent << "BoneSigma: " << this->BoneSigma << "\n";
-  os << indent << "Rank: " << this->Rank << "\n";
-  os << indent << "LowRankMethod: " << this->LowRankMethod << "\n";
-  os << indent << "CoefficientBound: " << this->CoefficientBound << "\n";
-  os << indent << "LandmarkWeight: " << this->LandmarkWeight << "\n";
-  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
-  os << indent << "AlignRigidly: " << this->AlignRigidly << "\n";
 }
 
-void vtkRegisterShapeModel::AddRegularisationWeight(double w)
+int vtkRegisterShapeModel::FillOutputPortInformation(int, vtkInformation* info)
 {
-  this->RegularisationWeights.push_back(w);
-  this->Modified();
-}
-
-void vtkRegisterShapeModel::RemoveAllRegularisationWeights()
-{
-  this->RegularisationWeights.clear();
-  this->Modified();
-}
-
-void vtkRegisterShapeModel::AddIterationCount(int n)
-{
-  this->IterationCounts.push_back(n);
-  this->Modified();
-}
-
-void vtkRegisterShapeModel::RemoveAllIterationCounts()
-{
-  this->IterationCounts.clear();
-  this->Modified();
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkPolyData");
+  return 1;
 }
 
 int vtkRegisterShapeModel::FillInputPortInformation(int port, vtkInformation* info)
@@ -80,12 +54,6 @@ int vtkRegisterShapeModel::FillInputPortInformation(int port, vtkInformation* in
     return 1;
   }
   return 0;
-}
-
-int vtkRegisterShapeModel::RequestUpdateExtent(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
-{
-  return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
 }
 
 int vtkRegisterShapeModel::RequestData(

@@ -21,57 +21,16 @@
 
 #include "LigamentModelingFiltersModule.h"
 
-#include <vtkPolyDataAlgorithm.h>
+#include "vtkShapeModelAlgorithm.h"
 
-#include <vector>
-
-class LIGAMENTMODELINGFILTERS_EXPORT vtkRegisterShapeModel : public vtkPolyDataAlgorithm
+class LIGAMENTMODELINGFILTERS_EXPORT vtkRegisterShapeModel : public vtkShapeModelAlgorithm
 {
 public:
   static vtkRegisterShapeModel* New();
-  vtkTypeMacro(vtkRegisterShapeModel, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkRegisterShapeModel, vtkShapeModelAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// Variance (mm^2) of the fine, landmark-scale Gaussian kernel term. Default 4.0.
-  vtkSetMacro(LandmarkScale, double);
-  vtkGetMacro(LandmarkScale, double);
-  /// Length scale (mm) of the fine kernel term. Default 15.0.
-  vtkSetMacro(LandmarkSigma, double);
-  vtkGetMacro(LandmarkSigma, double);
-  /// Variance (mm^2) of the coarse, bone-scale kernel term. Default 25.0.
-  vtkSetMacro(BoneScale, double);
-  vtkGetMacro(BoneScale, double);
-  /// Length scale (mm) of the coarse kernel term. Default 80.0.
-  vtkSetMacro(BoneSigma, double);
-  vtkGetMacro(BoneSigma, double);
-  /// Rank of the low-rank Gaussian process approximation. Default 100.
-  vtkSetMacro(Rank, int);
-  vtkGetMacro(Rank, int);
-  /// 0 = pivoted Cholesky, 1 = Nystrom (farthest-point subset). Default 0.
-  vtkSetMacro(LowRankMethod, int);
-  vtkGetMacro(LowRankMethod, int);
-  /// Bound on every model coefficient (standard deviations). Default 5.0.
-  vtkSetMacro(CoefficientBound, double);
-  vtkGetMacro(CoefficientBound, double);
-  /// Weight of the landmark term relative to the surface term. Default 1.0.
-  vtkSetMacro(LandmarkWeight, double);
-  vtkGetMacro(LandmarkWeight, double);
-  /// Threads for the closest-point queries; 0 = all. Default 0.
-  vtkSetMacro(NumberOfThreads, int);
-  vtkGetMacro(NumberOfThreads, int);
-  /// Rigidly align before the non-rigid registration. Default 0.
-  vtkSetMacro(AlignRigidly, int);
-  vtkGetMacro(AlignRigidly, int);
-  /// Regularisation weights of the coarse-to-fine fitting stages (default 0.1 0.01 1e-4 1e-6).
-  void AddRegularisationWeight(double w);
-  void RemoveAllRegularisationWeights();
-  int GetNumberOfRegularisationWeights() const { return static_cast<int>(this->RegularisationWeights.size()); }
-  double GetRegularisationWeight(int i) const { return this->RegularisationWeights.at(static_cast<std::size_t>(i)); }
-  /// L-BFGS-B iterations of the stages (default 20 30 40 50), as many as weights.
-  void AddIterationCount(int n);
-  void RemoveAllIterationCounts();
-  int GetNumberOfIterationCounts() const { return static_cast<int>(this->IterationCounts.size()); }
-  int GetIterationCount(int i) const { return this->IterationCounts.at(static_cast<std::size_t>(i)); }
+  // Kernel, low-rank, fitting and model-building parameters: see vtkShapeModelAlgorithm.
 
   /// Convenience: the Target input (port 1).
   void SetTargetConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
@@ -80,21 +39,8 @@ protected:
   vtkRegisterShapeModel();
   ~vtkRegisterShapeModel() override = default;
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-
-  double LandmarkScale = 4.0;
-  double LandmarkSigma = 15.0;
-  double BoneScale = 25.0;
-  double BoneSigma = 80.0;
-  int Rank = 100;
-  int LowRankMethod = 0;
-  double CoefficientBound = 5.0;
-  double LandmarkWeight = 1.0;
-  int NumberOfThreads = 0;
-  int AlignRigidly = 0;
-  std::vector<double> RegularisationWeights = { 1e-1, 1e-2, 1e-4, 1e-6 };
-  std::vector<int> IterationCounts = { 20, 30, 40, 50 };
 
 private:
   vtkRegisterShapeModel(const vtkRegisterShapeModel&) = delete;
