@@ -1,0 +1,609 @@
+#include "RigidAlignment.h"
+
+#include "MeshChecks.h"
+#include "SpatialSearch.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+namespace ligament
+{
+
+namespace
+{
+const char* const kMovingName = "RigidAlign input Moving";
+const char* const kFixedName = "RigidAlign input Fixed";
+
+/// A size ratio beyond which two meshes are taken to be in different units (mm vs cm: 10).
+constexpr double kUnitsRatio = 8.0;
+
+int threadCount(int requested)
+{
+  if (requested > 0)
+  {
+    return requested;
+  }
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw > 0 ? static_cast<int>(hw) : 1;
+}
+
+/// Runs fn(i) for i in [0, n) on up to `threads` threads (the caller is one of them), in
+/// chunks taken from a shared counter; the first exception is rethrown after all have stopped.
+template <class Fn>
+void parallelFor(std::size_t n, int threads, const Fn& fn)
+{
+  constexpr std::size_t chunk = 256;
+  const std::size_t chunks = (n + chunk - 1) / chunk;
+  const int nt = static_cast<int>(std::max<std::size_t>(
+    1, std::min<std::size_t>(static_cast<std::size_t>(threads), chunks)));
+  std::atomic<std::size_t> next{ 0 };
+  std::exception_ptr error;
+  std::mutex errorMutex;
+  auto work = [&]() {
+    try
+    {
+      for (;;)
+      {
+        const std::size_t b = next.fetch_add(chunk);
+        if (b >= n)
+        {
+          break;
+        }
+        const std::size_t e = std::min(n, b + chunk);
+        for (std::size_t i = b; i < e; ++i)
+        {
+          fn(i);
+        }
+      }
+    }
+    catch (...)
+    {
+      std::lock_guard<std::mutex> lock(errorMutex);
+      if (!error)
+      {
+        error = std::current_exception();
+      }
+      next.store(n);
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(nt - 1));
+  for (int t = 1; t < nt; ++t)
+  {
+    pool.emplace_back(work);
+  }
+  work();
+  for (auto& t : pool)
+  {
+    t.join();
+  }
+  if (error)
+  {
+    std::rethrow_exception(error);
+  }
+}
+
+/// Closest point to p on triangle (a, b, c) (Ericson, Real-Time Collision Detection, 5.1.5).
+Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c)
+{
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0)
+    return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3)
+    return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0)
+    return a + (d1 / (d1 - d3)) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6)
+    return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0)
+    return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+/// Area-weighted principal frame: centroid, axes as columns (eigenvalues ascending).
+struct Frame
+{
+  Vec3 centroid = Vec3::Zero();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d variance = Eigen::Vector3d::Zero();
+};
+
+Frame principalFrame(const TriMesh& m)
+{
+  double total = 0;
+  Vec3 c = Vec3::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (const auto& t : m.triangles)
+  {
+    const Vec3& p0 = m.points[t[0]];
+    const Vec3& p1 = m.points[t[1]];
+    const Vec3& p2 = m.points[t[2]];
+    const double a = 0.5 * (p1 - p0).cross(p2 - p0).norm();
+    const Vec3 g = (p0 + p1 + p2) / 3.0;
+    total += a;
+    c += a * g;
+    second += a * g * g.transpose();
+  }
+  Frame f;
+  f.centroid = c / total;
+  const Eigen::Matrix3d cov = second / total - f.centroid * f.centroid.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  f.axes = es.eigenvectors();
+  f.variance = es.eigenvalues().cwiseMax(0.0);
+  return f;
+}
+
+/// Closest points on the fixed surface with the normal of the triangle they lie on.
+class FixedSurface
+{
+public:
+  FixedSurface(const TriMesh& mesh, bool exact)
+    : mesh_(mesh)
+  {
+    const std::size_t nt = mesh.triangles.size();
+    normals_.resize(nt, Vec3::Zero());
+    std::vector<int> count(mesh.points.size() + 1, 0);
+    for (std::size_t t = 0; t < nt; ++t)
+    {
+      const auto& tri = mesh.triangles[t];
+      const Vec3 n = (mesh.points[tri[1]] - mesh.points[tri[0]])
+                       .cross(mesh.points[tri[2]] - mesh.points[tri[0]]);
+      const double len = n.norm();
+      if (!(len > 0))
+      {
+        continue; // degenerate: never a correspondence
+      }
+      normals_[t] = n / len;
+      for (int k = 0; k < 3; ++k)
+      {
+        ++count[static_cast<std::size_t>(tri[k]) + 1];
+      }
+    }
+    if (exact)
+    {
+      surface_ = std::make_unique<SurfaceIndex>(mesh);
+      return;
+    }
+    // Vertex -> incident non-degenerate triangles (CSR), and a k-d tree of the vertices that
+    // have at least one.
+    for (std::size_t v = 0; v < mesh.points.size(); ++v)
+    {
+      count[v + 1] += count[v];
+    }
+    ringStart_ = count;
+    ring_.resize(static_cast<std::size_t>(count.back()));
+    std::vector<int> fill(count.begin(), count.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+    {
+      if (normals_[t].isZero())
+      {
+        continue;
+      }
+      for (int k = 0; k < 3; ++k)
+      {
+        ring_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.triangles[t][k])]++)] =
+          static_cast<int>(t);
+      }
+    }
+    for (std::size_t v = 0; v < mesh.points.size(); ++v)
+    {
+      if (ringStart_[v + 1] > ringStart_[v])
+      {
+        usedPoints_.push_back(mesh.points[v]);
+        usedIds_.push_back(static_cast<int>(v));
+      }
+    }
+    if (usedPoints_.empty())
+    {
+      throw InputError(std::string(kFixedName) +
+        " has only degenerate (zero-area) triangles: connect a real triangle surface");
+    }
+    points_ = std::make_unique<PointIndex>(usedPoints_);
+  }
+
+  struct Match
+  {
+    Vec3 point;
+    Vec3 normal;
+  };
+
+  Match closest(const Vec3& p) const
+  {
+    if (surface_)
+    {
+      const SurfaceIndex::Hit h = surface_->closest(p);
+      return { h.point, normals_[static_cast<std::size_t>(h.triangle)] };
+    }
+    const int v = usedIds_[static_cast<std::size_t>(points_->nearest(p).first)];
+    Match best{ mesh_.points[static_cast<std::size_t>(v)], Vec3::Zero() };
+    double bestD2 = std::numeric_limits<double>::infinity();
+    for (int k = ringStart_[static_cast<std::size_t>(v)];
+         k < ringStart_[static_cast<std::size_t>(v) + 1]; ++k)
+    {
+      const int t = ring_[static_cast<std::size_t>(k)];
+      const auto& tri = mesh_.triangles[static_cast<std::size_t>(t)];
+      const Vec3 q = closestOnTriangle(p, mesh_.points[tri[0]], mesh_.points[tri[1]],
+        mesh_.points[tri[2]]);
+      const double d2 = (q - p).squaredNorm();
+      if (d2 < bestD2)
+      {
+        bestD2 = d2;
+        best = { q, normals_[static_cast<std::size_t>(t)] };
+      }
+    }
+    return best;
+  }
+
+private:
+  const TriMesh& mesh_;
+  std::vector<Vec3> normals_;
+  std::vector<int> ringStart_;
+  std::vector<int> ring_;
+  std::vector<Vec3> usedPoints_;
+  std::vector<int> usedIds_;
+  std::unique_ptr<PointIndex> points_;
+  std::unique_ptr<SurfaceIndex> surface_;
+};
+
+struct IcpRun
+{
+  Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();
+  double rms = 0;
+  double rmsAll = 0;
+  int iterations = 0;
+  bool converged = false;
+};
+
+Vec3 apply(const Eigen::Matrix4d& T, const Vec3& p)
+{
+  return T.topLeftCorner<3, 3>() * p + T.topRightCorner<3, 1>();
+}
+
+/// Trimmed point-to-plane ICP of `source` (moving coordinates) from T0.
+IcpRun runIcp(const std::vector<Vec3>& source, const Eigen::Matrix4d& T0,
+  const FixedSurface& fixed, const RigidAlignmentOptions& opt, int maxIterations, int threads,
+  const ProgressFn& progress)
+{
+  const std::size_t n = source.size();
+  const std::size_t keep = std::max<std::size_t>(
+    std::min<std::size_t>(n, 3), static_cast<std::size_t>(std::ceil(opt.trimFraction * n)));
+  const int unknowns = opt.allowScaling ? 7 : 6;
+  std::vector<Vec3> x(n), q(n), nrm(n);
+  std::vector<std::pair<double, std::size_t>> order(n);
+  IcpRun run;
+  run.transform = T0;
+  double previous = std::numeric_limits<double>::infinity();
+  for (int it = 0;; ++it)
+  {
+    parallelFor(n, threads, [&](std::size_t i) {
+      x[i] = apply(run.transform, source[i]);
+      const FixedSurface::Match m = fixed.closest(x[i]);
+      q[i] = m.point;
+      nrm[i] = m.normal;
+      order[i] = { (q[i] - x[i]).squaredNorm(), i };
+    });
+    double all = 0;
+    for (const auto& o : order)
+    {
+      all += o.first;
+    }
+    if (keep < n)
+    {
+      std::nth_element(order.begin(), order.begin() + static_cast<long>(keep), order.end());
+    }
+    double kept = 0;
+    Vec3 c = Vec3::Zero();
+    for (std::size_t k = 0; k < keep; ++k)
+    {
+      kept += order[k].first;
+      c += x[order[k].second];
+    }
+    c /= static_cast<double>(keep);
+    run.rms = std::sqrt(kept / static_cast<double>(keep));
+    run.rmsAll = std::sqrt(all / static_cast<double>(n));
+    if (!std::isfinite(run.rms))
+    {
+      throw AlgorithmError("RigidAlign: the ICP distances became non-finite at iteration " +
+        std::to_string(it) + "; check the inputs for extreme coordinates");
+    }
+    if (it > 0 && std::abs(previous - run.rms) < opt.tolerance)
+    {
+      run.converged = true;
+      break;
+    }
+    if (it >= maxIterations)
+    {
+      break;
+    }
+    // Linearised point-to-plane step about the centroid c of the kept moving points:
+    // x' = c + (1 + sigma)(I + [w]x)(x - c) + t; residual n.(x' - q) = 0.
+    double L2 = 0;
+    for (std::size_t k = 0; k < keep; ++k)
+    {
+      L2 += (x[order[k].second] - c).squaredNorm();
+    }
+    const double L = std::max(std::sqrt(L2 / static_cast<double>(keep)), 1e-12);
+    Eigen::Matrix<double, 7, 7> AtA = Eigen::Matrix<double, 7, 7>::Zero();
+    Eigen::Matrix<double, 7, 1> Atb = Eigen::Matrix<double, 7, 1>::Zero();
+    for (std::size_t k = 0; k < keep; ++k)
+    {
+      const std::size_t i = order[k].second;
+      const Vec3 y = (x[i] - c) / L;
+      const Vec3& nn = nrm[i];
+      Eigen::Matrix<double, 7, 1> a;
+      a.head<3>() = y.cross(nn);
+      a.segment<3>(3) = nn;
+      a[6] = nn.dot(y);
+      const double b = nn.dot(q[i] - x[i]) / L;
+      AtA.selfadjointView<Eigen::Lower>().rankUpdate(a);
+      Atb += b * a;
+    }
+    Eigen::VectorXd u;
+    {
+      const Eigen::MatrixXd A =
+        AtA.topLeftCorner(unknowns, unknowns).selfadjointView<Eigen::Lower>();
+      Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+      u = ldlt.solve(Atb.head(unknowns));
+      if (ldlt.info() != Eigen::Success || !u.allFinite())
+      {
+        throw AlgorithmError("RigidAlign: the ICP step is undetermined at iteration " +
+          std::to_string(it) +
+          " (the matched part of Fixed is flat or too small); provide more overlap, a higher "
+          "TrimFraction, or a better initial alignment");
+      }
+    }
+    const Vec3 w = u.head<3>();
+    const Vec3 t = L * u.segment<3>(3);
+    const double sigma = opt.allowScaling ? u[6] : 0.0;
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    const double angle = w.norm();
+    if (angle > 0)
+    {
+      R = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+    }
+    Eigen::Matrix4d U = Eigen::Matrix4d::Identity();
+    U.topLeftCorner<3, 3>() = (1.0 + sigma) * R;
+    U.topRightCorner<3, 1>() = c + t - (1.0 + sigma) * R * c;
+    run.transform = U * run.transform;
+    run.iterations = it + 1;
+    previous = run.rms;
+    if (progress)
+    {
+      progress(static_cast<double>(it + 1) / maxIterations);
+    }
+    if (angle < 1e-15 && t.norm() < 1e-15 * L && std::abs(sigma) < 1e-15)
+    {
+      // Nothing moves any more: evaluate once more and stop.
+      maxIterations = it + 1;
+    }
+  }
+  return run;
+}
+
+void requireOptions(const RigidAlignmentOptions& o)
+{
+  auto fail = [](const std::string& m) { throw InputError("RigidAlign: " + m); };
+  if (o.maxIterations < 1)
+    fail("MaximumIterations is " + std::to_string(o.maxIterations) +
+      "; it must be at least 1 (default 100)");
+  if (!(o.trimFraction > 0 && o.trimFraction <= 1))
+  {
+    std::ostringstream os;
+    os << "TrimFraction is " << o.trimFraction
+       << "; it must be in (0, 1]: 1 for full overlap, for example 0.9 for partial overlap";
+    fail(os.str());
+  }
+  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
+  {
+    std::ostringstream os;
+    os << "Tolerance is " << o.tolerance
+       << "; it must be a positive RMS change in mm (default 1e-6)";
+    fail(os.str());
+  }
+  if (o.candidateIterations < 1)
+    fail("the candidate iterations must be at least 1");
+  if (o.candidateSamples < 3)
+    fail("the candidate samples must be at least 3");
+  if (o.threads < 0)
+    fail("the number of threads must be 0 (all) or positive");
+  if (static_cast<int>(o.mirror) < 0 || static_cast<int>(o.mirror) > 2)
+    fail("Mirror must be 0 (off), 1 (on) or 2 (automatic)");
+}
+
+double cbrtAbsDet(const Eigen::Matrix4d& T)
+{
+  return std::cbrt(std::abs(T.topLeftCorner<3, 3>().determinant()));
+}
+} // namespace
+
+std::vector<Vec3> transformPoints(const Eigen::Matrix4d& T, const std::vector<Vec3>& p)
+{
+  std::vector<Vec3> out(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    out[i] = apply(T, p[i]);
+  }
+  return out;
+}
+
+RigidAlignmentResult alignRigid(
+  const TriMesh& moving, const TriMesh& fixed, const RigidAlignmentOptions& opt)
+{
+  requireOptions(opt);
+  RigidAlignmentResult result;
+  const SurfaceReport rm = requireBoneSurface(moving, kMovingName, &result.warnings);
+  const SurfaceReport rf = requireBoneSurface(fixed, kFixedName, &result.warnings);
+  const double ratio = std::max(rm.maxExtent(), rf.maxExtent()) /
+    std::min(rm.maxExtent(), rf.maxExtent());
+  if (ratio > kUnitsRatio)
+  {
+    std::ostringstream os;
+    os << kMovingName << " is " << rm.maxExtent() << " and " << kFixedName << " "
+       << rf.maxExtent() << " units long in their largest extents, a factor of " << ratio
+       << ": that looks like different units (mm, cm or m), not two surfaces of one bone.";
+    if (!opt.allowScaling)
+    {
+      os << " Scale both to millimetres (for example with the Transform filter), or turn "
+            "AllowScaling on to estimate the scale";
+      throw InputError(os.str());
+    }
+    os << " AllowScaling is on, so the scale is estimated; check the units";
+    result.warnings.push_back(os.str());
+  }
+
+  const int threads = threadCount(opt.threads);
+  const FixedSurface surface(fixed, opt.exactClosestPoints);
+  if (opt.progress)
+    opt.progress(0.05);
+
+  // Initial transforms to try.
+  const Frame fm = principalFrame(moving);
+  const Frame ff = principalFrame(fixed);
+  const double s0 = opt.allowScaling && fm.variance.sum() > 0
+    ? std::sqrt(ff.variance.sum() / fm.variance.sum())
+    : 1.0;
+  struct Candidate
+  {
+    Eigen::Matrix4d T;
+    Eigen::Vector3i signs;
+  };
+  std::vector<Candidate> candidates;
+  const bool wantProper = opt.mirror != MirrorMode::On;
+  const bool wantMirrored = opt.mirror != MirrorMode::Off;
+  if (opt.usePrincipalAxes)
+  {
+    // Q = Ef D Em^T maps the moving axes onto the fixed ones; det Q = +1 is a rotation,
+    // det Q = -1 a rotation composed with the mirror (about the moving centroid).
+    for (int code = 0; code < 8; ++code)
+    {
+      const Eigen::Vector3i s((code & 1) ? -1 : 1, (code & 2) ? -1 : 1, (code & 4) ? -1 : 1);
+      const Eigen::Matrix3d Q = ff.axes * s.cast<double>().asDiagonal() * fm.axes.transpose();
+      const bool proper = Q.determinant() > 0;
+      if ((proper && !wantProper) || (!proper && !wantMirrored))
+        continue;
+      Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+      T.topLeftCorner<3, 3>() = s0 * Q;
+      T.topRightCorner<3, 1>() = ff.centroid - s0 * Q * fm.centroid;
+      candidates.push_back({ T, s });
+    }
+  }
+  else
+  {
+    Eigen::Matrix4d scaleAbout = Eigen::Matrix4d::Identity();
+    scaleAbout.topLeftCorner<3, 3>() *= s0;
+    scaleAbout.topRightCorner<3, 1>() = (1.0 - s0) * fm.centroid;
+    if (wantProper)
+      candidates.push_back({ scaleAbout, Eigen::Vector3i::Ones() });
+    if (wantMirrored)
+    {
+      Eigen::Matrix4d M = Eigen::Matrix4d::Identity(); // x -> 2 c_x - x
+      M(0, 0) = -1;
+      M(0, 3) = 2 * fm.centroid.x();
+      candidates.push_back({ scaleAbout * M, Eigen::Vector3i::Ones() });
+    }
+  }
+
+  // Rank the candidates by the trimmed RMS after a few ICP iterations on a subsample.
+  Eigen::Matrix4d start = candidates.front().T;
+  if (candidates.size() > 1)
+  {
+    std::vector<Vec3> sample;
+    const std::size_t n = moving.points.size();
+    const std::size_t m = std::min<std::size_t>(n, static_cast<std::size_t>(opt.candidateSamples));
+    sample.reserve(m);
+    for (std::size_t k = 0; k < m; ++k)
+    {
+      sample.push_back(moving.points[k * n / m]);
+    }
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < candidates.size(); ++c)
+    {
+      IcpRun r;
+      try
+      {
+        r = runIcp(sample, candidates[c].T, surface, opt, opt.candidateIterations, threads, {});
+      }
+      catch (const AlgorithmError&)
+      {
+        r.rms = std::numeric_limits<double>::infinity(); // a hopeless candidate
+      }
+      result.candidateRms.push_back(r.rms);
+      if (r.rms < best)
+      {
+        best = r.rms;
+        start = r.transform;
+        result.candidate = static_cast<int>(c);
+      }
+      if (opt.progress)
+        opt.progress(0.05 + 0.25 * static_cast<double>(c + 1) / candidates.size());
+    }
+    if (result.candidate < 0)
+    {
+      throw AlgorithmError("RigidAlign: no initial alignment could be refined (every "
+                           "candidate's ICP step was undetermined); check that the meshes "
+                           "overlap and that TrimFraction is not too small");
+    }
+  }
+  else
+  {
+    result.candidate = 0;
+  }
+  if (!opt.usePrincipalAxes)
+  {
+    result.candidate = -1;
+  }
+  else
+  {
+    result.candidateSigns = candidates[static_cast<std::size_t>(result.candidate)].signs;
+  }
+
+  ProgressFn icpProgress;
+  if (opt.progress)
+  {
+    icpProgress = [&](double f) { opt.progress(0.3 + 0.7 * f); };
+  }
+  const IcpRun run =
+    runIcp(moving.points, start, surface, opt, opt.maxIterations, threads, icpProgress);
+  result.transform = run.transform;
+  result.rmsDistance = run.rms;
+  result.rmsDistanceAll = run.rmsAll;
+  result.iterations = run.iterations;
+  result.converged = run.converged;
+  result.scale = cbrtAbsDet(run.transform);
+  result.mirrored = run.transform.topLeftCorner<3, 3>().determinant() < 0;
+  if (!run.converged)
+  {
+    std::ostringstream os;
+    os << "RigidAlign: ICP did not converge in " << opt.maxIterations
+       << " iterations (last RMS " << run.rms
+       << " mm); raise MaximumIterations or Tolerance if the result is not good enough";
+    result.warnings.push_back(os.str());
+  }
+  if (opt.progress)
+    opt.progress(1.0);
+  return result;
+}
+
+} // namespace ligament

@@ -1,0 +1,93 @@
+// Rigid (optionally similarity, optionally mirrored) alignment of a moving surface to a fixed
+// surface: coarse alignment by principal axes, then trimmed point-to-plane ICP.
+// Units: millimetres.
+//
+// Transform convention: `transform` maps moving coordinates to fixed coordinates,
+//   x_fixed = transform * [x_moving; 1],   transform = [ s R  t ; 0 0 0 1 ]
+// where R is orthogonal (det +1, or det -1 when the moving mesh was mirrored), s > 0 the
+// uniform scale (1 unless scaling is allowed) and t the translation.
+//
+// Mirroring (for aligning a left bone to a right one) is a reflection of the moving mesh
+// across the plane through its area-weighted surface centroid c normal to the x axis of its
+// own coordinate system: (x, y, z) -> (2 c_x - x, y, z). It is applied first and is part of
+// `transform` (whose linear part then has a negative determinant).
+#pragma once
+
+#include "Mesh.h"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace ligament
+{
+
+enum class MirrorMode
+{
+  Off = 0,  ///< never mirror
+  On = 1,   ///< always mirror the moving mesh first (left <-> right)
+  Auto = 2, ///< try both (8 principal-axis candidates) and keep the better fit
+};
+
+struct RigidAlignmentOptions
+{
+  MirrorMode mirror = MirrorMode::Off;
+  /// Also estimate one uniform scale factor (similarity transform).
+  bool allowScaling = false;
+  /// Coarse alignment by principal axes (area weighted), trying the sign/flip candidates.
+  /// Off: ICP starts from the identity (after the mirror, if any).
+  bool usePrincipalAxes = true;
+  /// Maximum ICP iterations of the final (full) run, >= 1.
+  int maxIterations = 100;
+  /// Fraction of the correspondences kept in each iteration (the closest ones), in (0, 1]:
+  /// 1 for full overlap, for example 0.9 when only part of one surface overlaps the other.
+  double trimFraction = 1.0;
+  /// Convergence: stop when the RMS distance changes by less than this (mm), > 0.
+  double tolerance = 1e-6;
+  /// ICP iterations used to rank each principal-axis candidate, >= 1.
+  int candidateIterations = 10;
+  /// Moving vertices used to rank the candidates (an even subsample), >= 3.
+  int candidateSamples = 1000;
+  /// Closest points: false (default) = nearest fixed vertex (nanoflann k-d tree), then the
+  /// closest point on the triangles around it; true = exact closest point on the whole
+  /// fixed surface (CGAL AABB tree; slower to build).
+  bool exactClosestPoints = false;
+  /// Worker threads for the correspondence search; 0 = all hardware threads.
+  int threads = 0;
+  /// Called from the calling thread only, with a fraction in [0, 1].
+  ProgressFn progress;
+};
+
+struct RigidAlignmentResult
+{
+  Eigen::Matrix4d transform = Eigen::Matrix4d::Identity(); ///< moving -> fixed
+  /// RMS of the moving-vertex to fixed-surface distances over the kept (trimmed)
+  /// correspondences at the final transform (mm).
+  double rmsDistance = 0;
+  /// RMS over all moving vertices (equals rmsDistance when trimFraction = 1).
+  double rmsDistanceAll = 0;
+  int iterations = 0;     ///< ICP iterations of the final run
+  bool converged = false; ///< RMS change fell below the tolerance before maxIterations
+  double scale = 1;       ///< uniform scale s (1 without allowScaling)
+  bool mirrored = false;  ///< the moving mesh was mirrored (det of the linear part < 0)
+  /// Winning principal-axis candidate: index into candidateRms, -1 without coarse alignment.
+  int candidate = -1;
+  /// Signs applied to the moving principal axes (smallest, middle, largest) of the winner.
+  Eigen::Vector3i candidateSigns = Eigen::Vector3i::Ones();
+  /// Trimmed RMS of every candidate after candidateIterations ICP iterations (mm).
+  std::vector<double> candidateRms;
+  std::vector<std::string> warnings;
+};
+
+/// Aligns `moving` to `fixed`. Both must be valid triangle surfaces in millimetres (see
+/// requireBoneSurface). Throws InputError for empty or non-finite input, metre-scaled meshes,
+/// meshes whose sizes differ by more than a units factor without allowScaling, and
+/// out-of-range options; AlgorithmError if the ICP solve breaks down.
+RigidAlignmentResult alignRigid(
+  const TriMesh& moving, const TriMesh& fixed, const RigidAlignmentOptions& options = {});
+
+/// Applies a 4x4 transform to points.
+std::vector<Vec3> transformPoints(const Eigen::Matrix4d& transform, const std::vector<Vec3>& p);
+
+} // namespace ligament
