@@ -453,8 +453,19 @@ RigidAlignmentResult alignRigid(
 {
   requireOptions(opt);
   RigidAlignmentResult result;
-  const SurfaceReport rm = requireBoneSurface(moving, kMovingName, &result.warnings);
-  const SurfaceReport rf = requireBoneSurface(fixed, kFixedName, &result.warnings);
+  const SurfaceReport rm = requireBoneSurface(moving, kMovingName, nullptr);
+  const SurfaceReport rf = requireBoneSurface(fixed, kFixedName, nullptr);
+  for (const auto& [report, name] : { std::make_pair(&rm, kMovingName), std::make_pair(&rf, kFixedName) })
+  {
+    if (report->boundaryEdges > 0 || report->nonManifoldEdges > 0)
+    {
+      result.warnings.push_back(std::string(name) + " is open or non-manifold (" +
+        std::to_string(report->boundaryEdges) + " boundary, " +
+        std::to_string(report->nonManifoldEdges) +
+        " non-manifold edges); accepted. If the two surfaces do not cover the same part of "
+        "the bone, set TrimFraction below 1 (for example 0.9)");
+    }
+  }
   const double ratio = std::max(rm.maxExtent(), rf.maxExtent()) /
     std::min(rm.maxExtent(), rf.maxExtent());
   if (ratio > kUnitsRatio)

@@ -1,0 +1,97 @@
+/**
+ * @class vtkRigidAlign
+ * @brief Aligns a Moving surface to a Fixed surface: principal axes, then trimmed ICP (mm).
+ *
+ * Input port 0 (Moving) and input port 1 (Fixed): triangle surfaces (vtkPolyData) in
+ * millimetres. Output: the Moving mesh moved onto Fixed, with all its point, cell and field
+ * arrays (active normals and vectors are transformed; if the transform mirrors, the polygon
+ * orientation is reversed so that normals still point outward), plus one-tuple field data:
+ *  - Transform: 16 components, the 4x4 moving -> fixed matrix in row-major order
+ *    (x_fixed = T [x_moving; 1])
+ *  - RMSDistance: RMS distance (mm) of the kept (trimmed) Moving vertices to Fixed's surface
+ *  - RMSDistanceAll: the same over all Moving vertices
+ *  - Iterations, Converged, Scale (uniform scale, 1 without AllowScaling), Mirrored (0/1),
+ *    FlipCandidate (which principal-axis sign candidate won; -1 without principal axes).
+ * Mirror: 0 off, 1 on (Moving is first mirrored across the plane through its area-weighted
+ * centroid normal to its x axis, for left <-> right), 2 automatic (both tried).
+ * The algorithm is ligament::alignRigid (Filters/Core/RigidAlignment.h).
+ */
+#pragma once
+
+#include "LigamentModelingFiltersModule.h"
+
+#include <vtkPolyDataAlgorithm.h>
+
+class LIGAMENTMODELINGFILTERS_EXPORT vtkRigidAlign : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkRigidAlign* New();
+  vtkTypeMacro(vtkRigidAlign, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum MirrorModes
+  {
+    MIRROR_OFF = 0,
+    MIRROR_ON = 1,
+    MIRROR_AUTO = 2
+  };
+
+  /// 0 = off (default), 1 = mirror Moving first (left <-> right), 2 = try both.
+  vtkSetMacro(Mirror, int);
+  vtkGetMacro(Mirror, int);
+
+  /// Also estimate a uniform scale (similarity transform). Default off.
+  vtkSetMacro(AllowScaling, bool);
+  vtkGetMacro(AllowScaling, bool);
+  vtkBooleanMacro(AllowScaling, bool);
+
+  /// Coarse alignment by principal axes (trying the axis sign candidates). Default on.
+  vtkSetMacro(UsePrincipalAxes, bool);
+  vtkGetMacro(UsePrincipalAxes, bool);
+  vtkBooleanMacro(UsePrincipalAxes, bool);
+
+  /// Maximum ICP iterations (default 100, at least 1).
+  vtkSetMacro(MaximumIterations, int);
+  vtkGetMacro(MaximumIterations, int);
+
+  /// Fraction of closest correspondences kept, in (0, 1] (default 1: full overlap).
+  vtkSetMacro(TrimFraction, double);
+  vtkGetMacro(TrimFraction, double);
+
+  /// Convergence: stop when the RMS distance changes by less than this, mm (default 1e-6).
+  vtkSetMacro(Tolerance, double);
+  vtkGetMacro(Tolerance, double);
+
+  /// Exact closest points on the whole Fixed surface (CGAL AABB tree) instead of around the
+  /// nearest Fixed vertex (k-d tree). Default off.
+  vtkSetMacro(ExactClosestPoints, bool);
+  vtkGetMacro(ExactClosestPoints, bool);
+  vtkBooleanMacro(ExactClosestPoints, bool);
+
+  /// Worker threads; 0 (default) = all hardware threads.
+  vtkSetClampMacro(NumberOfThreads, int, 0, 256);
+  vtkGetMacro(NumberOfThreads, int);
+
+  /// Convenience: the Fixed input (port 1).
+  void SetFixedConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
+
+protected:
+  vtkRigidAlign();
+  ~vtkRigidAlign() override = default;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int Mirror = MIRROR_OFF;
+  bool AllowScaling = false;
+  bool UsePrincipalAxes = true;
+  int MaximumIterations = 100;
+  double TrimFraction = 1.0;
+  double Tolerance = 1e-6;
+  bool ExactClosestPoints = false;
+  int NumberOfThreads = 0;
+
+private:
+  vtkRigidAlign(const vtkRigidAlign&) = delete;
+  void operator=(const vtkRigidAlign&) = delete;
+};

@@ -1,0 +1,194 @@
+"""RigidAlign on the real bones in ../shared/data/forearm: a bone moved by a known transform
+(general rotations, 180-degree axis flips, a mirror) is moved back onto itself, Transform equal
+to the inverse of the applied one and RMSDistance below 1e-6; the output keeps the Moving
+arrays (normals transformed, outward after a mirror); scaling; and the error cases (empty, NaN,
+metre- and centimetre-scaled input, non-positive parameters).
+
+Bones: openforge left radius (STL, x50, 2 Loop subdivisions), OpenSim radius_lv (metres, x1000,
+3 Loop subdivisions), manske ControlSample1 right radius (legacy .vtk, mm, 35,847 vertices).
+"""
+
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkDoubleArray
+from vtkmodules.vtkCommonDataModel import vtkPolyData
+from vtkmodules.vtkFiltersCore import vtkPolyDataNormals
+
+import ligament_modeling as lm
+from ligament_testing import (check, points_of, polydata, producer, read_bone, run_main, setup,
+                              triangles_of)
+
+TOL = 1e-6
+simple = setup()
+
+BONES = [
+    ("openforge radius", "openforge/left_radius.stl", 50.0, 2),
+    ("OpenSim radius_lv", "opensim/radius_lv.vtp", 1000.0, 3),
+    ("manske CS1 radius", "manske/ControlSample1_R_Radius_Mesh.vtk", 1.0, 0),
+]
+
+
+def rotation(deg, axis):
+    axis = np.asarray(axis, dtype=float)
+    axis /= np.linalg.norm(axis)
+    a = np.radians(deg)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * K @ K
+
+
+def affine(linear, t):
+    A = np.eye(4)
+    A[:3, :3] = linear
+    A[:3, 3] = t
+    return A
+
+
+MIRROR_X = np.diag([-1.0, 1.0, 1.0])
+
+
+def principal_axis(pts):
+    c = pts.mean(axis=0)
+    w, v = np.linalg.eigh(np.cov((pts - c).T))
+    return v[:, -1]
+
+
+def moved(bone, A):
+    """Copy of `bone` with points A*x, triangles reversed if A mirrors (stays outward), with
+    point normals and a scalar array to check that the arrays are carried along."""
+    pts = points_of(bone) @ A[:3, :3].T + A[:3, 3]
+    tris = triangles_of(bone)
+    if np.linalg.det(A[:3, :3]) < 0:
+        tris = tris[:, ::-1]
+    pd = polydata(pts, tris)
+    n = vtkPolyDataNormals()
+    n.SetInputData(pd)
+    n.SplittingOff()
+    n.ConsistencyOff()
+    n.AutoOrientNormalsOff()
+    n.ComputePointNormalsOn()
+    n.Update()
+    out = vtkPolyData()
+    out.DeepCopy(n.GetOutput())
+    ids = numpy_to_vtk(np.arange(out.GetNumberOfPoints(), dtype=float), deep=True)
+    ids.SetName("VertexIndex")
+    out.GetPointData().AddArray(ids)
+    return out
+
+
+def field(data, name):
+    arr = data.GetFieldData().GetArray(name)
+    check(arr is not None, "field data %s missing" % name)
+    return arr
+
+
+def signed_volume(pd):
+    p = points_of(pd)
+    t = triangles_of(pd)
+    a, b, c = p[t[:, 0]], p[t[:, 1]], p[t[:, 2]]
+    return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+
+
+def align(moving, fixed_src, **props):
+    f = simple.RigidAlign(Moving=producer(moving), Fixed=fixed_src)
+    for k, v in props.items():
+        setattr(f, k, v)
+    out = lm.fetch(f, "RigidAlign")
+    return f, out
+
+
+def check_recovered(name, bone, bone_src, A, **props):
+    mov = moved(bone, A)
+    _, out = align(mov, bone_src, **props)
+    T = np.array([field(out, "Transform").GetComponent(0, k) for k in range(16)]).reshape(4, 4)
+    err = np.abs(T - np.linalg.inv(A)).max()
+    rms = field(out, "RMSDistance").GetTuple1(0)
+    mirrored = np.linalg.det(A[:3, :3]) < 0
+    print("   %s: max |T - A^-1| %.2e, RMS %.2e mm, %d iterations, candidate %d, mirrored %d" % (
+        name, err, rms, field(out, "Iterations").GetTuple1(0),
+        field(out, "FlipCandidate").GetTuple1(0), field(out, "Mirrored").GetTuple1(0)))
+    check(err < TOL, "%s: Transform differs from the inverse of the applied one by %g" % (name, err))
+    check(rms < TOL, "%s: RMSDistance %g" % (name, rms))
+    check(field(out, "Mirrored").GetTuple1(0) == (1.0 if mirrored else 0.0), name + ": Mirrored")
+    check(abs(field(out, "Scale").GetTuple1(0) - 1.0) < 1e-9, name + ": Scale 1")
+    check(field(out, "Converged").GetTuple1(0) == 1.0, name + ": converged")
+    # The output is the Moving mesh moved back onto the bone.
+    d = np.abs(points_of(out) - points_of(bone)).max()
+    check(d < TOL, "%s: output points equal the bone's (max diff %g mm)" % (name, d))
+    check(out.GetNumberOfPolys() == mov.GetNumberOfPolys(), name + ": polygons kept")
+    check(out.GetPointData().GetArray("VertexIndex") is not None, name + ": point arrays kept")
+    # Outward orientation and normals: same as the bone's own.
+    vb, vo = signed_volume(bone), signed_volume(out)
+    check(abs(vo - vb) <= 1e-6 * abs(vb), "%s: signed volume %g equals the bone's %g" % (name, vo, vb))
+    ref = moved(bone, np.eye(4)).GetPointData().GetNormals()
+    nrm = out.GetPointData().GetNormals()
+    check(nrm is not None, name + ": normals kept")
+    dn = np.abs(vtk_to_numpy(nrm) - vtk_to_numpy(ref)).max()
+    check(dn < 1e-5, "%s: normals transformed (max diff %g)" % (name, dn))
+    return out
+
+
+def expect_error(moving, fixed_src, words, what, **props):
+    f = simple.RigidAlign(Moving=producer(moving), Fixed=fixed_src)
+    for k, v in props.items():
+        setattr(f, k, v)
+    try:
+        lm.fetch(f, "RigidAlign")
+    except lm.LigamentError as e:
+        msg = str(e)
+        check(all(w in msg for w in words), "%s: message '%s' lacks %s" % (what, msg, words))
+        print("   %s: %s" % (what, msg))
+    else:
+        check(False, what + ": no LigamentError")
+    simple.Delete(f)
+
+
+def main():
+    for name, rel, scale, subdiv in BONES:
+        bone = read_bone(rel, scale=scale, subdivisions=subdiv)
+        src = producer(bone)
+        pts = points_of(bone)
+        axis = principal_axis(pts)
+        print("%s: %d vertices" % (name, bone.GetNumberOfPoints()))
+        general = affine(rotation(41, (1, 2, -3)), (15.0, -30.0, 8.0))
+        check_recovered(name + " rotation+translation", bone, src, general)
+        flip = affine(rotation(25, (0, 1, 1)) @ rotation(180, axis), (-5.0, 12.0, 40.0))
+        check_recovered(name + " 180-degree flip about the main axis", bone, src, flip)
+        flip2 = affine(rotation(180, np.cross(axis, (1, 0, 0))), (3.0, 3.0, 3.0))
+        check_recovered(name + " 180-degree flip across the main axis", bone, src, flip2)
+        mirror = affine(rotation(70, (1, -1, 2)) @ MIRROR_X, (20.0, 0.0, -10.0))
+        check_recovered(name + " mirror (Mirror = On)", bone, src, mirror, Mirror="On")
+        mirror_flip = affine(rotation(180, axis) @ MIRROR_X, (0.0, -8.0, 2.0))
+        check_recovered(name + " mirror + flip (Mirror = Automatic)", bone, src, mirror_flip,
+                        Mirror="Automatic")
+
+        # Scaling when allowed: moving = 1.2 R x + t gives Scale = 1/1.2.
+        S = affine(1.2 * rotation(30, (1, 0, 0)), (4.0, 5.0, 6.0))
+        _, out = align(moved(bone, S), src, AllowScaling=1)
+        sc = field(out, "Scale").GetTuple1(0)
+        check(abs(sc - 1 / 1.2) < TOL, "%s: Scale %.9f equals 1/1.2" % (name, sc))
+        d = np.abs(points_of(out) - pts).max()
+        check(d < TOL, "%s: scaled copy moved back onto the bone (max diff %g)" % (name, d))
+
+        if name.startswith("openforge"):
+            # Errors.
+            empty = producer(vtkPolyData())
+            expect_error(vtkPolyData(), src, ["Moving is empty"], "empty Moving")
+            expect_error(bone, empty, ["Fixed is empty"], "empty Fixed")
+            nan = moved(bone, np.eye(4))
+            p = vtk_to_numpy(nan.GetPoints().GetData())
+            p[3, 2] = np.nan
+            nan.GetPoints().Modified()
+            expect_error(nan, src, ["Moving", "point 3", "non-finite"], "NaN in Moving")
+            metres = moved(bone, affine(0.001 * np.eye(3), (0, 0, 0)))
+            expect_error(metres, src, ["Moving", "metres", "millimetres"], "metre-scaled Moving")
+            cm = moved(bone, affine(0.1 * np.eye(3), (0, 0, 0)))
+            expect_error(cm, src, ["different units", "AllowScaling"], "cm Moving vs mm Fixed")
+            for prop, value, word in (("MaximumIterations", 0, "MaximumIterations"),
+                                      ("TrimFraction", 0.0, "TrimFraction"),
+                                      ("TrimFraction", -0.5, "TrimFraction"),
+                                      ("Tolerance", 0.0, "Tolerance"),
+                                      ("Tolerance", -1e-3, "Tolerance")):
+                expect_error(bone, src, [word], "%s = %g" % (prop, value), **{prop: value})
+
+
+run_main(main)
