@@ -130,7 +130,7 @@ struct Frame
   Eigen::Vector3d variance = Eigen::Vector3d::Zero();
 };
 
-Frame principalFrame(const TriMesh& m)
+Frame principalFrame(const TriMesh& m, const char* what)
 {
   double total = 0;
   Vec3 c = Vec3::Zero();
@@ -145,6 +145,11 @@ Frame principalFrame(const TriMesh& m)
     total += a;
     c += a * g;
     second += a * g * g.transpose();
+  }
+  if (!(total > 0))
+  {
+    throw InputError(std::string(what) + ": all " + std::to_string(m.triangles.size()) +
+      " triangles are degenerate (zero area): the surface has no usable geometry");
   }
   Frame f;
   f.centroid = c / total;
@@ -432,6 +437,57 @@ void requireOptions(const RigidAlignmentOptions& o)
     fail("Mirror must be 0 (off), 1 (on) or 2 (automatic)");
 }
 
+/// The checks of requireBoneSurface (empty, non-finite, bad indices, metre scale) without its
+/// edge-topology analysis, which would cost more than the alignment of a 35k-vertex bone;
+/// open and non-manifold surfaces are fine here. Returns the largest bounding-box extent.
+double requireAlignableSurface(const TriMesh& m, const char* what)
+{
+  if (m.points.empty() || m.triangles.empty())
+  {
+    throw InputError(std::string(what) + " is empty (" + std::to_string(m.points.size()) +
+      " points, " + std::to_string(m.triangles.size()) +
+      " triangles): connect a triangle surface mesh to this input");
+  }
+  const int n = static_cast<int>(m.points.size());
+  std::vector<bool> used(m.points.size(), false);
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const int v = m.triangles[t][k];
+      if (v < 0 || v >= n)
+      {
+        throw InputError(std::string(what) + ": triangle " + std::to_string(t) +
+          " references vertex " + std::to_string(v) + " but there are " + std::to_string(n) +
+          " vertices; the mesh is corrupt, re-export it");
+      }
+      used[static_cast<std::size_t>(v)] = true;
+    }
+  }
+  requireFinitePoints(m.points, what);
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = -lo;
+  for (std::size_t i = 0; i < m.points.size(); ++i)
+  {
+    if (used[i])
+    {
+      lo = lo.cwiseMin(m.points[i]);
+      hi = hi.cwiseMax(m.points[i]);
+    }
+  }
+  const double extent = (hi - lo).maxCoeff();
+  if (extent < kMinBoneExtentMM)
+  {
+    std::ostringstream os;
+    os << what << ": the bone is only " << extent
+       << " units long in its largest extent; LigamentModeling works in millimetres and "
+       << "this looks like metres (scale by 1000) or centimetres (scale by 10). Scale the mesh "
+       << "to millimetres (for example with the Transform filter) and try again";
+    throw InputError(os.str());
+  }
+  return extent;
+}
+
 double cbrtAbsDet(const Eigen::Matrix4d& T)
 {
   return std::cbrt(std::abs(T.topLeftCorner<3, 3>().determinant()));
@@ -453,26 +509,15 @@ RigidAlignmentResult alignRigid(
 {
   requireOptions(opt);
   RigidAlignmentResult result;
-  const SurfaceReport rm = requireBoneSurface(moving, kMovingName, nullptr);
-  const SurfaceReport rf = requireBoneSurface(fixed, kFixedName, nullptr);
-  for (const auto& [report, name] : { std::make_pair(&rm, kMovingName), std::make_pair(&rf, kFixedName) })
-  {
-    if (report->boundaryEdges > 0 || report->nonManifoldEdges > 0)
-    {
-      result.warnings.push_back(std::string(name) + " is open or non-manifold (" +
-        std::to_string(report->boundaryEdges) + " boundary, " +
-        std::to_string(report->nonManifoldEdges) +
-        " non-manifold edges); accepted. If the two surfaces do not cover the same part of "
-        "the bone, set TrimFraction below 1 (for example 0.9)");
-    }
-  }
-  const double ratio = std::max(rm.maxExtent(), rf.maxExtent()) /
-    std::min(rm.maxExtent(), rf.maxExtent());
+  const double extentMoving = requireAlignableSurface(moving, kMovingName);
+  const double extentFixed = requireAlignableSurface(fixed, kFixedName);
+  const double ratio =
+    std::max(extentMoving, extentFixed) / std::min(extentMoving, extentFixed);
   if (ratio > kUnitsRatio)
   {
     std::ostringstream os;
-    os << kMovingName << " is " << rm.maxExtent() << " and " << kFixedName << " "
-       << rf.maxExtent() << " units long in their largest extents, a factor of " << ratio
+    os << kMovingName << " is " << extentMoving << " and " << kFixedName << " "
+       << extentFixed << " units long in their largest extents, a factor of " << ratio
        << ": that looks like different units (mm, cm or m), not two surfaces of one bone.";
     if (!opt.allowScaling)
     {
@@ -484,14 +529,15 @@ RigidAlignmentResult alignRigid(
     result.warnings.push_back(os.str());
   }
 
+  // Principal frames (these also refuse surfaces with only zero-area triangles).
+  const Frame fm = principalFrame(moving, kMovingName);
+  const Frame ff = principalFrame(fixed, kFixedName);
   const int threads = threadCount(opt.threads);
   const FixedSurface surface(fixed, opt.exactClosestPoints);
   if (opt.progress)
     opt.progress(0.05);
 
   // Initial transforms to try.
-  const Frame fm = principalFrame(moving);
-  const Frame ff = principalFrame(fixed);
   const double s0 = opt.allowScaling && fm.variance.sum() > 0
     ? std::sqrt(ff.variance.sum() / fm.variance.sum())
     : 1.0;

@@ -48,7 +48,7 @@ struct RigidAlignmentOptions
   /// ICP iterations used to rank each principal-axis candidate, >= 1.
   int candidateIterations = 10;
   /// Moving vertices used to rank the candidates (an even subsample), >= 3.
-  int candidateSamples = 1000;
+  int candidateSamples = 400;
   /// Closest points: false (default) = nearest fixed vertex (nanoflann k-d tree), then the
   /// closest point on the triangles around it; true = exact closest point on the whole
   /// fixed surface (CGAL AABB tree; slower to build).
