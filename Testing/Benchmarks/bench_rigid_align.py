@@ -17,7 +17,8 @@ the moved Moving vertices to the Fixed surface (vtkCellLocator), and the error a
 Run:  cmake --build <build> --target bench_rigid_align
 or:   LIGAMENT_PLUGIN=<build>/lib/paraview-5.11/plugins/LigamentModeling/LigamentModeling.so \\
       LIGAMENT_SHARED_DATA=<data> PYTHONPATH=<src>/Python \\
-      pvpython --force-offscreen-rendering Testing/Benchmarks/bench_rigid_align.py [repeats]
+      pvpython --force-offscreen-rendering Testing/Benchmarks/bench_rigid_align.py \\
+      [repeats (5)] [VTK repeats (min(repeats, 3))]
 Exit status 1 if RigidAlign's result is off A by more than 0.05 mm at any vertex.
 """
 
@@ -43,6 +44,7 @@ from vtkmodules.vtkFiltersCore import vtkQuadricClustering, vtkTriangleFilter  #
 from vtkmodules.vtkIOLegacy import vtkPolyDataReader  # noqa: E402
 
 REPEATS = int(sys.argv[1]) if len(sys.argv) > 1 else 5
+VTK_REPEATS = int(sys.argv[2]) if len(sys.argv) > 2 else min(REPEATS, 3)
 DATA = os.path.join(os.environ["LIGAMENT_SHARED_DATA"], "forearm", "manske")
 
 
@@ -182,7 +184,7 @@ def bench(label, moving, original, A):
     def run_vtk():
         icp.Modified()
         icp.Update()
-    tv = timed(run_vtk, REPEATS)
+    tv = timed(run_vtk, VTK_REPEATS)
     M = icp.GetMatrix()
     TV = np.array([[M.GetElement(i, j) for j in range(4)] for i in range(4)])
 
@@ -205,7 +207,8 @@ def bench(label, moving, original, A):
 
 
 print("machine:", machine())
-print("repeats per timing: %d (min reported, median in parentheses)" % REPEATS)
+print("repeats per timing: RigidAlign %d, VTK %d (min reported, median in parentheses)" % (
+    REPEATS, VTK_REPEATS))
 cs1 = read("ControlSample1_R_Radius_Mesh.vtk")
 small = decimated(cs1, 30)
 p = pts(cs1)
