@@ -102,12 +102,15 @@ def producer(data):
 
 
 def timed(run, repeats):
-    times = []
+    """(min wall, median wall, min CPU time of this process) over the repeats, in seconds. On a
+    shared machine the CPU time of a single-threaded run is the load-independent number."""
+    times, cpu = [], []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         run()
         times.append(time.perf_counter() - t0)
-    return min(times), float(np.median(times))
+        cpu.append(time.process_time() - c0)
+    return min(times), float(np.median(times)), min(cpu)
 
 
 def machine():
@@ -195,12 +198,12 @@ def bench(label, moving, original, A):
                rms_own=rms_own, vtk_iters=icp.GetNumberOfIterations(),
                vtk_mean=icp.GetMeanDistance(), threads_diff=check_same,
                ok=ev_ours[2] < 0.05)
-    print("%-6s %d -> %d vertices | RigidAlign %.4f s (1 thr %.4f s), RMS %.4f mm (own %.4f), "
+    print("%-6s %d -> %d vertices | RigidAlign %.4f s (1 thr %.4f s, CPU %.4f s), RMS %.4f mm (own %.4f), "
           "rot err %.4f deg, max disp %.4f mm, %d it | VTK ICP %.3f s, RMS %.4f mm, rot err %.3f "
-          "deg, max disp %.3f mm, %d it | speed-up %.1fx | 1 vs 2 threads max |dT| %.1e" % (
-              label, row["nm"], row["nf"], t2[0], t1[0], ev_ours[0], rms_own, ev_ours[1],
+          "deg, max disp %.3f mm, %d it (CPU %.3f s) | speed-up %.1fx | 1 vs 2 threads max |dT| %.1e" % (
+              label, row["nm"], row["nf"], t2[0], t1[0], t1[2], ev_ours[0], rms_own, ev_ours[1],
               ev_ours[2], iters, tv[0], ev_vtk[0], ev_vtk[1], ev_vtk[2], row["vtk_iters"],
-              tv[0] / t2[0], check_same))
+              tv[2], tv[0] / t2[0], check_same))
     for p in (f, pm, pf):
         simple.Delete(p)
     return row
@@ -221,14 +224,15 @@ rows = [
 ]
 print()
 print("| Pair | Vertices Moving / Fixed | RigidAlign 2 threads [s] | RigidAlign 1 thread [s] "
-      "| RigidAlign RMS [mm] | RigidAlign error: rotation [deg] / max vertex [mm] | iterations "
-      "| VTK ICP [s] | VTK ICP RMS [mm] | VTK error: rotation [deg] / max vertex [mm] | Speed-up |")
+      "(CPU) | RigidAlign RMS [mm] | RigidAlign error: rotation [deg] / max vertex [mm] "
+      "| iterations | VTK ICP [s] (CPU) | VTK ICP RMS [mm] | VTK error: rotation [deg] / max "
+      "vertex [mm] | Speed-up wall 2 thr (CPU 1 thr) |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 for r in rows:
-    print("| %s | %d / %d | %.4f (%.4f) | %.4f (%.4f) | %.4f | %.4f / %.4f | %d | %.3f (%.3f) "
-          "| %.4f | %.3f / %.3f | %.0fx |" % (
+    print("| %s | %d / %d | %.4f (%.4f) | %.4f (%.4f) (%.4f) | %.4f | %.4f / %.4f | %d "
+          "| %.3f (%.3f) (%.3f) | %.4f | %.3f / %.3f | %.0fx (%.0fx) |" % (
               r["label"], r["nm"], r["nf"], r["ours2"][0], r["ours2"][1], r["ours1"][0],
-              r["ours1"][1], r["ev_ours"][0], r["ev_ours"][1], r["ev_ours"][2], r["iters"],
-              r["vtk"][0], r["vtk"][1], r["ev_vtk"][0], r["ev_vtk"][1], r["ev_vtk"][2],
-              r["vtk"][0] / r["ours2"][0]))
+              r["ours1"][1], r["ours1"][2], r["ev_ours"][0], r["ev_ours"][1], r["ev_ours"][2],
+              r["iters"], r["vtk"][0], r["vtk"][1], r["vtk"][2], r["ev_vtk"][0], r["ev_vtk"][1],
+              r["ev_vtk"][2], r["vtk"][0] / r["ours2"][0], r["vtk"][2] / r["ours1"][2]))
 sys.exit(0 if all(r["ok"] for r in rows) else 1)
