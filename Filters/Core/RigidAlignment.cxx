@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 
 #include <algorithm>
 #include <atomic>
@@ -494,6 +495,58 @@ double cbrtAbsDet(const Eigen::Matrix4d& T)
 }
 } // namespace
 
+Eigen::Matrix4d landmarkTransform(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
+  bool scaling, bool mirrored, const std::string& what)
+{
+  if (from.size() != to.size())
+  {
+    throw InputError(what + ": " + std::to_string(from.size()) + " Moving landmarks but " +
+      std::to_string(to.size()) + " Fixed landmarks; give the same landmarks, in the same "
+      "order, on both");
+  }
+  if (from.size() < 3)
+  {
+    throw InputError(what + ": " + std::to_string(from.size()) +
+      " landmark pairs; at least 3 (not on one line) are needed");
+  }
+  requireFinitePoints(from, what + " (Moving)");
+  requireFinitePoints(to, what + " (Fixed)");
+  const double n = static_cast<double>(from.size());
+  Vec3 mx = Vec3::Zero(), my = Vec3::Zero();
+  for (std::size_t i = 0; i < from.size(); ++i)
+  {
+    mx += from[i];
+    my += to[i];
+  }
+  mx /= n;
+  my /= n;
+  Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();
+  double varX = 0;
+  for (std::size_t i = 0; i < from.size(); ++i)
+  {
+    sigma += (to[i] - my) * (from[i] - mx).transpose();
+    varX += (from[i] - mx).squaredNorm();
+  }
+  sigma /= n;
+  varX /= n;
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Vector3d d = svd.singularValues();
+  if (!(d[1] > 1e-9 * std::max(d[0], 1e-300)))
+  {
+    throw InputError(what + ": the landmarks lie on one line (or coincide), so they do not "
+                            "fix a rotation; use at least 3 landmarks that span a triangle");
+  }
+  Eigen::Vector3d S = Eigen::Vector3d::Ones();
+  const double du = svd.matrixU().determinant() * svd.matrixV().determinant();
+  S[2] = mirrored ? -du : du;
+  const Eigen::Matrix3d R = svd.matrixU() * S.asDiagonal() * svd.matrixV().transpose();
+  const double s = scaling && varX > 0 ? d.dot(S) / varX : 1.0;
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = s * R;
+  T.topRightCorner<3, 1>() = my - s * R * mx;
+  return T;
+}
+
 std::vector<Vec3> transformPoints(const Eigen::Matrix4d& T, const std::vector<Vec3>& p)
 {
   std::vector<Vec3> out(p.size());
@@ -549,8 +602,23 @@ RigidAlignmentResult alignRigid(
   std::vector<Candidate> candidates;
   const bool wantProper = opt.mirror != MirrorMode::On;
   const bool wantMirrored = opt.mirror != MirrorMode::Off;
-  if (opt.usePrincipalAxes)
+  const bool useLandmarks = !opt.movingLandmarks.empty() || !opt.fixedLandmarks.empty();
+  if (useLandmarks)
   {
+    result.initialisation = "landmarks";
+    for (const bool mirrored : { false, true })
+    {
+      if ((!mirrored && wantProper) || (mirrored && wantMirrored))
+      {
+        candidates.push_back({ landmarkTransform(opt.movingLandmarks, opt.fixedLandmarks,
+                                 opt.allowScaling, mirrored),
+          Eigen::Vector3i::Ones() });
+      }
+    }
+  }
+  else if (opt.usePrincipalAxes)
+  {
+    result.initialisation = "principal axes";
     // Q = Ef D Em^T maps the moving axes onto the fixed ones; det Q = +1 is a rotation,
     // det Q = -1 a rotation composed with the mirror (about the moving centroid).
     for (int code = 0; code < 8; ++code)
@@ -568,6 +636,7 @@ RigidAlignmentResult alignRigid(
   }
   else
   {
+    result.initialisation = "identity";
     Eigen::Matrix4d scaleAbout = Eigen::Matrix4d::Identity();
     scaleAbout.topLeftCorner<3, 3>() *= s0;
     scaleAbout.topRightCorner<3, 1>() = (1.0 - s0) * fm.centroid;
@@ -627,7 +696,18 @@ RigidAlignmentResult alignRigid(
   {
     result.candidate = 0;
   }
-  if (!opt.usePrincipalAxes)
+  if (useLandmarks)
+  {
+    // The landmark residual of the chosen (unrefined) landmark transform.
+    const Eigen::Matrix4d& L = candidates[static_cast<std::size_t>(result.candidate)].T;
+    double sum = 0;
+    for (std::size_t i = 0; i < opt.movingLandmarks.size(); ++i)
+    {
+      sum += (apply(L, opt.movingLandmarks[i]) - opt.fixedLandmarks[i]).squaredNorm();
+    }
+    result.landmarkRms = std::sqrt(sum / static_cast<double>(opt.movingLandmarks.size()));
+  }
+  if (!opt.usePrincipalAxes || useLandmarks)
   {
     result.candidate = -1;
   }

@@ -53,6 +53,12 @@ struct RigidAlignmentOptions
   /// closest point on the triangles around it; true = exact closest point on the whole
   /// fixed surface (CGAL AABB tree; slower to build).
   bool exactClosestPoints = false;
+  /// Optional landmark initialisation: corresponding points on Moving and on Fixed (same
+  /// count, at least 3, not collinear). When given they replace the principal axes: the
+  /// coarse transform is their least-squares fit (Umeyama 1991; with scale if allowScaling,
+  /// a reflection with MirrorMode::On, the better of both after ICP with Auto).
+  std::vector<Vec3> movingLandmarks;
+  std::vector<Vec3> fixedLandmarks;
   /// Worker threads for the correspondence search; 0 = all hardware threads.
   int threads = 0;
   /// Called from the calling thread only, with a fraction in [0, 1].
@@ -71,7 +77,11 @@ struct RigidAlignmentResult
   bool converged = false; ///< RMS change fell below the tolerance before maxIterations
   double scale = 1;       ///< uniform scale s (1 without allowScaling)
   bool mirrored = false;  ///< the moving mesh was mirrored (det of the linear part < 0)
-  /// Winning principal-axis candidate: index into candidateRms, -1 without coarse alignment.
+  /// How ICP was started: "principal axes", "landmarks" or "identity".
+  std::string initialisation;
+  /// Landmark fit RMS (mm) of the chosen landmark transform (0 without landmarks).
+  double landmarkRms = 0;
+  /// Winning principal-axis candidate: index into candidateRms, -1 without principal axes.
   int candidate = -1;
   /// Signs applied to the moving principal axes (smallest, middle, largest) of the winner.
   Eigen::Vector3i candidateSigns = Eigen::Vector3i::Ones();
@@ -86,6 +96,13 @@ struct RigidAlignmentResult
 /// out-of-range options; AlgorithmError if the ICP solve breaks down.
 RigidAlignmentResult alignRigid(
   const TriMesh& moving, const TriMesh& fixed, const RigidAlignmentOptions& options = {});
+
+/// Least-squares transform mapping `from` onto `to` (corresponding points, Umeyama 1991):
+/// rotation and translation, with a uniform scale if `scaling`, and a reflection instead of
+/// a rotation if `mirrored`. Throws InputError (naming `what`) for fewer than 3 pairs,
+/// different counts, non-finite or collinear points.
+Eigen::Matrix4d landmarkTransform(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
+  bool scaling, bool mirrored, const std::string& what = "RigidAlign landmarks");
 
 /// Applies a 4x4 transform to points.
 std::vector<Vec3> transformPoints(const Eigen::Matrix4d& transform, const std::vector<Vec3>& p);

@@ -328,3 +328,67 @@ TEST(RigidAlignment, Errors)
   EXPECT_NE(optMsg([](RigidAlignmentOptions& o) { o.tolerance = -1; }).find("Tolerance"),
     std::string::npos);
 }
+
+TEST(RigidAlignment, LandmarkTransformIsUmeyama)
+{
+  const TriMesh& bone = ulna();
+  std::vector<Vec3> from;
+  for (int i : { 3, 50, 120, 200, 333 })
+    from.push_back(bone.points[static_cast<std::size_t>(i)]);
+  Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
+  S(1, 1) = -1;
+  for (const auto& A : { rigid(rot(140, { 1, 2, 2 }), { 1, 2, 3 }),
+         rigid(rot(33, { 0, 1, 0 }), { -7, 0, 70 }, 1.7), rigid(rot(90, { 1, 0, 0 }) * S, { 5, 5, 5 }) })
+  {
+    const bool mirrored = A.topLeftCorner<3, 3>().determinant() < 0;
+    const Eigen::Matrix4d T = landmarkTransform(from, transformPoints(A, from), true, mirrored);
+    EXPECT_LT(maxEntryDifference(T, A), 1e-9) << T << "\nexpected\n" << A;
+  }
+}
+
+TEST(RigidAlignment, LandmarkInitialisation)
+{
+  const TriMesh& bone = radius();
+  // Landmarks picked with about 1 mm of error: ICP still recovers the exact transform.
+  std::vector<Vec3> fixedLm, movingLm;
+  const Eigen::Matrix4d A = rigid(rot(165, { 2, -1, 1 }), { 40, 10, -20 });
+  int k = 0;
+  for (int i : { 10, 90, 170, 250, 300 })
+  {
+    const Vec3& p = bone.points[static_cast<std::size_t>(i)];
+    fixedLm.push_back(p + Vec3(0.6, -0.5, 0.4) * ((k++ % 2) ? 1.0 : -1.0));
+    movingLm.push_back(transformPoints(A, { p })[0]);
+  }
+  RigidAlignmentOptions opt;
+  opt.movingLandmarks = movingLm;
+  opt.fixedLandmarks = fixedLm;
+  const RigidAlignmentResult r = alignRigid(moved(bone, A), bone, opt);
+  EXPECT_EQ(r.initialisation, "landmarks");
+  EXPECT_EQ(r.candidate, -1);
+  EXPECT_GT(r.landmarkRms, 0.1);
+  EXPECT_LT(r.landmarkRms, 1.5);
+  EXPECT_LT(maxEntryDifference(r.transform, A.inverse()), 1e-6) << r.transform;
+  EXPECT_LT(r.rmsDistance, 1e-6);
+  // Mirrored bone, automatic mirror: both landmark fits are tried, the mirrored one wins.
+  Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
+  S(0, 0) = -1;
+  const Eigen::Matrix4d B = rigid(rot(20, { 0, 0, 1 }) * S, { 3, 2, 1 });
+  opt.movingLandmarks = transformPoints(B, fixedLm);
+  opt.mirror = MirrorMode::Auto;
+  const RigidAlignmentResult m = alignRigid(moved(bone, B), bone, opt);
+  EXPECT_TRUE(m.mirrored);
+  EXPECT_EQ(m.candidateRms.size(), 2u);
+  EXPECT_LT(maxEntryDifference(m.transform, B.inverse()), 1e-6) << m.transform;
+
+  // Errors.
+  RigidAlignmentOptions bad;
+  bad.movingLandmarks = { Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0) };
+  bad.fixedLandmarks = bad.movingLandmarks;
+  EXPECT_NE(messageOf([&] { alignRigid(bone, bone, bad); }).find("one line"), std::string::npos);
+  bad.fixedLandmarks.pop_back();
+  EXPECT_NE(messageOf([&] { alignRigid(bone, bone, bad); }).find("same landmarks"),
+    std::string::npos);
+  bad.movingLandmarks.pop_back();
+  EXPECT_NE(messageOf([&] { alignRigid(bone, bone, bad); }).find("at least 3"),
+    std::string::npos);
+}
