@@ -10,16 +10,87 @@
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkPointSet.h>
 #include <vtkPolyData.h>
 #include <vtkReverseSense.h>
 #include <vtkTransform.h>
 #include <vtkTransformFilter.h>
 
+#include <map>
+#include <set>
+#include <string>
+
 vtkStandardNewMacro(vtkRigidAlign);
+
+namespace
+{
+/// Landmark pairs from the two optional landmark inputs: by the string point array `Label`
+/// when both have one, else by point order.
+void readLandmarkPairs(vtkPointSet* moving, vtkPointSet* fixed, std::vector<ligament::Vec3>& m,
+  std::vector<ligament::Vec3>& f)
+{
+  if (!moving && !fixed)
+  {
+    return;
+  }
+  if (!moving || !fixed)
+  {
+    throw ligament::InputError(std::string("RigidAlign: only the ") +
+      (moving ? "MovingLandmarks" : "FixedLandmarks") +
+      " input is connected; connect both landmark inputs (corresponding points on Moving and "
+      "on Fixed) or neither");
+  }
+  vtkAbstractArray* lm = moving->GetPointData()->GetAbstractArray("Label");
+  vtkAbstractArray* lf = fixed->GetPointData()->GetAbstractArray("Label");
+  if (!lm || !lf)
+  {
+    m = ligament::vtk::toPoints(moving, "RigidAlign input MovingLandmarks");
+    f = ligament::vtk::toPoints(fixed, "RigidAlign input FixedLandmarks");
+    return; // paired by order; counts are checked by the core
+  }
+  std::map<std::string, ligament::Vec3> byLabel;
+  for (vtkIdType i = 0; i < fixed->GetNumberOfPoints(); ++i)
+  {
+    ligament::Vec3 p;
+    fixed->GetPoint(i, p.data());
+    if (!byLabel.emplace(lf->GetVariantValue(i).ToString(), p).second)
+    {
+      throw ligament::InputError("RigidAlign: landmark label '" +
+        lf->GetVariantValue(i).ToString() +
+        "' appears more than once in FixedLandmarks; labels must be unique");
+    }
+  }
+  std::set<std::string> seen;
+  for (vtkIdType i = 0; i < moving->GetNumberOfPoints(); ++i)
+  {
+    const std::string label = lm->GetVariantValue(i).ToString();
+    if (!seen.insert(label).second)
+    {
+      throw ligament::InputError("RigidAlign: landmark label '" + label +
+        "' appears more than once in MovingLandmarks; labels must be unique");
+    }
+    auto it = byLabel.find(label);
+    if (it == byLabel.end())
+    {
+      std::string present;
+      for (const auto& kv : byLabel)
+        present += (present.empty() ? "" : ", ") + kv.first;
+      throw ligament::InputError("RigidAlign: landmark '" + label +
+        "' of MovingLandmarks is not in FixedLandmarks (labels there: " + present +
+        "); give the same labels on both");
+    }
+    ligament::Vec3 p;
+    moving->GetPoint(i, p.data());
+    m.push_back(p);
+    f.push_back(it->second);
+  }
+}
+} // namespace
 
 vtkRigidAlign::vtkRigidAlign()
 {
-  this->SetNumberOfInputPorts(2);
+  this->SetNumberOfInputPorts(4);
   this->SetNumberOfOutputPorts(1);
 }
 
@@ -41,6 +112,12 @@ int vtkRigidAlign::FillInputPortInformation(int port, vtkInformation* info)
   if (port == 0 || port == 1)
   {
     info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+    return 1;
+  }
+  if (port == 2 || port == 3)
+  {
+    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
     return 1;
   }
   return 0;
@@ -86,6 +163,8 @@ int vtkRigidAlign::RequestData(
     opt.tolerance = this->Tolerance;
     opt.exactClosestPoints = this->ExactClosestPoints;
     opt.threads = this->NumberOfThreads;
+    readLandmarkPairs(vtkPointSet::GetData(inputVector[2], 0),
+      vtkPointSet::GetData(inputVector[3], 0), opt.movingLandmarks, opt.fixedLandmarks);
     opt.progress = ligament::vtk::progressOf(this, 0.05, 0.95);
     const ligament::RigidAlignmentResult r = ligament::alignRigid(m, f, opt);
     for (const auto& w : r.warnings)
@@ -141,6 +220,11 @@ int vtkRigidAlign::RequestData(
     addField(fd, "Scale", r.scale);
     addField(fd, "Mirrored", r.mirrored ? 1.0 : 0.0);
     addField(fd, "FlipCandidate", static_cast<double>(r.candidate));
+    addField(fd, "Initialisation", r.initialisation);
+    if (!opt.movingLandmarks.empty())
+    {
+      addField(fd, "LandmarkRMSDistance", r.landmarkRms);
+    }
     this->UpdateProgress(1.0);
     return 1;
   });

@@ -12,6 +12,9 @@
  *  - RMSDistanceAll: the same over all Moving vertices
  *  - Iterations, Converged, Scale (uniform scale, 1 without AllowScaling), Mirrored (0/1),
  *    FlipCandidate (which principal-axis sign candidate won; -1 without principal axes).
+ * Optional input ports 2 (MovingLandmarks) and 3 (FixedLandmarks): corresponding point sets
+ * (at least 3 pairs, not collinear) for the initial alignment instead of the principal axes;
+ * paired by a string point array `Label` when both have one, else by point order.
  * Mirror: 0 off, 1 on (Moving is first mirrored across the plane through its area-weighted
  * centroid normal to its x axis, for left <-> right), 2 automatic (both tried).
  * The algorithm is ligament::alignRigid (Filters/Core/RigidAlignment.h).
@@ -72,8 +75,16 @@ public:
   vtkSetClampMacro(NumberOfThreads, int, 0, 256);
   vtkGetMacro(NumberOfThreads, int);
 
-  /// Convenience: the Fixed input (port 1).
+  /// Convenience: the Fixed input (port 1) and the optional landmark inputs (ports 2, 3).
   void SetFixedConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
+  void SetMovingLandmarksConnection(vtkAlgorithmOutput* output)
+  {
+    this->SetInputConnection(2, output);
+  }
+  void SetFixedLandmarksConnection(vtkAlgorithmOutput* output)
+  {
+    this->SetInputConnection(3, output);
+  }
 
 protected:
   vtkRigidAlign();

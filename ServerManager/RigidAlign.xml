@@ -17,7 +17,9 @@
         orientation is reversed so that normals still point outward). Field data:
         Transform (16 values: the 4x4 moving-to-fixed matrix, row-major), RMSDistance (mm,
         over the kept matches), RMSDistanceAll (mm, all Moving vertices), Iterations,
-        Converged, Scale, Mirrored, FlipCandidate. Refused: empty or NaN meshes,
+        Converged, Scale, Mirrored, FlipCandidate, Initialisation (principal axes, landmarks
+        or identity) and, with landmarks, LandmarkRMSDistance. Optional MovingLandmarks and
+        FixedLandmarks inputs give the initial alignment instead of the principal axes. Refused: empty or NaN meshes,
         metre-scaled meshes, meshes whose sizes differ by more than a factor of 8 (different
         units) unless Allow Scaling is on, and out-of-range parameters.
       </Documentation>
@@ -45,6 +47,39 @@
         <Documentation>
           The target surface, which stays where it is (for example the patient's bone).
         </Documentation>
+      </InputProperty>
+      <InputProperty name="MovingLandmarks" port_index="2" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet" />
+        </DataTypeDomain>
+        <Documentation>
+          Optional: landmark points on Moving, for the initial alignment instead of the
+          principal axes (with FixedLandmarks; at least 3 pairs, not on one line). Paired with
+          FixedLandmarks by a string point array Label if both have one, else by point order.
+          The landmarks only start ICP; they need not be exact.
+        </Documentation>
+        <Hints>
+          <Optional />
+        </Hints>
+      </InputProperty>
+      <InputProperty name="FixedLandmarks" port_index="3" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet" />
+        </DataTypeDomain>
+        <Documentation>
+          Optional: the corresponding landmark points on Fixed (see MovingLandmarks).
+        </Documentation>
+        <Hints>
+          <Optional />
+        </Hints>
       </InputProperty>
       <IntVectorProperty name="Mirror" command="SetMirror" number_of_elements="1"
         default_values="0">

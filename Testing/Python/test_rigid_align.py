@@ -15,8 +15,8 @@ from vtkmodules.vtkCommonDataModel import vtkPolyData
 from vtkmodules.vtkFiltersCore import vtkPolyDataNormals
 
 import ligament_modeling as lm
-from ligament_testing import (check, points_of, polydata, producer, read_bone, run_main, setup,
-                              triangles_of)
+from ligament_testing import (check, landmarks, points_of, polydata, producer, read_bone,
+                              run_main, setup, triangles_of)
 
 TOL = 1e-6
 simple = setup()
@@ -169,8 +169,46 @@ def main():
         d = np.abs(points_of(out) - pts).max()
         check(d < TOL, "%s: scaled copy moved back onto the bone (max diff %g)" % (name, d))
 
+        # Landmark initialisation: 5 labelled landmarks about 1 mm off, listed in another
+        # order on Moving; ICP then recovers the exact transform.
+        A = affine(rotation(150, (2, -1, 1)), (30.0, -20.0, 10.0))
+        idx = np.linspace(0, len(pts) - 1, 5).astype(int)
+        off = np.array([0.6, -0.5, 0.4])
+        fixed_lm = {"L%d" % k: pts[i] + (off if k % 2 else -off) for k, i in enumerate(idx)}
+        moving_lm = {"L%d" % k: A[:3, :3] @ pts[i] + A[:3, 3] for k, i in reversed(list(enumerate(idx)))}
+        f = simple.RigidAlign(Moving=producer(moved(bone, A)), Fixed=src,
+                              MovingLandmarks=producer(landmarks(moving_lm)),
+                              FixedLandmarks=producer(landmarks(fixed_lm)))
+        out = lm.fetch(f, "RigidAlign with landmarks")
+        T = np.array([field(out, "Transform").GetComponent(0, k) for k in range(16)]).reshape(4, 4)
+        err = np.abs(T - np.linalg.inv(A)).max()
+        init = out.GetFieldData().GetAbstractArray("Initialisation").GetValue(0)
+        lrms = field(out, "LandmarkRMSDistance").GetTuple1(0)
+        print("   %s landmarks: max |T - A^-1| %.2e, landmark RMS %.3f mm" % (name, err, lrms))
+        check(init == "landmarks", name + ": initialised from landmarks (%s)" % init)
+        check(err < TOL, "%s: landmark-initialised transform off by %g" % (name, err))
+        check(0.1 < lrms < 1.5, "%s: landmark RMS %g" % (name, lrms))
+
         if name.startswith("openforge"):
             # Errors.
+            one = simple.RigidAlign(Moving=producer(bone), Fixed=src,
+                                    FixedLandmarks=producer(landmarks(fixed_lm)))
+            try:
+                lm.fetch(one)
+                check(False, "one landmark input: no LigamentError")
+            except lm.LigamentError as e:
+                check("connect both landmark inputs" in str(e), "one landmark input: %s" % e)
+            wrong = dict(fixed_lm)
+            wrong["X9"] = wrong.pop("L0")
+            two = simple.RigidAlign(Moving=producer(bone), Fixed=src,
+                                    MovingLandmarks=producer(landmarks(moving_lm)),
+                                    FixedLandmarks=producer(landmarks(wrong)))
+            try:
+                lm.fetch(two)
+                check(False, "unknown landmark label: no LigamentError")
+            except lm.LigamentError as e:
+                check("'L0'" in str(e) and "not in FixedLandmarks" in str(e),
+                      "unknown landmark label: %s" % e)
             empty = producer(vtkPolyData())
             expect_error(vtkPolyData(), src, ["Moving is empty"], "empty Moving")
             expect_error(bone, empty, ["Fixed is empty"], "empty Fixed")
