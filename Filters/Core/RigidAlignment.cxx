@@ -651,17 +651,30 @@ RigidAlignmentResult alignRigid(
     }
   }
 
+  // The Moving vertices that belong to a triangle (isolated points take no part).
+  std::vector<Vec3> source;
+  {
+    std::vector<bool> used(moving.points.size(), false);
+    for (const auto& t : moving.triangles)
+      used[static_cast<std::size_t>(t[0])] = used[static_cast<std::size_t>(t[1])] =
+        used[static_cast<std::size_t>(t[2])] = true;
+    source.reserve(moving.points.size());
+    for (std::size_t i = 0; i < moving.points.size(); ++i)
+      if (used[i])
+        source.push_back(moving.points[i]);
+  }
+
   // Rank the candidates by the trimmed RMS after a few ICP iterations on a subsample.
   Eigen::Matrix4d start = candidates.front().T;
   if (candidates.size() > 1)
   {
     std::vector<Vec3> sample;
-    const std::size_t n = moving.points.size();
+    const std::size_t n = source.size();
     const std::size_t m = std::min<std::size_t>(n, static_cast<std::size_t>(opt.candidateSamples));
     sample.reserve(m);
     for (std::size_t k = 0; k < m; ++k)
     {
-      sample.push_back(moving.points[k * n / m]);
+      sample.push_back(source[k * n / m]);
     }
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t c = 0; c < candidates.size(); ++c)
@@ -722,7 +735,7 @@ RigidAlignmentResult alignRigid(
     icpProgress = [&](double f) { opt.progress(0.3 + 0.7 * f); };
   }
   const IcpRun run =
-    runIcp(moving.points, start, surface, opt, opt.maxIterations, threads, icpProgress);
+    runIcp(source, start, surface, opt, opt.maxIterations, threads, icpProgress);
   result.transform = run.transform;
   result.rmsDistance = run.rms;
   result.rmsDistanceAll = run.rmsAll;

@@ -68,8 +68,8 @@ struct RigidAlignmentOptions
 struct RigidAlignmentResult
 {
   Eigen::Matrix4d transform = Eigen::Matrix4d::Identity(); ///< moving -> fixed
-  /// RMS of the moving-vertex to fixed-surface distances over the kept (trimmed)
-  /// correspondences at the final transform (mm).
+  /// RMS of the distances of the Moving vertices (those in a triangle) to the Fixed surface
+  /// over the kept (trimmed) correspondences at the final transform (mm).
   double rmsDistance = 0;
   /// RMS over all moving vertices (equals rmsDistance when trimFraction = 1).
   double rmsDistanceAll = 0;
