@@ -392,3 +392,13 @@ TEST(RigidAlignment, LandmarkInitialisation)
   EXPECT_NE(messageOf([&] { alignRigid(bone, bone, bad); }).find("at least 3"),
     std::string::npos);
 }
+
+TEST(RigidAlignment, IsolatedMovingPointsAreIgnored)
+{
+  const Eigen::Matrix4d A = rigid(rot(70, { 1, 0, 2 }), { 0, 9, -4 });
+  TriMesh m = moved(radius(), A);
+  m.points.emplace_back(1000, 1000, 1000); // in no triangle
+  const RigidAlignmentResult r = alignRigid(m, radius());
+  EXPECT_LT(maxEntryDifference(r.transform, A.inverse()), 1e-6);
+  EXPECT_LT(r.rmsDistanceAll, 1e-6);
+}
