@@ -2,7 +2,8 @@
 (general rotations, 180-degree axis flips, a mirror) is moved back onto itself, Transform equal
 to the inverse of the applied one and RMSDistance below 1e-6; the output keeps the Moving
 arrays (normals transformed, outward after a mirror); scaling; and the error cases (empty, NaN,
-metre- and centimetre-scaled input, non-positive parameters).
+metre- and centimetre-scaled input, non-positive parameters); landmark initialisation; partial
+overlap with TrimFraction (manske radius with its top 15 % cut off).
 
 Bones: openforge left radius (STL, x50, 2 Loop subdivisions), OpenSim radius_lv (metres, x1000,
 3 Loop subdivisions), manske ControlSample1 right radius (legacy .vtk, mm, 35,847 vertices).
@@ -188,6 +189,29 @@ def main():
         check(init == "landmarks", name + ": initialised from landmarks (%s)" % init)
         check(err < TOL, "%s: landmark-initialised transform off by %g" % (name, err))
         check(0.1 < lrms < 1.5, "%s: landmark RMS %g" % (name, lrms))
+
+        if name.startswith("manske"):
+            # Partial overlap: Fixed without its top 15 % along z (the length axis in the CT
+            # frame), Moving the whole radius slightly moved; trimmed ICP still recovers it.
+            tris = triangles_of(bone)
+            z = pts[:, 2]
+            cut = z.min() + 0.85 * (z.max() - z.min())
+            keep = tris[pts[tris].max(axis=1)[:, 2] < cut]
+            partial = polydata(pts, keep)
+            overlap = len(np.unique(keep)) / float(len(pts))
+            P = affine(rotation(8, (1, 1, 0)), (2.0, -1.5, 3.0))
+            trim = np.floor(100 * (overlap - 0.05)) / 100
+            _, out = align(moved(bone, P), producer(partial), TrimFraction=trim,
+                           UsePrincipalAxes=0)
+            T = np.array([field(out, "Transform").GetComponent(0, k) for k in range(16)]).reshape(4, 4)
+            err = np.abs(T - np.linalg.inv(P)).max()
+            rms = field(out, "RMSDistance").GetTuple1(0)
+            rms_all = field(out, "RMSDistanceAll").GetTuple1(0)
+            print("   %s partial (overlap %.2f, TrimFraction %.2f): max |T - A^-1| %.2e, RMS %.2e, "
+                  "RMS all %.2f mm" % (name, overlap, trim, err, rms, rms_all))
+            check(err < TOL, "%s partial overlap: transform off by %g" % (name, err))
+            check(rms < TOL, "%s partial overlap: trimmed RMS %g" % (name, rms))
+            check(rms_all > 0.5, "%s partial overlap: untrimmed RMS %g shows the cut" % (name, rms_all))
 
         if name.startswith("openforge"):
             # Errors.
