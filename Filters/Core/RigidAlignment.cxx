@@ -634,20 +634,25 @@ RigidAlignmentResult alignRigid(
       candidates.push_back({ T, s });
     }
   }
-  else
+  if (!useLandmarks)
   {
-    result.initialisation = "identity";
+    // The input pose itself (scaled about the Moving centroid, mirrored across the plane
+    // x = c_x through it): the only start without principal axes, and one more candidate with
+    // them, for meshes that are already roughly aligned (where the principal axes of, say,
+    // two differently cut bone segments can be a worse start).
+    if (!opt.usePrincipalAxes)
+      result.initialisation = "identity";
     Eigen::Matrix4d scaleAbout = Eigen::Matrix4d::Identity();
     scaleAbout.topLeftCorner<3, 3>() *= s0;
     scaleAbout.topRightCorner<3, 1>() = (1.0 - s0) * fm.centroid;
     if (wantProper)
-      candidates.push_back({ scaleAbout, Eigen::Vector3i::Ones() });
+      candidates.push_back({ scaleAbout, Eigen::Vector3i::Zero() });
     if (wantMirrored)
     {
       Eigen::Matrix4d M = Eigen::Matrix4d::Identity(); // x -> 2 c_x - x
       M(0, 0) = -1;
       M(0, 3) = 2 * fm.centroid.x();
-      candidates.push_back({ scaleAbout * M, Eigen::Vector3i::Ones() });
+      candidates.push_back({ scaleAbout * M, Eigen::Vector3i::Zero() });
     }
   }
 
@@ -689,9 +694,12 @@ RigidAlignmentResult alignRigid(
         r.rms = std::numeric_limits<double>::infinity(); // a hopeless candidate
       }
       result.candidateRms.push_back(r.rms);
-      if (r.rms < best)
+      // With scaling, rank by the RMS in Moving units (RMS / scale): otherwise a candidate
+      // that shrinks Moving towards a point on Fixed would win with a tiny RMS.
+      const double score = opt.allowScaling ? r.rms / cbrtAbsDet(r.transform) : r.rms;
+      if (score < best)
       {
-        best = r.rms;
+        best = score;
         start = r.transform;
         result.candidate = static_cast<int>(c);
       }
@@ -743,6 +751,15 @@ RigidAlignmentResult alignRigid(
   result.converged = run.converged;
   result.scale = cbrtAbsDet(run.transform);
   result.mirrored = run.transform.topLeftCorner<3, 3>().determinant() < 0;
+  if (opt.allowScaling && (result.scale < 0.25 * s0 || result.scale > 4 * s0))
+  {
+    std::ostringstream os;
+    os << "RigidAlign: the scale went from " << s0 << " (ratio of the surfaces' sizes) to "
+       << result.scale
+       << " during ICP; the fit may have shrunk or grown the Moving mesh onto part of Fixed. "
+          "Check the result, or align without AllowScaling";
+    result.warnings.push_back(os.str());
+  }
   if (!run.converged)
   {
     std::ostringstream os;

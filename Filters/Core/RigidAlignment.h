@@ -35,8 +35,9 @@ struct RigidAlignmentOptions
   MirrorMode mirror = MirrorMode::Off;
   /// Also estimate one uniform scale factor (similarity transform).
   bool allowScaling = false;
-  /// Coarse alignment by principal axes (area weighted), trying the sign/flip candidates.
-  /// Off: ICP starts from the identity (after the mirror, if any).
+  /// Coarse alignment by principal axes (area weighted), trying the sign/flip candidates
+  /// and the input pose (identity). Off: ICP starts from the identity (after the mirror, if
+  /// any).
   bool usePrincipalAxes = true;
   /// Maximum ICP iterations of the final (full) run, >= 1.
   int maxIterations = 100;
@@ -81,9 +82,12 @@ struct RigidAlignmentResult
   std::string initialisation;
   /// Landmark fit RMS (mm) of the chosen landmark transform (0 without landmarks).
   double landmarkRms = 0;
-  /// Winning principal-axis candidate: index into candidateRms, -1 without principal axes.
+  /// Winning candidate with principal axes: index into candidateRms (first the 4 or 8
+  /// principal-axis sign candidates, then the input pose, unmirrored and/or mirrored);
+  /// -1 without principal axes or with landmarks.
   int candidate = -1;
-  /// Signs applied to the moving principal axes (smallest, middle, largest) of the winner.
+  /// Signs applied to the moving principal axes (smallest, middle, largest) of the winner;
+  /// zero when the input pose won.
   Eigen::Vector3i candidateSigns = Eigen::Vector3i::Ones();
   /// Trimmed RMS of every candidate after candidateIterations ICP iterations (mm).
   std::vector<double> candidateRms;

@@ -179,12 +179,12 @@ TEST(RigidAlignment, MirrorOnAndAutomatic)
   expectRecovered(radius(), rigid(rot(60, { 1, -1, 2 }), { 30, -10, 5 }), opt,
     "mirror auto, no mirror needed");
   const RigidAlignmentResult autoR = alignRigid(moved(radius(), A), radius(), opt);
-  EXPECT_EQ(autoR.candidateRms.size(), 8u);
+  EXPECT_EQ(autoR.candidateRms.size(), 10u); // 8 sign candidates + the input pose twice
   // Without mirroring a mirrored bone cannot fit.
   opt.mirror = MirrorMode::Off;
   const RigidAlignmentResult off = alignRigid(moved(radius(), A), radius(), opt);
   EXPECT_FALSE(off.mirrored);
-  EXPECT_EQ(off.candidateRms.size(), 4u);
+  EXPECT_EQ(off.candidateRms.size(), 5u); // 4 sign candidates + the input pose
   EXPECT_GT(off.rmsDistance, 0.1);
 }
 
