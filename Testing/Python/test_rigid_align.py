@@ -3,7 +3,8 @@
 to the inverse of the applied one and RMSDistance below 1e-6; the output keeps the Moving
 arrays (normals transformed, outward after a mirror); scaling; and the error cases (empty, NaN,
 metre- and centimetre-scaled input, non-positive parameters); landmark initialisation; partial
-overlap with TrimFraction (manske radius with its top 15 % cut off).
+overlap with TrimFraction (manske radius with its top 15 % cut off); a clustered 3k radius onto
+its scaled original; a left radius onto a right one (Mirror = Automatic).
 
 Bones: openforge left radius (STL, x50, 2 Loop subdivisions), OpenSim radius_lv (metres, x1000,
 3 Loop subdivisions), manske ControlSample1 right radius (legacy .vtk, mm, 35,847 vertices).
@@ -87,6 +88,17 @@ def signed_volume(pd):
     t = triangles_of(pd)
     a, b, c = p[t[:, 0]], p[t[:, 1]], p[t[:, 2]]
     return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+
+
+def outwardness(pd):
+    """Sum over triangles of (area vector) . (triangle centre - surface centre): positive when
+    the normals point away from the centre (also for open surfaces such as cut shafts)."""
+    p = points_of(pd)
+    t = triangles_of(pd)
+    a, b, c = p[t[:, 0]], p[t[:, 1]], p[t[:, 2]]
+    n = 0.5 * np.cross(b - a, c - a)
+    g = (a + b + c) / 3.0
+    return float(np.einsum("ij,ij->i", n, g - g.mean(axis=0)).sum())
 
 
 def align(moving, fixed_src, **props):
@@ -212,6 +224,44 @@ def main():
             check(err < TOL, "%s partial overlap: transform off by %g" % (name, err))
             check(rms < TOL, "%s partial overlap: trimmed RMS %g" % (name, rms))
             check(rms_all > 0.5, "%s partial overlap: untrimmed RMS %g shows the cut" % (name, rms_all))
+
+        if name.startswith("manske"):
+            # Different meshes: the radius clustered to ~3k vertices against the original
+            # scaled by 1.1 and moved; the scale and pose come back to the clustering error.
+            from vtkmodules.vtkFiltersCore import vtkQuadricClustering
+            q = vtkQuadricClustering()
+            q.AutoAdjustNumberOfDivisionsOff()
+            q.SetNumberOfDivisions(30, 30, 30)
+            q.SetInputData(bone)
+            q.Update()
+            small = q.GetOutput()
+            G = affine(1.1 * rotation(160, axis), (5.0, 6.0, 7.0))
+            big = moved(bone, G)
+            _, out = align(small, producer(big), AllowScaling=1)
+            T = np.array([field(out, "Transform").GetComponent(0, k) for k in range(16)]).reshape(4, 4)
+            ps = points_of(small)
+            disp = np.linalg.norm((ps @ T[:3, :3].T + T[:3, 3]) - (ps @ G[:3, :3].T + G[:3, 3]),
+                                  axis=1).max()
+            sc = field(out, "Scale").GetTuple1(0)
+            print("   %s clustered (%d vertices) to the original x1.1: scale %.6f, max vertex "
+                  "error %.4f mm" % (name, small.GetNumberOfPoints(), sc, disp))
+            check(abs(sc - 1.1) < 1e-3, "%s clustered: scale %g, not 1.1" % (name, sc))
+            check(disp < 0.05, "%s clustered: vertices %g mm off the true transform" % (name, disp))
+
+            # Left to right: ControlSample2's left radius onto ControlSample1's right one.
+            left = read_bone("manske/ControlSample2_L_Radius_Mesh.vtk")
+            _, off = align(left, src, Mirror="Off")
+            _, auto = align(left, src, Mirror="Automatic")
+            r_off = field(off, "RMSDistance").GetTuple1(0)
+            r_auto = field(auto, "RMSDistance").GetTuple1(0)
+            print("   left CS2 radius onto right CS1: RMS %.3f mm unmirrored, %.3f mm with "
+                  "Mirror = Automatic (Mirrored = %d)" % (r_off, r_auto,
+                                                           field(auto, "Mirrored").GetTuple1(0)))
+            check(field(auto, "Mirrored").GetTuple1(0) == 1.0, "left onto right: not mirrored")
+            check(r_auto < 0.5 * r_off, "left onto right: mirroring does not fit better")
+            check(outwardness(auto) > 0 and outwardness(left) > 0,
+                  "left onto right: mirrored output not outward (%g, input %g)" % (
+                      outwardness(auto), outwardness(left)))
 
         if name.startswith("openforge"):
             # Errors.
