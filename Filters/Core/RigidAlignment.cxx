@@ -11,7 +11,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
+#include <cstdint>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -39,61 +42,137 @@ int threadCount(int requested)
   return hw > 0 ? static_cast<int>(hw) : 1;
 }
 
-/// Runs fn(i) for i in [0, n) on up to `threads` threads (the caller is one of them), in
-/// chunks taken from a shared counter; the first exception is rethrown after all have stopped.
-template <class Fn>
-void parallelFor(std::size_t n, int threads, const Fn& fn)
+/// A small pool of worker threads kept for one alignment (ICP calls it every iteration).
+/// run(n, fn) runs fn(i) for i in [0, n) in chunks taken from a shared counter; the calling
+/// thread works too and only waits for chunks a worker has actually taken. A worker that is
+/// not scheduled in time (the machine is busy) simply misses the job, instead of making the
+/// caller wait for it to start, as spawning and joining threads every iteration would.
+/// The first exception thrown by fn is rethrown by run after all chunks have stopped.
+class WorkPool
 {
-  constexpr std::size_t chunk = 256;
-  const std::size_t chunks = (n + chunk - 1) / chunk;
-  const int nt = static_cast<int>(std::max<std::size_t>(
-    1, std::min<std::size_t>(static_cast<std::size_t>(threads), chunks)));
-  std::atomic<std::size_t> next{ 0 };
-  std::exception_ptr error;
-  std::mutex errorMutex;
-  auto work = [&]() {
+public:
+  explicit WorkPool(int threads)
+  {
+    for (int t = 1; t < threads; ++t)
+    {
+      workers_.emplace_back([this]() { this->loop(); });
+    }
+  }
+  ~WorkPool()
+  {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (auto& w : workers_)
+    {
+      w.join();
+    }
+  }
+  WorkPool(const WorkPool&) = delete;
+  WorkPool& operator=(const WorkPool&) = delete;
+
+  template <class Fn>
+  void run(std::size_t n, const Fn& fn)
+  {
+    const std::function<void(std::size_t)> job = fn;
+    const bool shared = !workers_.empty() && n > kChunk;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      job_ = &job;
+      n_ = n;
+      next_.store(0);
+      error_ = nullptr;
+      open_ = shared;
+      ++generation_;
+    }
+    if (shared)
+    {
+      wake_.notify_all();
+    }
+    work();
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      open_ = false;
+      done_.wait(lock, [this]() { return active_ == 0; });
+      job_ = nullptr;
+    }
+    if (error_)
+    {
+      std::rethrow_exception(error_);
+    }
+  }
+
+private:
+  static constexpr std::size_t kChunk = 128;
+
+  void work()
+  {
     try
     {
       for (;;)
       {
-        const std::size_t b = next.fetch_add(chunk);
-        if (b >= n)
+        const std::size_t b = next_.fetch_add(kChunk);
+        if (b >= n_)
         {
           break;
         }
-        const std::size_t e = std::min(n, b + chunk);
+        const std::size_t e = std::min(n_, b + kChunk);
         for (std::size_t i = b; i < e; ++i)
         {
-          fn(i);
+          (*job_)(i);
         }
       }
     }
     catch (...)
     {
-      std::lock_guard<std::mutex> lock(errorMutex);
-      if (!error)
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!error_)
       {
-        error = std::current_exception();
+        error_ = std::current_exception();
       }
-      next.store(n);
+      next_.store(n_);
     }
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(nt - 1));
-  for (int t = 1; t < nt; ++t)
-  {
-    pool.emplace_back(work);
   }
-  work();
-  for (auto& t : pool)
+
+  void loop()
   {
-    t.join();
+    std::uint64_t seen = 0;
+    for (;;)
+    {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&]() { return stop_ || (open_ && generation_ != seen); });
+        if (stop_)
+        {
+          return;
+        }
+        seen = generation_;
+        ++active_;
+      }
+      work();
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        --active_;
+      }
+      done_.notify_all();
+    }
   }
-  if (error)
-  {
-    std::rethrow_exception(error);
-  }
-}
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::condition_variable done_;
+  const std::function<void(std::size_t)>* job_ = nullptr;
+  std::size_t n_ = 0;
+  std::atomic<std::size_t> next_{ 0 };
+  bool open_ = false;
+  bool stop_ = false;
+  std::uint64_t generation_ = 0;
+  int active_ = 0;
+  std::exception_ptr error_;
+};
 
 /// Closest point to p on triangle (a, b, c) (Ericson, Real-Time Collision Detection, 5.1.5).
 Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c)
@@ -289,7 +368,7 @@ Vec3 apply(const Eigen::Matrix4d& T, const Vec3& p)
 
 /// Trimmed point-to-plane ICP of `source` (moving coordinates) from T0.
 IcpRun runIcp(const std::vector<Vec3>& source, const Eigen::Matrix4d& T0,
-  const FixedSurface& fixed, const RigidAlignmentOptions& opt, int maxIterations, int threads,
+  const FixedSurface& fixed, const RigidAlignmentOptions& opt, int maxIterations, WorkPool& pool,
   const ProgressFn& progress)
 {
   const std::size_t n = source.size();
@@ -303,7 +382,7 @@ IcpRun runIcp(const std::vector<Vec3>& source, const Eigen::Matrix4d& T0,
   double previous = std::numeric_limits<double>::infinity();
   for (int it = 0;; ++it)
   {
-    parallelFor(n, threads, [&](std::size_t i) {
+    pool.run(n, [&](std::size_t i) {
       x[i] = apply(run.transform, source[i]);
       const FixedSurface::Match m = fixed.closest(x[i]);
       q[i] = m.point;
@@ -585,7 +664,7 @@ RigidAlignmentResult alignRigid(
   // Principal frames (these also refuse surfaces with only zero-area triangles).
   const Frame fm = principalFrame(moving, kMovingName);
   const Frame ff = principalFrame(fixed, kFixedName);
-  const int threads = threadCount(opt.threads);
+  WorkPool pool(threadCount(opt.threads));
   const FixedSurface surface(fixed, opt.exactClosestPoints);
   if (opt.progress)
     opt.progress(0.05);
@@ -687,7 +766,7 @@ RigidAlignmentResult alignRigid(
       IcpRun r;
       try
       {
-        r = runIcp(sample, candidates[c].T, surface, opt, opt.candidateIterations, threads, {});
+        r = runIcp(sample, candidates[c].T, surface, opt, opt.candidateIterations, pool, {});
       }
       catch (const AlgorithmError&)
       {
@@ -743,7 +822,7 @@ RigidAlignmentResult alignRigid(
     icpProgress = [&](double f) { opt.progress(0.3 + 0.7 * f); };
   }
   const IcpRun run =
-    runIcp(source, start, surface, opt, opt.maxIterations, threads, icpProgress);
+    runIcp(source, start, surface, opt, opt.maxIterations, pool, icpProgress);
   result.transform = run.transform;
   result.rmsDistance = run.rms;
   result.rmsDistanceAll = run.rmsAll;
