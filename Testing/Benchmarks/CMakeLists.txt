@@ -28,3 +28,12 @@ add_custom_target(bench_shape_model
   DEPENDS LigamentModeling
   USES_TERMINAL
   COMMENT "Benchmark: RegisterShapeModel and BuildShapeModel")
+
+# RigidAlign vs vtkIterativeClosestPointTransform (rigid, 100 iterations); not a CTest test.
+add_custom_target(bench_rigid_align
+  COMMAND "${CMAKE_COMMAND}" -E env ${ligament_py_env}
+    "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+    "${CMAKE_CURRENT_SOURCE_DIR}/bench_rigid_align.py"
+  DEPENDS LigamentModeling
+  USES_TERMINAL
+  COMMENT "Benchmark: RigidAlign vs vtkIterativeClosestPointTransform")

@@ -1,0 +1,855 @@
+#include "RigidAlignment.h"
+
+#include "MeshChecks.h"
+#include "SpatialSearch.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+namespace ligament
+{
+
+namespace
+{
+const char* const kMovingName = "RigidAlign input Moving";
+const char* const kFixedName = "RigidAlign input Fixed";
+
+/// A size ratio beyond which two meshes are taken to be in different units (mm vs cm: 10).
+constexpr double kUnitsRatio = 8.0;
+
+int threadCount(int requested)
+{
+  if (requested > 0)
+  {
+    return requested;
+  }
+  const unsigned hw = std::thread::hardware_concurrency();
+  return hw > 0 ? static_cast<int>(hw) : 1;
+}
+
+/// A small pool of worker threads kept for one alignment (ICP calls it every iteration).
+/// run(n, fn) runs fn(i) for i in [0, n) in chunks taken from a shared counter; the calling
+/// thread works too and only waits for chunks a worker has actually taken. A worker that is
+/// not scheduled in time (the machine is busy) simply misses the job, instead of making the
+/// caller wait for it to start, as spawning and joining threads every iteration would.
+/// The first exception thrown by fn is rethrown by run after all chunks have stopped.
+class WorkPool
+{
+public:
+  explicit WorkPool(int threads)
+  {
+    for (int t = 1; t < threads; ++t)
+    {
+      workers_.emplace_back([this]() { this->loop(); });
+    }
+  }
+  ~WorkPool()
+  {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (auto& w : workers_)
+    {
+      w.join();
+    }
+  }
+  WorkPool(const WorkPool&) = delete;
+  WorkPool& operator=(const WorkPool&) = delete;
+
+  template <class Fn>
+  void run(std::size_t n, const Fn& fn)
+  {
+    const std::function<void(std::size_t)> job = fn;
+    const bool shared = !workers_.empty() && n > kChunk;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      job_ = &job;
+      n_ = n;
+      next_.store(0);
+      error_ = nullptr;
+      open_ = shared;
+      ++generation_;
+    }
+    if (shared)
+    {
+      wake_.notify_all();
+    }
+    work();
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      open_ = false;
+      done_.wait(lock, [this]() { return active_ == 0; });
+      job_ = nullptr;
+    }
+    if (error_)
+    {
+      std::rethrow_exception(error_);
+    }
+  }
+
+private:
+  static constexpr std::size_t kChunk = 128;
+
+  void work()
+  {
+    try
+    {
+      for (;;)
+      {
+        const std::size_t b = next_.fetch_add(kChunk);
+        if (b >= n_)
+        {
+          break;
+        }
+        const std::size_t e = std::min(n_, b + kChunk);
+        for (std::size_t i = b; i < e; ++i)
+        {
+          (*job_)(i);
+        }
+      }
+    }
+    catch (...)
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!error_)
+      {
+        error_ = std::current_exception();
+      }
+      next_.store(n_);
+    }
+  }
+
+  void loop()
+  {
+    std::uint64_t seen = 0;
+    for (;;)
+    {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&]() { return stop_ || (open_ && generation_ != seen); });
+        if (stop_)
+        {
+          return;
+        }
+        seen = generation_;
+        ++active_;
+      }
+      work();
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        --active_;
+      }
+      done_.notify_all();
+    }
+  }
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::condition_variable done_;
+  const std::function<void(std::size_t)>* job_ = nullptr;
+  std::size_t n_ = 0;
+  std::atomic<std::size_t> next_{ 0 };
+  bool open_ = false;
+  bool stop_ = false;
+  std::uint64_t generation_ = 0;
+  int active_ = 0;
+  std::exception_ptr error_;
+};
+
+/// Closest point to p on triangle (a, b, c) (Ericson, Real-Time Collision Detection, 5.1.5).
+Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c)
+{
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0)
+    return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3)
+    return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0)
+    return a + (d1 / (d1 - d3)) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6)
+    return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0)
+    return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+/// Area-weighted principal frame: centroid, axes as columns (eigenvalues ascending).
+struct Frame
+{
+  Vec3 centroid = Vec3::Zero();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d variance = Eigen::Vector3d::Zero();
+};
+
+Frame principalFrame(const TriMesh& m, const char* what)
+{
+  double total = 0;
+  Vec3 c = Vec3::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (const auto& t : m.triangles)
+  {
+    const Vec3& p0 = m.points[t[0]];
+    const Vec3& p1 = m.points[t[1]];
+    const Vec3& p2 = m.points[t[2]];
+    const double a = 0.5 * (p1 - p0).cross(p2 - p0).norm();
+    const Vec3 g = (p0 + p1 + p2) / 3.0;
+    total += a;
+    c += a * g;
+    second += a * g * g.transpose();
+  }
+  if (!(total > 0))
+  {
+    throw InputError(std::string(what) + ": all " + std::to_string(m.triangles.size()) +
+      " triangles are degenerate (zero area): the surface has no usable geometry");
+  }
+  Frame f;
+  f.centroid = c / total;
+  const Eigen::Matrix3d cov = second / total - f.centroid * f.centroid.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  f.axes = es.eigenvectors();
+  f.variance = es.eigenvalues().cwiseMax(0.0);
+  return f;
+}
+
+/// Closest points on the fixed surface with the normal of the triangle they lie on.
+class FixedSurface
+{
+public:
+  FixedSurface(const TriMesh& mesh, bool exact)
+    : mesh_(mesh)
+  {
+    const std::size_t nt = mesh.triangles.size();
+    normals_.resize(nt, Vec3::Zero());
+    std::vector<int> count(mesh.points.size() + 1, 0);
+    for (std::size_t t = 0; t < nt; ++t)
+    {
+      const auto& tri = mesh.triangles[t];
+      const Vec3 n = (mesh.points[tri[1]] - mesh.points[tri[0]])
+                       .cross(mesh.points[tri[2]] - mesh.points[tri[0]]);
+      const double len = n.norm();
+      if (!(len > 0))
+      {
+        continue; // degenerate: never a correspondence
+      }
+      normals_[t] = n / len;
+      for (int k = 0; k < 3; ++k)
+      {
+        ++count[static_cast<std::size_t>(tri[k]) + 1];
+      }
+    }
+    if (exact)
+    {
+      surface_ = std::make_unique<SurfaceIndex>(mesh);
+      return;
+    }
+    // Vertex -> incident non-degenerate triangles (CSR), and a k-d tree of the vertices that
+    // have at least one.
+    for (std::size_t v = 0; v < mesh.points.size(); ++v)
+    {
+      count[v + 1] += count[v];
+    }
+    ringStart_ = count;
+    ring_.resize(static_cast<std::size_t>(count.back()));
+    std::vector<int> fill(count.begin(), count.end() - 1);
+    for (std::size_t t = 0; t < nt; ++t)
+    {
+      if (normals_[t].isZero())
+      {
+        continue;
+      }
+      for (int k = 0; k < 3; ++k)
+      {
+        ring_[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.triangles[t][k])]++)] =
+          static_cast<int>(t);
+      }
+    }
+    for (std::size_t v = 0; v < mesh.points.size(); ++v)
+    {
+      if (ringStart_[v + 1] > ringStart_[v])
+      {
+        usedPoints_.push_back(mesh.points[v]);
+        usedIds_.push_back(static_cast<int>(v));
+      }
+    }
+    if (usedPoints_.empty())
+    {
+      throw InputError(std::string(kFixedName) +
+        " has only degenerate (zero-area) triangles: connect a real triangle surface");
+    }
+    points_ = std::make_unique<PointIndex>(usedPoints_);
+  }
+
+  struct Match
+  {
+    Vec3 point;
+    Vec3 normal;
+  };
+
+  Match closest(const Vec3& p) const
+  {
+    if (surface_)
+    {
+      const SurfaceIndex::Hit h = surface_->closest(p);
+      return { h.point, normals_[static_cast<std::size_t>(h.triangle)] };
+    }
+    const int v = usedIds_[static_cast<std::size_t>(points_->nearest(p).first)];
+    Match best{ mesh_.points[static_cast<std::size_t>(v)], Vec3::Zero() };
+    double bestD2 = std::numeric_limits<double>::infinity();
+    for (int k = ringStart_[static_cast<std::size_t>(v)];
+         k < ringStart_[static_cast<std::size_t>(v) + 1]; ++k)
+    {
+      const int t = ring_[static_cast<std::size_t>(k)];
+      const auto& tri = mesh_.triangles[static_cast<std::size_t>(t)];
+      const Vec3 q = closestOnTriangle(p, mesh_.points[tri[0]], mesh_.points[tri[1]],
+        mesh_.points[tri[2]]);
+      const double d2 = (q - p).squaredNorm();
+      if (d2 < bestD2)
+      {
+        bestD2 = d2;
+        best = { q, normals_[static_cast<std::size_t>(t)] };
+      }
+    }
+    return best;
+  }
+
+private:
+  const TriMesh& mesh_;
+  std::vector<Vec3> normals_;
+  std::vector<int> ringStart_;
+  std::vector<int> ring_;
+  std::vector<Vec3> usedPoints_;
+  std::vector<int> usedIds_;
+  std::unique_ptr<PointIndex> points_;
+  std::unique_ptr<SurfaceIndex> surface_;
+};
+
+struct IcpRun
+{
+  Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();
+  double rms = 0;
+  double rmsAll = 0;
+  int iterations = 0;
+  bool converged = false;
+};
+
+Vec3 apply(const Eigen::Matrix4d& T, const Vec3& p)
+{
+  return T.topLeftCorner<3, 3>() * p + T.topRightCorner<3, 1>();
+}
+
+/// Trimmed point-to-plane ICP of `source` (moving coordinates) from T0.
+IcpRun runIcp(const std::vector<Vec3>& source, const Eigen::Matrix4d& T0,
+  const FixedSurface& fixed, const RigidAlignmentOptions& opt, int maxIterations, WorkPool& pool,
+  const ProgressFn& progress)
+{
+  const std::size_t n = source.size();
+  const std::size_t keep = std::max<std::size_t>(
+    std::min<std::size_t>(n, 3), static_cast<std::size_t>(std::ceil(opt.trimFraction * n)));
+  const int unknowns = opt.allowScaling ? 7 : 6;
+  std::vector<Vec3> x(n), q(n), nrm(n);
+  std::vector<std::pair<double, std::size_t>> order(n);
+  IcpRun run;
+  run.transform = T0;
+  double previous = std::numeric_limits<double>::infinity();
+  for (int it = 0;; ++it)
+  {
+    pool.run(n, [&](std::size_t i) {
+      x[i] = apply(run.transform, source[i]);
+      const FixedSurface::Match m = fixed.closest(x[i]);
+      q[i] = m.point;
+      nrm[i] = m.normal;
+      order[i] = { (q[i] - x[i]).squaredNorm(), i };
+    });
+    double all = 0;
+    for (const auto& o : order)
+    {
+      all += o.first;
+    }
+    if (keep < n)
+    {
+      std::nth_element(order.begin(), order.begin() + static_cast<long>(keep), order.end());
+    }
+    double kept = 0;
+    Vec3 c = Vec3::Zero();
+    for (std::size_t k = 0; k < keep; ++k)
+    {
+      kept += order[k].first;
+      c += x[order[k].second];
+    }
+    c /= static_cast<double>(keep);
+    run.rms = std::sqrt(kept / static_cast<double>(keep));
+    run.rmsAll = std::sqrt(all / static_cast<double>(n));
+    if (!std::isfinite(run.rms))
+    {
+      throw AlgorithmError("RigidAlign: the ICP distances became non-finite at iteration " +
+        std::to_string(it) + "; check the inputs for extreme coordinates");
+    }
+    if (it > 0 && std::abs(previous - run.rms) < opt.tolerance)
+    {
+      run.converged = true;
+      break;
+    }
+    if (it >= maxIterations)
+    {
+      break;
+    }
+    // Linearised point-to-plane step about the centroid c of the kept moving points:
+    // x' = c + (1 + sigma)(I + [w]x)(x - c) + t; residual n.(x' - q) = 0.
+    double L2 = 0;
+    for (std::size_t k = 0; k < keep; ++k)
+    {
+      L2 += (x[order[k].second] - c).squaredNorm();
+    }
+    const double L = std::max(std::sqrt(L2 / static_cast<double>(keep)), 1e-12);
+    Eigen::Matrix<double, 7, 7> AtA = Eigen::Matrix<double, 7, 7>::Zero();
+    Eigen::Matrix<double, 7, 1> Atb = Eigen::Matrix<double, 7, 1>::Zero();
+    for (std::size_t k = 0; k < keep; ++k)
+    {
+      const std::size_t i = order[k].second;
+      const Vec3 y = (x[i] - c) / L;
+      const Vec3& nn = nrm[i];
+      Eigen::Matrix<double, 7, 1> a;
+      a.head<3>() = y.cross(nn);
+      a.segment<3>(3) = nn;
+      a[6] = nn.dot(y);
+      const double b = nn.dot(q[i] - x[i]) / L;
+      AtA.selfadjointView<Eigen::Lower>().rankUpdate(a);
+      Atb += b * a;
+    }
+    Eigen::VectorXd u;
+    {
+      const Eigen::MatrixXd A =
+        AtA.topLeftCorner(unknowns, unknowns).selfadjointView<Eigen::Lower>();
+      Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+      u = ldlt.solve(Atb.head(unknowns));
+      if (ldlt.info() != Eigen::Success || !u.allFinite())
+      {
+        throw AlgorithmError("RigidAlign: the ICP step is undetermined at iteration " +
+          std::to_string(it) +
+          " (the matched part of Fixed is flat or too small); provide more overlap, a higher "
+          "TrimFraction, or a better initial alignment");
+      }
+    }
+    const Vec3 w = u.head<3>();
+    const Vec3 t = L * u.segment<3>(3);
+    const double sigma = opt.allowScaling ? u[6] : 0.0;
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    const double angle = w.norm();
+    if (angle > 0)
+    {
+      R = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+    }
+    Eigen::Matrix4d U = Eigen::Matrix4d::Identity();
+    U.topLeftCorner<3, 3>() = (1.0 + sigma) * R;
+    U.topRightCorner<3, 1>() = c + t - (1.0 + sigma) * R * c;
+    run.transform = U * run.transform;
+    run.iterations = it + 1;
+    previous = run.rms;
+    if (progress)
+    {
+      progress(static_cast<double>(it + 1) / maxIterations);
+    }
+    if (angle < 1e-15 && t.norm() < 1e-15 * L && std::abs(sigma) < 1e-15)
+    {
+      // Nothing moves any more: evaluate once more and stop.
+      maxIterations = it + 1;
+    }
+  }
+  return run;
+}
+
+void requireOptions(const RigidAlignmentOptions& o)
+{
+  auto fail = [](const std::string& m) { throw InputError("RigidAlign: " + m); };
+  if (o.maxIterations < 1)
+    fail("MaximumIterations is " + std::to_string(o.maxIterations) +
+      "; it must be at least 1 (default 100)");
+  if (!(o.trimFraction > 0 && o.trimFraction <= 1))
+  {
+    std::ostringstream os;
+    os << "TrimFraction is " << o.trimFraction
+       << "; it must be in (0, 1]: 1 for full overlap, for example 0.9 for partial overlap";
+    fail(os.str());
+  }
+  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
+  {
+    std::ostringstream os;
+    os << "Tolerance is " << o.tolerance
+       << "; it must be a positive RMS change in mm (default 1e-6)";
+    fail(os.str());
+  }
+  if (o.candidateIterations < 1)
+    fail("the candidate iterations must be at least 1");
+  if (o.candidateSamples < 3)
+    fail("the candidate samples must be at least 3");
+  if (o.threads < 0)
+    fail("the number of threads must be 0 (all) or positive");
+  if (static_cast<int>(o.mirror) < 0 || static_cast<int>(o.mirror) > 2)
+    fail("Mirror must be 0 (off), 1 (on) or 2 (automatic)");
+}
+
+/// The checks of requireBoneSurface (empty, non-finite, bad indices, metre scale) without its
+/// edge-topology analysis, which would cost more than the alignment of a 35k-vertex bone;
+/// open and non-manifold surfaces are fine here. Returns the largest bounding-box extent.
+double requireAlignableSurface(const TriMesh& m, const char* what)
+{
+  if (m.points.empty() || m.triangles.empty())
+  {
+    throw InputError(std::string(what) + " is empty (" + std::to_string(m.points.size()) +
+      " points, " + std::to_string(m.triangles.size()) +
+      " triangles): connect a triangle surface mesh to this input");
+  }
+  const int n = static_cast<int>(m.points.size());
+  std::vector<bool> used(m.points.size(), false);
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const int v = m.triangles[t][k];
+      if (v < 0 || v >= n)
+      {
+        throw InputError(std::string(what) + ": triangle " + std::to_string(t) +
+          " references vertex " + std::to_string(v) + " but there are " + std::to_string(n) +
+          " vertices; the mesh is corrupt, re-export it");
+      }
+      used[static_cast<std::size_t>(v)] = true;
+    }
+  }
+  requireFinitePoints(m.points, what);
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = -lo;
+  for (std::size_t i = 0; i < m.points.size(); ++i)
+  {
+    if (used[i])
+    {
+      lo = lo.cwiseMin(m.points[i]);
+      hi = hi.cwiseMax(m.points[i]);
+    }
+  }
+  const double extent = (hi - lo).maxCoeff();
+  if (extent < kMinBoneExtentMM)
+  {
+    std::ostringstream os;
+    os << what << ": the bone is only " << extent
+       << " units long in its largest extent; LigamentModeling works in millimetres and "
+       << "this looks like metres (scale by 1000) or centimetres (scale by 10). Scale the mesh "
+       << "to millimetres (for example with the Transform filter) and try again";
+    throw InputError(os.str());
+  }
+  return extent;
+}
+
+double cbrtAbsDet(const Eigen::Matrix4d& T)
+{
+  return std::cbrt(std::abs(T.topLeftCorner<3, 3>().determinant()));
+}
+} // namespace
+
+Eigen::Matrix4d landmarkTransform(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
+  bool scaling, bool mirrored, const std::string& what)
+{
+  if (from.size() != to.size())
+  {
+    throw InputError(what + ": " + std::to_string(from.size()) + " Moving landmarks but " +
+      std::to_string(to.size()) + " Fixed landmarks; give the same landmarks, in the same "
+      "order, on both");
+  }
+  if (from.size() < 3)
+  {
+    throw InputError(what + ": " + std::to_string(from.size()) +
+      " landmark pairs; at least 3 (not on one line) are needed");
+  }
+  requireFinitePoints(from, what + " (Moving)");
+  requireFinitePoints(to, what + " (Fixed)");
+  const double n = static_cast<double>(from.size());
+  Vec3 mx = Vec3::Zero(), my = Vec3::Zero();
+  for (std::size_t i = 0; i < from.size(); ++i)
+  {
+    mx += from[i];
+    my += to[i];
+  }
+  mx /= n;
+  my /= n;
+  Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();
+  double varX = 0;
+  for (std::size_t i = 0; i < from.size(); ++i)
+  {
+    sigma += (to[i] - my) * (from[i] - mx).transpose();
+    varX += (from[i] - mx).squaredNorm();
+  }
+  sigma /= n;
+  varX /= n;
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Vector3d d = svd.singularValues();
+  if (!(d[1] > 1e-9 * std::max(d[0], 1e-300)))
+  {
+    throw InputError(what + ": the landmarks lie on one line (or coincide), so they do not "
+                            "fix a rotation; use at least 3 landmarks that span a triangle");
+  }
+  Eigen::Vector3d S = Eigen::Vector3d::Ones();
+  const double du = svd.matrixU().determinant() * svd.matrixV().determinant();
+  S[2] = mirrored ? -du : du;
+  const Eigen::Matrix3d R = svd.matrixU() * S.asDiagonal() * svd.matrixV().transpose();
+  const double s = scaling && varX > 0 ? d.dot(S) / varX : 1.0;
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = s * R;
+  T.topRightCorner<3, 1>() = my - s * R * mx;
+  return T;
+}
+
+std::vector<Vec3> transformPoints(const Eigen::Matrix4d& T, const std::vector<Vec3>& p)
+{
+  std::vector<Vec3> out(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    out[i] = apply(T, p[i]);
+  }
+  return out;
+}
+
+RigidAlignmentResult alignRigid(
+  const TriMesh& moving, const TriMesh& fixed, const RigidAlignmentOptions& opt)
+{
+  requireOptions(opt);
+  RigidAlignmentResult result;
+  const double extentMoving = requireAlignableSurface(moving, kMovingName);
+  const double extentFixed = requireAlignableSurface(fixed, kFixedName);
+  const double ratio =
+    std::max(extentMoving, extentFixed) / std::min(extentMoving, extentFixed);
+  if (ratio > kUnitsRatio)
+  {
+    std::ostringstream os;
+    os << kMovingName << " is " << extentMoving << " and " << kFixedName << " "
+       << extentFixed << " units long in their largest extents, a factor of " << ratio
+       << ": that looks like different units (mm, cm or m), not two surfaces of one bone.";
+    if (!opt.allowScaling)
+    {
+      os << " Scale both to millimetres (for example with the Transform filter), or turn "
+            "AllowScaling on to estimate the scale";
+      throw InputError(os.str());
+    }
+    os << " AllowScaling is on, so the scale is estimated; check the units";
+    result.warnings.push_back(os.str());
+  }
+
+  // Principal frames (these also refuse surfaces with only zero-area triangles).
+  const Frame fm = principalFrame(moving, kMovingName);
+  const Frame ff = principalFrame(fixed, kFixedName);
+  WorkPool pool(threadCount(opt.threads));
+  const FixedSurface surface(fixed, opt.exactClosestPoints);
+  if (opt.progress)
+    opt.progress(0.05);
+
+  // Initial transforms to try.
+  const double s0 = opt.allowScaling && fm.variance.sum() > 0
+    ? std::sqrt(ff.variance.sum() / fm.variance.sum())
+    : 1.0;
+  struct Candidate
+  {
+    Eigen::Matrix4d T;
+    Eigen::Vector3i signs;
+  };
+  std::vector<Candidate> candidates;
+  const bool wantProper = opt.mirror != MirrorMode::On;
+  const bool wantMirrored = opt.mirror != MirrorMode::Off;
+  const bool useLandmarks = !opt.movingLandmarks.empty() || !opt.fixedLandmarks.empty();
+  if (useLandmarks)
+  {
+    result.initialisation = "landmarks";
+    for (const bool mirrored : { false, true })
+    {
+      if ((!mirrored && wantProper) || (mirrored && wantMirrored))
+      {
+        candidates.push_back({ landmarkTransform(opt.movingLandmarks, opt.fixedLandmarks,
+                                 opt.allowScaling, mirrored),
+          Eigen::Vector3i::Ones() });
+      }
+    }
+  }
+  else if (opt.usePrincipalAxes)
+  {
+    result.initialisation = "principal axes";
+    // Q = Ef D Em^T maps the moving axes onto the fixed ones; det Q = +1 is a rotation,
+    // det Q = -1 a rotation composed with the mirror (about the moving centroid).
+    for (int code = 0; code < 8; ++code)
+    {
+      const Eigen::Vector3i s((code & 1) ? -1 : 1, (code & 2) ? -1 : 1, (code & 4) ? -1 : 1);
+      const Eigen::Matrix3d Q = ff.axes * s.cast<double>().asDiagonal() * fm.axes.transpose();
+      const bool proper = Q.determinant() > 0;
+      if ((proper && !wantProper) || (!proper && !wantMirrored))
+        continue;
+      Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+      T.topLeftCorner<3, 3>() = s0 * Q;
+      T.topRightCorner<3, 1>() = ff.centroid - s0 * Q * fm.centroid;
+      candidates.push_back({ T, s });
+    }
+  }
+  if (!useLandmarks)
+  {
+    // The input pose itself (scaled about the Moving centroid, mirrored across the plane
+    // x = c_x through it): the only start without principal axes, and one more candidate with
+    // them, for meshes that are already roughly aligned (where the principal axes of, say,
+    // two differently cut bone segments can be a worse start).
+    if (!opt.usePrincipalAxes)
+      result.initialisation = "identity";
+    Eigen::Matrix4d scaleAbout = Eigen::Matrix4d::Identity();
+    scaleAbout.topLeftCorner<3, 3>() *= s0;
+    scaleAbout.topRightCorner<3, 1>() = (1.0 - s0) * fm.centroid;
+    if (wantProper)
+      candidates.push_back({ scaleAbout, Eigen::Vector3i::Zero() });
+    if (wantMirrored)
+    {
+      Eigen::Matrix4d M = Eigen::Matrix4d::Identity(); // x -> 2 c_x - x
+      M(0, 0) = -1;
+      M(0, 3) = 2 * fm.centroid.x();
+      candidates.push_back({ scaleAbout * M, Eigen::Vector3i::Zero() });
+    }
+  }
+
+  // The Moving vertices that belong to a triangle (isolated points take no part).
+  std::vector<Vec3> source;
+  {
+    std::vector<bool> used(moving.points.size(), false);
+    for (const auto& t : moving.triangles)
+      used[static_cast<std::size_t>(t[0])] = used[static_cast<std::size_t>(t[1])] =
+        used[static_cast<std::size_t>(t[2])] = true;
+    source.reserve(moving.points.size());
+    for (std::size_t i = 0; i < moving.points.size(); ++i)
+      if (used[i])
+        source.push_back(moving.points[i]);
+  }
+
+  // Rank the candidates by the trimmed RMS after a few ICP iterations on a subsample.
+  Eigen::Matrix4d start = candidates.front().T;
+  if (candidates.size() > 1)
+  {
+    std::vector<Vec3> sample;
+    const std::size_t n = source.size();
+    const std::size_t m = std::min<std::size_t>(n, static_cast<std::size_t>(opt.candidateSamples));
+    sample.reserve(m);
+    for (std::size_t k = 0; k < m; ++k)
+    {
+      sample.push_back(source[k * n / m]);
+    }
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < candidates.size(); ++c)
+    {
+      IcpRun r;
+      try
+      {
+        r = runIcp(sample, candidates[c].T, surface, opt, opt.candidateIterations, pool, {});
+      }
+      catch (const AlgorithmError&)
+      {
+        r.rms = std::numeric_limits<double>::infinity(); // a hopeless candidate
+      }
+      result.candidateRms.push_back(r.rms);
+      // With scaling, rank by the RMS in Moving units (RMS / scale): otherwise a candidate
+      // that shrinks Moving towards a point on Fixed would win with a tiny RMS.
+      const double score = opt.allowScaling ? r.rms / cbrtAbsDet(r.transform) : r.rms;
+      if (score < best)
+      {
+        best = score;
+        start = r.transform;
+        result.candidate = static_cast<int>(c);
+      }
+      if (opt.progress)
+        opt.progress(0.05 + 0.25 * static_cast<double>(c + 1) / candidates.size());
+    }
+    if (result.candidate < 0)
+    {
+      throw AlgorithmError("RigidAlign: no initial alignment could be refined (every "
+                           "candidate's ICP step was undetermined); check that the meshes "
+                           "overlap and that TrimFraction is not too small");
+    }
+  }
+  else
+  {
+    result.candidate = 0;
+  }
+  if (useLandmarks)
+  {
+    // The landmark residual of the chosen (unrefined) landmark transform.
+    const Eigen::Matrix4d& L = candidates[static_cast<std::size_t>(result.candidate)].T;
+    double sum = 0;
+    for (std::size_t i = 0; i < opt.movingLandmarks.size(); ++i)
+    {
+      sum += (apply(L, opt.movingLandmarks[i]) - opt.fixedLandmarks[i]).squaredNorm();
+    }
+    result.landmarkRms = std::sqrt(sum / static_cast<double>(opt.movingLandmarks.size()));
+  }
+  if (!opt.usePrincipalAxes || useLandmarks)
+  {
+    result.candidate = -1;
+  }
+  else
+  {
+    result.candidateSigns = candidates[static_cast<std::size_t>(result.candidate)].signs;
+  }
+
+  ProgressFn icpProgress;
+  if (opt.progress)
+  {
+    icpProgress = [&](double f) { opt.progress(0.3 + 0.7 * f); };
+  }
+  const IcpRun run =
+    runIcp(source, start, surface, opt, opt.maxIterations, pool, icpProgress);
+  result.transform = run.transform;
+  result.rmsDistance = run.rms;
+  result.rmsDistanceAll = run.rmsAll;
+  result.iterations = run.iterations;
+  result.converged = run.converged;
+  result.scale = cbrtAbsDet(run.transform);
+  result.mirrored = run.transform.topLeftCorner<3, 3>().determinant() < 0;
+  if (opt.allowScaling && (result.scale < 0.25 * s0 || result.scale > 4 * s0))
+  {
+    std::ostringstream os;
+    os << "RigidAlign: the scale went from " << s0 << " (ratio of the surfaces' sizes) to "
+       << result.scale
+       << " during ICP; the fit may have shrunk or grown the Moving mesh onto part of Fixed. "
+          "Check the result, or align without AllowScaling";
+    result.warnings.push_back(os.str());
+  }
+  if (!run.converged)
+  {
+    std::ostringstream os;
+    os << "RigidAlign: ICP did not converge in " << opt.maxIterations
+       << " iterations (last RMS " << run.rms
+       << " mm); raise MaximumIterations or Tolerance if the result is not good enough";
+    result.warnings.push_back(os.str());
+  }
+  if (opt.progress)
+    opt.progress(1.0);
+  return result;
+}
+
+} // namespace ligament
