@@ -1,9 +1,7 @@
-// Rigid alignment used by the shape-model builder, kept behind one small function,
-// alignRigidly(moving, fixed), so that it can be swapped for the RigidAlign filter's core
-// (Filters/Core/RigidAlignment.h, written separately) once that is available.
-// Method here: a given start (landmarks), else principal-axes initialisations (the four
-// proper sign choices, plus the centroid-matched identity), each refined by point-to-surface ICP on a vertex
-// subsample; the best one is refined further on more vertices. Units: mm.
+// Rigid motions for the shape-model builder and registration, behind one small function,
+// alignRigidly(moving, fixed): the RigidAlign filter's algorithm (Filters/Core/RigidAlignment.h:
+// principal-axis candidates and point-to-plane ICP; proper rotations only, no scaling).
+// Units: mm.
 #pragma once
 
 #include "Mesh.h"
