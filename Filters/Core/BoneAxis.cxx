@@ -8,30 +8,45 @@
 namespace ligament
 {
 
-BoneFrame boneMainAxis(const TriMesh& bone)
+PrincipalAxes principalAxes(const TriMesh& m, const std::string& what)
 {
-  requireValidSurface(bone, "bone");
   double total = 0;
   Vec3 c = Vec3::Zero();
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
-  for (const auto& t : bone.triangles)
+  for (const auto& t : m.triangles)
   {
-    const Vec3& p0 = bone.points[t[0]];
-    const Vec3& p1 = bone.points[t[1]];
-    const Vec3& p2 = bone.points[t[2]];
+    const Vec3& p0 = m.points[t[0]];
+    const Vec3& p1 = m.points[t[1]];
+    const Vec3& p2 = m.points[t[2]];
     const double a = 0.5 * (p1 - p0).cross(p2 - p0).norm();
     const Vec3 g = (p0 + p1 + p2) / 3.0;
     total += a;
     c += a * g;
     second += a * g * g.transpose();
   }
-  BoneFrame f;
-  c /= total;
-  const Eigen::Matrix3d cov = second / total - c * c.transpose();
+  if (!(total > 0))
+  {
+    throw InputError(what + ": all " + std::to_string(m.triangles.size()) +
+      " triangles are degenerate (zero area): the surface has no usable geometry");
+  }
+  PrincipalAxes f;
+  f.centroid = c / total;
+  const Eigen::Matrix3d cov = second / total - f.centroid * f.centroid.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  f.axes = es.eigenvectors();
+  f.variance = es.eigenvalues().cwiseMax(0.0);
+  return f;
+}
+
+BoneFrame boneMainAxis(const TriMesh& bone)
+{
+  requireValidSurface(bone, "bone");
+  const PrincipalAxes pa = principalAxes(bone, "bone");
+  BoneFrame f;
+  const Vec3 c = pa.centroid;
   f.centroid = c;
-  f.axis = es.eigenvectors().col(2).normalized();
-  f.secondary = es.eigenvectors().col(1).normalized();
+  f.axis = pa.axes.col(2).normalized();
+  f.secondary = pa.axes.col(1).normalized();
   double lo = 0, hi = 0;
   bool first = true;
   for (const auto& p : bone.points)

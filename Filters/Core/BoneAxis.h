@@ -3,6 +3,8 @@
 
 #include "Mesh.h"
 
+#include <string>
+
 namespace ligament
 {
 
@@ -14,8 +16,21 @@ struct BoneFrame
   Vec3 secondary = Vec3::UnitX(); ///< second principal direction
 };
 
+/// Area-weighted principal axes of a surface: centroid, axes as columns with their variances
+/// in ascending order (so column 2 is the main axis).
+struct PrincipalAxes
+{
+  Vec3 centroid = Vec3::Zero();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d variance = Eigen::Vector3d::Zero();
+};
+
 /// Principal axes of the surface, weighting each triangle centroid by its area so that the
-/// result does not depend on how densely different parts are meshed. The sign of `axis` is
+/// result does not depend on how densely different parts are meshed. No validation beyond
+/// refusing (InputError naming `what`) a surface of zero total area.
+PrincipalAxes principalAxes(const TriMesh& surface, const std::string& what);
+
+/// The bone's main axis (validated surface; see principalAxes). The sign of `axis` is
 /// arbitrary (principal axes have none); callers that need one orient it themselves.
 BoneFrame boneMainAxis(const TriMesh& bone);
 

@@ -1,6 +1,6 @@
 #include "GaussianProcess.h"
 
-#include "GpmmParallel.h"
+#include "Parallel.h"
 #include "MeshChecks.h"
 #include "SpatialSearch.h"
 

@@ -1,5 +1,7 @@
 #include "RigidAlignment.h"
 
+#include "BoneAxis.h"
+
 #include "MeshChecks.h"
 #include "SpatialSearch.h"
 
@@ -200,44 +202,6 @@ Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& 
     return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
   const double denom = 1.0 / (va + vb + vc);
   return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
-/// Area-weighted principal frame: centroid, axes as columns (eigenvalues ascending).
-struct Frame
-{
-  Vec3 centroid = Vec3::Zero();
-  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d variance = Eigen::Vector3d::Zero();
-};
-
-Frame principalFrame(const TriMesh& m, const char* what)
-{
-  double total = 0;
-  Vec3 c = Vec3::Zero();
-  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
-  for (const auto& t : m.triangles)
-  {
-    const Vec3& p0 = m.points[t[0]];
-    const Vec3& p1 = m.points[t[1]];
-    const Vec3& p2 = m.points[t[2]];
-    const double a = 0.5 * (p1 - p0).cross(p2 - p0).norm();
-    const Vec3 g = (p0 + p1 + p2) / 3.0;
-    total += a;
-    c += a * g;
-    second += a * g * g.transpose();
-  }
-  if (!(total > 0))
-  {
-    throw InputError(std::string(what) + ": all " + std::to_string(m.triangles.size()) +
-      " triangles are degenerate (zero area): the surface has no usable geometry");
-  }
-  Frame f;
-  f.centroid = c / total;
-  const Eigen::Matrix3d cov = second / total - f.centroid * f.centroid.transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-  f.axes = es.eigenvectors();
-  f.variance = es.eigenvalues().cwiseMax(0.0);
-  return f;
 }
 
 /// Closest points on the fixed surface with the normal of the triangle they lie on.
@@ -662,8 +626,8 @@ RigidAlignmentResult alignRigid(
   }
 
   // Principal frames (these also refuse surfaces with only zero-area triangles).
-  const Frame fm = principalFrame(moving, kMovingName);
-  const Frame ff = principalFrame(fixed, kFixedName);
+  const PrincipalAxes fm = principalAxes(moving, kMovingName);
+  const PrincipalAxes ff = principalAxes(fixed, kFixedName);
   WorkPool pool(threadCount(opt.threads));
   const FixedSurface surface(fixed, opt.exactClosestPoints);
   if (opt.progress)

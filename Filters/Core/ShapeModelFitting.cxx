@@ -1,6 +1,6 @@
 #include "ShapeModelFitting.h"
 
-#include "GpmmParallel.h"
+#include "Parallel.h"
 #include "MeshChecks.h"
 #include "FittingTarget.h"
 

@@ -1,5 +1,7 @@
 #include "Similarity.h"
 
+#include "Parallel.h"
+
 #include "MeshChecks.h"
 #include "SpatialSearch.h"
 
@@ -20,78 +22,25 @@ namespace
 const char* const kMeshName = "MeshSimilarity input Mesh";
 const char* const kReferenceName = "MeshSimilarity input Reference";
 
-int threadCount(int requested)
-{
-  if (requested > 0)
-  {
-    return requested;
-  }
-  const unsigned hw = std::thread::hardware_concurrency();
-  return hw > 0 ? static_cast<int>(hw) : 1;
-}
-
-/// Runs fn(i) for i in [0, n) on `threads` threads (the calling thread is one of them), in
-/// chunks taken from a shared counter. Progress is reported from the calling thread only.
-/// The first exception thrown by fn is rethrown here after all threads have stopped.
+/// fn(i) for i in [0, n) on `threads` threads, progress mapped onto [from, to].
 template <class Fn>
 void parallelFor(std::size_t n, int threads, const ProgressFn& progress, double from,
   double to, const Fn& fn)
 {
-  constexpr std::size_t chunk = 1024;
-  const std::size_t chunks = (n + chunk - 1) / chunk;
-  const int nt = static_cast<int>(std::max<std::size_t>(
-    1, std::min<std::size_t>(static_cast<std::size_t>(threads), chunks)));
-  std::atomic<std::size_t> next{ 0 };
-  std::atomic<std::size_t> done{ 0 };
-  std::exception_ptr error;
-  std::mutex errorMutex;
-  auto work = [&](bool caller) {
-    try
-    {
-      for (;;)
+  ProgressFn mapped;
+  if (progress)
+  {
+    mapped = [&](double f) { progress(from + (to - from) * f); };
+  }
+  detail::parallelChunks(
+    n, threads, 1024,
+    [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t i = lo; i < hi; ++i)
       {
-        const std::size_t b = next.fetch_add(chunk);
-        if (b >= n)
-        {
-          break;
-        }
-        const std::size_t e = std::min(n, b + chunk);
-        for (std::size_t i = b; i < e; ++i)
-        {
-          fn(i);
-        }
-        const std::size_t d = done.fetch_add(e - b) + (e - b);
-        if (caller && progress)
-        {
-          progress(from + (to - from) * static_cast<double>(d) / static_cast<double>(n));
-        }
+        fn(i);
       }
-    }
-    catch (...)
-    {
-      std::lock_guard<std::mutex> lock(errorMutex);
-      if (!error)
-      {
-        error = std::current_exception();
-      }
-      next.store(n);
-    }
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(nt - 1));
-  for (int t = 1; t < nt; ++t)
-  {
-    pool.emplace_back(work, false);
-  }
-  work(true);
-  for (auto& t : pool)
-  {
-    t.join();
-  }
-  if (error)
-  {
-    std::rethrow_exception(error);
-  }
+    },
+    mapped);
 }
 
 /// Builds a(), then b(), concurrently when threads > 1 (exceptions rethrown in order a, b).
@@ -279,7 +228,7 @@ SimilarityResult computeSimilarity(const std::vector<Vec3>& mesh,
   requireNonEmpty(reference, kReferenceName);
   requireFinitePoints(mesh, kMeshName);
   requireFinitePoints(reference, kReferenceName);
-  const int threads = threadCount(options.threads);
+  const int threads = detail::threadCount(options.threads);
   if (options.progress)
   {
     options.progress(0.0);
@@ -324,7 +273,7 @@ SimilarityResult computeSimilarity(
   requireFinitePoints(reference.points, kReferenceName);
   requireTriangles(mesh, kMeshName);
   requireTriangles(reference, kReferenceName);
-  const int threads = threadCount(options.threads);
+  const int threads = detail::threadCount(options.threads);
   if (options.progress)
   {
     options.progress(0.0);

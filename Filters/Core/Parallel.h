@@ -1,6 +1,8 @@
-// Internal helper of the shape-model code (GaussianProcess, ShapeModelFitting, ...): a small
+// Internal helper of the core (Similarity, GaussianProcess, ShapeModelFitting, ...): a small
 // parallel for over [0, n) with std::thread. Not part of the public core API.
 #pragma once
+
+#include "Mesh.h"
 
 #include <algorithm>
 #include <atomic>
@@ -26,9 +28,11 @@ inline int threadCount(int requested)
 }
 
 /// Runs fn(begin, end) over chunks of [0, n) on `threads` threads (the caller is one). The
-/// first exception thrown by fn is rethrown after all threads stopped.
+/// first exception thrown by fn is rethrown after all threads stopped. `progress`, if set, is
+/// called from the calling thread only, with the fraction of [0, n) done.
 template <class Fn>
-void parallelChunks(std::size_t n, int threads, std::size_t chunk, const Fn& fn)
+void parallelChunks(
+  std::size_t n, int threads, std::size_t chunk, const Fn& fn, const ProgressFn& progress = {})
 {
   if (n == 0)
   {
@@ -38,15 +42,11 @@ void parallelChunks(std::size_t n, int threads, std::size_t chunk, const Fn& fn)
   const std::size_t chunks = (n + chunk - 1) / chunk;
   const int nt = static_cast<int>(std::max<std::size_t>(
     1, std::min<std::size_t>(static_cast<std::size_t>(threadCount(threads)), chunks)));
-  if (nt == 1)
-  {
-    fn(std::size_t(0), n);
-    return;
-  }
   std::atomic<std::size_t> next{ 0 };
+  std::atomic<std::size_t> done{ 0 };
   std::exception_ptr error;
   std::mutex errorMutex;
-  auto work = [&]() {
+  auto work = [&](bool caller) {
     try
     {
       for (;;)
@@ -56,7 +56,13 @@ void parallelChunks(std::size_t n, int threads, std::size_t chunk, const Fn& fn)
         {
           break;
         }
-        fn(b, std::min(n, b + chunk));
+        const std::size_t e = std::min(n, b + chunk);
+        fn(b, e);
+        const std::size_t d = done.fetch_add(e - b) + (e - b);
+        if (caller && progress)
+        {
+          progress(static_cast<double>(d) / static_cast<double>(n));
+        }
       }
     }
     catch (...)
@@ -73,9 +79,9 @@ void parallelChunks(std::size_t n, int threads, std::size_t chunk, const Fn& fn)
   pool.reserve(static_cast<std::size_t>(nt - 1));
   for (int t = 1; t < nt; ++t)
   {
-    pool.emplace_back(work);
+    pool.emplace_back(work, false);
   }
-  work();
+  work(true);
   for (auto& t : pool)
   {
     t.join();
