@@ -1,0 +1,86 @@
+// Landmarks at given percentages of bone length from the distal end, on the interosseous
+// border (the crest facing the other bone of the pair). The labelling step the paper did by
+// hand. Units: millimetres. Details and limits: docs/PlaceLandmarks.md.
+#pragma once
+
+#include "Mesh.h"
+
+#include <string>
+#include <vector>
+
+namespace ligament
+{
+
+enum class DistalEndMode
+{
+  Automatic = 0, ///< by shape cues (see detectDistalEnd)
+  MinusAxis = 1, ///< the end towards -LengthAxis (axis oriented as in orientedBoneAxis)
+  PlusAxis = 2,  ///< the end towards +LengthAxis
+  NearerHint = 3 ///< the end nearer to PlacementOptions::distalHint
+};
+
+struct PlacementOptions
+{
+  std::vector<std::string> labels;
+  std::vector<double> percentages; ///< of bone length from the distal end, each in [0, 100]
+  double slabThickness = 2.0;      ///< mm, cross-section slab at each height
+  DistalEndMode distalEnd = DistalEndMode::Automatic;
+  Vec3 distalHint = Vec3::Zero();
+  double maxBoneGap = 30.0; ///< mm: a farther OtherBone is taken to be in another frame
+};
+
+struct PlacedLandmark
+{
+  std::string label;
+  double requestedPercent = 0;
+  double percent = 0; ///< realised: height of the vertex above the distal end / length
+  int vertexId = -1;  ///< bone vertex the landmark lies on
+  Vec3 point = Vec3::Zero();
+  Vec3 sectionCentroid = Vec3::Zero();      ///< of the bone's slab
+  Vec3 otherSectionCentroid = Vec3::Zero(); ///< of the other bone's slab at the same height
+  int slabVertices = 0;                     ///< bone vertices in the (possibly widened) slab
+};
+
+/// How the distal end was decided, with the measured cues.
+struct DistalDecision
+{
+  bool plus = false;     ///< true when the distal end is towards +axis
+  std::string method;    ///< "automatic", "-axis", "+axis", "hint"
+  std::string reason;    ///< the cues in words
+  double endSizeMinus = 0, endSizePlus = 0; ///< largest section diameter near each end (mm)
+  double lengthRatio = 0; ///< bone length / other bone length
+  std::vector<std::string> warnings;
+};
+
+struct PlacementResult
+{
+  std::vector<PlacedLandmark> landmarks;
+  double boneLength = 0;
+  Vec3 distalEnd = Vec3::Zero();  ///< the most distal bone vertex (height 0)
+  Vec3 lengthAxis = Vec3::UnitZ(); ///< unit, from distal to proximal
+  DistalDecision distal;
+  std::vector<std::string> warnings;
+};
+
+/// The bone's principal (length) axis with a reproducible sign: its largest coordinate
+/// component is positive (a bone lying along z gets +z). This is what "+axis" and "-axis"
+/// of DistalEndMode refer to.
+Vec3 orientedBoneAxis(const TriMesh& bone);
+
+/// Largest cross-section diameter (mm, perpendicular to `axis`) among the slabs within
+/// `bandFraction` of the bone length from its -axis end (plus == false) or +axis end.
+double endSectionSize(const TriMesh& bone, const Vec3& axis, bool plus, double bandFraction = 0.15);
+
+/// Automatic distal end of a radius or ulna paired with the other one. Rule: the longer bone
+/// of the pair is the ulna (length ratio >= 1.03), the shorter the radius; the radius is
+/// distal at its larger end (distal flare vs the small round head), the ulna at its smaller
+/// end (small ulnar head vs olecranon and trochlear notch). The ends must differ in largest
+/// section diameter by at least 15 %. Throws InputError when it cannot tell.
+DistalDecision detectDistalEnd(const TriMesh& bone, const TriMesh& other, const Vec3& axis);
+
+/// Places the landmarks. Validates both bones (non-empty, finite, millimetre scale), the
+/// labels and percentages, the slab thickness, and that OtherBone lies beside Bone.
+PlacementResult placeLandmarksByPercentage(
+  const TriMesh& bone, const TriMesh& other, const PlacementOptions& options);
+
+} // namespace ligament
