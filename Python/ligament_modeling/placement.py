@@ -1,0 +1,54 @@
+"""Landmarks at percentages of bone length (the PlaceLandmarksByPercentage filter) from a
+ligament definition. Use from pvpython / pvbatch after ``ligament_modeling.load_plugin()``::
+
+    import ligament_modeling as lm
+    from ligament_modeling.placement import place_iom_landmarks
+    lm.load_plugin()
+    placed = place_iom_landmarks(radius, ulna)      # proxies of the two bones, same frame
+    landmarks = lm.fetch(placed["landmarks"])       # one point set, Label per landmark
+    sheet = LigamentSheet(BoneA=radius, BoneB=ulna, Landmarks=placed["landmarks"], ...)
+
+Each bone gets the definition's landmarks of its role (BoneA = radius, BoneB = ulna), placed
+on its crest facing the other bone at the definition's percent_of_length from the distal end.
+See docs/PlaceLandmarks.md.
+"""
+
+from .definition import load_definition
+
+__all__ = ["landmark_percentages", "place_landmarks", "place_iom_landmarks"]
+
+
+def landmark_percentages(definition=None):
+    """{"BoneA": ([labels], [percentages]), "BoneB": (...)} of a definition (a Definition,
+    a path, or None for the project's Data/iom_definition.json), in definition order."""
+    d = definition if hasattr(definition, "ligaments") else load_definition(definition)
+    out = {"BoneA": ([], []), "BoneB": ([], [])}
+    for lig in d.ligaments:
+        for lmk in lig.landmarks:
+            out[lmk.bone][0].append(lmk.label)
+            out[lmk.bone][1].append(float(lmk.percent))
+    return out
+
+
+def place_landmarks(bone, other_bone, labels, percentages, **properties):
+    """A PlaceLandmarksByPercentage proxy on `bone` paired with `other_bone` (proxies).
+    Extra keyword arguments are filter properties (DistalEnd, DistalHint, SlabThickness, ...)."""
+    from paraview import simple
+    return simple.PlaceLandmarksByPercentage(Bone=bone, OtherBone=other_bone,
+                                             Labels=list(labels),
+                                             Percentages=[float(p) for p in percentages],
+                                             **properties)
+
+
+def place_iom_landmarks(radius, ulna, definition=None, radius_properties=None,
+                        ulna_properties=None):
+    """Run PlaceLandmarksByPercentage for both bones of the pair with the definition's
+    percentages. Returns {"radius": proxy, "ulna": proxy, "landmarks": proxy of both sets
+    appended (the Landmarks input of LigamentSheet)}. `*_properties`: extra filter properties
+    per bone, e.g. {"DistalEnd": 1} when the automatic detection refuses."""
+    from paraview import simple
+    specs = landmark_percentages(definition)
+    r = place_landmarks(radius, ulna, *specs["BoneA"], **(radius_properties or {}))
+    u = place_landmarks(ulna, radius, *specs["BoneB"], **(ulna_properties or {}))
+    both = simple.AppendGeometry(Input=[r, u])  # vtkAppendPolyData
+    return {"radius": r, "ulna": u, "landmarks": both}
