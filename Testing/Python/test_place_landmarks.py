@@ -91,14 +91,14 @@ def demo01(simple):
     specs = d.landmark_specs()
     both = labelled(lm.fetch(placed["landmarks"], "place_iom_landmarks on demo01"))
     check(sorted(both) == sorted(s[0] for s in specs), "labels: %s" % sorted(both))
-    worst = 0.0
+    worst, worst_pct = 0.0, 0.0
     for label, bone_name, pct in specs:
         bone = fa.bone(bone_name)
         other = fa.ulna if bone is fa.radius else fa.radius
         p, realised, requested, vid = both[label]
         truth = db.crest_landmark(bone, pct)["point"]
         dist = float(np.linalg.norm(p - truth))
-        worst = max(worst, dist)
+        worst, worst_pct = max(worst, dist), max(worst_pct, abs(realised - pct))
         check(dist <= 2.0, "%s: %.2f mm from the analytic crest point" % (label, dist))
         check(abs(realised - pct) <= 1.0 and requested == pct,
               "%s: realised %.2f %% for %.2f %%" % (label, realised, pct))
@@ -114,7 +114,26 @@ def demo01(simple):
         check(field(out, "LengthAxis")[2] > 0.99, "%s: LengthAxis %s" % (name, field(out, "LengthAxis")))
         check(abs(field(out, "DistalEnd")[2] - bone.z_distal) < 1e-6, "%s: DistalEnd" % name)
         check(field(out, "DistalEndMethod") == "automatic", "method")
-    print("demo01: %d landmarks, worst %.2f mm from the analytic crest" % (len(specs), worst))
+        print("demo01 %s: %s" % (name, field(out, "DistalEndReason")))
+    print("demo01: %d landmarks, worst %.2f mm from the analytic crest, %.2f %% from the asked "
+          "percentage" % (len(specs), worst, worst_pct))
+
+    # The properties: DistalEnd 2 (+axis = +z here) flips the frame, a hint picks the end.
+    flipped = lm.fetch(place_landmarks(rad, uln, ["A"], [50], DistalEnd=2))
+    check(field(flipped, "LengthAxis")[2] < -0.99 and field(flipped, "DistalEndMethod") == "+axis",
+          "DistalEnd=2: %s" % field(flipped, "LengthAxis"))
+    hinted = lm.fetch(place_landmarks(rad, uln, ["A"], [50], DistalEnd=3, DistalHint=[0, 0, 300]))
+    check(abs(field(hinted, "DistalEnd")[2] - fa.radius.z_proximal) < 1e-6, "DistalHint")
+
+    # The placed landmarks are the Landmarks input of LigamentSheet (the central band).
+    sheet = lm.fetch(simple.LigamentSheet(BoneA=rad, BoneB=uln, Landmarks=placed["landmarks"],
+                                          LigamentName="CB", BoneALandmark1="CBP_R",
+                                          BoneALandmark2="CBD_R", BoneBLandmark1="CBP_U",
+                                          BoneBLandmark2="CBD_U"), "LigamentSheet on placed")
+    width = field(sheet, "WidthA")
+    expect = np.linalg.norm(both["CBP_R"][0] - both["CBD_R"][0])
+    check(abs(width - expect) <= 2.0, "CB width on the radius %.1f vs %.1f" % (width, expect))
+    print("demo01: CB sheet from the placed landmarks, width on the radius %.1f mm" % width)
 
 
 def cohort(simple):
