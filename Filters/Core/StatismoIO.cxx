@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -843,7 +844,8 @@ void validateShapeModel(const ShapeModel& m, const std::string& what)
   }
 }
 
-void writeLandmarksJson(const std::vector<ModelLandmark>& landmarks, const std::string& path)
+void writeLandmarksJson(
+  const std::vector<ModelLandmark>& landmarks, const std::string& path, bool exactDoubles)
 {
   std::ostringstream out;
   out << "[";
@@ -863,7 +865,16 @@ void writeLandmarksJson(const std::vector<ModelLandmark>& landmarks, const std::
     for (int d = 0; d < 3; ++d)
     {
       // float32 precision, as the model file: the sidecar and /landmarks agree exactly.
-      std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(landmarks[i].position[d])));
+      const double v = landmarks[i].position[d];
+      if (exactDoubles)
+      {
+        const auto r = std::to_chars(buf, buf + sizeof buf, v);
+        *r.ptr = '\0';
+      }
+      else
+      {
+        std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(v)));
+      }
       out << (d ? ", " : "") << buf;
     }
     out << "]}";

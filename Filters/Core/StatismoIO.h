@@ -58,7 +58,10 @@ bool isStatismoModelFile(const std::string& path);
 std::string landmarkSidecarPath(const std::string& modelPath);
 
 /// Scalismo landmark JSON: [{"id": label, "coordinates": [x, y, z]}, ...]. Written atomically.
-void writeLandmarksJson(const std::vector<ModelLandmark>& landmarks, const std::string& path);
+/// Coordinates at float32 precision (as the model file), or, with `exactDoubles`, as the
+/// shortest text that reads back to the same double (landmark files, LandmarkIO.h).
+void writeLandmarksJson(const std::vector<ModelLandmark>& landmarks, const std::string& path,
+  bool exactDoubles = false);
 
 /// Reads a Scalismo landmark JSON file (other keys, such as "uncertainty", are ignored);
 /// point ids are -1. Throws InputError on syntax errors or missing keys.

@@ -1,0 +1,1149 @@
+#include "LandmarkIO.h"
+
+#include "ShapeModel.h"
+#include "StatismoIO.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace ligament
+{
+namespace
+{
+
+const char* const kSupported =
+  "supported landmark files: .mrk.json (3D Slicer markups), .fcsv (Slicer fiducial CSV), "
+  ".json (Scalismo landmarks), .pp (MeshLab picked points), .csv (label,x,y,z)";
+
+std::string lower(std::string s)
+{
+  std::transform(s.begin(), s.end(), s.begin(),
+    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+bool endsWith(const std::string& s, const std::string& suffix)
+{
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string trim(const std::string& s)
+{
+  std::size_t b = 0, e = s.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(s[b])))
+    ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1])))
+    --e;
+  return s.substr(b, e - b);
+}
+
+std::string readText(const std::string& path)
+{
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0)
+    throw InputError("landmark file " + path + " not found (" + std::strerror(errno) +
+      "): check the file name");
+  if (!S_ISREG(st.st_mode))
+    throw InputError("landmark file " + path + " is not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError("cannot open landmark file " + path + ": " + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0)
+    text.erase(0, 3); // UTF-8 byte order mark (Windows editors)
+  if (trim(text).empty())
+    throw InputError("landmark file " + path + " is empty: save the landmarks again (" +
+      std::string(kSupported) + ")");
+  return text;
+}
+
+/// A coordinate as text: a plain decimal number (the same grammar as the Python reader).
+double parseNumber(const std::string& text, const std::string& where)
+{
+  static const std::regex number(R"([+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?)");
+  const std::string t = trim(text);
+  const std::string l = lower(t);
+  if (l == "nan" || l == "+nan" || l == "-nan")
+    throw InputError(where + ": coordinate is NaN; every landmark needs a finite position "
+                             "(place the landmark, or remove it)");
+  if (!std::regex_match(t, number))
+    throw InputError(where + ": '" + t + "' is not a number; coordinates are decimal numbers in mm");
+  const double v = std::strtod(t.c_str(), nullptr);
+  if (!std::isfinite(v))
+    throw InputError(where + ": coordinate '" + t + "' is out of range (not finite)");
+  return v;
+}
+
+// ---------------------------------------------------------------------------------------
+// CSV (RFC 4180 quoting) for .csv and .fcsv
+
+std::vector<std::string> splitCsv(const std::string& line, const std::string& where)
+{
+  std::vector<std::string> out;
+  std::string field;
+  bool quoted = false, wasQuoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i)
+  {
+    const char c = line[i];
+    if (quoted)
+    {
+      if (c == '"')
+      {
+        if (i + 1 < line.size() && line[i + 1] == '"')
+        {
+          field += '"';
+          ++i;
+        }
+        else
+          quoted = false;
+      }
+      else
+        field += c;
+    }
+    else if (c == '"' && trim(field).empty())
+    {
+      quoted = wasQuoted = true;
+      field.clear();
+    }
+    else if (c == ',')
+    {
+      out.push_back(wasQuoted ? field : trim(field));
+      field.clear();
+      wasQuoted = false;
+    }
+    else if (wasQuoted && !std::isspace(static_cast<unsigned char>(c)))
+      throw InputError(where + ": text after a closing quote");
+    else
+      field += c;
+  }
+  if (quoted)
+    throw InputError(where + ": unterminated quote");
+  out.push_back(wasQuoted ? field : trim(field));
+  return out;
+}
+
+std::string csvField(const std::string& s)
+{
+  if (s.find_first_of(",\"") == std::string::npos)
+    return s;
+  std::string out = "\"";
+  for (char c : s)
+  {
+    if (c == '"')
+      out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::vector<std::string> lines(const std::string& text)
+{
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : text)
+  {
+    if (c == '\n')
+    {
+      if (!cur.empty() && cur.back() == '\r')
+        cur.pop_back();
+      out.push_back(cur);
+      cur.clear();
+    }
+    else
+      cur += c;
+  }
+  if (!cur.empty())
+  {
+    if (cur.back() == '\r')
+      cur.pop_back();
+    out.push_back(cur);
+  }
+  return out;
+}
+
+std::vector<Landmark> readCsv(const std::string& path)
+{
+  const std::vector<std::string> ls = lines(readText(path));
+  std::size_t first = 0;
+  while (first < ls.size() && trim(ls[first]).empty())
+    ++first;
+  const std::string where0 = "landmark file " + path + " line " + std::to_string(first + 1);
+  std::vector<std::string> header = splitCsv(ls[first], where0);
+  for (auto& h : header)
+    h = lower(h);
+  if (header != std::vector<std::string>{ "label", "x", "y", "z" })
+    throw InputError(where0 + ": the first line must be the header label,x,y,z (CSV "
+                              "landmarks: one line label,x,y,z per landmark, in mm)");
+  std::vector<Landmark> out;
+  for (std::size_t i = first + 1; i < ls.size(); ++i)
+  {
+    if (trim(ls[i]).empty())
+      continue;
+    const std::string where = "landmark file " + path + " line " + std::to_string(i + 1);
+    const std::vector<std::string> f = splitCsv(ls[i], where);
+    if (f.size() != 4)
+      throw InputError(where + ": " + std::to_string(f.size()) +
+        " fields, expected 4 (label,x,y,z)");
+    Landmark l;
+    l.label = f[0];
+    if (l.label.empty())
+      throw InputError(where + ": empty label; every landmark needs a name");
+    static const char* axis[3] = { "x", "y", "z" };
+    for (int d = 0; d < 3; ++d)
+      l.position[d] = parseNumber(f[static_cast<std::size_t>(d) + 1], where + " field " + axis[d]);
+    out.push_back(l);
+  }
+  return out;
+}
+
+/// RAS or LPS from a Slicer coordinate system value (fcsv: also 0 = RAS, 1 = LPS).
+bool isRas(const std::string& value, const std::string& where)
+{
+  const std::string v = lower(trim(value));
+  if (v == "ras" || v == "0")
+    return true;
+  if (v == "lps" || v == "1")
+    return false;
+  throw InputError(where + ": coordinate system '" + trim(value) +
+    "' is not supported; expected LPS or RAS");
+}
+
+std::vector<Landmark> readFcsv(const std::string& path)
+{
+  const std::vector<std::string> ls = lines(readText(path));
+  bool ras = true; // Slicer 4.x files without the line are RAS
+  std::map<std::string, std::size_t> col = { { "x", 1 }, { "y", 2 }, { "z", 3 }, { "label", 11 } };
+  bool sawVersion = false;
+  std::vector<Landmark> out;
+  for (std::size_t i = 0; i < ls.size(); ++i)
+  {
+    const std::string where = "landmark file " + path + " line " + std::to_string(i + 1);
+    const std::string t = trim(ls[i]);
+    if (t.empty())
+      continue;
+    if (t[0] == '#')
+    {
+      const std::string body = trim(t.substr(1));
+      const auto eq = body.find('=');
+      if (eq == std::string::npos)
+        continue;
+      const std::string key = lower(trim(body.substr(0, eq)));
+      const std::string value = trim(body.substr(eq + 1));
+      if (key.rfind("markups fiducial file version", 0) == 0)
+        sawVersion = true;
+      else if (key == "coordinatesystem")
+        ras = isRas(value, where);
+      else if (key == "columns")
+      {
+        col.clear();
+        const std::vector<std::string> names = splitCsv(value, where);
+        for (std::size_t c = 0; c < names.size(); ++c)
+          col[lower(names[c])] = c;
+        for (const char* need : { "x", "y", "z", "label" })
+          if (!col.count(need))
+            throw InputError(where + ": the columns line lacks '" + need +
+              "' (Slicer writes id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,associatedNodeID)");
+      }
+      continue;
+    }
+    if (!sawVersion)
+      throw InputError(where + ": not a Slicer fiducial file; it must start with "
+                               "'# Markups fiducial file version = 4.x'");
+    const std::vector<std::string> f = splitCsv(ls[i], where);
+    const std::size_t need = std::max({ col["x"], col["y"], col["z"], col["label"] }) + 1;
+    if (f.size() < need)
+      throw InputError(where + ": " + std::to_string(f.size()) + " fields, expected at least " +
+        std::to_string(need) + " (id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,...)");
+    Landmark l;
+    l.label = f[col["label"]];
+    if (l.label.empty())
+      throw InputError(where + ": empty label; every landmark needs a name");
+    static const char* axis[3] = { "x", "y", "z" };
+    for (int d = 0; d < 3; ++d)
+      l.position[d] = parseNumber(f[col[axis[d]]], where + " field " + axis[d]);
+    if (ras)
+    {
+      l.position[0] = -l.position[0];
+      l.position[1] = -l.position[1];
+    }
+    out.push_back(l);
+  }
+  if (!sawVersion)
+    throw InputError("landmark file " + path + ": no '# Markups fiducial file version' line; "
+                                               "not a Slicer .fcsv file");
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// A small strict JSON parser (RFC 8259; no NaN/Infinity) for Slicer markups files.
+
+struct JValue
+{
+  enum Type { Null, Bool, Number, String, Array, Object } type = Null;
+  bool b = false;
+  double num = 0.0;
+  std::string str;
+  std::vector<JValue> arr;
+  std::vector<std::pair<std::string, JValue>> obj;
+  const JValue* get(const std::string& key) const
+  {
+    for (const auto& kv : obj)
+      if (kv.first == key)
+        return &kv.second;
+    return nullptr;
+  }
+};
+
+class JsonParser
+{
+public:
+  JsonParser(const std::string& text, const std::string& file)
+    : S(text)
+    , File(file)
+  {
+  }
+  JValue parseDocument()
+  {
+    JValue v = value(0);
+    ws();
+    if (P != S.size())
+      fail("unexpected text after the JSON document");
+    return v;
+  }
+
+private:
+  [[noreturn]] void fail(const std::string& what) const
+  {
+    std::size_t line = 1, col = 1;
+    for (std::size_t i = 0; i < P && i < S.size(); ++i)
+    {
+      if (S[i] == '\n')
+      {
+        ++line;
+        col = 1;
+      }
+      else
+        ++col;
+    }
+    throw InputError("landmark file " + File + " line " + std::to_string(line) + " column " +
+      std::to_string(col) + ": invalid JSON: " + what +
+      (P >= S.size() ? " (the file ends early: truncated?)" : ""));
+  }
+  void ws()
+  {
+    while (P < S.size() && (S[P] == ' ' || S[P] == '\t' || S[P] == '\n' || S[P] == '\r'))
+      ++P;
+  }
+  void expect(char c)
+  {
+    ws();
+    if (P >= S.size() || S[P] != c)
+      fail(std::string("expected '") + c + "'");
+    ++P;
+  }
+  static void utf8(std::string& out, unsigned cp)
+  {
+    if (cp < 0x80)
+      out += static_cast<char>(cp);
+    else if (cp < 0x800)
+    {
+      out += static_cast<char>(0xC0 | (cp >> 6));
+      out += static_cast<char>(0x80 | (cp & 0x3F));
+    }
+    else if (cp < 0x10000)
+    {
+      out += static_cast<char>(0xE0 | (cp >> 12));
+      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+      out += static_cast<char>(0x80 | (cp & 0x3F));
+    }
+    else
+    {
+      out += static_cast<char>(0xF0 | (cp >> 18));
+      out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
+      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+      out += static_cast<char>(0x80 | (cp & 0x3F));
+    }
+  }
+  unsigned hex4()
+  {
+    if (P + 4 > S.size())
+      fail("truncated \\u escape");
+    unsigned v = 0;
+    for (int i = 0; i < 4; ++i)
+    {
+      const char c = S[P++];
+      v <<= 4;
+      if (c >= '0' && c <= '9')
+        v |= static_cast<unsigned>(c - '0');
+      else if (c >= 'a' && c <= 'f')
+        v |= static_cast<unsigned>(c - 'a' + 10);
+      else if (c >= 'A' && c <= 'F')
+        v |= static_cast<unsigned>(c - 'A' + 10);
+      else
+        fail("bad \\u escape");
+    }
+    return v;
+  }
+  std::string string()
+  {
+    expect('"');
+    std::string out;
+    while (true)
+    {
+      if (P >= S.size())
+        fail("unterminated string");
+      const char c = S[P++];
+      if (c == '"')
+        return out;
+      if (static_cast<unsigned char>(c) < 0x20)
+        fail("control character in a string");
+      if (c != '\\')
+      {
+        out += c;
+        continue;
+      }
+      if (P >= S.size())
+        fail("unterminated string");
+      const char e = S[P++];
+      switch (e)
+      {
+        case '"': out += '"'; break;
+        case '\\': out += '\\'; break;
+        case '/': out += '/'; break;
+        case 'b': out += '\b'; break;
+        case 'f': out += '\f'; break;
+        case 'n': out += '\n'; break;
+        case 'r': out += '\r'; break;
+        case 't': out += '\t'; break;
+        case 'u':
+        {
+          unsigned cp = hex4();
+          if (cp >= 0xD800 && cp < 0xDC00 && P + 6 <= S.size() && S[P] == '\\' && S[P + 1] == 'u')
+          {
+            P += 2;
+            const unsigned lo = hex4();
+            cp = 0x10000 + ((cp - 0xD800) << 10) + (lo - 0xDC00);
+          }
+          utf8(out, cp);
+          break;
+        }
+        default: fail("bad escape in a string");
+      }
+    }
+  }
+  JValue value(int depth)
+  {
+    if (depth > 64)
+      fail("nested too deeply");
+    ws();
+    if (P >= S.size())
+      fail("expected a value");
+    JValue v;
+    const char c = S[P];
+    if (c == '{')
+    {
+      v.type = JValue::Object;
+      ++P;
+      ws();
+      if (P < S.size() && S[P] == '}')
+      {
+        ++P;
+        return v;
+      }
+      while (true)
+      {
+        std::string key = string();
+        expect(':');
+        v.obj.emplace_back(std::move(key), value(depth + 1));
+        ws();
+        if (P < S.size() && S[P] == ',')
+        {
+          ++P;
+          continue;
+        }
+        expect('}');
+        return v;
+      }
+    }
+    if (c == '[')
+    {
+      v.type = JValue::Array;
+      ++P;
+      ws();
+      if (P < S.size() && S[P] == ']')
+      {
+        ++P;
+        return v;
+      }
+      while (true)
+      {
+        v.arr.push_back(value(depth + 1));
+        ws();
+        if (P < S.size() && S[P] == ',')
+        {
+          ++P;
+          continue;
+        }
+        expect(']');
+        return v;
+      }
+    }
+    if (c == '"')
+    {
+      v.type = JValue::String;
+      v.str = string();
+      return v;
+    }
+    for (const char* lit : { "true", "false", "null" })
+    {
+      const std::size_t n = std::strlen(lit);
+      if (S.compare(P, n, lit) == 0)
+      {
+        P += n;
+        v.type = lit[0] == 'n' ? JValue::Null : JValue::Bool;
+        v.b = lit[0] == 't';
+        return v;
+      }
+    }
+    static const std::regex number(R"(-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?)");
+    std::size_t e = P;
+    while (e < S.size() && (std::isalnum(static_cast<unsigned char>(S[e])) || S[e] == '.' ||
+                             S[e] == '+' || S[e] == '-'))
+      ++e;
+    const std::string tok = S.substr(P, e - P);
+    if (tok.empty())
+      fail("expected a value");
+    if (lower(tok) == "nan" || lower(tok) == "infinity" || lower(tok) == "-infinity")
+      fail("'" + tok + "' is not a JSON number; every landmark needs a finite position");
+    if (!std::regex_match(tok, number))
+      fail("'" + tok + "' is not a JSON value");
+    v.type = JValue::Number;
+    v.num = std::strtod(tok.c_str(), nullptr);
+    if (!std::isfinite(v.num))
+      fail("number '" + tok + "' is out of range");
+    P = e;
+    return v;
+  }
+
+  const std::string& S;
+  std::string File;
+  std::size_t P = 0;
+};
+
+const char* const kSlicerSchema = "https://raw.githubusercontent.com/slicer/slicer/master/"
+                                  "Modules/Loadable/Markups/Resources/Schema/"
+                                  "markups-schema-v1.0.3.json#";
+
+std::vector<Landmark> readSlicerJson(const std::string& path)
+{
+  const std::string text = readText(path);
+  const JValue doc = JsonParser(text, path).parseDocument();
+  const std::string file = "landmark file " + path;
+  const std::string expected =
+    "; expected a Slicer markups file {\"markups\": [{\"coordinateSystem\": \"LPS\", "
+    "\"controlPoints\": [{\"label\": ..., \"position\": [x, y, z]}, ...]}]}";
+  if (doc.type != JValue::Object)
+    throw InputError(file + ": the top level is not a JSON object" + expected);
+  const JValue* markups = doc.get("markups");
+  if (!markups || markups->type != JValue::Array)
+    throw InputError(file + ": no \"markups\" array" + expected);
+  if (markups->arr.empty())
+    throw InputError(file + ": the \"markups\" array is empty; it holds no landmarks");
+  std::vector<Landmark> out;
+  for (std::size_t m = 0; m < markups->arr.size(); ++m)
+  {
+    const JValue& mk = markups->arr[m];
+    const std::string wm = file + " markups[" + std::to_string(m) + "]";
+    if (mk.type != JValue::Object)
+      throw InputError(wm + " is not an object" + expected);
+    bool ras = false; // the schema's default is LPS
+    if (const JValue* cs = mk.get("coordinateSystem"))
+    {
+      if (cs->type != JValue::String)
+        throw InputError(wm + ".coordinateSystem is not a string; expected \"LPS\" or \"RAS\"");
+      ras = isRas(cs->str, wm + ".coordinateSystem");
+    }
+    if (const JValue* units = mk.get("coordinateUnits"))
+    {
+      if (units->type != JValue::String || units->str != "mm")
+        throw InputError(wm + ".coordinateUnits is not \"mm\"; LigamentModeling works in mm "
+                              "and does not convert units: save the markups in mm");
+    }
+    const JValue* cps = mk.get("controlPoints");
+    if (!cps || cps->type != JValue::Array)
+      throw InputError(wm + " has no \"controlPoints\" array" + expected);
+    for (std::size_t i = 0; i < cps->arr.size(); ++i)
+    {
+      const JValue& cp = cps->arr[i];
+      const std::string wc = wm + ".controlPoints[" + std::to_string(i) + "]";
+      if (cp.type != JValue::Object)
+        throw InputError(wc + " is not an object" + expected);
+      const JValue* label = cp.get("label");
+      if (!label || label->type != JValue::String)
+        throw InputError(wc + " has no string \"label\"; name every control point");
+      const JValue* pos = cp.get("position");
+      if (!pos)
+        throw InputError(wc + " ('" + label->str + "') has no \"position\"; place the point "
+                                                   "in Slicer or remove it");
+      if (pos->type != JValue::Array || pos->arr.size() != 3)
+        throw InputError(wc + ".position ('" + label->str + "') is not an array of 3 numbers");
+      Landmark l;
+      l.label = label->str;
+      for (int d = 0; d < 3; ++d)
+      {
+        const JValue& c = pos->arr[static_cast<std::size_t>(d)];
+        if (c.type != JValue::Number)
+          throw InputError(wc + ".position[" + std::to_string(d) + "] ('" + label->str +
+            "') is not a number");
+        l.position[d] = c.num;
+      }
+      if (ras)
+      {
+        l.position[0] = -l.position[0];
+        l.position[1] = -l.position[1];
+      }
+      out.push_back(l);
+    }
+  }
+  return out;
+}
+
+std::string jsonString(const std::string& s)
+{
+  std::string out = "\"";
+  for (char c : s)
+  {
+    if (c == '"' || c == '\\')
+    {
+      out += '\\';
+      out += c;
+    }
+    else
+      out += c; // control characters are refused by validateLandmarks
+  }
+  return out + "\"";
+}
+
+// ---------------------------------------------------------------------------------------
+// Minimal XML reading for MeshLab .pp files (elements, attributes, comments, declarations).
+
+struct XElement
+{
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> attrs;
+  std::vector<XElement> children;
+  std::size_t line = 0;
+  const std::string* attr(const std::string& n) const
+  {
+    for (const auto& a : attrs)
+      if (a.first == n)
+        return &a.second;
+    return nullptr;
+  }
+};
+
+class XmlParser
+{
+public:
+  XmlParser(const std::string& text, const std::string& file)
+    : S(text)
+    , File(file)
+  {
+  }
+  XElement parseDocument()
+  {
+    misc(true);
+    if (P >= S.size() || S[P] != '<')
+      fail("expected the root element");
+    XElement root = element(0);
+    misc(false);
+    if (P != S.size())
+      fail("unexpected text after the root element");
+    return root;
+  }
+
+private:
+  [[noreturn]] void fail(const std::string& what) const
+  {
+    throw InputError("landmark file " + File + " line " + std::to_string(lineAt(P)) +
+      ": invalid XML: " + what + (P >= S.size() ? " (the file ends early: truncated?)" : ""));
+  }
+  std::size_t lineAt(std::size_t p) const
+  {
+    return 1 + static_cast<std::size_t>(std::count(S.begin(), S.begin() + static_cast<long>(std::min(p, S.size())), '\n'));
+  }
+  void ws()
+  {
+    while (P < S.size() && std::isspace(static_cast<unsigned char>(S[P])))
+      ++P;
+  }
+  void skipPast(const char* end)
+  {
+    const std::size_t e = S.find(end, P);
+    if (e == std::string::npos)
+    {
+      P = S.size();
+      fail(std::string("missing '") + end + "'");
+    }
+    P = e + std::strlen(end);
+  }
+  /// Comments, processing instructions, DOCTYPE and white space.
+  void misc(bool prolog)
+  {
+    while (true)
+    {
+      ws();
+      if (S.compare(P, 4, "<!--") == 0)
+        skipPast("-->");
+      else if (S.compare(P, 2, "<?") == 0)
+        skipPast("?>");
+      else if (prolog && S.compare(P, 9, "<!DOCTYPE") == 0)
+        skipPast(">");
+      else
+        return;
+    }
+  }
+  std::string name()
+  {
+    const std::size_t b = P;
+    while (P < S.size() && (std::isalnum(static_cast<unsigned char>(S[P])) || S[P] == '_' ||
+                             S[P] == '-' || S[P] == '.' || S[P] == ':'))
+      ++P;
+    if (P == b)
+      fail("expected a name");
+    return S.substr(b, P - b);
+  }
+  std::string unescape(const std::string& raw)
+  {
+    std::string out;
+    for (std::size_t i = 0; i < raw.size(); ++i)
+    {
+      if (raw[i] == '<')
+        fail("'<' in an attribute value");
+      if (raw[i] != '&')
+      {
+        out += raw[i];
+        continue;
+      }
+      const std::size_t semi = raw.find(';', i);
+      if (semi == std::string::npos)
+        fail("unterminated entity");
+      const std::string ent = raw.substr(i + 1, semi - i - 1);
+      if (ent == "amp")
+        out += '&';
+      else if (ent == "lt")
+        out += '<';
+      else if (ent == "gt")
+        out += '>';
+      else if (ent == "quot")
+        out += '"';
+      else if (ent == "apos")
+        out += '\'';
+      else if (!ent.empty() && ent[0] == '#')
+      {
+        char* end = nullptr;
+        const bool hex = ent.size() > 1 && (ent[1] == 'x' || ent[1] == 'X');
+        const unsigned long cp = std::strtoul(ent.c_str() + (hex ? 2 : 1), &end, hex ? 16 : 10);
+        if (!end || *end)
+          fail("bad character reference &" + ent + ";");
+        std::string u;
+        if (cp < 0x80)
+          u += static_cast<char>(cp);
+        else if (cp < 0x800)
+        {
+          u += static_cast<char>(0xC0 | (cp >> 6));
+          u += static_cast<char>(0x80 | (cp & 0x3F));
+        }
+        else if (cp < 0x10000)
+        {
+          u += static_cast<char>(0xE0 | (cp >> 12));
+          u += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+          u += static_cast<char>(0x80 | (cp & 0x3F));
+        }
+        else
+        {
+          u += static_cast<char>(0xF0 | (cp >> 18));
+          u += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
+          u += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+          u += static_cast<char>(0x80 | (cp & 0x3F));
+        }
+        out += u;
+      }
+      else
+        fail("unknown entity &" + ent + ";");
+      i = semi;
+    }
+    return out;
+  }
+  XElement element(int depth)
+  {
+    if (depth > 64)
+      fail("nested too deeply");
+    XElement el;
+    el.line = lineAt(P);
+    ++P; // '<'
+    el.name = name();
+    while (true)
+    {
+      ws();
+      if (P >= S.size())
+        fail("unterminated tag <" + el.name + ">");
+      if (S.compare(P, 2, "/>") == 0)
+      {
+        P += 2;
+        return el;
+      }
+      if (S[P] == '>')
+      {
+        ++P;
+        break;
+      }
+      std::string an = name();
+      ws();
+      if (P >= S.size() || S[P] != '=')
+        fail("expected '=' after attribute " + an);
+      ++P;
+      ws();
+      if (P >= S.size() || (S[P] != '"' && S[P] != '\''))
+        fail("expected a quoted value for attribute " + an);
+      const char q = S[P++];
+      const std::size_t e = S.find(q, P);
+      if (e == std::string::npos)
+      {
+        P = S.size();
+        fail("unterminated value of attribute " + an);
+      }
+      for (const auto& a : el.attrs)
+        if (a.first == an)
+          fail("attribute " + an + " appears twice");
+      el.attrs.emplace_back(an, unescape(S.substr(P, e - P)));
+      P = e + 1;
+    }
+    // content
+    while (true)
+    {
+      const std::size_t lt = S.find('<', P);
+      if (lt == std::string::npos)
+      {
+        P = S.size();
+        fail("missing </" + el.name + ">");
+      }
+      P = lt;
+      if (S.compare(P, 4, "<!--") == 0)
+        skipPast("-->");
+      else if (S.compare(P, 9, "<![CDATA[") == 0)
+        skipPast("]]>");
+      else if (S.compare(P, 2, "<?") == 0)
+        skipPast("?>");
+      else if (S.compare(P, 2, "</") == 0)
+      {
+        P += 2;
+        const std::string n = name();
+        if (n != el.name)
+          fail("</" + n + "> closes <" + el.name + ">");
+        ws();
+        if (P >= S.size() || S[P] != '>')
+          fail("expected '>'");
+        ++P;
+        return el;
+      }
+      else
+        el.children.push_back(element(depth + 1));
+    }
+  }
+
+  const std::string& S;
+  std::string File;
+  std::size_t P = 0;
+};
+
+std::vector<Landmark> readPP(const std::string& path)
+{
+  const std::string text = readText(path);
+  const XElement root = XmlParser(text, path).parseDocument();
+  const std::string file = "landmark file " + path;
+  if (root.name != "PickedPoints")
+    throw InputError(file + ": the root element is <" + root.name +
+      ">, expected <PickedPoints> (MeshLab picked points)");
+  std::vector<Landmark> out;
+  for (const XElement& p : root.children)
+  {
+    if (p.name != "point")
+      continue;
+    const std::string where = file + " line " + std::to_string(p.line) + " <point>";
+    const std::string* name = p.attr("name");
+    if (!name)
+      throw InputError(where + " has no name attribute; name every picked point");
+    const std::string* active = p.attr("active");
+    if (active && trim(*active) == "0")
+      continue; // unticked in MeshLab's PickPoints: not used
+    Landmark l;
+    l.label = *name;
+    static const char* axis[3] = { "x", "y", "z" };
+    for (int d = 0; d < 3; ++d)
+    {
+      const std::string* v = p.attr(axis[d]);
+      if (!v)
+        throw InputError(where + " ('" + *name + "') has no " + axis[d] + " attribute");
+      l.position[d] = parseNumber(*v, where + " ('" + *name + "') attribute " + axis[d]);
+    }
+    out.push_back(l);
+  }
+  return out;
+}
+
+std::string xmlAttr(const std::string& s)
+{
+  std::string out;
+  for (char c : s)
+  {
+    switch (c)
+    {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::vector<Landmark> readScalismo(const std::string& path)
+{
+  readText(path); // existence, emptiness
+  std::vector<Landmark> out;
+  for (const ModelLandmark& m : readLandmarksJson(path))
+  {
+    if (!m.position.allFinite())
+      throw InputError("landmark file " + path + ": landmark '" + m.label +
+        "' has a NaN or infinite coordinate; every landmark needs a finite position");
+    out.push_back({ m.label, m.position });
+  }
+  return out;
+}
+
+void writeTextAtomic(const std::string& path, const std::string& text)
+{
+  std::string tmpl = path + ".tmp-XXXXXX";
+  std::vector<char> buf(tmpl.begin(), tmpl.end());
+  buf.push_back('\0');
+  const int fd = mkstemp(buf.data());
+  if (fd < 0)
+    throw InputError("writing landmark file " + path + ": cannot create a temporary file (" +
+      std::strerror(errno) + "); check that the folder exists and is writable");
+  const std::string tmp = buf.data();
+  std::size_t done = 0;
+  while (done < text.size())
+  {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n <= 0)
+    {
+      const std::string err = std::strerror(errno);
+      ::close(fd);
+      std::remove(tmp.c_str());
+      throw InputError("writing landmark file " + path + " failed (" + err + "; disk full?)");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  ::fsync(fd);
+  ::fchmod(fd, 0644);
+  ::close(fd);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+  {
+    const std::string err = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw InputError("writing landmark file " + path + ": cannot rename the temporary file "
+                                                       "over it (" + err + ")");
+  }
+}
+
+} // namespace
+
+// =========================================================================================
+
+std::string formatExact(double v)
+{
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+LandmarkFormat landmarkFormatFromPath(const std::string& path)
+{
+  const std::string l = lower(path);
+  if (endsWith(l, ".mrk.json"))
+    return LandmarkFormat::SlicerJson;
+  if (endsWith(l, ".fcsv"))
+    return LandmarkFormat::SlicerFcsv;
+  if (endsWith(l, ".json"))
+    return LandmarkFormat::ScalismoJson;
+  if (endsWith(l, ".pp"))
+    return LandmarkFormat::MeshLabPP;
+  if (endsWith(l, ".csv"))
+    return LandmarkFormat::Csv;
+  throw InputError("landmark file " + path + ": unknown extension; " + kSupported);
+}
+
+std::string landmarkFormatName(LandmarkFormat f)
+{
+  switch (f)
+  {
+    case LandmarkFormat::SlicerJson: return "Slicer markups JSON";
+    case LandmarkFormat::SlicerFcsv: return "Slicer fiducial CSV";
+    case LandmarkFormat::ScalismoJson: return "Scalismo landmark JSON";
+    case LandmarkFormat::MeshLabPP: return "MeshLab picked points";
+    case LandmarkFormat::Csv: return "CSV label,x,y,z";
+  }
+  return "?";
+}
+
+void validateLandmarks(const std::vector<Landmark>& landmarks, const std::string& what)
+{
+  if (landmarks.empty())
+    throw InputError(what + " holds no landmarks; place at least one");
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < landmarks.size(); ++i)
+  {
+    const Landmark& l = landmarks[i];
+    if (l.label.empty())
+      throw InputError(what + ": landmark " + std::to_string(i) + " has an empty label");
+    if (std::isspace(static_cast<unsigned char>(l.label.front())) ||
+      std::isspace(static_cast<unsigned char>(l.label.back())))
+      throw InputError(what + ": label '" + l.label +
+        "' starts or ends with white space; remove it");
+    for (char c : l.label)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+        throw InputError(what + ": label '" + l.label +
+          "' contains a control character (new line, tab ...); rename the landmark");
+    if (!seen.insert(l.label).second)
+      throw InputError(what + ": the label '" + l.label +
+        "' appears more than once; landmark labels must be unique (rename or remove one)");
+    if (!l.position.allFinite())
+      throw InputError(what + ": landmark '" + l.label +
+        "' has a NaN or infinite coordinate; every landmark needs a finite position");
+  }
+}
+
+std::vector<Landmark> readLandmarks(const std::string& path)
+{
+  return readLandmarks(path, landmarkFormatFromPath(path));
+}
+
+std::vector<Landmark> readLandmarks(const std::string& path, LandmarkFormat format)
+{
+  std::vector<Landmark> out;
+  switch (format)
+  {
+    case LandmarkFormat::SlicerJson: out = readSlicerJson(path); break;
+    case LandmarkFormat::SlicerFcsv: out = readFcsv(path); break;
+    case LandmarkFormat::ScalismoJson: out = readScalismo(path); break;
+    case LandmarkFormat::MeshLabPP: out = readPP(path); break;
+    case LandmarkFormat::Csv: out = readCsv(path); break;
+  }
+  validateLandmarks(out, "landmark file " + path + " (" + landmarkFormatName(format) + ")");
+  return out;
+}
+
+void writeLandmarks(const std::string& path, const std::vector<Landmark>& landmarks)
+{
+  writeLandmarks(path, landmarks, landmarkFormatFromPath(path));
+}
+
+void writeLandmarks(
+  const std::string& path, const std::vector<Landmark>& landmarks, LandmarkFormat format)
+{
+  validateLandmarks(landmarks, "landmarks to write to " + path);
+  std::ostringstream out;
+  switch (format)
+  {
+    case LandmarkFormat::ScalismoJson:
+    {
+      std::vector<ModelLandmark> ml;
+      for (const Landmark& l : landmarks)
+      {
+        ModelLandmark m;
+        m.label = l.label;
+        m.position = l.position;
+        ml.push_back(m);
+      }
+      writeLandmarksJson(ml, path, /*exactDoubles=*/true);
+      return;
+    }
+    case LandmarkFormat::SlicerJson:
+      out << "{\n\"@schema\": \"" << kSlicerSchema << "\",\n\"markups\": [\n {\n"
+          << "  \"type\": \"Fiducial\",\n  \"coordinateSystem\": \"LPS\",\n"
+          << "  \"coordinateUnits\": \"mm\",\n  \"controlPoints\": [";
+      for (std::size_t i = 0; i < landmarks.size(); ++i)
+      {
+        const Landmark& l = landmarks[i];
+        out << (i ? ",\n" : "\n") << "   {\"id\": \"" << i + 1 << "\", \"label\": "
+            << jsonString(l.label) << ", \"position\": [" << formatExact(l.position[0]) << ", "
+            << formatExact(l.position[1]) << ", " << formatExact(l.position[2])
+            << "], \"positionStatus\": \"defined\"}";
+      }
+      out << "\n  ]\n }\n]\n}\n";
+      break;
+    case LandmarkFormat::SlicerFcsv:
+      out << "# Markups fiducial file version = 4.11\n# CoordinateSystem = LPS\n"
+          << "# columns = id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,associatedNodeID\n";
+      for (std::size_t i = 0; i < landmarks.size(); ++i)
+      {
+        const Landmark& l = landmarks[i];
+        out << i + 1 << "," << formatExact(l.position[0]) << "," << formatExact(l.position[1])
+            << "," << formatExact(l.position[2]) << ",0,0,0,1,1,1,0," << csvField(l.label)
+            << ",,\n";
+      }
+      break;
+    case LandmarkFormat::MeshLabPP:
+      out << "<!DOCTYPE PickedPoints>\n<PickedPoints>\n <DocumentData>\n"
+          << "  <DataFileName name=\"\"/>\n  <templateName name=\"\"/>\n </DocumentData>\n";
+      for (const Landmark& l : landmarks)
+        out << " <point x=\"" << formatExact(l.position[0]) << "\" y=\""
+            << formatExact(l.position[1]) << "\" z=\"" << formatExact(l.position[2])
+            << "\" active=\"1\" name=\"" << xmlAttr(l.label) << "\"/>\n";
+      out << "</PickedPoints>\n";
+      break;
+    case LandmarkFormat::Csv:
+      out << "label,x,y,z\n";
+      for (const Landmark& l : landmarks)
+        out << csvField(l.label) << "," << formatExact(l.position[0]) << ","
+            << formatExact(l.position[1]) << "," << formatExact(l.position[2]) << "\n";
+      break;
+  }
+  writeTextAtomic(path, out.str());
+}
+
+bool isLandmarkFile(const std::string& path)
+{
+  try
+  {
+    readLandmarks(path);
+    return true;
+  }
+  catch (...)
+  {
+    return false;
+  }
+}
+
+} // namespace ligament
