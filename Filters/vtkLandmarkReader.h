@@ -1,0 +1,42 @@
+/**
+ * @class vtkLandmarkReader
+ * @brief Reads a landmark file: 3D Slicer markups (.mrk.json, .fcsv), Scalismo landmarks
+ * (.json), MeshLab picked points (.pp) or CSV (label,x,y,z).
+ *
+ * Output: vtkPolyData with one point and one vertex cell per landmark, in file order, and the
+ * string point array `Label`; field data `LandmarkFormat` (the format's name). Coordinates in
+ * mm in the mesh frame (LPS): Slicer RAS files are converted (x and y negated). The format
+ * comes from the extension. Reading is ligament::readLandmarks (Filters/Core/LandmarkIO.h);
+ * see docs/LandmarkFiles.md.
+ */
+#pragma once
+
+#include "LigamentModelingFiltersModule.h"
+
+#include <vtkPolyDataAlgorithm.h>
+
+class LIGAMENTMODELINGFILTERS_EXPORT vtkLandmarkReader : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkLandmarkReader* New();
+  vtkTypeMacro(vtkLandmarkReader, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  vtkSetStringMacro(FileName);
+  vtkGetStringMacro(FileName);
+
+  /// 1 when the file has a landmark extension and parses as a valid landmark file of that
+  /// format (so other .json or .csv files are left to other readers).
+  int CanReadFile(const char* fileName);
+
+protected:
+  vtkLandmarkReader();
+  ~vtkLandmarkReader() override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  char* FileName = nullptr;
+
+private:
+  vtkLandmarkReader(const vtkLandmarkReader&) = delete;
+  void operator=(const vtkLandmarkReader&) = delete;
+};
