@@ -42,6 +42,7 @@ if HERE not in sys.path:
 
 import ligament_modeling as lm  # noqa: E402
 from ligament_modeling.definition import DefinitionError, load_definition  # noqa: E402
+from ligament_modeling import landmarks as lmio  # noqa: E402
 
 ROOT = lm.project_root()
 
@@ -87,7 +88,9 @@ def parse_args(argv):
     ap.add_argument("--bone-a", help="BoneA mesh (.vtp), overrides --data/--subject")
     ap.add_argument("--bone-b", help="BoneB mesh (.vtp), overrides --data/--subject")
     ap.add_argument("--landmarks",
-                    help="landmarks (.vtp with a string point array Label, or .csv label,x,y,z)")
+                    help="landmarks: .vtp with a string point array Label, or a landmark file "
+                         "(.mrk.json, .fcsv, .json Scalismo, .pp, .csv label,x,y,z; "
+                         "see docs/LandmarkFiles.md)")
     ap.add_argument("--ligaments", help="comma-separated subset, e.g. CB,AB (default all)")
     ap.add_argument("--labelling-error", type=float, default=2.0,
                     help="simulated landmark labelling error in mm for the similarity check "
@@ -208,24 +211,14 @@ def read_landmarks(simple, path):
     """Returns (proxy, {label: (x, y, z)})."""
     if not os.path.isfile(path):
         raise InputError("landmarks not found: %s" % path)
-    if path.lower().endswith(".csv"):
-        labels, points = [], []
-        with open(path, newline="", encoding="utf-8") as f:
-            rows = list(csv.reader(f))
-        if not rows or [c.strip().lower() for c in rows[0]] != ["label", "x", "y", "z"]:
-            raise InputError("%s: the first line must be label,x,y,z" % path)
-        for n, row in enumerate(rows[1:], start=2):
-            if not row:
-                continue
-            try:
-                labels.append(row[0].strip())
-                points.append(tuple(float(v) for v in row[1:4]))
-                if len(row) < 4:
-                    raise ValueError
-            except ValueError:
-                raise InputError("%s line %d: expected label,x,y,z with numbers" % (path, n))
-        data = landmark_polydata(labels, points)
-        return producer(simple, data), dict(zip(labels, points))
+    if not path.lower().endswith(".vtp"):
+        # .mrk.json, .fcsv, .json (Scalismo), .pp, .csv: ligament_modeling.landmarks
+        try:
+            points = lmio.read_landmarks(path)
+        except lmio.LandmarkError as e:
+            raise InputError(str(e))
+        data = landmark_polydata(list(points), list(points.values()))
+        return producer(simple, data), points
     reader, data = read_polydata(simple, path, "landmarks")
     arr = data.GetPointData().GetAbstractArray("Label")
     if arr is None or arr.GetClassName() != "vtkStringArray":
