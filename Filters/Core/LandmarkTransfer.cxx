@@ -1,0 +1,203 @@
+#include "LandmarkTransfer.h"
+
+#include "Extrusion.h" // vertexNormals
+#include "GaussianProcess.h"
+#include "MeshChecks.h"
+#include "SpatialSearch.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace ligament
+{
+
+Eigen::MatrixXd coefficientPosteriorCovariance(const ShapeModel& model,
+  const std::vector<int>& pointIds, const std::vector<Vec3>& normals, double noiseVariance)
+{
+  if (!(noiseVariance > 0) || !std::isfinite(noiseVariance))
+  {
+    throw InputError("posterior covariance: the observation noise variance must be > 0 (mm^2)");
+  }
+  if (!normals.empty() && normals.size() != pointIds.size())
+  {
+    throw InputError("posterior covariance: give one normal per observed point, or none");
+  }
+  const int k = model.rank();
+  const Eigen::VectorXd sd = model.variance.cwiseSqrt();
+  const int rows = normals.empty() ? 3 : 1;
+  Eigen::MatrixXd J(static_cast<Eigen::Index>(pointIds.size()) * rows, k);
+  for (std::size_t o = 0; o < pointIds.size(); ++o)
+  {
+    const int p = pointIds[o];
+    if (p < 0 || p >= model.numberOfPoints())
+    {
+      throw InputError("posterior covariance: point id " + std::to_string(p) +
+        " is outside the model (" + std::to_string(model.numberOfPoints()) + " points)");
+    }
+    const Eigen::MatrixXd Qp = model.basis.middleRows(3 * p, 3) * sd.asDiagonal();
+    if (normals.empty())
+      J.middleRows(3 * static_cast<Eigen::Index>(o), 3) = Qp;
+    else
+      J.row(static_cast<Eigen::Index>(o)) = normals[o].transpose() * Qp;
+  }
+  Eigen::MatrixXd H = Eigen::MatrixXd::Identity(k, k);
+  H.noalias() += (J.transpose() * J) / noiseVariance;
+  const Eigen::MatrixXd C = H.ldlt().solve(Eigen::MatrixXd::Identity(k, k));
+  return 0.5 * (C + C.transpose());
+}
+
+Mat3d pointCovariance(const ShapeModel& model, const Eigen::MatrixXd& coefficientCovariance, int pointId)
+{
+  if (pointId < 0 || pointId >= model.numberOfPoints())
+  {
+    throw InputError("point covariance: point id " + std::to_string(pointId) + " is outside the model");
+  }
+  const Eigen::MatrixXd Qp = model.basis.middleRows(3 * pointId, 3) * model.variance.cwiseSqrt().asDiagonal();
+  const Mat3d S = Qp * coefficientCovariance * Qp.transpose();
+  return 0.5 * (S + S.transpose());
+}
+
+LandmarkTransferResult transferLandmarks(
+  const ShapeModel& model, const TriMesh& patient, const LandmarkTransferOptions& options)
+{
+  requireValidModel(model, "TransferLandmarks input Model");
+  if (model.landmarks.empty())
+  {
+    throw InputError("TransferLandmarks: the model has no landmarks; build it with landmarks "
+                     "(BuildShapeModel with a Landmarks input), or connect ModelLandmarks "
+                     "(labelled points on the model's mean)");
+  }
+  for (const auto& l : model.landmarks)
+  {
+    if (l.pointId < 0 || l.pointId >= model.numberOfPoints())
+    {
+      throw InputError("TransferLandmarks: model landmark '" + l.label +
+        "' is not attached to a model vertex (point id " + std::to_string(l.pointId) +
+        "); give the model landmarks with their vertex ids (LandmarkPointIds)");
+    }
+  }
+  LandmarkTransferResult r;
+  requireBoneSurface(patient, "TransferLandmarks input Bone", &r.warnings);
+  const TriMesh mean = model.instance(Eigen::VectorXd());
+  auto progress = [&](double f) {
+    if (options.progress)
+      options.progress(f);
+  };
+
+  // 1. Rigid: the model mean onto the patient.
+  RigidAlignmentOptions ro = options.rigid;
+  ro.movingLandmarks.clear();
+  ro.fixedLandmarks.clear();
+  ro.allowScaling = false;
+  ro.progress = [&](double f) { progress(0.2 * f); };
+  if (options.alignRigidly)
+  {
+    const RigidAlignmentResult rigid = alignRigid(mean, patient, ro);
+    r.transform = rigid.transform;
+    r.mirrored = rigid.mirrored;
+    r.rigidRmsDistance = rigid.rmsDistance;
+    for (const auto& w : rigid.warnings)
+      r.warnings.push_back(w);
+  }
+
+  // 2. Fit in the model's frame (the patient moved by the inverse transform), alternating
+  // with rigid refinements of the pose of the fitted instance.
+  if (options.poseRefinements < 0)
+  {
+    throw InputError("TransferLandmarks: the number of pose refinements must be >= 0");
+  }
+  FittingOptions fo = options.fitting;
+  fo.landmarks.clear();
+  const int rounds = options.alignRigidly ? options.poseRefinements + 1 : 1;
+  bool converged = false;
+  Vec3 patientCentre = Vec3::Zero();
+  for (const auto& p : patient.points)
+    patientCentre += p;
+  patientCentre /= static_cast<double>(patient.points.size());
+  const SurfaceReport meanReport = analyseSurface(mean);
+  const double extent = (meanReport.boundsMax - meanReport.boundsMin).norm();
+  FittingResult fit;
+  for (int round = 0; round < rounds && !converged; ++round)
+  {
+    if (round > 0)
+    {
+      RigidAlignmentOptions refine = ro;
+      refine.mirror = MirrorMode::Off; // the mirror is already in the transform
+      refine.usePrincipalAxes = false;
+      refine.progress = nullptr;
+      TriMesh current = fit.fitted;
+      current.points = transformPoints(r.transform, fit.fitted.points);
+      if (r.mirrored)
+        for (auto& t : current.triangles)
+          std::swap(t[1], t[2]);
+      const RigidAlignmentResult d = alignRigid(current, patient, refine);
+      r.transform = d.transform * r.transform;
+      fo.initialCoefficients = fit.coefficients;
+      r.poseRefinements = round;
+      // Pose change: translation at the model's centre plus rotation angle x extent.
+      const Eigen::Matrix3d dR = d.transform.topLeftCorner<3, 3>();
+      const double angle = std::acos(std::max(-1.0, std::min(1.0, (dR.trace() - 1.0) / 2.0)));
+      const double change = (d.transform.topRightCorner<3, 1>() + (dR - Eigen::Matrix3d::Identity()) * patientCentre).norm() +
+        angle * extent;
+      converged = change < options.poseTolerance; // then this refit is the last
+    }
+    TriMesh patientInModel = patient;
+    patientInModel.points = transformPoints(r.transform.inverse(), patient.points);
+    const double from = 0.2 + 0.7 * round / rounds,
+                 to = converged ? 0.9 : 0.2 + 0.7 * (round + 1) / rounds;
+    fo.progress = [&](double f) { progress(from + (to - from) * f); };
+    fit = fitShapeModel(model, patientInModel, fo);
+  }
+  r.coefficients = fit.coefficients;
+  r.rmsDistance = fit.rmsDistance;
+  r.fitted = fit.fitted;
+  r.fitted.points = transformPoints(r.transform, fit.fitted.points);
+
+  // 3. Posterior of the coefficients given the fitted surface (point-to-plane observations).
+  double s = options.observationNoise;
+  if (!(s > 0))
+    s = std::max(fit.rmsDistance, options.minimumNoise);
+  r.noiseStandardDeviation = s;
+  const std::vector<Vec3> normals = vertexNormals(fit.fitted);
+  std::vector<int> ids;
+  std::vector<Vec3> ns;
+  for (std::size_t i = 0; i < normals.size(); ++i)
+    if (normals[i].squaredNorm() > 0)
+    {
+      ids.push_back(static_cast<int>(i));
+      ns.push_back(normals[i]);
+    }
+  const Eigen::MatrixXd C = coefficientPosteriorCovariance(model, ids, ns, s * s);
+  progress(0.95);
+
+  // 4. Landmarks to the nearest patient vertex.
+  const Mat3d A = r.transform.topLeftCorner<3, 3>();
+  const PointIndex index(patient.points);
+  for (const auto& l : model.landmarks)
+  {
+    TransferredLandmark t;
+    t.label = l.label;
+    t.modelPointId = l.pointId;
+    const Vec3 offset = l.position - model.reference.points[static_cast<std::size_t>(l.pointId)];
+    const Vec3 inModel = fit.fitted.points[static_cast<std::size_t>(l.pointId)] + offset;
+    t.fitted = A * inModel + r.transform.topRightCorner<3, 1>();
+    const auto [v, d2] = index.nearest(t.fitted);
+    t.boneVertexId = v;
+    t.position = patient.points[static_cast<std::size_t>(v)];
+    t.distanceToFit = std::sqrt(d2);
+    t.covariance = A * pointCovariance(model, C, l.pointId) * A.transpose();
+    t.standardDeviation = std::sqrt(std::max(0.0, t.covariance.trace() / 3.0));
+    const Eigen::SelfAdjointEigenSolver<Mat3d> es(t.covariance, Eigen::EigenvaluesOnly);
+    t.largestStandardDeviation = std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
+    r.landmarks.push_back(t);
+  }
+  progress(1.0);
+  return r;
+}
+
+} // namespace ligament
