@@ -1,0 +1,58 @@
+/**
+ * @class vtkTransferLandmarks
+ * @brief Transfers the landmarks of a shape model to a patient bone (mm), with their
+ * posterior uncertainty.
+ *
+ * Input port 0 (Model): a PCA / GP model as a mesh (mean points, 3-component point arrays
+ * Mode0.. = basis column * sqrt(variance), field data Variance and the model landmarks
+ * LandmarkLabels / LandmarkPointIds, optionally LandmarkPositions), as made by
+ * BuildShapeModel or read by ShapeModelReader; or a plain reference surface, on which a
+ * Gaussian process model is built with the kernel properties (then ModelLandmarks is
+ * required). Port 1 (Bone): the patient bone surface. Optional port 2 (ModelLandmarks):
+ * labelled points (string point array Label) on the model's mean, attached to the nearest
+ * mean vertex; they replace the model's own landmarks.
+ *
+ * Steps (ligament::transferLandmarks, Filters/Core/LandmarkTransfer.h): rigid alignment of
+ * the model mean to the bone (alignRigid; Mirror 0 off, 1 on, 2 automatic), coarse-to-fine
+ * model fitting (fitShapeModel), each fitted landmark to the nearest bone vertex.
+ * Output 0: labelled points (vertex cells) with point arrays Label, BoneVertexId,
+ * ModelPointId, DistanceToFit, FittedPosition, Covariance (9 components, row-major, mm^2),
+ * StandardDeviation (sqrt(trace/3), mm), LargestStandardDeviation (mm); field data
+ * RMSDistance, RigidRMSDistance, Transform (16, row-major, model -> bone), Mirrored,
+ * NoiseStandardDeviation, PoseRefinements, Coefficients. Output 1: the fitted model in the bone's frame.
+ */
+#pragma once
+
+#include "LigamentModelingFiltersModule.h"
+
+#include "vtkShapeModelAlgorithm.h"
+
+class LIGAMENTMODELINGFILTERS_EXPORT vtkTransferLandmarks : public vtkShapeModelAlgorithm
+{
+public:
+  static vtkTransferLandmarks* New();
+  vtkTypeMacro(vtkTransferLandmarks, vtkShapeModelAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// 0 off, 1 mirror the model first (left <-> right), 2 try both. Default 0.
+  vtkSetClampMacro(Mirror, int, 0, 2);
+  vtkGetMacro(Mirror, int);
+  /// Standard deviation (mm) of the surface observations in the posterior; <= 0 (default):
+  /// the RMS fit distance, at least 0.05 mm.
+  vtkSetMacro(ObservationNoise, double);
+  vtkGetMacro(ObservationNoise, double);
+
+protected:
+  vtkTransferLandmarks();
+  ~vtkTransferLandmarks() override = default;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int Mirror = 0;
+  double ObservationNoise = 0.0;
+
+private:
+  vtkTransferLandmarks(const vtkTransferLandmarks&) = delete;
+  void operator=(const vtkTransferLandmarks&) = delete;
+};

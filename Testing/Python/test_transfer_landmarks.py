@@ -1,0 +1,191 @@
+"""TransferLandmarks through paraview.simple on a real bone: the OpenSim radius (radius_lv,
+metres x1000, refined by Loop subdivision). A small PCA model (BuildShapeModel) of deformed
+copies with landmarks on known vertices; a further copy, deformed, mirrored and rigidly moved,
+is the patient; the transferred landmarks must land within 2 mm of the known vertices. Also:
+the model through a Statismo .h5 round trip (SaveData, OpenDataFile), a plain reference
+surface with ModelLandmarks (GP model), the uncertainty outputs and the error cases.
+
+Run by CTest under pvpython (LIGAMENT_PLUGIN, PYTHONPATH set)."""
+
+import os
+import tempfile
+
+import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
+
+import ligament_modeling as lm
+from ligament_testing import (check, landmarks, points_of, polydata, producer, read_bone,
+                              run_main, setup, triangles_of)
+
+simple = setup()
+
+BONE = read_bone("opensim/radius_lv.vtp", 1000.0, 2)
+P0 = points_of(BONE)
+TRIS = triangles_of(BONE)
+CENTRE = P0.mean(axis=0)
+# Length axis and extent, for the deformation fields.
+_, _, VT = np.linalg.svd(P0 - CENTRE, full_matrices=False)
+AXIS = VT[0]
+T = (P0 - CENTRE) @ AXIS
+T = T / np.max(np.abs(T))          # -1 .. 1 along the bone
+SIDE = VT[1]
+OTHER = VT[2]
+# Landmarks: vertices at both ends and around the middle of the shaft.
+LM_IDS = {
+    "proximal": int(np.argmax(T)),
+    "distal": int(np.argmin(T)),
+    "mid_a": int(np.argmax((P0 - CENTRE) @ SIDE - 50 * np.abs(T))),
+    "mid_b": int(np.argmin((P0 - CENTRE) @ OTHER + 50 * np.abs(T))),
+    "third": int(np.argmax((P0 - CENTRE) @ SIDE - 50 * np.abs(T - 0.5))),
+}
+FAST = dict(Rank=40, IterationCounts=[10, 15, 20, 30])
+
+
+def deformed(c):
+    """Smooth deformation (mm) of the bone: a bend, a distal bulge and a twist-like shift."""
+    p = P0.copy()
+    p += np.outer(c[0] * T ** 2, SIDE)
+    bulge = 1.0 + c[1] * np.exp(-4.0 * (T + 0.8) ** 2)
+    radial = (P0 - CENTRE) - np.outer((P0 - CENTRE) @ AXIS, AXIS)
+    p += radial * (bulge - 1.0)[:, None]
+    p += np.outer(c[2] * np.sin(np.pi * T), OTHER)
+    return p
+
+
+def rotation(axis, angle):
+    axis = np.asarray(axis, float) / np.linalg.norm(axis)
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
+
+
+def lm_set(points):
+    return landmarks({k: points[i] for k, i in LM_IDS.items()})
+
+
+def multiblock(items):
+    mb = vtkMultiBlockDataSet()
+    for i, d in enumerate(items):
+        mb.SetBlock(i, d)
+    return mb
+
+
+def array(data, name):
+    return vtk_to_numpy(data.GetPointData().GetArray(name)).astype(float)
+
+
+def field(data, name):
+    a = data.GetFieldData().GetAbstractArray(name)
+    check(a is not None, "field data %s missing" % name)
+    return vtk_to_numpy(a).astype(float)
+
+
+def labels_of(data):
+    a = data.GetPointData().GetAbstractArray("Label")
+    return [a.GetValue(i) for i in range(a.GetNumberOfValues())]
+
+
+def errors(out, truth):
+    pos = points_of(out)
+    return {lab: float(np.linalg.norm(pos[i] - truth[LM_IDS[lab]])) for i, lab in enumerate(labels_of(out))}
+
+
+def expect_error(make, words, what):
+    proxy = make()
+    try:
+        lm.fetch(proxy, what)
+    except lm.LigamentError as e:
+        msg = str(e)
+        check(all(w in msg for w in words), "%s: message %r lacks %r" % (what, msg, words))
+        print("ok   %s: %s" % (what, msg))
+    else:
+        check(False, what + ": no LigamentError")
+    simple.Delete(proxy)
+
+
+def main():
+    print("bone: %d vertices, length %.0f mm" % (len(P0), np.ptp((P0 - CENTRE) @ AXIS)))
+    coeffs = [(0, 0, 0), (4, 0.08, -2), (-3, -0.06, 3), (2, 0.1, 2.5), (-4, 0.04, -3)]
+    shapes = [polydata(deformed(c), TRIS) for c in coeffs]
+    build = simple.BuildShapeModel(Shapes=producer(multiblock(shapes)),
+                                   Landmarks=producer(multiblock([lm_set(points_of(s)) for s in shapes])),
+                                   **FAST)
+    model = lm.fetch(build, "BuildShapeModel")
+    check(model.GetFieldData().GetAbstractArray("LandmarkLabels") is not None, "model has landmarks")
+
+    # The patient: deformed (inside the training span), mirrored, rotated, translated.
+    R = rotation((1, -2, 0.5), 0.7)
+    M = np.diag([-1.0, 1.0, 1.0])
+    truth = (deformed((1.5, -0.03, -1.0)) - CENTRE) @ (R @ M).T + np.array([40.0, -25.0, 80.0])
+    patient = producer(polydata(truth, TRIS[:, ::-1]))  # mirrored: flip the triangles back outward
+
+    transfer = simple.TransferLandmarks(Model=build, Bone=patient, Mirror=1)
+    out = lm.fetch(transfer, "TransferLandmarks")
+    err = errors(out, truth)
+    print("landmark errors (mm):", {k: round(v, 3) for k, v in err.items()})
+    check(max(err.values()) < 2.0, "every landmark within 2 mm of the truth: %s" % err)
+    check(field(out, "Mirrored")[0] == 1, "Mirrored = 1")
+    Tm = field(out, "Transform").reshape(4, 4)
+    check(np.linalg.det(Tm[:3, :3]) < 0, "the transform mirrors (det %.3f)" % np.linalg.det(Tm[:3, :3]))
+    check(field(out, "RMSDistance")[0] < 1.0, "fit RMS %.3f mm" % field(out, "RMSDistance")[0])
+    check(field(out, "PoseRefinements")[0] >= 1, "the pose was refined")
+    print("fit RMS %.4f mm, pose refinements %d, fitted landmark to vertex (mm): %s" % (
+        field(out, "RMSDistance")[0], field(out, "PoseRefinements")[0],
+        np.round(array(out, "DistanceToFit"), 3)))
+    bone_ids = array(out, "BoneVertexId").astype(int)
+    check(np.allclose(points_of(out), truth[bone_ids]), "each landmark is its bone vertex")
+    fitted = array(out, "FittedPosition")
+    check(np.allclose(array(out, "DistanceToFit"), np.linalg.norm(points_of(out) - fitted, axis=1)),
+          "DistanceToFit = |bone vertex - fitted landmark|")
+    cov = array(out, "Covariance").reshape(-1, 3, 3)
+    sd = array(out, "StandardDeviation")
+    check(np.allclose(sd, np.sqrt(np.trace(cov, axis1=1, axis2=2) / 3)), "StandardDeviation = sqrt(trace/3)")
+    check(np.allclose(cov, np.transpose(cov, (0, 2, 1))) and np.all(np.linalg.eigvalsh(cov) > -1e-12),
+          "covariances symmetric positive semi-definite")
+    check(np.all(array(out, "LargestStandardDeviation") >= sd - 1e-12), "largest s.d. >= s.d.")
+    print("standard deviations (mm):", np.round(sd, 4))
+
+    # Less noise assumed: smaller uncertainty.
+    t2 = simple.TransferLandmarks(Model=build, Bone=patient, Mirror=1, ObservationNoise=1.0)
+    t3 = simple.TransferLandmarks(Model=build, Bone=patient, Mirror=1, ObservationNoise=0.2)
+    sd2, sd3 = array(lm.fetch(t2), "StandardDeviation"), array(lm.fetch(t3), "StandardDeviation")
+    check(np.all(sd3 < sd2), "s.d. shrinks with less noise: %s vs %s" % (sd3, sd2))
+
+    # Automatic mirroring finds it too.
+    auto = lm.fetch(simple.TransferLandmarks(Model=build, Bone=patient, Mirror=2))
+    check(field(auto, "Mirrored")[0] == 1 and max(errors(auto, truth).values()) < 2.0, "Mirror Automatic")
+
+    # --- Statismo .h5 round trip ------------------------------------------------------------
+    tmp = tempfile.mkdtemp(prefix="transfer_")
+    path = os.path.join(tmp, "radius_model.h5")
+    simple.SaveData(path, build)
+    reader = simple.OpenDataFile(path)
+    check(reader.GetXMLName() == "ShapeModelReader", "the .h5 opens with the ShapeModelReader")
+    from_file = lm.fetch(simple.TransferLandmarks(Model=reader, Bone=patient, Mirror=1), "from .h5")
+    err_file = errors(from_file, truth)
+    print("from .h5, landmark errors (mm):", {k: round(v, 3) for k, v in err_file.items()})
+    check(max(err_file.values()) < 2.0, "from the .h5 file: within 2 mm")
+    check(np.array_equal(array(from_file, "BoneVertexId"), array(out, "BoneVertexId")),
+          "same bone vertices as from the in-memory model")
+
+    # --- A plain reference surface with labelled landmarks (GP model on it) --------------------
+    gp = lm.fetch(simple.TransferLandmarks(Model=producer(shapes[0]), Bone=patient, Mirror=1,
+                                           ModelLandmarks=producer(lm_set(points_of(shapes[0]))),
+                                           **FAST), "GP on the reference")
+    err_gp = errors(gp, truth)
+    print("GP model on the reference, landmark errors (mm):", {k: round(v, 3) for k, v in err_gp.items()})
+    check(max(err_gp.values()) < 2.0, "GP model: within 2 mm")
+
+    # --- Errors -----------------------------------------------------------------------------
+    bare = simple.BuildShapeModel(Shapes=producer(multiblock(shapes)), **FAST)
+    expect_error(lambda: simple.TransferLandmarks(Model=bare, Bone=patient), ["no landmarks"],
+                 "model without landmarks")
+    expect_error(lambda: simple.TransferLandmarks(Model=producer(shapes[0]), Bone=patient),
+                 ["ModelLandmarks"], "plain surface without landmarks")
+    metres = producer(polydata(truth / 1000.0, TRIS))
+    expect_error(lambda: simple.TransferLandmarks(Model=build, Bone=metres), ["metres"], "bone in metres")
+    expect_error(lambda: simple.TransferLandmarks(Model=build, Bone=producer(polydata(np.zeros((0, 3)), []))),
+                 ["empty"], "empty bone")
+
+
+run_main(main)
