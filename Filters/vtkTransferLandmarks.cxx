@@ -119,6 +119,7 @@ void vtkTransferLandmarks::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Mirror: " << this->Mirror << "\n";
   os << indent << "ObservationNoise: " << this->ObservationNoise << "\n";
+  os << indent << "MaximumPoseRefinements: " << this->MaximumPoseRefinements << "\n";
 }
 
 int vtkTransferLandmarks::FillInputPortInformation(int port, vtkInformation* info)
@@ -207,6 +208,7 @@ int vtkTransferLandmarks::RequestData(
     to.observationNoise = this->ObservationNoise;
     to.progress = lvtk::progressOf(this, isModel ? 0.0 : 0.2, 1.0);
     to.alignRigidly = opt.alignRigidly;
+    to.poseRefinements = this->MaximumPoseRefinements;
     const LandmarkTransferResult r = transferLandmarks(model, bone, to);
     for (const auto& w : r.warnings)
       vtkWarningMacro(<< w);

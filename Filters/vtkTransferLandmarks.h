@@ -41,6 +41,10 @@ public:
   /// the RMS fit distance, at least 0.05 mm.
   vtkSetMacro(ObservationNoise, double);
   vtkGetMacro(ObservationNoise, double);
+  /// At most this many rigid re-alignments of the fitted model, each followed by a refit
+  /// (pose and shape estimated together). Default 10; 0 = align the mean only.
+  vtkSetClampMacro(MaximumPoseRefinements, int, 0, 100);
+  vtkGetMacro(MaximumPoseRefinements, int);
 
 protected:
   vtkTransferLandmarks();
@@ -51,6 +55,7 @@ protected:
 
   int Mirror = 0;
   double ObservationNoise = 0.0;
+  int MaximumPoseRefinements = 10;
 
 private:
   vtkTransferLandmarks(const vtkTransferLandmarks&) = delete;

@@ -62,6 +62,11 @@
         </EnumerationDomain>
         <Documentation>Mirror the model first (a left-side model on a right bone): Off, On, or Automatic (try both, keep the better rigid fit).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="MaximumPoseRefinements" command="SetMaximumPoseRefinements"
+        number_of_elements="1" default_values="10" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="100" />
+        <Documentation>At most this many rigid re-alignments of the fitted model to the bone, each followed by a refit from the last coefficients, so that pose and shape are estimated together (stops when the pose changes by less than 0.01 mm). 0: only the mean is aligned.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="ObservationNoise" command="SetObservationNoise" number_of_elements="1"
         default_values="0.0">
         <DoubleRangeDomain name="range" min="0" />
@@ -132,6 +137,7 @@
       <PropertyGroup label="Alignment">
         <Property name="AlignRigidly" />
         <Property name="Mirror" />
+        <Property name="MaximumPoseRefinements" />
       </PropertyGroup>
       <PropertyGroup label="Gaussian process kernel (plain reference surface only)">
         <Property name="LandmarkScale" />

@@ -151,6 +151,13 @@ def main():
     sd2, sd3 = array(lm.fetch(t2), "StandardDeviation"), array(lm.fetch(t3), "StandardDeviation")
     check(np.all(sd3 < sd2), "s.d. shrinks with less noise: %s vs %s" % (sd3, sd2))
 
+    # Without pose refinement the fit is worse (the mean's rigid alignment is biased).
+    plain = lm.fetch(simple.TransferLandmarks(Model=build, Bone=patient, Mirror=1, MaximumPoseRefinements=0))
+    print("without pose refinement: fit RMS %.4f mm, landmark errors %s" % (
+        field(plain, "RMSDistance")[0], {k: round(v, 3) for k, v in errors(plain, truth).items()}))
+    check(field(plain, "PoseRefinements")[0] == 0, "MaximumPoseRefinements=0: none run")
+    check(field(plain, "RMSDistance")[0] >= field(out, "RMSDistance")[0], "refinement does not worsen the fit")
+
     # Automatic mirroring finds it too.
     auto = lm.fetch(simple.TransferLandmarks(Model=build, Bone=patient, Mirror=2))
     check(field(auto, "Mirrored")[0] == 1 and max(errors(auto, truth).values()) < 2.0, "Mirror Automatic")
