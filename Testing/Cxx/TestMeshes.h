@@ -1,9 +1,11 @@
-// Analytic test geometry shared by the C++ tests (exact areas, volumes and normals known).
+// Shared by the C++ tests: analytic test geometry (exact areas, volumes and normals known) and
+// a helper to catch the message of an InputError.
 #pragma once
 
 #include "Mesh.h"
 
 #include <cmath>
+#include <string>
 
 namespace ligament
 {
@@ -87,6 +89,26 @@ inline TriMesh cylinder(double cx, double r, double h, int nt, int nz, double ph
     m.triangles.push_back({ top, id(i, nz), id(i + 1, nz) });
   }
   return m;
+}
+
+/// The message of the InputError that f() throws, or "<no InputError>".
+template <class F>
+std::string messageOf(F&& f)
+{
+  try
+  {
+    f();
+  }
+  catch (const InputError& e)
+  {
+    return e.what();
+  }
+  return "<no InputError>";
+}
+
+inline bool contains(const std::string& s, const std::string& w)
+{
+  return s.find(w) != std::string::npos;
 }
 
 } // namespace testing

@@ -10,6 +10,8 @@
 
 #include "gpmm_synthetic.h"
 
+#include "TestMeshes.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -19,29 +21,11 @@
 #include <string>
 
 using namespace ligament;
+using namespace ligament::testing;
 using namespace gpmm_test;
 
 namespace
 {
-template <class F>
-std::string messageOf(F&& f)
-{
-  try
-  {
-    f();
-  }
-  catch (const InputError& e)
-  {
-    return e.what();
-  }
-  return "<no InputError>";
-}
-
-bool contains(const std::string& s, const std::string& w)
-{
-  return s.find(w) != std::string::npos;
-}
-
 const int kLandmarkIds[] = { 0, 40, 150, 300, 450, 600 };
 
 /// boneLike(3) with a smooth bump at (+x, +y, z = 20): no mirror symmetry left, so the

@@ -3,6 +3,8 @@
 // 1e-6, scaling when allowed, partial overlap with trimming; threads; the error cases.
 #include "RigidAlignment.h"
 
+#include "TestMeshes.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -17,6 +19,7 @@
 #include <tuple>
 
 using namespace ligament;
+using namespace ligament::testing;
 
 namespace
 {
@@ -107,20 +110,6 @@ TriMesh moved(const TriMesh& m, const Eigen::Matrix4d& A)
 double maxEntryDifference(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b)
 {
   return (a - b).cwiseAbs().maxCoeff();
-}
-
-template <class F>
-std::string messageOf(F&& f)
-{
-  try
-  {
-    f();
-  }
-  catch (const InputError& e)
-  {
-    return e.what();
-  }
-  return "<no InputError>";
 }
 
 /// Moving = A * fixed; the result must be A^-1 to 1e-6 with RMS below 1e-6.

@@ -9,6 +9,8 @@
 
 #include "gpmm_synthetic.h"
 
+#include "TestMeshes.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -19,29 +21,9 @@
 #include <string>
 
 using namespace ligament;
+using namespace ligament::testing;
 using namespace gpmm_test;
 
-namespace
-{
-template <class F>
-std::string messageOf(F&& f)
-{
-  try
-  {
-    f();
-  }
-  catch (const InputError& e)
-  {
-    return e.what();
-  }
-  return "<no InputError>";
-}
-
-bool contains(const std::string& s, const std::string& w)
-{
-  return s.find(w) != std::string::npos;
-}
-} // namespace
 
 TEST(GaussianProcess, GaussianKernelConvention)
 {

@@ -43,19 +43,6 @@ std::vector<double> bruteForce(const std::vector<Vec3>& q, const std::vector<Vec
   return d;
 }
 
-template <class F>
-std::string messageOf(F&& f)
-{
-  try
-  {
-    f();
-  }
-  catch (const InputError& e)
-  {
-    return e.what();
-  }
-  return "<no InputError>";
-}
 } // namespace
 
 TEST(Similarity, HandComputedPointToPoint)
