@@ -27,7 +27,7 @@ packages=(
   liblz4-dev liblzma-dev libxml2-dev libexpat1-dev libfreetype-dev zlib1g-dev libboost-dev
   libutfcpp-dev libdouble-conversion-dev python3-dev libx11-dev libgl-dev libxt-dev
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libtet1.5-dev liblbfgspp-dev
-  libspectra-dev libnanoflann-dev
+  libspectra-dev libnanoflann-dev nlohmann-json3-dev
   libgtest-dev googletest
   python3-numpy python3-matplotlib xvfb xauth
 )

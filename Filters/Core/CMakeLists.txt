@@ -1,4 +1,5 @@
-# LigamentCore: the method's algorithms in plain C++ (Eigen, CGAL, TetGen, nanoflann).
+# LigamentCore: the method's algorithms in plain C++ (Eigen, CGAL, TetGen, nanoflann,
+# nlohmann-json, expat).
 # No VTK here: the vtkAlgorithm layer in Filters/ converts and calls in.
 # HDF5 (Statismo shape-model files): exactly the library Debian's ParaView/VTK link, the
 # openmpi build (libhdf5_openmpi.so.103), through its pkg-config file. Not find_package(HDF5):
@@ -26,3 +27,8 @@ find_package(spectra REQUIRED)
 find_path(LBFGSPP_INCLUDE_DIR LBFGSB.h REQUIRED)
 target_include_directories(LigamentCore PRIVATE "${LBFGSPP_INCLUDE_DIR}")
 target_link_libraries(LigamentCore PRIVATE Spectra::Spectra)
+# Landmark files (LandmarkIO, StatismoIO's landmark JSON): nlohmann-json (Debian
+# nlohmann-json3-dev, header-only) for JSON and expat (libexpat1-dev, as ParaView) for XML.
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(EXPAT REQUIRED)
+target_link_libraries(LigamentCore PRIVATE nlohmann_json::nlohmann_json EXPAT::EXPAT)

@@ -1,7 +1,10 @@
 #include "LandmarkIO.h"
 
 #include "ShapeModel.h"
+#include "JsonText.h"
 #include "StatismoIO.h"
+
+#include <expat.h>
 
 #include <algorithm>
 #include <cctype>
@@ -12,10 +15,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <memory>
 #include <regex>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -291,262 +297,6 @@ std::vector<Landmark> readFcsv(const std::string& path)
   return out;
 }
 
-// ---------------------------------------------------------------------------------------
-// A small strict JSON parser (RFC 8259; no NaN/Infinity) for Slicer markups files.
-
-struct JValue
-{
-  enum Type { Null, Bool, Number, String, Array, Object } type = Null;
-  bool b = false;
-  double num = 0.0;
-  std::string str;
-  std::vector<JValue> arr;
-  std::vector<std::pair<std::string, JValue>> obj;
-  const JValue* get(const std::string& key) const
-  {
-    for (const auto& kv : obj)
-      if (kv.first == key)
-        return &kv.second;
-    return nullptr;
-  }
-};
-
-class JsonParser
-{
-public:
-  JsonParser(const std::string& text, const std::string& file)
-    : S(text)
-    , File(file)
-  {
-  }
-  JValue parseDocument()
-  {
-    JValue v = value(0);
-    ws();
-    if (P != S.size())
-      fail("unexpected text after the JSON document");
-    return v;
-  }
-
-private:
-  [[noreturn]] void fail(const std::string& what) const
-  {
-    std::size_t line = 1, col = 1;
-    for (std::size_t i = 0; i < P && i < S.size(); ++i)
-    {
-      if (S[i] == '\n')
-      {
-        ++line;
-        col = 1;
-      }
-      else
-        ++col;
-    }
-    throw InputError("landmark file " + File + " line " + std::to_string(line) + " column " +
-      std::to_string(col) + ": invalid JSON: " + what +
-      (P >= S.size() ? " (the file ends early: truncated?)" : ""));
-  }
-  void ws()
-  {
-    while (P < S.size() && (S[P] == ' ' || S[P] == '\t' || S[P] == '\n' || S[P] == '\r'))
-      ++P;
-  }
-  void expect(char c)
-  {
-    ws();
-    if (P >= S.size() || S[P] != c)
-      fail(std::string("expected '") + c + "'");
-    ++P;
-  }
-  static void utf8(std::string& out, unsigned cp)
-  {
-    if (cp < 0x80)
-      out += static_cast<char>(cp);
-    else if (cp < 0x800)
-    {
-      out += static_cast<char>(0xC0 | (cp >> 6));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
-    }
-    else if (cp < 0x10000)
-    {
-      out += static_cast<char>(0xE0 | (cp >> 12));
-      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
-    }
-    else
-    {
-      out += static_cast<char>(0xF0 | (cp >> 18));
-      out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
-      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
-    }
-  }
-  unsigned hex4()
-  {
-    if (P + 4 > S.size())
-      fail("truncated \\u escape");
-    unsigned v = 0;
-    for (int i = 0; i < 4; ++i)
-    {
-      const char c = S[P++];
-      v <<= 4;
-      if (c >= '0' && c <= '9')
-        v |= static_cast<unsigned>(c - '0');
-      else if (c >= 'a' && c <= 'f')
-        v |= static_cast<unsigned>(c - 'a' + 10);
-      else if (c >= 'A' && c <= 'F')
-        v |= static_cast<unsigned>(c - 'A' + 10);
-      else
-        fail("bad \\u escape");
-    }
-    return v;
-  }
-  std::string string()
-  {
-    expect('"');
-    std::string out;
-    while (true)
-    {
-      if (P >= S.size())
-        fail("unterminated string");
-      const char c = S[P++];
-      if (c == '"')
-        return out;
-      if (static_cast<unsigned char>(c) < 0x20)
-        fail("control character in a string");
-      if (c != '\\')
-      {
-        out += c;
-        continue;
-      }
-      if (P >= S.size())
-        fail("unterminated string");
-      const char e = S[P++];
-      switch (e)
-      {
-        case '"': out += '"'; break;
-        case '\\': out += '\\'; break;
-        case '/': out += '/'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
-        case 'u':
-        {
-          unsigned cp = hex4();
-          if (cp >= 0xD800 && cp < 0xDC00 && P + 6 <= S.size() && S[P] == '\\' && S[P + 1] == 'u')
-          {
-            P += 2;
-            const unsigned lo = hex4();
-            cp = 0x10000 + ((cp - 0xD800) << 10) + (lo - 0xDC00);
-          }
-          utf8(out, cp);
-          break;
-        }
-        default: fail("bad escape in a string");
-      }
-    }
-  }
-  JValue value(int depth)
-  {
-    if (depth > 64)
-      fail("nested too deeply");
-    ws();
-    if (P >= S.size())
-      fail("expected a value");
-    JValue v;
-    const char c = S[P];
-    if (c == '{')
-    {
-      v.type = JValue::Object;
-      ++P;
-      ws();
-      if (P < S.size() && S[P] == '}')
-      {
-        ++P;
-        return v;
-      }
-      while (true)
-      {
-        std::string key = string();
-        expect(':');
-        v.obj.emplace_back(std::move(key), value(depth + 1));
-        ws();
-        if (P < S.size() && S[P] == ',')
-        {
-          ++P;
-          continue;
-        }
-        expect('}');
-        return v;
-      }
-    }
-    if (c == '[')
-    {
-      v.type = JValue::Array;
-      ++P;
-      ws();
-      if (P < S.size() && S[P] == ']')
-      {
-        ++P;
-        return v;
-      }
-      while (true)
-      {
-        v.arr.push_back(value(depth + 1));
-        ws();
-        if (P < S.size() && S[P] == ',')
-        {
-          ++P;
-          continue;
-        }
-        expect(']');
-        return v;
-      }
-    }
-    if (c == '"')
-    {
-      v.type = JValue::String;
-      v.str = string();
-      return v;
-    }
-    for (const char* lit : { "true", "false", "null" })
-    {
-      const std::size_t n = std::strlen(lit);
-      if (S.compare(P, n, lit) == 0)
-      {
-        P += n;
-        v.type = lit[0] == 'n' ? JValue::Null : JValue::Bool;
-        v.b = lit[0] == 't';
-        return v;
-      }
-    }
-    static const std::regex number(R"(-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?)");
-    std::size_t e = P;
-    while (e < S.size() && (std::isalnum(static_cast<unsigned char>(S[e])) || S[e] == '.' ||
-                             S[e] == '+' || S[e] == '-'))
-      ++e;
-    const std::string tok = S.substr(P, e - P);
-    if (tok.empty())
-      fail("expected a value");
-    if (lower(tok) == "nan" || lower(tok) == "infinity" || lower(tok) == "-infinity")
-      fail("'" + tok + "' is not a JSON number; every landmark needs a finite position");
-    if (!std::regex_match(tok, number))
-      fail("'" + tok + "' is not a JSON value");
-    v.type = JValue::Number;
-    v.num = std::strtod(tok.c_str(), nullptr);
-    if (!std::isfinite(v.num))
-      fail("number '" + tok + "' is out of range");
-    P = e;
-    return v;
-  }
-
-  const std::string& S;
-  std::string File;
-  std::size_t P = 0;
-};
-
 const char* const kSlicerSchema = "https://raw.githubusercontent.com/slicer/slicer/master/"
                                   "Modules/Loadable/Markups/Resources/Schema/"
                                   "markups-schema-v1.0.3.json#";
@@ -554,65 +304,65 @@ const char* const kSlicerSchema = "https://raw.githubusercontent.com/slicer/slic
 std::vector<Landmark> readSlicerJson(const std::string& path)
 {
   const std::string text = readText(path);
-  const JValue doc = JsonParser(text, path).parseDocument();
+  const nlohmann::json doc = jsontext::parse(text, path);
   const std::string file = "landmark file " + path;
   const std::string expected =
     "; expected a Slicer markups file {\"markups\": [{\"coordinateSystem\": \"LPS\", "
     "\"controlPoints\": [{\"label\": ..., \"position\": [x, y, z]}, ...]}]}";
-  if (doc.type != JValue::Object)
+  if (!doc.is_object())
     throw InputError(file + ": the top level is not a JSON object" + expected);
-  const JValue* markups = doc.get("markups");
-  if (!markups || markups->type != JValue::Array)
+  const auto markups = doc.find("markups");
+  if (markups == doc.end() || !markups->is_array())
     throw InputError(file + ": no \"markups\" array" + expected);
-  if (markups->arr.empty())
+  if (markups->empty())
     throw InputError(file + ": the \"markups\" array is empty; it holds no landmarks");
   std::vector<Landmark> out;
-  for (std::size_t m = 0; m < markups->arr.size(); ++m)
+  for (std::size_t m = 0; m < markups->size(); ++m)
   {
-    const JValue& mk = markups->arr[m];
+    const nlohmann::json& mk = (*markups)[m];
     const std::string wm = file + " markups[" + std::to_string(m) + "]";
-    if (mk.type != JValue::Object)
+    if (!mk.is_object())
       throw InputError(wm + " is not an object" + expected);
     bool ras = false; // the schema's default is LPS
-    if (const JValue* cs = mk.get("coordinateSystem"))
+    if (const auto cs = mk.find("coordinateSystem"); cs != mk.end())
     {
-      if (cs->type != JValue::String)
+      if (!cs->is_string())
         throw InputError(wm + ".coordinateSystem is not a string; expected \"LPS\" or \"RAS\"");
-      ras = isRas(cs->str, wm + ".coordinateSystem");
+      ras = isRas(cs->get<std::string>(), wm + ".coordinateSystem");
     }
-    if (const JValue* units = mk.get("coordinateUnits"))
+    if (const auto units = mk.find("coordinateUnits"); units != mk.end())
     {
-      if (units->type != JValue::String || units->str != "mm")
+      if (!units->is_string() || units->get<std::string>() != "mm")
         throw InputError(wm + ".coordinateUnits is not \"mm\"; LigamentModeling works in mm "
                               "and does not convert units: save the markups in mm");
     }
-    const JValue* cps = mk.get("controlPoints");
-    if (!cps || cps->type != JValue::Array)
+    const auto cps = mk.find("controlPoints");
+    if (cps == mk.end() || !cps->is_array())
       throw InputError(wm + " has no \"controlPoints\" array" + expected);
-    for (std::size_t i = 0; i < cps->arr.size(); ++i)
+    for (std::size_t i = 0; i < cps->size(); ++i)
     {
-      const JValue& cp = cps->arr[i];
+      const nlohmann::json& cp = (*cps)[i];
       const std::string wc = wm + ".controlPoints[" + std::to_string(i) + "]";
-      if (cp.type != JValue::Object)
+      if (!cp.is_object())
         throw InputError(wc + " is not an object" + expected);
-      const JValue* label = cp.get("label");
-      if (!label || label->type != JValue::String)
+      const auto label = cp.find("label");
+      if (label == cp.end() || !label->is_string())
         throw InputError(wc + " has no string \"label\"; name every control point");
-      const JValue* pos = cp.get("position");
-      if (!pos)
-        throw InputError(wc + " ('" + label->str + "') has no \"position\"; place the point "
-                                                   "in Slicer or remove it");
-      if (pos->type != JValue::Array || pos->arr.size() != 3)
-        throw InputError(wc + ".position ('" + label->str + "') is not an array of 3 numbers");
       Landmark l;
-      l.label = label->str;
+      l.label = label->get<std::string>();
+      const auto pos = cp.find("position");
+      if (pos == cp.end())
+        throw InputError(wc + " ('" + l.label + "') has no \"position\"; place the point "
+                                                "in Slicer or remove it");
+      if (!pos->is_array() || pos->size() != 3)
+        throw InputError(wc + ".position ('" + l.label + "') is not an array of 3 numbers");
       for (int d = 0; d < 3; ++d)
       {
-        const JValue& c = pos->arr[static_cast<std::size_t>(d)];
-        if (c.type != JValue::Number)
-          throw InputError(wc + ".position[" + std::to_string(d) + "] ('" + label->str +
+        const nlohmann::json& c = (*pos)[static_cast<std::size_t>(d)];
+        if (!c.is_number())
+          throw InputError(wc + ".position[" + std::to_string(d) + "] ('" + l.label +
             "') is not a number");
-        l.position[d] = c.num;
+        l.position[d] = c.get<double>();
       }
       if (ras)
       {
@@ -642,7 +392,7 @@ std::string jsonString(const std::string& s)
 }
 
 // ---------------------------------------------------------------------------------------
-// Minimal XML reading for MeshLab .pp files (elements, attributes, comments, declarations).
+// MeshLab .pp files: XML read with expat into a small element tree (names, attributes, line).
 
 struct XElement
 {
@@ -659,225 +409,84 @@ struct XElement
   }
 };
 
-class XmlParser
+/// Parses `text` (the contents of `file`) with expat. Throws InputError
+/// "landmark file FILE line L column C: invalid XML: <expat's message>" with the unclosed or
+/// mismatched element and a hint when the file ends early.
+XElement parseXml(const std::string& text, const std::string& file)
 {
-public:
-  XmlParser(const std::string& text, const std::string& file)
-    : S(text)
-    , File(file)
+  struct State
   {
-  }
-  XElement parseDocument()
-  {
-    misc(true);
-    if (P >= S.size() || S[P] != '<')
-      fail("expected the root element");
-    XElement root = element(0);
-    misc(false);
-    if (P != S.size())
-      fail("unexpected text after the root element");
-    return root;
-  }
-
-private:
-  [[noreturn]] void fail(const std::string& what) const
-  {
-    throw InputError("landmark file " + File + " line " + std::to_string(lineAt(P)) +
-      ": invalid XML: " + what + (P >= S.size() ? " (the file ends early: truncated?)" : ""));
-  }
-  std::size_t lineAt(std::size_t p) const
-  {
-    return 1 + static_cast<std::size_t>(std::count(S.begin(), S.begin() + static_cast<long>(std::min(p, S.size())), '\n'));
-  }
-  void ws()
-  {
-    while (P < S.size() && std::isspace(static_cast<unsigned char>(S[P])))
-      ++P;
-  }
-  void skipPast(const char* end)
-  {
-    const std::size_t e = S.find(end, P);
-    if (e == std::string::npos)
-    {
-      P = S.size();
-      fail(std::string("missing '") + end + "'");
-    }
-    P = e + std::strlen(end);
-  }
-  /// Comments, processing instructions, DOCTYPE and white space.
-  void misc(bool prolog)
-  {
-    while (true)
-    {
-      ws();
-      if (S.compare(P, 4, "<!--") == 0)
-        skipPast("-->");
-      else if (S.compare(P, 2, "<?") == 0)
-        skipPast("?>");
-      else if (prolog && S.compare(P, 9, "<!DOCTYPE") == 0)
-        skipPast(">");
-      else
-        return;
-    }
-  }
-  std::string name()
-  {
-    const std::size_t b = P;
-    while (P < S.size() && (std::isalnum(static_cast<unsigned char>(S[P])) || S[P] == '_' ||
-                             S[P] == '-' || S[P] == '.' || S[P] == ':'))
-      ++P;
-    if (P == b)
-      fail("expected a name");
-    return S.substr(b, P - b);
-  }
-  std::string unescape(const std::string& raw)
-  {
-    std::string out;
-    for (std::size_t i = 0; i < raw.size(); ++i)
-    {
-      if (raw[i] == '<')
-        fail("'<' in an attribute value");
-      if (raw[i] != '&')
+    XElement root;
+    std::vector<XElement*> open; // the elements not yet closed, outermost first
+    XML_Parser parser = nullptr;
+  } st;
+  std::unique_ptr<std::remove_pointer_t<XML_Parser>, decltype(&XML_ParserFree)> parser(
+    XML_ParserCreate(nullptr), &XML_ParserFree);
+  if (!parser)
+    throw InputError("reading landmark file " + file + ": out of memory (XML parser)");
+  st.parser = parser.get();
+  XML_SetUserData(parser.get(), &st);
+  XML_SetElementHandler(
+    parser.get(),
+    [](void* data, const XML_Char* name, const XML_Char** atts) {
+      State& s = *static_cast<State*>(data);
+      XElement el;
+      el.name = name;
+      el.line = static_cast<std::size_t>(XML_GetCurrentLineNumber(s.parser));
+      for (std::size_t i = 0; atts[i]; i += 2)
+        el.attrs.emplace_back(atts[i], atts[i + 1]);
+      if (s.open.empty())
       {
-        out += raw[i];
-        continue;
-      }
-      const std::size_t semi = raw.find(';', i);
-      if (semi == std::string::npos)
-        fail("unterminated entity");
-      const std::string ent = raw.substr(i + 1, semi - i - 1);
-      if (ent == "amp")
-        out += '&';
-      else if (ent == "lt")
-        out += '<';
-      else if (ent == "gt")
-        out += '>';
-      else if (ent == "quot")
-        out += '"';
-      else if (ent == "apos")
-        out += '\'';
-      else if (!ent.empty() && ent[0] == '#')
-      {
-        char* end = nullptr;
-        const bool hex = ent.size() > 1 && (ent[1] == 'x' || ent[1] == 'X');
-        const unsigned long cp = std::strtoul(ent.c_str() + (hex ? 2 : 1), &end, hex ? 16 : 10);
-        if (!end || *end)
-          fail("bad character reference &" + ent + ";");
-        std::string u;
-        if (cp < 0x80)
-          u += static_cast<char>(cp);
-        else if (cp < 0x800)
-        {
-          u += static_cast<char>(0xC0 | (cp >> 6));
-          u += static_cast<char>(0x80 | (cp & 0x3F));
-        }
-        else if (cp < 0x10000)
-        {
-          u += static_cast<char>(0xE0 | (cp >> 12));
-          u += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-          u += static_cast<char>(0x80 | (cp & 0x3F));
-        }
-        else
-        {
-          u += static_cast<char>(0xF0 | (cp >> 18));
-          u += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
-          u += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-          u += static_cast<char>(0x80 | (cp & 0x3F));
-        }
-        out += u;
+        s.root = std::move(el);
+        s.open.push_back(&s.root);
       }
       else
-        fail("unknown entity &" + ent + ";");
-      i = semi;
-    }
-    return out;
-  }
-  XElement element(int depth)
+      {
+        XElement& parent = *s.open.back();
+        parent.children.push_back(std::move(el));
+        s.open.push_back(&parent.children.back());
+      }
+    },
+    [](void* data, const XML_Char*) { static_cast<State*>(data)->open.pop_back(); });
+  if (text.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw InputError("landmark file " + file + " is too large for a picked-points file");
+  if (XML_Parse(parser.get(), text.data(), static_cast<int>(text.size()), /*isFinal=*/1) ==
+    XML_STATUS_ERROR)
   {
-    if (depth > 64)
-      fail("nested too deeply");
-    XElement el;
-    el.line = lineAt(P);
-    ++P; // '<'
-    el.name = name();
-    while (true)
+    const XML_Error code = XML_GetErrorCode(parser.get());
+    std::string what = XML_ErrorString(code);
+    if (code == XML_ERROR_TAG_MISMATCH && !st.open.empty())
     {
-      ws();
-      if (P >= S.size())
-        fail("unterminated tag <" + el.name + ">");
-      if (S.compare(P, 2, "/>") == 0)
+      // expat stops in the end tag that does not match: take its name from the text.
+      const XML_Index at = XML_GetCurrentByteIndex(parser.get());
+      std::string closing = "...";
+      const std::size_t lt =
+        at < 0 ? std::string::npos : text.rfind("</", static_cast<std::size_t>(at));
+      if (lt != std::string::npos && static_cast<std::size_t>(at) - lt <= 2)
       {
-        P += 2;
-        return el;
+        std::size_t e = lt + 2;
+        while (e < text.size() && text[e] != '>' && !std::isspace(static_cast<unsigned char>(text[e])))
+          ++e;
+        closing = text.substr(lt + 2, e - lt - 2);
       }
-      if (S[P] == '>')
-      {
-        ++P;
-        break;
-      }
-      std::string an = name();
-      ws();
-      if (P >= S.size() || S[P] != '=')
-        fail("expected '=' after attribute " + an);
-      ++P;
-      ws();
-      if (P >= S.size() || (S[P] != '"' && S[P] != '\''))
-        fail("expected a quoted value for attribute " + an);
-      const char q = S[P++];
-      const std::size_t e = S.find(q, P);
-      if (e == std::string::npos)
-      {
-        P = S.size();
-        fail("unterminated value of attribute " + an);
-      }
-      for (const auto& a : el.attrs)
-        if (a.first == an)
-          fail("attribute " + an + " appears twice");
-      el.attrs.emplace_back(an, unescape(S.substr(P, e - P)));
-      P = e + 1;
+      what += ": </" + closing + "> closes <" + st.open.back()->name + ">";
     }
-    // content
-    while (true)
-    {
-      const std::size_t lt = S.find('<', P);
-      if (lt == std::string::npos)
-      {
-        P = S.size();
-        fail("missing </" + el.name + ">");
-      }
-      P = lt;
-      if (S.compare(P, 4, "<!--") == 0)
-        skipPast("-->");
-      else if (S.compare(P, 9, "<![CDATA[") == 0)
-        skipPast("]]>");
-      else if (S.compare(P, 2, "<?") == 0)
-        skipPast("?>");
-      else if (S.compare(P, 2, "</") == 0)
-      {
-        P += 2;
-        const std::string n = name();
-        if (n != el.name)
-          fail("</" + n + "> closes <" + el.name + ">");
-        ws();
-        if (P >= S.size() || S[P] != '>')
-          fail("expected '>'");
-        ++P;
-        return el;
-      }
-      else
-        el.children.push_back(element(depth + 1));
-    }
+    const bool early = code == XML_ERROR_NO_ELEMENTS || code == XML_ERROR_UNCLOSED_TOKEN ||
+      code == XML_ERROR_PARTIAL_CHAR || code == XML_ERROR_UNCLOSED_CDATA_SECTION;
+    if (early && !st.open.empty())
+      what += ": missing </" + st.open.back()->name + ">";
+    throw InputError("landmark file " + file + " line " +
+      std::to_string(XML_GetCurrentLineNumber(parser.get())) + " column " +
+      std::to_string(XML_GetCurrentColumnNumber(parser.get()) + 1) + ": invalid XML: " + what +
+      (early ? " (the file ends early: truncated?)" : ""));
   }
-
-  const std::string& S;
-  std::string File;
-  std::size_t P = 0;
-};
+  return st.root;
+}
 
 std::vector<Landmark> readPP(const std::string& path)
 {
   const std::string text = readText(path);
-  const XElement root = XmlParser(text, path).parseDocument();
+  const XElement root = parseXml(text, path);
   const std::string file = "landmark file " + path;
   if (root.name != "PickedPoints")
     throw InputError(file + ": the root element is <" + root.name +

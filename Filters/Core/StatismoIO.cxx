@@ -1,5 +1,7 @@
 #include "StatismoIO.h"
 
+#include "JsonText.h"
+
 #include <hdf5.h>
 
 #include <Eigen/Core>
@@ -598,133 +600,6 @@ public:
   hid_t Fid;
 };
 
-// Minimal JSON reading for the landmark sidecar.
-class Json
-{
-public:
-  Json(const std::string& text, const std::string& file)
-    : S(text)
-    , File(file)
-  {
-  }
-  [[noreturn]] void fail(const std::string& what) const
-  {
-    throw InputError("landmark file " + File + ": " + what + " at character " +
-      std::to_string(P) + "; expected Scalismo landmark JSON: [{\"id\": \"label\", "
-                          "\"coordinates\": [x, y, z]}, ...]");
-  }
-  void ws()
-  {
-    while (P < S.size() && std::isspace(static_cast<unsigned char>(S[P])))
-    {
-      ++P;
-    }
-  }
-  bool peek(char c)
-  {
-    ws();
-    return P < S.size() && S[P] == c;
-  }
-  void expect(char c)
-  {
-    if (!peek(c))
-    {
-      fail(std::string("expected '") + c + "'");
-    }
-    ++P;
-  }
-  std::string string()
-  {
-    expect('"');
-    std::string out;
-    while (P < S.size() && S[P] != '"')
-    {
-      if (S[P] == '\\' && P + 1 < S.size())
-      {
-        ++P;
-        const char c = S[P];
-        out += c == 'n' ? '\n' : c == 't' ? '\t' : c;
-      }
-      else
-      {
-        out += S[P];
-      }
-      ++P;
-    }
-    expect('"');
-    return out;
-  }
-  double number()
-  {
-    ws();
-    const char* begin = S.c_str() + P;
-    char* end = nullptr;
-    const double v = std::strtod(begin, &end);
-    if (end == begin)
-    {
-      fail("expected a number");
-    }
-    P += static_cast<std::size_t>(end - begin);
-    return v;
-  }
-  void skipValue()
-  {
-    ws();
-    if (peek('"'))
-    {
-      string();
-    }
-    else if (peek('['))
-    {
-      expect('[');
-      if (!peek(']'))
-      {
-        do
-        {
-          skipValue();
-        } while (peek(',') && (++P, true));
-      }
-      expect(']');
-    }
-    else if (peek('{'))
-    {
-      expect('{');
-      if (!peek('}'))
-      {
-        do
-        {
-          string();
-          expect(':');
-          skipValue();
-        } while (peek(',') && (++P, true));
-      }
-      expect('}');
-    }
-    else if (S.compare(P, 4, "true") == 0 || S.compare(P, 4, "null") == 0)
-    {
-      P += 4;
-    }
-    else if (S.compare(P, 5, "false") == 0)
-    {
-      P += 5;
-    }
-    else
-    {
-      number();
-    }
-  }
-  bool atEnd()
-  {
-    ws();
-    return P == S.size();
-  }
-  std::size_t P = 0;
-
-private:
-  const std::string& S;
-  std::string File;
-};
-
 std::string readWholeFile(const std::string& path)
 {
   std::ifstream in(path, std::ios::binary);
@@ -895,60 +770,58 @@ void writeLandmarksJson(
 
 std::vector<ModelLandmark> readLandmarksJson(const std::string& path)
 {
-  const std::string text = readWholeFile(path);
-  Json j(text, path);
-  std::vector<ModelLandmark> out;
-  j.expect('[');
-  if (!j.peek(']'))
+  std::string text = readWholeFile(path);
+  if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0)
   {
-    do
-    {
-      j.expect('{');
-      ModelLandmark l;
-      bool haveId = false, haveCoords = false;
-      if (!j.peek('}'))
-      {
-        do
-        {
-          const std::string key = j.string();
-          j.expect(':');
-          if (key == "id")
-          {
-            l.label = j.string();
-            haveId = true;
-          }
-          else if (key == "coordinates")
-          {
-            j.expect('[');
-            for (int d = 0; d < 3; ++d)
-            {
-              if (d)
-              {
-                j.expect(',');
-              }
-              l.position[d] = j.number();
-            }
-            j.expect(']');
-            haveCoords = true;
-          }
-          else
-          {
-            j.skipValue();
-          }
-        } while (j.peek(',') && (++j.P, true));
-      }
-      j.expect('}');
-      if (!haveId || !haveCoords)
-      {
-        j.fail("a landmark lacks \"id\" or \"coordinates\"");
-      }
-      out.push_back(l);
-    } while (j.peek(',') && (++j.P, true));
+    text.erase(0, 3); // UTF-8 byte order mark (Windows editors)
   }
-  j.expect(']');
-  if (!j.atEnd())
+  const std::string file = "landmark file " + path;
+  const std::string expected = "; expected Scalismo landmark JSON: [{\"id\": \"label\", "
+                               "\"coordinates\": [x, y, z]}, ...]";
+  const nlohmann::json doc = jsontext::parse(text, path, expected);
+  if (!doc.is_array())
   {
-    j.fail("unexpected text after the landmark list");
+    throw InputError(file + ": the top level is a JSON " + jsontext::typeName(doc) +
+      ", not an array" + expected);
+  }
+  std::vector<ModelLandmark> out;
+  for (std::size_t i = 0; i < doc.size(); ++i)
+  {
+    const nlohmann::json& e = doc[i];
+    const std::string where = file + " [" + std::to_string(i) + "]";
+    if (!e.is_object())
+    {
+      throw InputError(where + " is a JSON " + jsontext::typeName(e) + ", not an object" + expected);
+    }
+    const auto id = e.find("id");
+    const auto coords = e.find("coordinates");
+    if (id == e.end() || coords == e.end())
+    {
+      throw InputError(where + ": a landmark lacks \"id\" or \"coordinates\"" + expected);
+    }
+    if (!id->is_string())
+    {
+      throw InputError(where + ".id is a JSON " + jsontext::typeName(*id) +
+        ", not a string; the id is the landmark's label" + expected);
+    }
+    ModelLandmark l;
+    l.label = id->get<std::string>();
+    if (!coords->is_array() || coords->size() != 3)
+    {
+      throw InputError(where + ".coordinates ('" + l.label + "') is not an array of 3 numbers" +
+        expected);
+    }
+    for (std::size_t d = 0; d < 3; ++d)
+    {
+      const nlohmann::json& c = (*coords)[d];
+      if (!c.is_number())
+      {
+        throw InputError(where + ".coordinates[" + std::to_string(d) + "] ('" + l.label +
+          "') is a JSON " + jsontext::typeName(c) + ", not a number" + expected);
+      }
+      l.position[static_cast<int>(d)] = c.get<double>();
+    }
+    out.push_back(l);
   }
   return out;
 }

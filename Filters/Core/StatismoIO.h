@@ -64,7 +64,9 @@ void writeLandmarksJson(const std::vector<ModelLandmark>& landmarks, const std::
   bool exactDoubles = false);
 
 /// Reads a Scalismo landmark JSON file (other keys, such as "uncertainty", are ignored);
-/// point ids are -1. Throws InputError on syntax errors or missing keys.
+/// point ids are -1. The one reader of this format: shape-model sidecars and LandmarkIO's
+/// .json landmark files (JSON parsed with nlohmann-json). Throws InputError naming the file
+/// and the line and column (syntax errors) or the entry (missing or mistyped keys).
 std::vector<ModelLandmark> readLandmarksJson(const std::string& path);
 
 } // namespace ligament
