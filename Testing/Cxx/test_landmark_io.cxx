@@ -418,3 +418,35 @@ TEST(LandmarkIO, WritingRefusesInvalidLandmarks)
     std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(tmp("refused_nan.csv")));
 }
+
+TEST(LandmarkIO, SyntaxErrorsGiveLineAndColumn)
+{
+  // JSON (nlohmann-json's byte offset as line and column; column 21 is the stray "}"), both formats
+  writeBytes(tmp("pos.mrk.json"), "{\"markups\": [\n {\"controlPoints\": [}\n]}");
+  std::string msg = errorOf([] { readLandmarks(tmp("pos.mrk.json")); });
+  EXPECT_NE(msg.find("line 2 column 21: invalid JSON"), std::string::npos) << msg;
+  writeBytes(tmp("pos.json"), "[\n {\"id\": \"A\", \"coordinates\": [1, 2, 3]}\n {\"id\": \"B\"}]");
+  msg = errorOf([] { readLandmarks(tmp("pos.json")); });
+  EXPECT_NE(msg.find("line 3 column 2: invalid JSON"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("expected Scalismo landmark JSON"), std::string::npos) << msg;
+  writeBytes(tmp("trunc2.json"), "[\n {\"id\": \"A\", \"coordinates\": [1, 2");
+  msg = errorOf([] { readLandmarks(tmp("trunc2.json")); });
+  EXPECT_NE(msg.find("line 2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
+  // XML (expat's line and column)
+  writeBytes(tmp("pos.pp"), "<PickedPoints>\n <point x=\"1\" x=\"2\" z=\"3\" name=\"A\"/>\n</PickedPoints>\n");
+  msg = errorOf([] { readLandmarks(tmp("pos.pp")); });
+  EXPECT_NE(msg.find("line 2 column"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("invalid XML: duplicate attribute"), std::string::npos) << msg;
+  writeBytes(tmp("trunc2.pp"), "<PickedPoints>\n <point x=\"1\" y=\"2\" z=\"3\" name=\"A\"/>\n");
+  msg = errorOf([] { readLandmarks(tmp("trunc2.pp")); });
+  EXPECT_NE(msg.find("missing </PickedPoints>"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
+  // -0 in a JSON file is -0.0 (nlohmann-json alone reads it as the integer 0)
+  writeBytes(tmp("negzero.json"), "[{\"id\": \"A\", \"coordinates\": [-0, 0, -0.0]}]");
+  const auto l = readLandmarks(tmp("negzero.json"));
+  ASSERT_EQ(l.size(), 1u);
+  EXPECT_TRUE(std::signbit(l[0].position[0]));
+  EXPECT_FALSE(std::signbit(l[0].position[1]));
+  EXPECT_TRUE(std::signbit(l[0].position[2]));
+}
