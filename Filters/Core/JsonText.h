@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <cmath>
 #include <string>
 
 namespace ligament
@@ -15,40 +17,17 @@ namespace ligament
 namespace jsontext
 {
 
-/// `text` with every JSON number token "-0" (outside strings) written "-0.0".
-inline std::string negativeZeroAsFloat(const std::string& text)
+/// Shortest text that reads back as exactly `v` (std::to_chars), with negative zero written
+/// "-0.0": JSON readers (nlohmann-json, Python's json) take "-0" for the integer 0.
+inline std::string exactNumber(double v)
 {
-  std::string out;
-  out.reserve(text.size());
-  bool inString = false;
-  for (std::size_t i = 0; i < text.size(); ++i)
+  if (v == 0.0 && std::signbit(v))
   {
-    const char c = text[i];
-    out += c;
-    if (inString)
-    {
-      if (c == '\\')
-      {
-        if (i + 1 < text.size())
-          out += text[++i];
-      }
-      else if (c == '"')
-        inString = false;
-      continue;
-    }
-    if (c == '"')
-      inString = true;
-    else if (c == '-' && i + 1 < text.size() && text[i + 1] == '0')
-    {
-      const char n = i + 2 < text.size() ? text[i + 2] : ' ';
-      if (!std::isdigit(static_cast<unsigned char>(n)) && n != '.' && n != 'e' && n != 'E')
-      {
-        out += "0.0";
-        ++i;
-      }
-    }
+    return "-0.0";
   }
-  return out;
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 /// Parses `text` (the contents of `path`) as one JSON document (RFC 8259: no NaN, no
@@ -60,13 +39,7 @@ inline nlohmann::json parse(
 {
   try
   {
-    nlohmann::json doc = nlohmann::json::parse(text);
-    // nlohmann-json reads "-0" as the integer 0; the writers write -0.0 as "-0" (shortest
-    // round-trip text), so parse such tokens again as the floating-point number -0.0.
-    const std::string patched = negativeZeroAsFloat(text);
-    if (patched.size() != text.size())
-      doc = nlohmann::json::parse(patched);
-    return doc;
+    return nlohmann::json::parse(text);
   }
   catch (const nlohmann::json::parse_error& e)
   {

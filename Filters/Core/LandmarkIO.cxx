@@ -592,9 +592,7 @@ void writeTextAtomic(const std::string& path, const std::string& text)
 
 std::string formatExact(double v)
 {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
+  return jsontext::exactNumber(v);
 }
 
 LandmarkFormat landmarkFormatFromPath(const std::string& path)

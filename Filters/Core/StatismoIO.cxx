@@ -741,16 +741,18 @@ void writeLandmarksJson(
     {
       // float32 precision, as the model file: the sidecar and /landmarks agree exactly.
       const double v = landmarks[i].position[d];
+      std::string text;
       if (exactDoubles)
       {
-        const auto r = std::to_chars(buf, buf + sizeof buf, v);
-        *r.ptr = '\0';
+        text = jsontext::exactNumber(v);
       }
       else
       {
+        // float32 precision, as the model file: the sidecar and /landmarks agree exactly.
         std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(static_cast<float>(v)));
+        text = std::string(buf) == "-0" ? "-0.0" : buf;
       }
-      out << (d ? ", " : "") << buf;
+      out << (d ? ", " : "") << text;
     }
     out << "]}";
   }

@@ -442,11 +442,15 @@ TEST(LandmarkIO, SyntaxErrorsGiveLineAndColumn)
   msg = errorOf([] { readLandmarks(tmp("trunc2.pp")); });
   EXPECT_NE(msg.find("missing </PickedPoints>"), std::string::npos) << msg;
   EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
-  // -0 in a JSON file is -0.0 (nlohmann-json alone reads it as the integer 0)
+  // JSON "-0" is the integer 0 (RFC 8259, nlohmann-json); the writers write negative zero as
+  // "-0.0", so it keeps its sign through a write and a read.
   writeBytes(tmp("negzero.json"), "[{\"id\": \"A\", \"coordinates\": [-0, 0, -0.0]}]");
   const auto l = readLandmarks(tmp("negzero.json"));
   ASSERT_EQ(l.size(), 1u);
-  EXPECT_TRUE(std::signbit(l[0].position[0]));
+  EXPECT_EQ(l[0].position[0], 0.0);
   EXPECT_FALSE(std::signbit(l[0].position[1]));
   EXPECT_TRUE(std::signbit(l[0].position[2]));
+  writeLandmarks(tmp("negzero2.json"), l);
+  EXPECT_NE(bytes(tmp("negzero2.json")).find("-0.0"), std::string::npos);
+  EXPECT_TRUE(std::signbit(readLandmarks(tmp("negzero2.json"))[0].position[2]));
 }
