@@ -177,6 +177,15 @@ bool isSecondaryPiece(vtkInformationVector* outputVector)
     outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) > 0;
 }
 
+void addField(vtkFieldData* fd, const char* name, const Vec3& value)
+{
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(3);
+  a->InsertNextTuple(value.data());
+  fd->AddArray(a);
+}
+
 ProgressFn progressOf(vtkAlgorithm* self, double from, double to)
 {
   return [self, from, to](double f) { self->UpdateProgress(from + (to - from) * f); };

@@ -38,6 +38,8 @@ vtkSmartPointer<vtkUnstructuredGrid> toUnstructuredGrid(const TetMesh& mesh);
 /// Field-data helpers: one-tuple arrays of a double, an int or a string.
 void addField(vtkFieldData* fd, const char* name, double value);
 void addField(vtkFieldData* fd, const char* name, const std::string& value);
+/// A one-tuple, three-component field-data array (a point or a direction).
+void addField(vtkFieldData* fd, const char* name, const Vec3& value);
 
 /// Runs `body`, turning InputError / AlgorithmError / any std::exception into a VTK error on
 /// `self` (shown in ParaView's Output Messages, raised in pvpython) and a 0 return, so that a

@@ -113,15 +113,6 @@ ligament::Vec3 landmark(const std::map<std::string, ligament::Vec3>& all, const 
   }
   return it->second;
 }
-
-void addVector(vtkFieldData* fd, const char* name, const ligament::Vec3& v)
-{
-  vtkNew<vtkDoubleArray> a;
-  a->SetName(name);
-  a->SetNumberOfComponents(3);
-  a->InsertNextTuple(v.data());
-  fd->AddArray(a);
-}
 } // namespace
 
 int vtkLigamentSheet::RequestUpdateExtent(
@@ -211,8 +202,8 @@ int vtkLigamentSheet::RequestData(
     ligament::vtk::addField(fd, "WidthB", r.widthB);
     ligament::vtk::addField(fd, "Length", r.length);
     ligament::vtk::addField(fd, "IntraBoneSamples", static_cast<double>(r.intraBoneSamples));
-    addVector(fd, "BoneAAxis", axisA);
-    addVector(fd, "BoneBAxis", axisB);
+    ligament::vtk::addField(fd, "BoneAAxis", axisA);
+    ligament::vtk::addField(fd, "BoneBAxis", axisB);
     this->UpdateProgress(1.0);
     return 1;
   });

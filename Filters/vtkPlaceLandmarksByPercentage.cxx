@@ -88,16 +88,7 @@ int vtkPlaceLandmarksByPercentage::RequestUpdateExtent(
 }
 
 namespace
-{
-void addVector(vtkFieldData* fd, const char* name, const ligament::Vec3& v)
-{
-  vtkNew<vtkDoubleArray> a;
-  a->SetName(name);
-  a->SetNumberOfComponents(3);
-  a->InsertNextTuple(v.data());
-  fd->AddArray(a);
-}
-} // namespace
+{} // namespace
 
 int vtkPlaceLandmarksByPercentage::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
@@ -158,8 +149,8 @@ int vtkPlaceLandmarksByPercentage::RequestData(
 
     vtkFieldData* fd = output->GetFieldData();
     ligament::vtk::addField(fd, "BoneLength", r.boneLength);
-    addVector(fd, "DistalEnd", r.distalEnd);
-    addVector(fd, "LengthAxis", r.lengthAxis);
+    ligament::vtk::addField(fd, "DistalEnd", r.distalEnd);
+    ligament::vtk::addField(fd, "LengthAxis", r.lengthAxis);
     ligament::vtk::addField(fd, "DistalEndMethod", r.distal.method);
     ligament::vtk::addField(fd, "DistalEndReason", r.distal.reason);
     this->UpdateProgress(1.0);

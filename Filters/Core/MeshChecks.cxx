@@ -149,12 +149,26 @@ void requireValidSurface(const TriMesh& m, const std::string& what)
   }
 }
 
-SurfaceReport requireBoneSurface(
-  const TriMesh& bone, const std::string& what, std::vector<std::string>* warnings)
+void requireTriangleIndices(const TriMesh& m, const std::string& what)
 {
-  requireValidSurface(bone, what);
-  SurfaceReport r = analyseSurface(bone);
-  const double extent = r.maxExtent();
+  const int n = static_cast<int>(m.points.size());
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const int v = m.triangles[t][k];
+      if (v < 0 || v >= n)
+      {
+        throw InputError(what + ": triangle " + std::to_string(t) + " references vertex " +
+          std::to_string(v) + " but there are " + std::to_string(n) +
+          " vertices; the mesh is corrupt, re-export it");
+      }
+    }
+  }
+}
+
+void requireMillimetreExtent(double extent, const std::string& what)
+{
   if (extent < kMinBoneExtentMM)
   {
     std::ostringstream os;
@@ -164,6 +178,14 @@ SurfaceReport requireBoneSurface(
        << "to millimetres (for example with the Transform filter) and try again";
     throw InputError(os.str());
   }
+}
+
+SurfaceReport requireBoneSurface(
+  const TriMesh& bone, const std::string& what, std::vector<std::string>* warnings)
+{
+  requireValidSurface(bone, what);
+  SurfaceReport r = analyseSurface(bone);
+  requireMillimetreExtent(r.maxExtent(), what);
   if (warnings)
   {
     if (r.boundaryEdges > 0)

@@ -44,6 +44,13 @@ void requireFinitePoints(const std::vector<Vec3>& points, const std::string& wha
 /// metres or centimetres (the data sets users bring mix them).
 constexpr double kMinBoneExtentMM = 10.0;
 
+/// Throws InputError naming `what` when a triangle references a vertex outside the mesh.
+void requireTriangleIndices(const TriMesh& mesh, const std::string& what);
+
+/// Throws InputError naming `what`, with the units advice, when a bone's largest extent
+/// (mm) is below kMinBoneExtentMM.
+void requireMillimetreExtent(double extent, const std::string& what);
+
 /// Validates a bone surface: requireValidSurface plus a millimetre-scale check. Open or
 /// non-manifold bones are accepted (real segmentations are), with a warning appended.
 SurfaceReport requireBoneSurface(const TriMesh& bone, const std::string& what,

@@ -492,19 +492,12 @@ double requireAlignableSurface(const TriMesh& m, const char* what)
       " points, " + std::to_string(m.triangles.size()) +
       " triangles): connect a triangle surface mesh to this input");
   }
-  const int n = static_cast<int>(m.points.size());
+  requireTriangleIndices(m, what);
   std::vector<bool> used(m.points.size(), false);
-  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+  for (const auto& t : m.triangles)
   {
-    for (int k = 0; k < 3; ++k)
+    for (const int v : t)
     {
-      const int v = m.triangles[t][k];
-      if (v < 0 || v >= n)
-      {
-        throw InputError(std::string(what) + ": triangle " + std::to_string(t) +
-          " references vertex " + std::to_string(v) + " but there are " + std::to_string(n) +
-          " vertices; the mesh is corrupt, re-export it");
-      }
       used[static_cast<std::size_t>(v)] = true;
     }
   }
@@ -520,15 +513,7 @@ double requireAlignableSurface(const TriMesh& m, const char* what)
     }
   }
   const double extent = (hi - lo).maxCoeff();
-  if (extent < kMinBoneExtentMM)
-  {
-    std::ostringstream os;
-    os << what << ": the bone is only " << extent
-       << " units long in its largest extent; LigamentModeling works in millimetres and "
-       << "this looks like metres (scale by 1000) or centimetres (scale by 10). Scale the mesh "
-       << "to millimetres (for example with the Transform filter) and try again";
-    throw InputError(os.str());
-  }
+  requireMillimetreExtent(extent, what);
   return extent;
 }
 

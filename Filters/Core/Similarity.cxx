@@ -104,20 +104,7 @@ void requireTriangles(const TriMesh& m, const char* what)
       "(TargetDistanceMethod = 0) or connect a surface (for a volume mesh, Extract Surface "
       "first)");
   }
-  const int n = static_cast<int>(m.points.size());
-  for (std::size_t t = 0; t < m.triangles.size(); ++t)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      const int v = m.triangles[t][k];
-      if (v < 0 || v >= n)
-      {
-        throw InputError(std::string(what) + ": triangle " + std::to_string(t) +
-          " references vertex " + std::to_string(v) + " but there are " + std::to_string(n) +
-          " vertices; the mesh is corrupt, re-export it");
-      }
-    }
-  }
+  requireTriangleIndices(m, what);
 }
 
 void summarise(DirectedDistances& d, double p)
