@@ -1,39 +1,22 @@
-# benchmarks are added here
+# Benchmarks: build targets that run a pvpython script and print the timings (never CTest
+# tests: timings do not fail the suite). Results are recorded in RESULTS.md.
+# `cmake --build build --target bench_<name>`.
+function(ligament_add_benchmark name comment)
+  add_custom_target(bench_${name}
+    COMMAND "${CMAKE_COMMAND}" -E env ${ligament_py_env}
+      "PYTHONPATH=${PROJECT_SOURCE_DIR}/Python:${PROJECT_SOURCE_DIR}/Testing/Python"
+      "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+      "${CMAKE_CURRENT_SOURCE_DIR}/bench_${name}.py"
+    DEPENDS LigamentModeling
+    USES_TERMINAL
+    COMMENT "Benchmark: ${comment}")
+endfunction()
 
-# MeshSimilarity vs vtkHausdorffDistancePointSetFilter (point-to-point); not a CTest test.
-add_custom_target(bench_mesh_similarity
-  COMMAND "${CMAKE_COMMAND}" -E env ${ligament_py_env}
-    "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
-    "${CMAKE_CURRENT_SOURCE_DIR}/bench_mesh_similarity.py"
-  DEPENDS LigamentModeling
-  USES_TERMINAL
-  COMMENT "Benchmark: MeshSimilarity vs vtkHausdorffDistancePointSetFilter")
-
-# LigamentSheet + ExtrudeLigament + TetrahedralizeLigament for one CB; not a CTest test.
-add_custom_target(bench_ligament_chain
-  COMMAND "${CMAKE_COMMAND}" -E env ${ligament_py_env}
-    "PYTHONPATH=${PROJECT_SOURCE_DIR}/Python:${PROJECT_SOURCE_DIR}/Testing/Python"
-    "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
-    "${CMAKE_CURRENT_SOURCE_DIR}/bench_ligament_chain.py"
-  DEPENDS LigamentModeling
-  USES_TERMINAL
-  COMMENT "Benchmark: sheet + extrusion + TetGen for one ligament")
-
-# Shape models: RegisterShapeModel (rank 100, ~3k-vertex radius) and BuildShapeModel (18
-# synthetic bones of ~3k vertices); not a CTest test.
-add_custom_target(bench_shape_model
-  COMMAND "${CMAKE_COMMAND}" -E env ${ligament_py_env}
-    "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
-    "${CMAKE_CURRENT_SOURCE_DIR}/bench_shape_model.py"
-  DEPENDS LigamentModeling
-  USES_TERMINAL
-  COMMENT "Benchmark: RegisterShapeModel and BuildShapeModel")
-
-# RigidAlign vs vtkIterativeClosestPointTransform (rigid, 100 iterations); not a CTest test.
-add_custom_target(bench_rigid_align
-  COMMAND "${CMAKE_COMMAND}" -E env ${ligament_py_env}
-    "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
-    "${CMAKE_CURRENT_SOURCE_DIR}/bench_rigid_align.py"
-  DEPENDS LigamentModeling
-  USES_TERMINAL
-  COMMENT "Benchmark: RigidAlign vs vtkIterativeClosestPointTransform")
+ligament_add_benchmark(mesh_similarity
+  "MeshSimilarity vs vtkHausdorffDistancePointSetFilter (point-to-point), 3k to 100k vertices")
+ligament_add_benchmark(ligament_chain
+  "LigamentSheet + ExtrudeLigament + TetrahedralizeLigament for one CB")
+ligament_add_benchmark(shape_model
+  "RegisterShapeModel (rank 100, 3k-vertex radius) and BuildShapeModel (18 bones of 3k)")
+ligament_add_benchmark(rigid_align
+  "RigidAlign vs vtkIterativeClosestPointTransform (rigid, 100 iterations)")
