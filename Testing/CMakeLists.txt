@@ -64,3 +64,16 @@ if(MPIEXEC_EXECUTABLE)
     ENVIRONMENT "${ligament_py_env}" LABELS "python;mpi" TIMEOUT 300
     FAIL_REGULAR_EXPRESSION "Traceback")
 endif()
+
+# The plugin in the real ParaView GUI, under Xvfb.
+find_program(XVFB_RUN_EXECUTABLE xvfb-run)
+find_program(PARAVIEW_EXECUTABLE paraview)
+if(XVFB_RUN_EXECUTABLE AND PARAVIEW_EXECUTABLE)
+  add_test(NAME gui.smoke
+    COMMAND "${XVFB_RUN_EXECUTABLE}" -a -s "-screen 0 1280x1024x24"
+      "${PARAVIEW_EXECUTABLE}" "--script=${CMAKE_CURRENT_SOURCE_DIR}/Python/gui_smoke.py" --exit)
+  set_tests_properties(gui.smoke PROPERTIES
+    ENVIRONMENT "${ligament_py_env};LIGAMENT_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}"
+    LABELS "gui" TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "GUI smoke test PASSED")
+endif()
