@@ -8,7 +8,7 @@ directed maxima RelativeDistanceAtoB/BtoA, directed means) and prints the time r
 
 Run:  cmake --build <build> --target bench_mesh_similarity
 or:   LIGAMENT_PLUGIN=<build>/lib/paraview-5.11/plugins/LigamentModeling/LigamentModeling.so \\
-      LIGAMENT_SHARED_DATA=<data> PYTHONPATH=<src>/Python \\
+      LIGAMENT_SHARED_DATA=<data> PYTHONPATH=<src>/Python:<src>/Testing/Python \\
       pvpython --force-offscreen-rendering Testing/Benchmarks/bench_mesh_similarity.py [repeats]
 Exit status 1 if a summary number (HausdorffDistance, directed maxima and means) or a
 per-vertex Distance differs by more than 1e-9 relative, except at vertices where VTK's
@@ -16,9 +16,6 @@ single-precision kd-tree returned a vertex that is not the nearest (then ours mu
 brute-force search and be smaller than VTK's; those vertices are counted and printed).
 """
 
-import os
-import platform
-import subprocess
 import sys
 import time
 
@@ -27,28 +24,19 @@ import numpy as np
 import ligament_modeling as lm
 
 lm.load_plugin()
+from bench_common import decimated, machine, read_manske  # noqa: E402
+from ligament_testing import producer  # noqa: E402
 from paraview import simple  # noqa: E402
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkCommonCore import vtkPoints  # noqa: E402
 from vtkmodules.vtkCommonDataModel import vtkPolyData  # noqa: E402
-from vtkmodules.vtkFiltersCore import vtkQuadricClustering, vtkTriangleFilter  # noqa: E402
 from vtkmodules.vtkFiltersModeling import (  # noqa: E402
     vtkAdaptiveSubdivisionFilter, vtkHausdorffDistancePointSetFilter)
-from vtkmodules.vtkIOLegacy import vtkPolyDataReader  # noqa: E402
 
 REPEATS = int(sys.argv[1]) if len(sys.argv) > 1 else 5
 RTOL = 1e-9
-DATA = os.path.join(os.environ["LIGAMENT_SHARED_DATA"], "forearm", "manske")
 
 
-def read(name):
-    r = vtkPolyDataReader()
-    r.SetFileName(os.path.join(DATA, name))
-    r.Update()
-    t = vtkTriangleFilter()
-    t.SetInputData(r.GetOutput())
-    t.Update()
-    return t.GetOutput()
 
 
 def translated(data, offset):
@@ -61,13 +49,6 @@ def translated(data, offset):
     return out
 
 
-def decimated(data, divisions):
-    q = vtkQuadricClustering()
-    q.AutoAdjustNumberOfDivisionsOff()
-    q.SetNumberOfDivisions(divisions, divisions, divisions)
-    q.SetInputData(data)
-    q.Update()
-    return q.GetOutput()
 
 
 def subdivided(data, max_edge):
@@ -79,11 +60,6 @@ def subdivided(data, max_edge):
     return a.GetOutput()
 
 
-def producer(data):
-    p = simple.PVTrivialProducer()
-    p.GetClientSideObject().SetOutput(data)
-    p.UpdatePipeline()
-    return p
 
 
 def timed(run):
@@ -99,18 +75,6 @@ def rel(a, b):
     return abs(a - b) / max(abs(a), abs(b), 1e-300)
 
 
-def machine():
-    cpu = platform.processor() or "?"
-    try:
-        for line in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines():
-            if line.startswith("Model name:"):
-                cpu = line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return "%s, %d logical CPUs, %s %s, Python %s, ParaView %s, load average %s" % (
-        cpu, os.cpu_count(), platform.system(), platform.release(), platform.python_version(),
-        "%d.%d" % (simple.GetParaViewVersion().major, simple.GetParaViewVersion().minor),
-        " ".join("%.2f" % x for x in os.getloadavg()))
 
 
 def bench(label, a, b):
@@ -232,8 +196,8 @@ def bench_surface(label, a, b, vtk_repeats):
 
 print("machine:", machine())
 print("repeats per timing: %d (min reported, median in parentheses in the table)" % REPEATS)
-cs1 = read("ControlSample1_R_Radius_Mesh.vtk")
-cs2_raw = read("ControlSample2_L_Radius_Mesh.vtk")
+cs1 = read_manske("ControlSample1_R_Radius_Mesh.vtk")
+cs2_raw = read_manske("ControlSample2_L_Radius_Mesh.vtk")
 c1 = vtk_to_numpy(cs1.GetPoints().GetData()).astype(np.float64).mean(axis=0)
 c2 = vtk_to_numpy(cs2_raw.GetPoints().GetData()).astype(np.float64).mean(axis=0)
 cs2 = translated(cs2_raw, c1 - c2)

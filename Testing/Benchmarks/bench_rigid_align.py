@@ -16,16 +16,13 @@ the moved Moving vertices to the Fixed surface (vtkCellLocator), and the error a
 
 Run:  cmake --build <build> --target bench_rigid_align
 or:   LIGAMENT_PLUGIN=<build>/lib/paraview-5.11/plugins/LigamentModeling/LigamentModeling.so \\
-      LIGAMENT_SHARED_DATA=<data> PYTHONPATH=<src>/Python \\
+      LIGAMENT_SHARED_DATA=<data> PYTHONPATH=<src>/Python:<src>/Testing/Python \\
       pvpython --force-offscreen-rendering Testing/Benchmarks/bench_rigid_align.py \\
       [repeats (5)] [VTK repeats (min(repeats, 3))]
 Exit status 1 if RigidAlign's result is off A by more than 0.05 mm at any vertex.
 """
 
 import math
-import os
-import platform
-import subprocess
 import sys
 import time
 
@@ -34,37 +31,21 @@ import numpy as np
 import ligament_modeling as lm
 
 lm.load_plugin()
+from bench_common import decimated, machine, read_manske  # noqa: E402
+from ligament_testing import producer  # noqa: E402
 from paraview import simple  # noqa: E402
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkCommonCore import reference as vtk_reference  # noqa: E402
 from vtkmodules.vtkCommonCore import vtkPoints  # noqa: E402
 from vtkmodules.vtkCommonDataModel import (  # noqa: E402
     vtkCellLocator, vtkGenericCell, vtkIterativeClosestPointTransform, vtkPolyData)
-from vtkmodules.vtkFiltersCore import vtkQuadricClustering, vtkTriangleFilter  # noqa: E402
-from vtkmodules.vtkIOLegacy import vtkPolyDataReader  # noqa: E402
 
 REPEATS = int(sys.argv[1]) if len(sys.argv) > 1 else 5
 VTK_REPEATS = int(sys.argv[2]) if len(sys.argv) > 2 else min(REPEATS, 3)
-DATA = os.path.join(os.environ["LIGAMENT_SHARED_DATA"], "forearm", "manske")
 
 
-def read(name):
-    r = vtkPolyDataReader()
-    r.SetFileName(os.path.join(DATA, name))
-    r.Update()
-    t = vtkTriangleFilter()
-    t.SetInputData(r.GetOutput())
-    t.Update()
-    return t.GetOutput()
 
 
-def decimated(data, divisions):
-    q = vtkQuadricClustering()
-    q.AutoAdjustNumberOfDivisionsOff()
-    q.SetNumberOfDivisions(divisions, divisions, divisions)
-    q.SetInputData(data)
-    q.Update()
-    return q.GetOutput()
 
 
 def pts(data):
@@ -94,11 +75,6 @@ def affine(R, t):
     return A
 
 
-def producer(data):
-    p = simple.PVTrivialProducer()
-    p.GetClientSideObject().SetOutput(data)
-    p.UpdatePipeline()
-    return p
 
 
 def timed(run, repeats):
@@ -113,18 +89,6 @@ def timed(run, repeats):
     return min(times), float(np.median(times)), min(cpu)
 
 
-def machine():
-    cpu = platform.processor() or "?"
-    try:
-        for line in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines():
-            if line.startswith("Model name:"):
-                cpu = line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return "%s, %d logical CPUs, %s %s, Python %s, ParaView %s, load average %s" % (
-        cpu, os.cpu_count(), platform.system(), platform.release(), platform.python_version(),
-        "%d.%d" % (simple.GetParaViewVersion().major, simple.GetParaViewVersion().minor),
-        " ".join("%.2f" % x for x in os.getloadavg()))
 
 
 def evaluate(T, A, moving, locator):
@@ -212,7 +176,7 @@ def bench(label, moving, original, A):
 print("machine:", machine())
 print("repeats per timing: RigidAlign %d, VTK %d (min reported, median in parentheses)" % (
     REPEATS, VTK_REPEATS))
-cs1 = read("ControlSample1_R_Radius_Mesh.vtk")
+cs1 = read_manske("ControlSample1_R_Radius_Mesh.vtk")
 small = decimated(cs1, 30)
 p = pts(cs1)
 w, v = np.linalg.eigh(np.cov((p - p.mean(axis=0)).T))

@@ -9,8 +9,6 @@ Run: cmake --build <build> --target bench_shape_model   (or pvpython this file [
 Prints a Markdown section for Testing/Benchmarks/RESULTS.md."""
 
 import os
-import platform
-import subprocess
 import sys
 import time
 
@@ -19,13 +17,15 @@ import numpy as np
 import ligament_modeling as lm
 
 lm.load_plugin()
+from bench_common import machine  # noqa: E402
+from ligament_testing import producer  # noqa: E402
 from paraview import simple  # noqa: E402
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkCommonCore import vtkPoints  # noqa: E402
 from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet, vtkPolyData  # noqa: E402
+from vtkmodules.vtkIOLegacy import vtkPolyDataReader  # noqa: E402
 from vtkmodules.vtkFiltersCore import (vtkCleanPolyData, vtkQuadricClustering,  # noqa: E402
                                        vtkTriangleFilter)
-from vtkmodules.vtkIOLegacy import vtkPolyDataReader  # noqa: E402
 
 REPEATS = int(sys.argv[1]) if len(sys.argv) > 1 else 3
 DATA = os.path.join(os.environ.get("LIGAMENT_SHARED_DATA",
@@ -80,29 +80,12 @@ def rotation(rng, max_angle):
     return np.eye(3) + np.sin(a) * k + (1 - np.cos(a)) * k @ k
 
 
-def producer(data):
-    p = simple.PVTrivialProducer()
-    p.GetClientSideObject().SetOutput(data)
-    p.UpdatePipeline()
-    return p
 
 
 def field(data, name):
     return vtk_to_numpy(data.GetFieldData().GetArray(name)).astype(float)
 
 
-def machine():
-    cpu = platform.processor() or "?"
-    try:
-        for line in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines():
-            if line.startswith("Model name:"):
-                cpu = line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    v = simple.GetParaViewVersion()
-    return "%s, %d logical CPUs, %s %s, Python %s, ParaView %d.%d" % (
-        cpu, os.cpu_count(), platform.system(), platform.release(), platform.python_version(),
-        v.major, v.minor)
 
 
 def load():
