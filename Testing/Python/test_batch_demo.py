@@ -81,8 +81,10 @@ def run(argv):
 def main():
     lm.load_plugin()
     from paraview import simple
+    # Both are part of the plugin: the main job must use them (no silent skipping).
     has_tets = hasattr(simple, "TetrahedralizeLigament")
     has_sim = hasattr(simple, "MeshSimilarity")
+    check(has_tets and has_sim, "the plugin lacks TetrahedralizeLigament or MeshSimilarity")
     definition = load_definition(os.path.join(SRC, "Data", "iom_definition.json"))
     landmarks = {}
     with open(os.path.join(SRC, "Data", "demo", "demo01_landmarks.csv")) as f:
