@@ -27,10 +27,7 @@ metrics table says which and why); 2 bad arguments or unreadable inputs.
 """
 
 import argparse
-import csv
-import io
 import json
-import math
 import os
 import sys
 import time
@@ -42,31 +39,13 @@ if HERE not in sys.path:
 
 import ligament_modeling as lm  # noqa: E402
 from ligament_modeling.definition import DefinitionError, load_definition  # noqa: E402
-from ligament_modeling import landmarks as lmio  # noqa: E402
+from ligament_modeling.files import write_text, save_data, writer_for  # noqa: E402,F401
+from ligament_modeling.ligaments import (InputError, LigamentBuilder, fetch_with_warnings,  # noqa: E402,F401
+                                         field, fmt, landmark_polydata, producer,
+                                         read_landmarks, read_polydata, select_ligaments,
+                                         write_metrics, METRIC_COLUMNS)
 
 ROOT = lm.project_root()
-
-METRIC_COLUMNS = [
-    ("ligament", "ligament", ""),
-    ("status", "status", ""),
-    ("mode", "end points", ""),
-    ("samples", "samples (intra x inter)", ""),
-    ("width_a_mm", "width on BoneA", "mm"),
-    ("width_b_mm", "width on BoneB", "mm"),
-    ("length_mm", "length", "mm"),
-    ("thickness_mm", "thickness", "mm"),
-    ("sheet_area_mm2", "sheet area", "mm^2"),
-    ("solid_volume_mm3", "solid volume", "mm^3"),
-    ("tetrahedra", "tetrahedra", ""),
-    ("min_radius_edge_ratio", "min radius-edge", ""),
-    ("max_radius_edge_ratio", "max radius-edge", ""),
-    ("hausdorff_mm", "Hausdorff", "mm"),
-    ("mean_euclidean_mm", "mean Euclidean", "mm"),
-    ("assd_mm", "ASSD", "mm"),
-    ("rmssd_mm", "RMS SSD", "mm"),
-    ("note", "note", ""),
-]
-
 
 def log(message):
     print("[demo] %s" % message, flush=True)
@@ -105,130 +84,6 @@ def parse_args(argv):
     ap.add_argument("--threads", type=int, default=2,
                     help="threads for MeshSimilarity (the filter's NumberOfThreads)")
     return ap.parse_args(argv)
-
-
-# ----------------------------------------------------------------------------------------
-# files
-
-def tmp_name(path):
-    folder, name = os.path.split(os.path.abspath(path))
-    base, ext = os.path.splitext(name)
-    return os.path.join(folder, ".%s.tmp-%d%s" % (base, os.getpid(), ext))
-
-
-def write_text(path, text):
-    tmp = tmp_name(path)
-    try:
-        with open(tmp, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-
-
-def save_data(simple, path, proxy, xml=True, **props):
-    """Write proxy's output into a temporary name in the same folder, then os.replace.
-    XML files in inline binary mode; props are set on the writer where it has them."""
-    tmp = tmp_name(path)
-    writer = None
-    try:
-        writer = simple.CreateWriter(tmp, proxy)
-        if writer is None:
-            raise lm.LigamentError("no ParaView writer for %s" % path)
-        names = writer.ListProperties()
-        if xml:
-            writer.DataMode = "Binary"
-        for key, value in props.items():
-            if key in names:
-                writer.SetPropertyWithName(key, value)
-        lm.update(writer, "writing %s" % os.path.basename(path))
-        if not os.path.exists(tmp) or os.path.getsize(tmp) == 0:
-            raise lm.LigamentError("writing %s failed (no output written)" % path)
-        os.replace(tmp, path)
-    finally:
-        if writer is not None:
-            simple.Delete(writer)
-        if os.path.exists(tmp):
-            os.remove(tmp)
-    return path
-
-
-def writer_for(proxy, path):
-    """Does ParaView have a writer for this proxy's data and the extension of path?"""
-    import re
-    from paraview import servermanager
-    factory = servermanager.vtkSMProxyManager.GetProxyManager().GetWriterFactory()
-    factory.UpdateAvailableWriters()
-    types = factory.GetSupportedFileTypes(proxy.SMProxy, 0) or ""
-    ext = os.path.splitext(path)[1].lstrip(".")
-    return re.search(r"\*\.%s\b" % re.escape(ext), types, re.I) is not None
-
-
-# ----------------------------------------------------------------------------------------
-# inputs
-
-def read_polydata(simple, path, what):
-    if not os.path.isfile(path):
-        raise InputError("%s not found: %s" % (what, path))
-    if not path.lower().endswith(".vtp"):
-        raise InputError("%s must be a .vtp file: %s" % (what, path))
-    reader = simple.XMLPolyDataReader(FileName=[path])
-    data = lm.fetch(reader, "reading %s %s" % (what, path))
-    if data.GetNumberOfPoints() == 0:
-        raise InputError("%s has no points: %s" % (what, path))
-    return reader, data
-
-
-def landmark_polydata(labels, points):
-    from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray
-    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
-    pd = vtkPolyData()
-    pts = vtkPoints()
-    pts.SetDataTypeToDouble()
-    verts = vtkCellArray()
-    arr = vtkStringArray()
-    arr.SetName("Label")
-    for i, (label, p) in enumerate(zip(labels, points)):
-        pts.InsertNextPoint(*[float(v) for v in p])
-        verts.InsertNextCell(1)
-        verts.InsertCellPoint(i)
-        arr.InsertNextValue(label)
-    pd.SetPoints(pts)
-    pd.SetVerts(verts)
-    pd.GetPointData().AddArray(arr)
-    return pd
-
-
-def producer(simple, data):
-    p = simple.TrivialProducer()
-    p.GetClientSideObject().SetOutput(data)
-    p.UpdatePipeline()
-    return p
-
-
-def read_landmarks(simple, path):
-    """Returns (proxy, {label: (x, y, z)})."""
-    if not os.path.isfile(path):
-        raise InputError("landmarks not found: %s" % path)
-    if not path.lower().endswith(".vtp"):
-        # .mrk.json, .fcsv, .json (Scalismo), .pp, .csv: ligament_modeling.landmarks
-        try:
-            points = lmio.read_landmarks(path)
-        except lmio.LandmarkError as e:
-            raise InputError(str(e))
-        data = landmark_polydata(list(points), list(points.values()))
-        return producer(simple, data), points
-    reader, data = read_polydata(simple, path, "landmarks")
-    arr = data.GetPointData().GetAbstractArray("Label")
-    if arr is None or arr.GetClassName() != "vtkStringArray":
-        raise InputError("%s: no string point array named Label" % path)
-    pts = {arr.GetValue(i): data.GetPoint(i) for i in range(data.GetNumberOfPoints())}
-    return reader, pts
-
-
-class InputError(lm.LigamentError):
-    """Bad command line or unreadable input: exit status 2."""
 
 
 # ----------------------------------------------------------------------------------------
@@ -286,74 +141,6 @@ def perturb_landmarks(bones, landmark_points, definition, error_mm, seed):
 
 
 # ----------------------------------------------------------------------------------------
-# metrics helpers
-
-def field(data, name):
-    fd = data.GetFieldData()
-    arr = fd.GetAbstractArray(name) if fd is not None else None
-    if arr is None or arr.GetNumberOfTuples() == 0:
-        return None
-    if arr.IsA("vtkStringArray"):
-        return arr.GetValue(0)
-    return float(arr.GetComponent(0, 0))
-
-
-def radius_edge_ratios(grid):
-    """Circumradius / shortest edge of every tetrahedron (numpy), for grids whose field data
-    lacks the ratios."""
-    import numpy as np
-    from vtkmodules.util.numpy_support import vtk_to_numpy
-    if grid.GetNumberOfCells() == 0:
-        return np.zeros(0)
-    pts = vtk_to_numpy(grid.GetPoints().GetData()).astype(float)
-    types = vtk_to_numpy(grid.GetCellTypesArray())
-    conn = vtk_to_numpy(grid.GetCells().GetConnectivityArray())
-    offs = vtk_to_numpy(grid.GetCells().GetOffsetsArray())
-    tets = np.array([conn[offs[i]:offs[i] + 4] for i in np.nonzero(types == 10)[0]])
-    if len(tets) == 0:
-        return np.zeros(0)
-    a, b, c, d = (pts[tets[:, i]] for i in range(4))
-    ba, ca, da = b - a, c - a, d - a
-    num = (np.einsum("ij,ij->i", ba, ba)[:, None] * np.cross(ca, da)
-           + np.einsum("ij,ij->i", ca, ca)[:, None] * np.cross(da, ba)
-           + np.einsum("ij,ij->i", da, da)[:, None] * np.cross(ba, ca))
-    den = 2.0 * np.einsum("ij,ij->i", ba, np.cross(ca, da))
-    r = np.linalg.norm(num, axis=1) / np.abs(den)
-    edges = [b - a, c - a, d - a, c - b, d - b, d - c]
-    emin = np.min([np.linalg.norm(e, axis=1) for e in edges], axis=0)
-    return r / emin
-
-
-def fetch_with_warnings(proxy, what):
-    """lm.fetch(), also collecting the filter's own VTK warnings (returned, and so not printed
-    as console WARN lines; the job prints them as progress lines and notes)."""
-    from vtkmodules.util.vtkConstants import VTK_STRING
-    warnings = []
-
-    def on_warning(obj, event, data=None):
-        warnings.append(lm._strip_vtk_prefix(str(data)) if data is not None else "warning")
-
-    on_warning.CallDataType = VTK_STRING
-    obj = proxy.GetClientSideObject()
-    tag = obj.AddObserver("WarningEvent", on_warning)
-    try:
-        data = lm.fetch(proxy, what)
-    finally:
-        obj.RemoveObserver(tag)
-    return data, warnings
-
-
-def fmt(v, digits=3):
-    if v is None or v == "":
-        return ""
-    if isinstance(v, float):
-        if math.isnan(v):
-            return ""
-        return ("%%.%dg" % (digits + 3)) % v if abs(v) >= 1000 else ("%%.%df" % digits) % v
-    return str(v)
-
-
-# ----------------------------------------------------------------------------------------
 # the job
 
 class Job:
@@ -367,15 +154,7 @@ class Job:
             self.definition = load_definition(args.definition)
         except DefinitionError as e:
             raise InputError(str(e))
-        names = self.definition.names()
-        self.ligaments = self.definition.ligaments
-        if args.ligaments:
-            wanted = [s.strip() for s in args.ligaments.split(",") if s.strip()]
-            unknown = [w for w in wanted if w not in names]
-            if unknown:
-                raise InputError("--ligaments: unknown %s (the definition has %s)"
-                                 % (", ".join(unknown), ", ".join(names)))
-            self.ligaments = [l for l in self.ligaments if l.name in wanted]
+        self.ligaments = select_ligaments(self.definition, args.ligaments)
         bones = self.definition.bones
         self.paths = {
             "BoneA": args.bone_a or os.path.join(args.data, "%s_%s.vtp" % (args.subject,
@@ -423,6 +202,10 @@ class Job:
             raise InputError("%s lacks the landmarks %s needed by the definition"
                              % (self.paths["Landmarks"], ", ".join(missing)))
         log("landmarks %s: %d points" % (self.paths["Landmarks"], len(self.landmark_points)))
+        self.builder = LigamentBuilder(
+            simple, self.bone_proxies, self.landmarks, self.definition, self.out,
+            snap=args.snap == "on", tetrahedralize=self.has_tets,
+            max_radius_edge_ratio=args.max_radius_edge_ratio, log=log)
         self.perturbed_proxy = None
         if self.has_similarity:
             moved = perturb_landmarks(self.bone_data, self.landmark_points, self.definition,
@@ -441,105 +224,20 @@ class Job:
                 "(actual displacement %.2f to %.2f mm) -> perturbed_landmarks.csv"
                 % (self.args.labelling_error, self.args.seed, min(disp), max(disp)))
 
-    def sheet(self, lig, landmarks, snap=True):
-        s = self.simple
-        props = dict(BoneA=self.bone_proxies["BoneA"], BoneB=self.bone_proxies["BoneB"],
-                     Landmarks=landmarks, LigamentName=lig.name,
-                     EndPointMode=lig.end_point_mode, IntraBoneSamples=lig.intra_samples,
-                     InterBoneSamples=lig.inter_samples, SnapToBoneVertices=int(bool(snap)),
-                     ComputeBoneAxes=1)
-        if lig.end_point_mode == 0:
-            props.update(BoneALandmark1=lig.landmark("BoneA1").label,
-                         BoneALandmark2=lig.landmark("BoneA2").label,
-                         BoneBLandmark1=lig.landmark("BoneB1").label,
-                         BoneBLandmark2=lig.landmark("BoneB2").label)
-        else:
-            props.update(BoneAMidLandmark=lig.landmark("BoneAMid").label,
-                         BoneBMidLandmark=lig.landmark("BoneBMid").label,
-                         BoneAWidth=lig.width_a, BoneBWidth=lig.width_b)
-        return s.LigamentSheet(**props)
-
-    def tetrahedralize(self, solid):
-        s = self.simple
-        tets = s.TetrahedralizeLigament(Input=solid)
-        if self.args.max_radius_edge_ratio is not None:
-            names = tets.ListProperties()
-            for cand in ("MaxRadiusEdgeRatio", "RadiusEdgeRatio", "QualityBound"):
-                if cand in names:
-                    tets.SetPropertyWithName(cand, self.args.max_radius_edge_ratio)
-                    break
-            else:
-                raise InputError("TetrahedralizeLigament has no radius-edge ratio property "
-                                 "(properties: %s)" % ", ".join(names))
-        return tets
-
-    def build(self, lig):
-        """Build one ligament; returns its metrics row."""
-        s = self.simple
-        row = {"ligament": lig.name, "mode": lig.mode, "thickness_mm": lig.thickness,
-               "samples": "%dx%d" % (lig.intra_samples, lig.inter_samples),
-               "status": "ok", "note": ""}
-        t0 = time.time()
-        snap = self.args.snap == "on"
-        sheet = self.sheet(lig, self.landmarks, snap)
-        sd, warnings = fetch_with_warnings(sheet, "LigamentSheet %s" % lig.name)
-        for w in warnings:
-            log("%s: warning: %s" % (lig.name, w))
-        used = sd.GetFieldData().GetArray("IntraBoneSamples")
-        if used is not None:  # the samples LigamentSheet used (fewer on coarse bones)
-            row["samples"] = "%dx%d" % (int(used.GetValue(0)), lig.inter_samples)
-        row["note"] = "; ".join(warnings)
-        row.update(width_a_mm=field(sd, "WidthA"), width_b_mm=field(sd, "WidthB"),
-                   length_mm=field(sd, "Length"))
-        save_data(s, os.path.join(self.out, "%s_sheet.vtp" % lig.name), sheet)
-        log("%s: sheet %d points, %d triangles, width %.1f / %.1f mm, length %.1f mm"
-            % (lig.name, sd.GetNumberOfPoints(), sd.GetNumberOfCells(), row["width_a_mm"],
-               row["width_b_mm"], row["length_mm"]))
-
-        solid = s.ExtrudeLigament(Input=sheet, Thickness=lig.thickness)
-        so = lm.fetch(solid, "ExtrudeLigament %s" % lig.name)
-        row.update(sheet_area_mm2=field(so, "SheetArea"), solid_volume_mm3=field(so, "Volume"))
-        save_data(s, os.path.join(self.out, "%s_solid.vtp" % lig.name), solid)
-        log("%s: solid %.1f mm thick, area %.1f mm^2, volume %.1f mm^3"
-            % (lig.name, lig.thickness, row["sheet_area_mm2"], row["solid_volume_mm3"]))
-
-        if self.has_tets:
-            tets = self.tetrahedralize(solid)
-            td = lm.fetch(tets, "TetrahedralizeLigament %s" % lig.name)
-            ntet = field(td, "NumberOfTetrahedra")
-            rmin, rmax = field(td, "MinRadiusEdgeRatio"), field(td, "MaxRadiusEdgeRatio")
-            if ntet is None or rmin is None or rmax is None:
-                ratios = radius_edge_ratios(td)
-                ntet = len(ratios) if ntet is None else ntet
-                if len(ratios):
-                    rmin = float(ratios.min()) if rmin is None else rmin
-                    rmax = float(ratios.max()) if rmax is None else rmax
-            row.update(tetrahedra=int(ntet), min_radius_edge_ratio=rmin,
-                       max_radius_edge_ratio=rmax)
-            save_data(s, os.path.join(self.out, "%s_tets.vtu" % lig.name), tets)
-            written = ["%s_tets.vtu" % lig.name]
-            for ext in (".feb", ".inp"):
-                path = os.path.join(self.out, lig.name + ext)
-                if writer_for(tets, path):
-                    save_data(s, path, tets, xml=False, BoneAName=self.definition.bones["BoneA"],
-                              BoneBName=self.definition.bones["BoneB"], PartName=lig.name)
-                    written.append(os.path.basename(path))
-            log("%s: %d tetrahedra, radius-edge ratio %s..%s -> %s"
-                % (lig.name, int(ntet), fmt(rmin), fmt(rmax), ", ".join(written)))
-
-        if self.has_similarity:
-            try:
-                self.similarity(lig, solid, row)
-            except lm.LigamentError as e:
-                row["note"] = "; ".join(filter(None, [row["note"],
-                                                      "similarity not computed: %s" % e]))
-                log("%s: warning: %s" % (lig.name, row["note"]))
-        log("%s: done in %.1f s" % (lig.name, time.time() - t0))
-        return row
+    def similarity_checked(self, lig, solid, row):
+        """After each ligament's files: the similarity check, a failure of which is a note."""
+        if not self.has_similarity:
+            return
+        try:
+            self.similarity(lig, solid, row)
+        except lm.LigamentError as e:
+            row["note"] = "; ".join(filter(None, [row["note"],
+                                                  "similarity not computed: %s" % e]))
+            log("%s: warning: %s" % (lig.name, row["note"]))
 
     def similarity(self, lig, solid, row):
         s = self.simple
-        psheet = self.sheet(lig, self.perturbed_proxy, self.args.snap == "on")
+        psheet = self.builder.sheet(lig, self.perturbed_proxy)
         _, warnings = fetch_with_warnings(psheet, "LigamentSheet %s (perturbed landmarks)"
                                           % lig.name)
         for w in warnings:
@@ -561,26 +259,14 @@ class Job:
                fmt(row["rmssd_mm"], 2)))
 
     def write_tables(self, rows):
-        buf = io.StringIO()
-        w = csv.writer(buf, lineterminator="\n")
-        w.writerow([c[0] for c in METRIC_COLUMNS])
-        for r in rows:
-            w.writerow([fmt(r.get(c[0]), 4) for c in METRIC_COLUMNS])
-        write_text(os.path.join(self.out, "metrics.csv"), buf.getvalue())
-
         bones = self.definition.bones
-        head = []
-        for key, title, unit in METRIC_COLUMNS:
-            title = title.replace("BoneA", bones["BoneA"]).replace("BoneB", bones["BoneB"])
-            head.append("%s (%s)" % (title, unit) if unit else title)
-        md = ["# Ligament metrics: %s" % self.args.subject if not (self.args.bone_a or
-                                                                  self.args.bone_b)
-              else "# Ligament metrics", ""]
-        md.append("Definition `%s`; BoneA = %s (`%s`), BoneB = %s (`%s`), landmarks `%s`."
-                  % (os.path.basename(self.definition.path), bones["BoneA"],
-                     os.path.basename(self.paths["BoneA"]), bones["BoneB"],
-                     os.path.basename(self.paths["BoneB"]),
-                     os.path.basename(self.paths["Landmarks"])))
+        title = ("Ligament metrics: %s" % self.args.subject
+                 if not (self.args.bone_a or self.args.bone_b) else "Ligament metrics")
+        md = ["Definition `%s`; BoneA = %s (`%s`), BoneB = %s (`%s`), landmarks `%s`."
+              % (os.path.basename(self.definition.path), bones["BoneA"],
+                 os.path.basename(self.paths["BoneA"]), bones["BoneB"],
+                 os.path.basename(self.paths["BoneB"]),
+                 os.path.basename(self.paths["Landmarks"]))]
         if os.path.abspath(self.paths["BoneA"]).startswith(os.path.join(ROOT, "Data", "demo")):
             md.append("The demo bones are SYNTHETIC (ligament_modeling.demo_bones).")
         if self.has_similarity:
@@ -595,25 +281,12 @@ class Job:
         if not self.has_tets:
             md.append("Tetrahedral meshes: not made (TetrahedralizeLigament filter not "
                       "available).")
-        md += ["", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        for r in rows:
-            md.append("| " + " | ".join((fmt(r.get(c[0]), 2) or
-                                          ("" if c[0] == "note" else "n/a")).replace("|", "/")
-                                         for c in METRIC_COLUMNS) + " |")
-        write_text(os.path.join(self.out, "metrics.md"), "\n".join(md) + "\n")
+        write_metrics(self.out, rows, self.definition, title, md)
 
     def run(self):
         t0 = time.time()
         self.setup()
-        rows, failed = [], []
-        for lig in self.ligaments:
-            try:
-                rows.append(self.build(lig))
-            except lm.LigamentError as e:
-                failed.append(lig.name)
-                log("%s: FAILED: %s" % (lig.name, e))
-                rows.append({"ligament": lig.name, "mode": lig.mode, "status": "failed",
-                             "thickness_mm": lig.thickness, "note": str(e)})
+        rows, failed = self.builder.build_all(self.ligaments, self.similarity_checked)
         self.write_tables(rows)
         info = {"definition": self.definition.path, "inputs": self.paths,
                 "options": vars(self.args), "plugin": lm.plugin_path(),

@@ -1,0 +1,74 @@
+"""Atomic file writing for the command-line tools (pvpython / pvbatch).
+
+Every file is first written under a temporary name in its own folder (``.<name>.tmp-<pid>``)
+and then renamed with os.replace, so a reader never sees a half-written file and an
+interrupted run leaves no file under the final name::
+
+    from ligament_modeling.files import write_text, save_data
+    write_text("out/metrics.csv", text)
+    save_data(simple, "out/CB_sheet.vtp", sheet_proxy)        # VTK XML, inline binary
+"""
+
+import os
+import re
+
+from . import LigamentError, update
+
+__all__ = ["tmp_name", "write_text", "save_data", "writer_for"]
+
+
+def tmp_name(path):
+    """The temporary sibling name of path: same folder, hidden, with the pid."""
+    folder, name = os.path.split(os.path.abspath(path))
+    base, ext = os.path.splitext(name)
+    return os.path.join(folder, ".%s.tmp-%d%s" % (base, os.getpid(), ext))
+
+
+def write_text(path, text):
+    """Write text (UTF-8, \\n line ends) atomically."""
+    tmp = tmp_name(path)
+    try:
+        with open(tmp, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return path
+
+
+def save_data(simple, path, proxy, xml=True, **props):
+    """Write proxy's output into a temporary name in the same folder, then os.replace.
+    XML files in inline binary mode; props are set on the writer where it has them."""
+    tmp = tmp_name(path)
+    writer = None
+    try:
+        writer = simple.CreateWriter(tmp, proxy)
+        if writer is None:
+            raise LigamentError("no ParaView writer for %s" % path)
+        names = writer.ListProperties()
+        if xml:
+            writer.DataMode = "Binary"
+        for key, value in props.items():
+            if key in names:
+                writer.SetPropertyWithName(key, value)
+        update(writer, "writing %s" % os.path.basename(path))
+        if not os.path.exists(tmp) or os.path.getsize(tmp) == 0:
+            raise LigamentError("writing %s failed (no output written)" % path)
+        os.replace(tmp, path)
+    finally:
+        if writer is not None:
+            simple.Delete(writer)
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return path
+
+
+def writer_for(proxy, path):
+    """Does ParaView have a writer for this proxy's data and the extension of path?"""
+    from paraview import servermanager
+    factory = servermanager.vtkSMProxyManager.GetProxyManager().GetWriterFactory()
+    factory.UpdateAvailableWriters()
+    types = factory.GetSupportedFileTypes(proxy.SMProxy, 0) or ""
+    ext = os.path.splitext(path)[1].lstrip(".")
+    return re.search(r"\*\.%s\b" % re.escape(ext), types, re.I) is not None

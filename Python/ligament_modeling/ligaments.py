@@ -1,0 +1,392 @@
+"""Building the ligaments of a definition between two bones, and their files (pvpython/pvbatch).
+
+Shared by the main job (Python/ligament_demo.py) and the patient pipeline
+(ligament_modeling.pipeline). For one ligament of a definition::
+
+    LigamentSheet (bones + landmarks) -> ExtrudeLigament (thickness)
+        -> TetrahedralizeLigament -> FEBio .feb / Abaqus .inp writers
+
+written into a folder as ``<LIG>_sheet.vtp``, ``<LIG>_solid.vtp``, ``<LIG>_tets.vtu`` (VTK XML,
+inline binary), ``<LIG>.feb``, ``<LIG>.inp`` (every file atomically, ligament_modeling.files),
+and one metrics row per ligament (widths, length, area, volume, tetrahedra and their quality),
+written as ``metrics.csv`` and ``metrics.md`` by write_metrics().
+
+    import ligament_modeling as lm
+    from ligament_modeling.ligaments import LigamentBuilder, read_polydata, read_landmarks
+    lm.load_plugin(); from paraview import simple
+    radius, _ = read_polydata(simple, "radius.vtp", "radius")
+    ...
+    builder = LigamentBuilder(simple, {"BoneA": radius, "BoneB": ulna}, landmarks_proxy,
+                              definition, "out")
+    row, solid = builder.build(definition.ligament("CB"))
+"""
+
+import csv
+import io
+import math
+import os
+import time
+
+from . import LigamentError, fetch, update, _strip_vtk_prefix
+from . import landmarks as lmio
+from .files import save_data, write_text, writer_for
+
+__all__ = ["InputError", "MESH_EXTENSIONS", "METRIC_COLUMNS", "read_polydata",
+           "landmark_polydata", "producer", "read_landmarks", "field", "radius_edge_ratios",
+           "fetch_with_warnings", "fmt", "LigamentBuilder", "write_metrics", "select_ligaments"]
+
+# Surface formats read through ParaView's readers (lower case, with the dot).
+MESH_EXTENSIONS = (".vtp", ".vtk", ".stl", ".ply", ".obj")
+
+METRIC_COLUMNS = [
+    ("ligament", "ligament", ""),
+    ("status", "status", ""),
+    ("mode", "end points", ""),
+    ("samples", "samples (intra x inter)", ""),
+    ("width_a_mm", "width on BoneA", "mm"),
+    ("width_b_mm", "width on BoneB", "mm"),
+    ("length_mm", "length", "mm"),
+    ("thickness_mm", "thickness", "mm"),
+    ("sheet_area_mm2", "sheet area", "mm^2"),
+    ("solid_volume_mm3", "solid volume", "mm^3"),
+    ("tetrahedra", "tetrahedra", ""),
+    ("min_radius_edge_ratio", "min radius-edge", ""),
+    ("max_radius_edge_ratio", "max radius-edge", ""),
+    ("hausdorff_mm", "Hausdorff", "mm"),
+    ("mean_euclidean_mm", "mean Euclidean", "mm"),
+    ("assd_mm", "ASSD", "mm"),
+    ("rmssd_mm", "RMS SSD", "mm"),
+    ("note", "note", ""),
+]
+
+
+class InputError(LigamentError):
+    """Bad command line or unreadable / unusable input: exit status 2 of the tools."""
+
+
+# ----------------------------------------------------------------------------------------
+# inputs
+
+def read_polydata(simple, path, what, extensions=(".vtp",)):
+    """Read a surface mesh with ParaView's readers: (proxy, vtkPolyData). .vtp with the XML
+    reader; the other MESH_EXTENSIONS (when allowed by `extensions`) through OpenDataFile,
+    ExtractSurface and Triangulate. Raises InputError when missing, unreadable or empty."""
+    if not os.path.isfile(path):
+        raise InputError("%s not found: %s" % (what, path))
+    low = path.lower()
+    if not low.endswith(tuple(extensions)):
+        if tuple(extensions) == (".vtp",):
+            raise InputError("%s must be a .vtp file: %s" % (what, path))
+        raise InputError("%s must be one of %s: %s" % (what, ", ".join(extensions), path))
+    if low.endswith(".vtp"):
+        reader = simple.XMLPolyDataReader(FileName=[path])
+    else:
+        src = simple.OpenDataFile(path)
+        if src is None:
+            raise InputError("%s: ParaView has no reader for %s" % (what, path))
+        reader = simple.Triangulate(Input=simple.ExtractSurface(Input=src))
+    try:
+        data = fetch(reader, "reading %s %s" % (what, path))
+    except LigamentError as e:
+        raise InputError(str(e))
+    if data.GetNumberOfPoints() == 0:
+        raise InputError("%s has no points: %s" % (what, path))
+    return reader, data
+
+
+def landmark_polydata(labels, points):
+    """Vertex point set with a string point array Label."""
+    from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+    pd = vtkPolyData()
+    pts = vtkPoints()
+    pts.SetDataTypeToDouble()
+    verts = vtkCellArray()
+    arr = vtkStringArray()
+    arr.SetName("Label")
+    for i, (label, p) in enumerate(zip(labels, points)):
+        pts.InsertNextPoint(*[float(v) for v in p])
+        verts.InsertNextCell(1)
+        verts.InsertCellPoint(i)
+        arr.InsertNextValue(label)
+    pd.SetPoints(pts)
+    pd.SetVerts(verts)
+    pd.GetPointData().AddArray(arr)
+    return pd
+
+
+def producer(simple, data):
+    """A TrivialProducer proxy serving an in-memory data object."""
+    p = simple.TrivialProducer()
+    p.GetClientSideObject().SetOutput(data)
+    p.UpdatePipeline()
+    return p
+
+
+def read_landmarks(simple, path):
+    """Returns (proxy, {label: (x, y, z)}) of a landmark file (.mrk.json, .fcsv, Scalismo
+    .json, .pp, .csv; ligament_modeling.landmarks) or a .vtp point set with a Label array.
+    Duplicate labels are refused."""
+    if not os.path.isfile(path):
+        raise InputError("landmarks not found: %s" % path)
+    if not path.lower().endswith(".vtp"):
+        try:
+            points = lmio.read_landmarks(path)
+        except lmio.LandmarkError as e:
+            raise InputError(str(e))
+        data = landmark_polydata(list(points), list(points.values()))
+        return producer(simple, data), points
+    reader, data = read_polydata(simple, path, "landmarks")
+    arr = data.GetPointData().GetAbstractArray("Label")
+    if arr is None or arr.GetClassName() != "vtkStringArray":
+        raise InputError("%s: no string point array named Label" % path)
+    labels = [arr.GetValue(i) for i in range(data.GetNumberOfPoints())]
+    dup = sorted({l for l in labels if labels.count(l) > 1})
+    if dup:
+        raise InputError("%s: duplicate landmark labels %s" % (path, ", ".join(dup)))
+    pts = {l: data.GetPoint(i) for i, l in enumerate(labels)}
+    return reader, pts
+
+
+def select_ligaments(definition, wanted, option="--ligaments"):
+    """The definition's ligaments named in `wanted` (a list or a comma-separated string; None
+    = all), in definition order. Unknown names raise InputError listing the known ones."""
+    if not wanted:
+        return list(definition.ligaments)
+    if isinstance(wanted, str):
+        wanted = [s.strip() for s in wanted.split(",") if s.strip()]
+    names = definition.names()
+    unknown = [w for w in wanted if w not in names]
+    if unknown:
+        raise InputError("%s: unknown %s (the definition has %s)"
+                         % (option, ", ".join(unknown), ", ".join(names)))
+    return [l for l in definition.ligaments if l.name in wanted]
+
+
+# ----------------------------------------------------------------------------------------
+# metrics helpers
+
+def field(data, name):
+    """First value of a field-data array (string or number), None when absent."""
+    fd = data.GetFieldData()
+    arr = fd.GetAbstractArray(name) if fd is not None else None
+    if arr is None or arr.GetNumberOfTuples() == 0:
+        return None
+    if arr.IsA("vtkStringArray"):
+        return arr.GetValue(0)
+    return float(arr.GetComponent(0, 0))
+
+
+def radius_edge_ratios(grid):
+    """Circumradius / shortest edge of every tetrahedron (numpy), for grids whose field data
+    lacks the ratios."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    if grid.GetNumberOfCells() == 0:
+        return np.zeros(0)
+    pts = vtk_to_numpy(grid.GetPoints().GetData()).astype(float)
+    types = vtk_to_numpy(grid.GetCellTypesArray())
+    conn = vtk_to_numpy(grid.GetCells().GetConnectivityArray())
+    offs = vtk_to_numpy(grid.GetCells().GetOffsetsArray())
+    tets = np.array([conn[offs[i]:offs[i] + 4] for i in np.nonzero(types == 10)[0]])
+    if len(tets) == 0:
+        return np.zeros(0)
+    a, b, c, d = (pts[tets[:, i]] for i in range(4))
+    ba, ca, da = b - a, c - a, d - a
+    num = (np.einsum("ij,ij->i", ba, ba)[:, None] * np.cross(ca, da)
+           + np.einsum("ij,ij->i", ca, ca)[:, None] * np.cross(da, ba)
+           + np.einsum("ij,ij->i", da, da)[:, None] * np.cross(ba, ca))
+    den = 2.0 * np.einsum("ij,ij->i", ba, np.cross(ca, da))
+    r = np.linalg.norm(num, axis=1) / np.abs(den)
+    edges = [b - a, c - a, d - a, c - b, d - b, d - c]
+    emin = np.min([np.linalg.norm(e, axis=1) for e in edges], axis=0)
+    return r / emin
+
+
+def fetch_with_warnings(proxy, what):
+    """fetch(), also collecting the filter's own VTK warnings (returned, and so not printed
+    as console WARN lines; the tools print them as progress lines and notes)."""
+    from vtkmodules.util.vtkConstants import VTK_STRING
+    warnings = []
+
+    def on_warning(obj, event, data=None):
+        warnings.append(_strip_vtk_prefix(str(data)) if data is not None else "warning")
+
+    on_warning.CallDataType = VTK_STRING
+    obj = proxy.GetClientSideObject()
+    tag = obj.AddObserver("WarningEvent", on_warning)
+    try:
+        data = fetch(proxy, what)
+    finally:
+        obj.RemoveObserver(tag)
+    return data, warnings
+
+
+def fmt(v, digits=3):
+    if v is None or v == "":
+        return ""
+    if isinstance(v, float):
+        if math.isnan(v):
+            return ""
+        return ("%%.%dg" % (digits + 3)) % v if abs(v) >= 1000 else ("%%.%df" % digits) % v
+    return str(v)
+
+
+# ----------------------------------------------------------------------------------------
+# building
+
+class LigamentBuilder:
+    """Builds ligaments of `definition` between two bone proxies {"BoneA", "BoneB"} from a
+    landmark proxy (string point array Label) and writes their files into `out`.
+
+    snap: LigamentSheet SnapToBoneVertices; tetrahedralize: run TetrahedralizeLigament (and
+    the FE writers in fe_formats, e.g. ("feb", "inp")); max_radius_edge_ratio: TetGen bound
+    (None = the filter's default); log: a function of one string (progress lines)."""
+
+    def __init__(self, simple, bone_proxies, landmarks, definition, out, snap=True,
+                 tetrahedralize=True, fe_formats=("feb", "inp"), max_radius_edge_ratio=None,
+                 log=print):
+        self.simple = simple
+        self.bone_proxies = bone_proxies
+        self.landmarks = landmarks
+        self.definition = definition
+        self.out = out
+        self.snap = snap
+        self.has_tets = bool(tetrahedralize)
+        self.fe_formats = tuple(fe_formats or ())
+        self.max_radius_edge_ratio = max_radius_edge_ratio
+        self.log = log
+
+    def sheet(self, lig, landmarks=None, snap=None):
+        """The LigamentSheet proxy of one ligament (landmarks: default the builder's)."""
+        snap = self.snap if snap is None else snap
+        props = dict(BoneA=self.bone_proxies["BoneA"], BoneB=self.bone_proxies["BoneB"],
+                     Landmarks=self.landmarks if landmarks is None else landmarks,
+                     LigamentName=lig.name,
+                     EndPointMode=lig.end_point_mode, IntraBoneSamples=lig.intra_samples,
+                     InterBoneSamples=lig.inter_samples, SnapToBoneVertices=int(bool(snap)),
+                     ComputeBoneAxes=1)
+        if lig.end_point_mode == 0:
+            props.update(BoneALandmark1=lig.landmark("BoneA1").label,
+                         BoneALandmark2=lig.landmark("BoneA2").label,
+                         BoneBLandmark1=lig.landmark("BoneB1").label,
+                         BoneBLandmark2=lig.landmark("BoneB2").label)
+        else:
+            props.update(BoneAMidLandmark=lig.landmark("BoneAMid").label,
+                         BoneBMidLandmark=lig.landmark("BoneBMid").label,
+                         BoneAWidth=lig.width_a, BoneBWidth=lig.width_b)
+        return self.simple.LigamentSheet(**props)
+
+    def tetrahedralize(self, solid):
+        tets = self.simple.TetrahedralizeLigament(Input=solid)
+        if self.max_radius_edge_ratio is not None:
+            names = tets.ListProperties()
+            for cand in ("MaxRadiusEdgeRatio", "RadiusEdgeRatio", "QualityBound"):
+                if cand in names:
+                    tets.SetPropertyWithName(cand, self.max_radius_edge_ratio)
+                    break
+            else:
+                raise InputError("TetrahedralizeLigament has no radius-edge ratio property "
+                                 "(properties: %s)" % ", ".join(names))
+        return tets
+
+    def path(self, name):
+        return os.path.join(self.out, name)
+
+    def build(self, lig, extra=None):
+        """Build one ligament and write its files; returns (metrics row, solid proxy).
+        extra(lig, solid, row), if given, runs after the files (e.g. similarity checks)."""
+        s = self.simple
+        log = self.log
+        row = {"ligament": lig.name, "mode": lig.mode, "thickness_mm": lig.thickness,
+               "samples": "%dx%d" % (lig.intra_samples, lig.inter_samples),
+               "status": "ok", "note": ""}
+        t0 = time.time()
+        sheet = self.sheet(lig)
+        sd, warnings = fetch_with_warnings(sheet, "LigamentSheet %s" % lig.name)
+        for w in warnings:
+            log("%s: warning: %s" % (lig.name, w))
+        used = sd.GetFieldData().GetArray("IntraBoneSamples")
+        if used is not None:  # the samples LigamentSheet used (fewer on coarse bones)
+            row["samples"] = "%dx%d" % (int(used.GetValue(0)), lig.inter_samples)
+        row["note"] = "; ".join(warnings)
+        row.update(width_a_mm=field(sd, "WidthA"), width_b_mm=field(sd, "WidthB"),
+                   length_mm=field(sd, "Length"))
+        save_data(s, self.path("%s_sheet.vtp" % lig.name), sheet)
+        log("%s: sheet %d points, %d triangles, width %.1f / %.1f mm, length %.1f mm"
+            % (lig.name, sd.GetNumberOfPoints(), sd.GetNumberOfCells(), row["width_a_mm"],
+               row["width_b_mm"], row["length_mm"]))
+
+        solid = s.ExtrudeLigament(Input=sheet, Thickness=lig.thickness)
+        so = fetch(solid, "ExtrudeLigament %s" % lig.name)
+        row.update(sheet_area_mm2=field(so, "SheetArea"), solid_volume_mm3=field(so, "Volume"))
+        save_data(s, self.path("%s_solid.vtp" % lig.name), solid)
+        log("%s: solid %.1f mm thick, area %.1f mm^2, volume %.1f mm^3"
+            % (lig.name, lig.thickness, row["sheet_area_mm2"], row["solid_volume_mm3"]))
+
+        if self.has_tets:
+            tets = self.tetrahedralize(solid)
+            td = fetch(tets, "TetrahedralizeLigament %s" % lig.name)
+            ntet = field(td, "NumberOfTetrahedra")
+            rmin, rmax = field(td, "MinRadiusEdgeRatio"), field(td, "MaxRadiusEdgeRatio")
+            if ntet is None or rmin is None or rmax is None:
+                ratios = radius_edge_ratios(td)
+                ntet = len(ratios) if ntet is None else ntet
+                if len(ratios):
+                    rmin = float(ratios.min()) if rmin is None else rmin
+                    rmax = float(ratios.max()) if rmax is None else rmax
+            row.update(tetrahedra=int(ntet), min_radius_edge_ratio=rmin,
+                       max_radius_edge_ratio=rmax)
+            save_data(s, self.path("%s_tets.vtu" % lig.name), tets)
+            written = ["%s_tets.vtu" % lig.name]
+            for ext in self.fe_formats:
+                path = self.path("%s.%s" % (lig.name, ext.lstrip(".")))
+                if writer_for(tets, path):
+                    save_data(s, path, tets, xml=False,
+                              BoneAName=self.definition.bones["BoneA"],
+                              BoneBName=self.definition.bones["BoneB"], PartName=lig.name)
+                    written.append(os.path.basename(path))
+            log("%s: %d tetrahedra, radius-edge ratio %s..%s -> %s"
+                % (lig.name, int(ntet), fmt(rmin), fmt(rmax), ", ".join(written)))
+        if extra is not None:
+            extra(lig, solid, row)
+        log("%s: done in %.1f s" % (lig.name, time.time() - t0))
+        return row, solid
+
+    def build_all(self, ligaments, extra=None):
+        """Build each ligament; a failure becomes a row with status "failed" and its message.
+        Returns (rows, names of the failed ligaments)."""
+        rows, failed = [], []
+        for lig in ligaments:
+            try:
+                rows.append(self.build(lig, extra)[0])
+            except LigamentError as e:
+                failed.append(lig.name)
+                self.log("%s: FAILED: %s" % (lig.name, e))
+                rows.append({"ligament": lig.name, "mode": lig.mode, "status": "failed",
+                             "thickness_mm": lig.thickness, "note": str(e)})
+        return rows, failed
+
+
+def write_metrics(out, rows, definition, title, lines=()):
+    """metrics.csv (one row per ligament, METRIC_COLUMNS) and metrics.md (a title, the
+    explanatory `lines`, then the table with the definition's bone names) in folder out."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow([c[0] for c in METRIC_COLUMNS])
+    for r in rows:
+        w.writerow([fmt(r.get(c[0]), 4) for c in METRIC_COLUMNS])
+    write_text(os.path.join(out, "metrics.csv"), buf.getvalue())
+
+    bones = definition.bones
+    head = []
+    for key, name, unit in METRIC_COLUMNS:
+        name = name.replace("BoneA", bones["BoneA"]).replace("BoneB", bones["BoneB"])
+        head.append("%s (%s)" % (name, unit) if unit else name)
+    md = ["# %s" % title, ""] + list(lines)
+    md += ["", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        md.append("| " + " | ".join((fmt(r.get(c[0]), 2) or
+                                      ("" if c[0] == "note" else "n/a")).replace("|", "/")
+                                     for c in METRIC_COLUMNS) + " |")
+    write_text(os.path.join(out, "metrics.md"), "\n".join(md) + "\n")
