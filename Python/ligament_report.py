@@ -1,0 +1,99 @@
+"""Report of an evaluation: renders, plots and report.md / report.html.
+
+    pvbatch Python/ligament_report.py --evaluation EVAL --output REPORT [--loo LOO.csv]
+
+EVAL is the output folder of ligament_evaluate.py (results.json, tables, distances/). Writes
+into REPORT (atomically): <subject>[_<condition>]_render.png (bones, landmarks, ligaments
+coloured by their distance to the truth, with a colour bar), distances_boxplot.png,
+landmark_errors.png, report.md and report.html (the tables beside the paper's values).
+
+Rendering needs an X display; without DISPLAY the tool runs itself again under
+`xvfb-run -a` (package xvfb) with pvbatch --force-offscreen-rendering. --no-render writes
+only the plots and the text.
+
+Exit status: 0 done; 1 rendering or plotting failed; 2 bad arguments or missing inputs.
+"""
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+
+import ligament_modeling as lm  # noqa: E402
+from ligament_modeling import report  # noqa: E402
+
+WRAPPED = "LIGAMENT_REPORT_XVFB"
+
+
+def log(message):
+    print("[report] %s" % message, flush=True)
+
+
+def parse_args(argv):
+    ap = argparse.ArgumentParser(
+        prog="pvbatch Python/ligament_report.py",
+        description="Renders (bones, landmarks, ligaments coloured by distance to the truth), "
+                    "error plots and report.md / report.html from an evaluation folder.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    ap.add_argument("--evaluation", required=True, help="folder written by ligament_evaluate.py")
+    ap.add_argument("--output", required=True, help="folder for the report (created)")
+    ap.add_argument("--loo", help="CSV with a column error_mm of leave-one-out landmark errors")
+    ap.add_argument("--title", default="Ligament modelling report")
+    ap.add_argument("--note", action="append", default=[], help="a line for the report's top")
+    ap.add_argument("--size", type=int, nargs=2, default=[1200, 900], metavar=("W", "H"),
+                    help="render size in pixels")
+    ap.add_argument("--no-render", action="store_true", help="plots and text only")
+    return ap.parse_args(argv)
+
+
+def needs_display(args):
+    return not args.no_render and not os.environ.get("DISPLAY") and not os.environ.get(WRAPPED)
+
+
+def rerun_under_xvfb(argv):
+    """Run this tool again under xvfb-run; returns its exit status."""
+    xvfb = shutil.which("xvfb-run")
+    pvbatch = shutil.which("pvbatch")
+    if not xvfb or not pvbatch:
+        raise report.ReportError("rendering needs an X display: DISPLAY is not set and "
+                                 "xvfb-run or pvbatch is missing (install xvfb, or use "
+                                 "--no-render)")
+    env = dict(os.environ, **{WRAPPED: "1"})
+    cmd = [xvfb, "-a", "-s", "-screen 0 1600x1200x24", pvbatch, "--force-offscreen-rendering",
+           os.path.abspath(__file__)] + list(argv)
+    log("no DISPLAY: running under %s" % " ".join(cmd[:4]))
+    return subprocess.call(cmd, env=env)
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = parse_args(argv)
+    try:
+        if not os.path.isdir(args.evaluation):
+            raise report.ReportError("evaluation folder not found: %s" % args.evaluation)
+        if args.loo and not os.path.isfile(args.loo):
+            raise report.ReportError("--loo: file not found: %s" % args.loo)
+        if needs_display(args):
+            return rerun_under_xvfb(argv)
+        out = report.make_report(args.evaluation, args.output, args.loo, args.title,
+                                 args.note, tuple(args.size), not args.no_render, progress=log)
+    except report.ReportError as e:
+        print("[report] error: %s" % e, file=sys.stderr, flush=True)
+        return 2
+    except lm.LigamentError as e:
+        print("[report] error: %s" % e, file=sys.stderr, flush=True)
+        return 1
+    log("wrote %s in %s" % (", ".join(sorted(out["files"])), args.output))
+    log("finished")
+    return 0
+
+
+if __name__ == "__main__":
+    status = main()
+    if status:
+        sys.exit(status)
