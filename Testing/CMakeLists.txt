@@ -63,6 +63,14 @@ if(MPIEXEC_EXECUTABLE)
   set_tests_properties(py.mpi_shape_model PROPERTIES
     ENVIRONMENT "${ligament_py_env}" LABELS "python;mpi" TIMEOUT 300
     FAIL_REGULAR_EXPRESSION "Traceback")
+  # The MPI cohort runner of ligament_model_patient.py: a serial driver (pvpython) that runs
+  # mpirun -np 2 pvbatch --symmetric itself and checks the results.
+  add_test(NAME py.mpi_cohort
+    COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/mpi_cohort.py")
+  set_tests_properties(py.mpi_cohort PROPERTIES
+    ENVIRONMENT "${ligament_py_env};LIGAMENT_MPIEXEC=${MPIEXEC_EXECUTABLE};LIGAMENT_PVBATCH=${PVBATCH_EXECUTABLE};LIGAMENT_PVPYTHON=${PVPYTHON_EXECUTABLE}"
+    LABELS "python;mpi" TIMEOUT 600
+    FAIL_REGULAR_EXPRESSION "Traceback")
 endif()
 
 # The plugin in the real ParaView GUI, under Xvfb.

@@ -20,3 +20,5 @@ ligament_add_benchmark(shape_model
   "RegisterShapeModel (rank 100, 3k-vertex radius) and BuildShapeModel (18 bones of 3k)")
 ligament_add_benchmark(rigid_align
   "RigidAlign vs vtkIterativeClosestPointTransform (rigid, 100 iterations)")
+ligament_add_benchmark(patient_pipeline
+  "ligament_model_patient.py: one patient (2 bones, 5 ligaments, tets) and a 4-patient cohort on 1 and 2 MPI ranks")

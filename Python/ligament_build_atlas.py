@@ -1,0 +1,89 @@
+"""Build an atlas of statistical shape models from a folder of training bones and landmarks.
+
+    pvpython Python/ligament_build_atlas.py --training DIR --output DIR [options]
+
+Training folder: meshes <subject>_<side>_<bone>.<ext> (ext .vtp .vtk .stl .ply .obj, in mm;
+side left/right or L/R) and their landmarks <subject>_<side>_<bone>_landmarks.<fmt> (.csv
+label,x,y,z; .mrk.json, .fcsv (3D Slicer); .json (Scalismo); .pp (MeshLab); .vtp with a string
+point array Label). One PCA model per bone and side (BuildShapeModel) -> <bone>_<side>.h5
+(Statismo) and atlas.json; a bone with one side only serves the other side mirrored.
+See docs/Pipeline.md.
+
+Exit status: 0 atlas written; 1 a step failed; 2 bad arguments or input (message on stderr).
+"""
+
+import argparse
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+
+from ligament_modeling import cli, pipeline  # noqa: E402
+from ligament_modeling.ligaments import InputError  # noqa: E402
+
+
+def numbers(text, kind=int):
+    try:
+        return [kind(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError("expected comma-separated numbers, got %r" % text)
+
+
+def parse_args(argv):
+    ap = argparse.ArgumentParser(
+        prog="pvpython Python/ligament_build_atlas.py",
+        description="Build one statistical shape model per bone and side from training meshes "
+                    "and landmark files, and the atlas.json describing them.",
+        epilog="Exit status: 0 ok, 1 a step failed, 2 bad arguments or input.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    ap.add_argument("--training", required=True,
+                    help="folder of <subject>_<side>_<bone>.<ext> meshes and "
+                         "<subject>_<side>_<bone>_landmarks.<fmt> files")
+    ap.add_argument("--output", required=True, help="atlas folder (created)")
+    ap.add_argument("--definition", default=None,
+                    help="ligament definition JSON whose landmarks every training file must "
+                         "have (default Data/iom_definition.json)")
+    ap.add_argument("--bones", default=None, help="comma-separated bones to build (default all)")
+    ap.add_argument("--modes", type=int, default=None,
+                    help="number of PCA modes kept (BuildShapeModel NumberOfModes; default all)")
+    ap.add_argument("--rank", type=int, default=pipeline.DEFAULT_MODEL_OPTIONS["Rank"],
+                    help="low-rank basis of the registration model (BuildShapeModel Rank)")
+    ap.add_argument("--iterations", type=numbers,
+                    default=pipeline.DEFAULT_MODEL_OPTIONS["IterationCounts"],
+                    help="L-BFGS iterations per registration stage, comma-separated "
+                         "(BuildShapeModel IterationCounts)")
+    ap.add_argument("--threads", type=int, default=None,
+                    help="threads (BuildShapeModel NumberOfThreads; default all)")
+    return ap.parse_args(argv)
+
+
+def main(argv=None):
+    try:
+        args = parse_args(sys.argv[1:] if argv is None else argv)
+    except SystemExit as e:
+        return e.code
+    options = {"Rank": args.rank, "IterationCounts": args.iterations}
+    if args.modes is not None:
+        if args.modes < 1:
+            print("[atlas] error: --modes must be >= 1", file=sys.stderr)
+            return cli.EXIT_INPUT
+        options["NumberOfModes"] = args.modes
+    if args.threads is not None:
+        options["NumberOfThreads"] = args.threads
+
+    def run():
+        if args.rank < 1:
+            raise InputError("--rank must be >= 1, got %d" % args.rank)
+        pipeline.build_atlas(args.training, args.output, definition=args.definition,
+                             bones=args.bones, **options)
+        print("[atlas] finished", flush=True)
+
+    return cli.run_tool("atlas", run)
+
+
+if __name__ == "__main__":
+    status = main()
+    if status:  # no sys.exit on success: pvbatch under MPI must finalize
+        sys.exit(status)

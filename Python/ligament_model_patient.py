@@ -1,0 +1,167 @@
+"""Model a patient (or a cohort): atlas landmarks onto the patient's bones, then every ligament.
+
+    pvpython Python/ligament_model_patient.py --atlas DIR --bone radius=R.stl --bone ulna=U.stl \\
+        --side right --output DIR [options]
+    mpirun -np N pvbatch --symmetric Python/ligament_model_patient.py --atlas DIR \\
+        --patients DIR --output DIR [options]                  (a cohort, subjects over ranks)
+
+One patient: TransferLandmarks (the atlas model of each bone and side) -> every ligament of the
+definition (LigamentSheet -> ExtrudeLigament -> TetrahedralizeLigament -> .feb/.inp) into
+--output: <LIG>_sheet.vtp, <LIG>_solid.vtp, <LIG>_tets.vtu, <LIG>.feb, <LIG>.inp,
+landmarks.csv, landmarks.mrk.json, metrics.csv, metrics.md, run.json (written as a hidden
+partial folder, renamed into place when complete).
+
+Cohort (--patients): files <subject>_[<side>_]<bone>.<ext> or <subject>/[<side>_]<bone>.<ext>;
+one folder per subject in --output plus cohort.csv / cohort.md; finished subjects are skipped
+on a re-run. See docs/Pipeline.md.
+
+Exit status: 0 ok; 1 a step failed (cohort: a subject failed); 2 bad arguments or input;
+130 interrupted. Messages on stderr.
+"""
+
+import argparse
+import json
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+if HERE not in sys.path:
+    sys.path.insert(0, HERE)
+
+from ligament_modeling import cli, pipeline  # noqa: E402
+from ligament_modeling.ligaments import InputError  # noqa: E402
+
+
+def numbers(text, kind=int):
+    try:
+        return [kind(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError("expected comma-separated numbers, got %r" % text)
+
+
+def parse_args(argv):
+    ap = argparse.ArgumentParser(
+        prog="pvpython Python/ligament_model_patient.py",
+        description="Transfer the atlas landmarks to a patient's two bones and build every "
+                    "ligament of the definition (surface, solid, tetrahedra, FE files); or do "
+                    "it for a folder of patients (--patients, MPI ranks share the subjects).",
+        epilog="Exit status: 0 ok, 1 a step (or cohort subject) failed, 2 bad arguments or "
+               "input, 130 interrupted.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    ap.add_argument("--atlas", required=True, help="atlas folder (ligament_build_atlas.py)")
+    ap.add_argument("--bone", action="append", default=[], metavar="NAME=PATH",
+                    help="a bone of the patient, e.g. radius=p01_radius.stl (both bones of the "
+                         "definition)")
+    ap.add_argument("--patients", help="folder of patients instead of --bone (cohort mode)")
+    ap.add_argument("--side", help="the patient's side, left or right (cohort: for subjects "
+                                   "whose file names do not say it)")
+    ap.add_argument("--output", required=True,
+                    help="output folder (one patient: its files; cohort: one folder each)")
+    ap.add_argument("--definition", help="ligament definition JSON (default: the atlas's)")
+    ap.add_argument("--ligaments", help="comma-separated subset, e.g. CB,AB (default all)")
+    ap.add_argument("--no-tets", action="store_true", help="no tetrahedral meshes / FE files")
+    ap.add_argument("--fe-formats", default="feb,inp",
+                    help="FE files written from the tetrahedra: feb, inp, both, or none")
+    ap.add_argument("--mirror", choices=("on", "off"),
+                    help="force TransferLandmarks' mirroring of the model (skips the side check)")
+    ap.add_argument("--no-bone-check", action="store_true",
+                    help="do not check whether the bones were given swapped")
+    ap.add_argument("--subject", help="subject name in the tables (default the output name)")
+    ap.add_argument("--iterations", type=numbers, default=None,
+                    help="TransferLandmarks IterationCounts per fitting stage (default the "
+                         "filter's)")
+    ap.add_argument("--observation-noise", type=float, default=None,
+                    help="TransferLandmarks ObservationNoise in mm (0 = the fit RMS)")
+    ap.add_argument("--threads", type=int, default=None, help="threads per filter (default all)")
+    ap.add_argument("--max-radius-edge-ratio", type=float, default=None,
+                    help="TetGen quality bound (default the filter's)")
+    ap.add_argument("--snap", choices=("on", "off"), default="on",
+                    help="LigamentSheet SnapToBoneVertices")
+    ap.add_argument("--force", action="store_true",
+                    help="cohort: rebuild subjects whose folder is already complete")
+    ap.add_argument("--isolate", action="store_true",
+                    help="cohort: each subject in its own child process even on one rank")
+    ap.add_argument("--options-json", default=None, help=argparse.SUPPRESS)
+    return ap.parse_args(argv)
+
+
+def options_of(args):
+    opts = {}
+    if args.options_json:
+        opts.update(json.loads(args.options_json))
+    if args.iterations:
+        opts["IterationCounts"] = args.iterations
+    if args.observation_noise is not None:
+        opts["ObservationNoise"] = args.observation_noise
+    if args.threads is not None:
+        opts["NumberOfThreads"] = args.threads
+    if args.max_radius_edge_ratio is not None:
+        opts["max_radius_edge_ratio"] = args.max_radius_edge_ratio
+    if args.snap == "off":
+        opts["snap"] = False
+    if args.mirror:
+        opts["mirror"] = args.mirror == "on"
+    if args.no_bone_check:
+        opts["check_bones"] = False
+    return opts
+
+
+def main(argv=None):
+    try:
+        args = parse_args(sys.argv[1:] if argv is None else argv)
+    except SystemExit as e:
+        return e.code
+    state = {}
+
+    def run():
+        fe = [f.strip().lstrip(".") for f in args.fe_formats.split(",") if f.strip()]
+        if fe in (["none"], []):
+            fe = []
+        elif fe == ["both"]:
+            fe = ["feb", "inp"]
+        bad = [f for f in fe if f not in ("feb", "inp")]
+        if bad:
+            raise InputError("--fe-formats: unknown %s (feb, inp, both or none)" % ", ".join(bad))
+        opts = options_of(args)
+        common = dict(definition=args.definition, ligaments=args.ligaments,
+                      tetrahedralize=not args.no_tets, fe_formats=fe)
+        if args.patients:
+            if args.bone:
+                raise InputError("give either --bone (one patient) or --patients (a cohort)")
+            summary = pipeline.model_cohort(args.atlas, args.patients, args.output,
+                                            side=args.side, force=args.force,
+                                            isolate=True if args.isolate else None,
+                                            **common, **opts)
+            state["failed"] = summary["failed"]
+            return
+        if not args.bone:
+            raise InputError("give the patient's bones (--bone radius=PATH --bone ulna=PATH) "
+                             "or a folder of patients (--patients DIR)")
+        if not args.side:
+            raise InputError("--side left|right is required for one patient")
+        bones = {}
+        for b in args.bone:
+            name, sep, path = b.partition("=")
+            if not sep or not name.strip() or not path.strip():
+                raise InputError("--bone expects NAME=PATH, e.g. radius=p01_radius.stl, got %r"
+                                 % b)
+            if name.strip().lower() in bones:
+                raise InputError("--bone %s given twice" % name.strip())
+            bones[name.strip().lower()] = path.strip()
+        pipeline.model_patient(args.atlas, bones, args.side, args.output, subject=args.subject,
+                               **common, **opts)
+        print("[patient] finished", flush=True)
+
+    status = cli.run_tool("patient", run)
+    if status == 0 and state.get("failed"):
+        print("[patient] error: %d subject(s) failed (see %s)"
+              % (state["failed"], os.path.join(args.output, "cohort.md")),
+              file=sys.stderr, flush=True)
+        return cli.EXIT_FAILED
+    return status
+
+
+if __name__ == "__main__":
+    status = main()
+    if status:  # no sys.exit on success: pvbatch under MPI must finalize
+        sys.exit(status)

@@ -1,0 +1,1025 @@
+"""The patient pipeline: an atlas of shape models from training bones, then every ligament of a
+definition for a patient (or a cohort of patients) from the patient's two bone meshes.
+Run from pvpython / pvbatch (the command-line tools Python/ligament_build_atlas.py and
+Python/ligament_model_patient.py wrap these functions); details in docs/Pipeline.md.
+
+    import ligament_modeling as lm
+    from ligament_modeling import pipeline
+    manifest = pipeline.build_atlas("training/", "atlas/")              # -> atlas/atlas.json
+    atlas = pipeline.load_atlas("atlas/")
+    result = pipeline.model_patient(atlas, {"radius": "p_radius.stl", "ulna": "p_ulna.stl"},
+                                    "right", "out/p01")
+    summary = pipeline.model_cohort(atlas, "patients/", "out/")
+
+Training folder: meshes ``<subject>_<side>_<bone>.<ext>`` (ext .vtp .vtk .stl .ply .obj; side
+left/right, also L/R, any case) and landmark files ``<subject>_<side>_<bone>_landmarks.<fmt>``
+(.csv label,x,y,z, .mrk.json, .fcsv, Scalismo .json, .pp, or .vtp with a string point array
+Label). One PCA model per (bone, side) group: ``<bone>_<side>.h5`` (Statismo, landmarks inside
+and in ``<bone>_<side>.landmarks.json``), plus ``atlas.json`` and a copy of the definition
+(``definition.json``). A bone with training shapes of one side only serves the other side
+mirrored (``atlas.json``: ``"mirror": true``; TransferLandmarks Mirror = On).
+
+Patient output folder (exactly these names; evaluation tools read them):
+    <LIG>_sheet.vtp  <LIG>_solid.vtp  <LIG>_tets.vtu  <LIG>.feb  <LIG>.inp   per ligament
+    landmarks.csv (label,x,y,z,bone,sd_mm)  landmarks.mrk.json (3D Slicer)
+    metrics.csv  metrics.md  run.json (inputs, options, timings, status per ligament)
+The folder is written as a hidden sibling ``.<name>.partial-<pid>`` and renamed into place
+when complete, so an interrupted or failed run never leaves a half-written subject folder.
+
+Errors: InputError (bad input or arguments: exit 2 of the tools) or LigamentError (a step
+failed: exit 1), each with a message saying what is wrong, with which file, what to do.
+"""
+
+import copy
+import csv
+import datetime
+import io
+import json
+import os
+import re
+import shutil
+import signal
+import sys
+import time
+
+from . import LigamentError, fetch, load_plugin, plugin_path, project_root
+from . import landmarks as lmio
+from .definition import DefinitionError, load_definition
+from .files import write_text
+from .ligaments import (InputError, LigamentBuilder, MESH_EXTENSIONS, landmark_polydata,
+                        producer, read_landmarks, read_polydata, select_ligaments,
+                        write_metrics, fmt)
+
+__all__ = ["ATLAS_FORMAT_VERSION", "DEFAULT_MODEL_OPTIONS", "DEFAULT_FIT_OPTIONS", "Atlas",
+           "build_atlas", "load_atlas", "model_patient", "model_cohort", "scan_training",
+           "scan_patients", "normalise_side", "Interrupted", "InputError"]
+
+ATLAS_FORMAT_VERSION = 1
+SIDES = ("left", "right")
+LANDMARK_SUFFIXES = (".mrk.json", ".fcsv", ".json", ".pp", ".csv", ".vtp")
+# Fast defaults for BuildShapeModel (the filter's own: Rank 100, IterationCounts 20 30 40 50).
+DEFAULT_MODEL_OPTIONS = {"Rank": 40, "IterationCounts": [10, 15, 20, 30]}
+# TransferLandmarks options (the filter's defaults unless given).
+DEFAULT_FIT_OPTIONS = {}
+# Plausible bone extents in mm (largest bounding-box side). Below: metre/centimetre-scaled.
+MIN_EXTENT_MM, MAX_EXTENT_MM = 10.0, 1500.0
+# The side check: the declared side is refused when the model fits the bone this much better
+# mirrored the other way (ratio of rigid RMS distances) ...
+SIDE_RATIO = 0.7
+# ... and the bones-swapped check: when the two models fit the two bones crosswise this much
+# better than as given.
+SWAP_RATIO = 0.7
+
+
+class Interrupted(LigamentError):
+    """SIGTERM / SIGINT during a run (the partial output has been removed)."""
+
+
+def _default_progress(prefix):
+    def log(message):
+        print("[%s] %s" % (prefix, message), flush=True)
+    return log
+
+
+def normalise_side(side, what="side"):
+    """left/right (also L/R, any case) -> "left"/"right"; anything else: InputError."""
+    s = str(side or "").strip().lower()
+    s = {"l": "left", "r": "right"}.get(s, s)
+    if s not in SIDES:
+        raise InputError("%s must be left or right (or L/R), got %r" % (what, side))
+    return s
+
+
+def _now():
+    return datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+def _definition(definition):
+    if definition is None or isinstance(definition, str):
+        try:
+            return load_definition(definition)
+        except DefinitionError as e:
+            raise InputError(str(e))
+    return definition
+
+
+def _extent(data):
+    b = data.GetBounds()
+    return max(b[1] - b[0], b[3] - b[2], b[5] - b[4])
+
+
+def check_units(data, path, what):
+    """Refuse bones whose largest extent is outside MIN..MAX_EXTENT_MM (mm expected)."""
+    e = _extent(data)
+    if e < MIN_EXTENT_MM:
+        factor = "x1000 (metres)" if e < 1.0 else "x10 (centimetres) or x1000 (metres)"
+        raise InputError("%s %s is only %.4g units long in its largest extent: LigamentModeling "
+                         "works in millimetres and this looks metre- or centimetre-scaled; "
+                         "scale the mesh %s (e.g. ParaView's Transform filter) and try again"
+                         % (what, path, e, factor))
+    if e > MAX_EXTENT_MM:
+        raise InputError("%s %s is %.4g units long in its largest extent: more than %g mm, not a "
+                         "bone in millimetres (micrometres? scale it to mm)"
+                         % (what, path, e, MAX_EXTENT_MM))
+    return e
+
+
+# ----------------------------------------------------------------------------------------
+# training folder
+
+_MESH_RE = re.compile(r"^(?P<subject>.+)_(?P<side>left|right|l|r)_(?P<bone>[^_]+)"
+                      r"(?P<ext>%s)$" % "|".join(re.escape(e) for e in MESH_EXTENSIONS), re.I)
+_LMK_RE = re.compile(r"^(?P<subject>.+)_(?P<side>left|right|l|r)_(?P<bone>[^_]+)_landmarks"
+                     r"(?P<ext>%s)$" % "|".join(re.escape(e) for e in LANDMARK_SUFFIXES), re.I)
+
+
+def scan_training(training_dir):
+    """{(bone, side): [{"subject", "mesh", "landmarks"}]} of a training folder (sorted by
+    subject). Unmatched files are ignored; a mesh without a landmark file, a landmark file
+    without a mesh, or two files for the same subject/side/bone: InputError."""
+    if not os.path.isdir(training_dir):
+        raise InputError("training folder not found: %s" % training_dir)
+    meshes, lmks = {}, {}
+    for name in sorted(os.listdir(training_dir)):
+        path = os.path.join(training_dir, name)
+        if name.startswith(".") or not os.path.isfile(path):
+            continue
+        m = _LMK_RE.match(name)
+        target = lmks
+        if not m:
+            m = _MESH_RE.match(name)
+            target = meshes
+        if not m:
+            continue
+        key = (m.group("subject"), normalise_side(m.group("side")), m.group("bone").lower())
+        if key in target:
+            raise InputError("training folder %s: two %s files for subject %s, %s %s: %s and %s"
+                             % (training_dir, "landmark" if target is lmks else "mesh", key[0],
+                                key[1], key[2], os.path.basename(target[key]), name))
+        target[key] = path
+    if not meshes:
+        raise InputError("training folder %s holds no meshes named <subject>_<side>_<bone>.<ext> "
+                         "(ext %s, side left/right)" % (training_dir, ", ".join(MESH_EXTENSIONS)))
+    for key in sorted(set(lmks) - set(meshes)):
+        raise InputError("training folder %s: landmark file %s has no mesh %s_%s_%s.<ext>"
+                         % (training_dir, os.path.basename(lmks[key]), *key))
+    groups = {}
+    for key in sorted(meshes):
+        subject, side, bone = key
+        if key not in lmks:
+            raise InputError("training folder %s: mesh %s has no landmark file "
+                             "%s_%s_%s_landmarks.<csv|mrk.json|fcsv|json|pp|vtp>"
+                             % (training_dir, os.path.basename(meshes[key]), subject, side, bone))
+        groups.setdefault((bone, side), []).append(
+            {"subject": subject, "mesh": meshes[key], "landmarks": lmks[key]})
+    return groups
+
+
+def _definition_labels(definition, bone):
+    """Labels the definition places on the bone named `bone` (any role)."""
+    return [lab for lab, b, _ in definition.landmark_specs() if b == bone]
+
+
+def _proxy_props(proxy_xml_name, options, defaults):
+    """Merge options (CamelCase property names, or snake_case: iteration_counts) over defaults;
+    check every name against the filter's properties."""
+    from paraview import simple
+    out = dict(defaults)
+    for key, value in (options or {}).items():
+        if value is None:
+            continue
+        name = key if key[:1].isupper() else "".join(p.capitalize() for p in key.split("_"))
+        out[name] = value
+    probe = getattr(simple, proxy_xml_name)()
+    known = set(probe.ListProperties())
+    simple.Delete(probe)
+    unknown = sorted(set(out) - known)
+    if unknown:
+        raise InputError("%s has no options %s (it has %s)" % (proxy_xml_name, ", ".join(unknown),
+                                                               ", ".join(sorted(known))))
+    return out
+
+
+def _sources():
+    from paraview import simple
+    return set(simple.GetSources())
+
+
+def _delete_new_sources(before):
+    """Delete the pipeline proxies created since `before` (= _sources()), newest first."""
+    from paraview import simple
+    new = [(k, p) for k, p in simple.GetSources().items() if k not in before]
+    for _, p in sorted(new, key=lambda kp: int(kp[0][1]), reverse=True):
+        try:
+            simple.Delete(p)
+        except Exception:  # noqa: BLE001 - cleanup only
+            pass
+
+
+def _multiblock(items):
+    from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
+    mb = vtkMultiBlockDataSet()
+    for i, d in enumerate(items):
+        mb.SetBlock(i, d)
+    return mb
+
+
+def _require_plugin():
+    load_plugin()
+    from paraview import simple
+    for name in ("BuildShapeModel", "TransferLandmarks", "RigidAlign", "LigamentSheet",
+                 "ExtrudeLigament", "ShapeModelReader"):
+        if not hasattr(simple, name):
+            raise LigamentError("the LigamentModeling plugin at %s lacks %s: rebuild it from "
+                                "this source tree" % (plugin_path(), name))
+    return simple
+
+
+def build_atlas(training_dir, output_dir, definition=None, bones=None, progress=None,
+                **model_options):
+    """Build one PCA shape model per (bone, side) of a training folder (see the module
+    docstring for the naming), write them and atlas.json into output_dir; returns the path of
+    atlas.json. bones: names (list or comma-separated) to build, default all found.
+    model_options: BuildShapeModel properties (Rank=40, IterationCounts=[...], NumberOfModes,
+    ...; snake_case accepted), defaults DEFAULT_MODEL_OPTIONS."""
+    log = progress or _default_progress("atlas")
+    t_start = time.time()
+    definition = _definition(definition)
+    groups = scan_training(training_dir)
+    found = sorted({b for b, _ in groups})
+    if bones:
+        wanted = [b.strip().lower() for b in (bones.split(",") if isinstance(bones, str) else bones)
+                  if b.strip()]
+        unknown = [b for b in wanted if b not in found]
+        if unknown:
+            raise InputError("--bones: no training meshes for %s in %s (found %s)"
+                             % (", ".join(unknown), training_dir, ", ".join(found)))
+        groups = {k: v for k, v in groups.items() if k[0] in wanted}
+    for (bone, side), items in sorted(groups.items()):
+        if len(items) < 2:
+            other = [s for s in SIDES if s != side and len(groups.get((bone, s), [])) >= 2]
+            raise InputError("training folder %s: only %d %s %s (subject %s): a shape model "
+                             "needs at least 2 shapes; add training bones%s"
+                             % (training_dir, len(items), side, bone, items[0]["subject"],
+                                " or remove it (the %s model then serves the %s side mirrored)"
+                                % (other[0], side) if other else ""))
+    out = os.path.abspath(output_dir)
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        raise InputError("cannot create the atlas folder %s: %s" % (out, e.strerror))
+    if not os.access(out, os.W_OK):
+        raise InputError("atlas folder %s is not writable" % out)
+    simple = _require_plugin()
+    props = _proxy_props("BuildShapeModel", model_options, DEFAULT_MODEL_OPTIONS)
+    log("training %s: %s" % (training_dir, ", ".join("%s %s x%d" % (b, s, len(v))
+                                                      for (b, s), v in sorted(groups.items()))))
+    log("definition %s; BuildShapeModel %s" % (definition.path, ", ".join(
+        "%s=%s" % kv for kv in sorted(props.items()))))
+
+    written = []
+    models = {}
+    before = _sources()
+    try:
+        for (bone, side), items in sorted(groups.items()):
+            t0 = time.time()
+            needed = _definition_labels(definition, bone)
+            shapes, lmsets, extents, label_sets = [], [], [], []
+            for it in items:
+                _, data = read_polydata(simple, it["mesh"], "training mesh", MESH_EXTENSIONS)
+                extents.append(check_units(data, it["mesh"], "training mesh"))
+                shapes.append(data)
+                _, pts = read_landmarks(simple, it["landmarks"])
+                missing = [l for l in needed if l not in pts]
+                if missing:
+                    raise InputError("landmark file %s lacks %s, needed by the definition %s on "
+                                     "the %s (it has %s)"
+                                     % (it["landmarks"], ", ".join(missing),
+                                        os.path.basename(definition.path), bone,
+                                        ", ".join(pts) or "none"))
+                label_sets.append(pts)
+            if max(extents) > 5.0 * min(extents):
+                i, j = extents.index(min(extents)), extents.index(max(extents))
+                raise InputError("training meshes of %s %s have mixed units: %s is %.4g long, "
+                                 "%s %.4g; scale them all to millimetres"
+                                 % (side, bone, items[i]["mesh"], extents[i], items[j]["mesh"],
+                                    extents[j]))
+            # Labels carried in the model: those every landmark file of the group has.
+            common = [l for l in label_sets[0] if all(l in s for s in label_sets[1:])]
+            dropped = sorted({l for s in label_sets for l in s} - set(common))
+            if dropped:
+                log("%s %s: labels not in every landmark file, left out: %s"
+                    % (side, bone, ", ".join(dropped)))
+            for pts in label_sets:
+                lmsets.append(landmark_polydata(common, [pts[l] for l in common]))
+            log("%s %s: %d shapes (%s), %d landmarks, building the model ..."
+                % (side, bone, len(shapes), ", ".join(it["subject"] for it in items), len(common)))
+            build = simple.BuildShapeModel(Shapes=producer(simple, _multiblock(shapes)),
+                                           Landmarks=producer(simple, _multiblock(lmsets)),
+                                           **props)
+            model = fetch(build, "BuildShapeModel %s %s" % (side, bone))
+            var = model.GetFieldData().GetArray("Variance")
+            variance = [float(var.GetValue(i)) for i in range(var.GetNumberOfTuples())] \
+                if var is not None else []
+            name = "%s_%s.h5" % (bone, side)
+            path = os.path.join(out, name)
+            writer = simple.CreateWriter(path, build)
+            if writer is None:
+                raise LigamentError("no ShapeModelWriter for %s: rebuild the plugin" % path)
+            from . import update
+            try:
+                update(writer, "writing %s" % name)
+            finally:
+                simple.Delete(writer)
+            written += [path, os.path.join(out, "%s_%s.landmarks.json" % (bone, side))]
+            if not os.path.exists(path):
+                raise LigamentError("writing %s failed (no file written)" % path)
+            models.setdefault(bone, {})[side] = {
+                "file": name, "mirror": False, "subjects": [it["subject"] for it in items],
+                "training_files": [os.path.basename(it["mesh"]) for it in items],
+                "landmarks": common, "modes": len(variance),
+                "variance_mm2": [round(v, 6) for v in variance],
+                "vertices": model.GetNumberOfPoints(),
+                "extent_mm": [round(min(extents), 2), round(max(extents), 2)],
+                "seconds": round(time.time() - t0, 2)}
+            log("%s %s: %d modes, %d vertices -> %s (%.1f s)"
+                % (side, bone, len(variance), model.GetNumberOfPoints(), name, time.time() - t0))
+            _delete_new_sources(before)
+        for bone, by_side in models.items():
+            for side in SIDES:
+                if side not in by_side:
+                    other = [s for s in SIDES if s in by_side][0]
+                    entry = copy.deepcopy(by_side[other])
+                    entry.update(mirror=True, mirror_of=other)
+                    by_side[side] = entry
+                    log("%s %s: no training shapes, the %s model serves it mirrored"
+                        % (side, bone, other))
+        def_copy = os.path.join(out, "definition.json")
+        with open(definition.path, "r", encoding="utf-8") as f:
+            write_text(def_copy, f.read())
+        written.append(def_copy)
+        manifest = {
+            "format": "LigamentModeling atlas", "format_version": ATLAS_FORMAT_VERSION,
+            "units": "mm", "bones": sorted(models), "sides": list(SIDES),
+            "models": {b: {s: models[b][s] for s in SIDES} for b in sorted(models)},
+            "model_options": props,
+            "definition": {"file": "definition.json", "name": definition.name,
+                           "source": os.path.abspath(definition.path),
+                           "bones": definition.bones},
+            "created": {"time": _now(), "training_folder": os.path.abspath(training_dir),
+                        "tool": "ligament_modeling.pipeline.build_atlas",
+                        "plugin": plugin_path(), "seconds": round(time.time() - t_start, 2)},
+        }
+        path = os.path.join(out, "atlas.json")
+        write_text(path, json.dumps(manifest, indent=2) + "\n")
+    except BaseException:
+        for p in written:
+            if os.path.exists(p):
+                os.remove(p)
+        raise
+    finally:
+        _delete_new_sources(before)
+    log("atlas %s: %s (%.1f s)" % (path, ", ".join(
+        "%s %s%s" % (b, s, " (mirrored %s)" % models[b][s]["mirror_of"] if models[b][s]["mirror"]
+                     else "") for b in sorted(models) for s in SIDES), time.time() - t_start))
+    return path
+
+
+# ----------------------------------------------------------------------------------------
+# atlas
+
+class Atlas:
+    """An atlas folder (atlas.json + models). .bones, .sides, .definition (path),
+    .model_path(bone, side) -> (path, mirror), .labels(bone, side), .manifest."""
+
+    def __init__(self, path):
+        folder = path if os.path.isdir(path) else os.path.dirname(os.path.abspath(path))
+        manifest_path = os.path.join(folder, "atlas.json") if os.path.isdir(path) else path
+        if not os.path.isfile(manifest_path):
+            raise InputError("no atlas at %s (atlas.json not found: build one with "
+                             "ligament_build_atlas.py)" % path)
+        try:
+            with open(manifest_path, "r", encoding="utf-8") as f:
+                m = json.load(f)
+        except (OSError, ValueError) as e:
+            raise InputError("atlas %s: cannot read atlas.json: %s" % (manifest_path, e))
+        if m.get("format_version") != ATLAS_FORMAT_VERSION or "models" not in m:
+            raise InputError("atlas %s: unsupported format_version %r (this reader knows %d)"
+                             % (manifest_path, m.get("format_version"), ATLAS_FORMAT_VERSION))
+        self.folder = os.path.abspath(folder)
+        self.path = os.path.abspath(manifest_path)
+        self.manifest = m
+        self.bones = list(m.get("bones", sorted(m["models"])))
+        self.sides = list(m.get("sides", SIDES))
+        self.definition = os.path.join(self.folder, m["definition"]["file"])
+        for bone in self.bones:
+            for side in self.sides:
+                p, _ = self.model_path(bone, side)
+                if not os.path.isfile(p):
+                    raise InputError("atlas %s: model file %s is missing" % (self.path, p))
+
+    def entry(self, bone, side):
+        side = normalise_side(side)
+        if bone not in self.manifest["models"]:
+            raise InputError("atlas %s has no model of the %s (it has %s)"
+                             % (self.path, bone, ", ".join(self.bones)))
+        if side not in self.manifest["models"][bone]:
+            raise InputError("atlas %s has no %s %s model" % (self.path, side, bone))
+        return self.manifest["models"][bone][side]
+
+    def model_path(self, bone, side):
+        e = self.entry(bone, side)
+        return os.path.join(self.folder, e["file"]), bool(e.get("mirror", False))
+
+    def labels(self, bone, side):
+        return list(self.entry(bone, side).get("landmarks", []))
+
+    def __repr__(self):
+        return "Atlas(%r, bones=%r)" % (self.folder, self.bones)
+
+
+def load_atlas(path):
+    """Read an atlas folder (or its atlas.json)."""
+    return atlas_of(path)
+
+
+def atlas_of(atlas):
+    return atlas if isinstance(atlas, Atlas) else Atlas(atlas)
+
+
+# ----------------------------------------------------------------------------------------
+# one patient
+
+def _install_signal_handlers():
+    """SIGTERM/SIGINT raise Interrupted so that partial outputs are removed."""
+    def handler(signum, frame):
+        raise Interrupted("interrupted by signal %d" % signum)
+    old = {}
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        try:
+            old[sig] = signal.signal(sig, handler)
+        except (ValueError, OSError):  # not the main thread
+            pass
+    return old
+
+
+def _restore_signal_handlers(old):
+    for sig, h in old.items():
+        signal.signal(sig, h)
+
+
+def _prepare_output(output_dir):
+    """Check that output_dir can be written and create its partial sibling folder. Returns
+    (final path, partial path). Nothing is written into output_dir itself."""
+    out = os.path.abspath(output_dir)
+    parent, name = os.path.split(out)
+    if not name:
+        raise InputError("output folder %r has no name" % output_dir)
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise InputError("output %s exists and is not a folder" % out)
+    try:
+        os.makedirs(parent, exist_ok=True)
+    except OSError as e:
+        raise InputError("output folder %s cannot be written: cannot create %s (%s)"
+                         % (out, parent, e.strerror))
+    if not os.access(parent, os.W_OK | os.X_OK) or (os.path.isdir(out)
+                                                    and not os.access(out, os.W_OK | os.X_OK)):
+        raise InputError("output folder %s cannot be written (no write permission in %s); "
+                         "choose another --output" % (out, parent if not os.path.isdir(out)
+                                                      else out))
+    _remove_stale_partials(parent, name)
+    partial = os.path.join(parent, ".%s.partial-%d" % (name, os.getpid()))
+    if os.path.exists(partial):
+        shutil.rmtree(partial)
+    try:
+        os.mkdir(partial)
+    except OSError as e:
+        raise InputError("output folder %s cannot be written: %s (%s)"
+                         % (out, partial, e.strerror))
+    return out, partial
+
+
+def _pid_alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _remove_stale_partials(parent, name):
+    """Remove .<name>.partial-<pid> folders left by killed runs (pid no longer running)."""
+    prefix = ".%s.partial-" % name
+    for entry in os.listdir(parent):
+        if entry.startswith(prefix):
+            try:
+                pid = int(entry[len(prefix):])
+            except ValueError:
+                continue
+            if pid != os.getpid() and not _pid_alive(pid):
+                shutil.rmtree(os.path.join(parent, entry), ignore_errors=True)
+
+
+def _commit_output(partial, out):
+    """Rename the finished partial folder into place (replacing an older result)."""
+    old = None
+    if os.path.exists(out):
+        old = "%s.old-%d" % (os.path.join(os.path.dirname(out), "." + os.path.basename(out)),
+                             os.getpid())
+        os.replace(out, old)
+    os.replace(partial, out)
+    if old:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def _rigid_rms(simple, moving, fixed, mirror):
+    """RMS distance (mm) of RigidAlign of moving onto fixed with Mirror 0/1/2."""
+    from .ligaments import field
+    ra = simple.RigidAlign(Moving=moving, Fixed=fixed, Mirror=int(mirror))
+    out = fetch(ra, "RigidAlign")
+    rms = field(out, "RMSDistance")
+    mirrored = field(out, "Mirrored")
+    simple.Delete(ra)
+    return rms, bool(mirrored)
+
+
+_BUILT = [0]
+
+
+def _test_hook_interrupt():
+    """For the tests: LIGAMENT_TEST_INTERRUPT_AFTER=N sends SIGTERM to this process after N
+    ligaments built by it (over all its patients), simulating a run stopped half-way."""
+    _BUILT[0] += 1
+    n = os.environ.get("LIGAMENT_TEST_INTERRUPT_AFTER")
+    if n and _BUILT[0] >= int(n):
+        os.kill(os.getpid(), signal.SIGTERM)
+        time.sleep(1.0)  # the handler raises Interrupted
+
+
+def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligaments=None,
+                  tetrahedralize=True, fe_formats=("feb", "inp"), progress=None, **options):
+    """Transfer the atlas landmarks to a patient's bones and build every ligament.
+
+    bone_paths: {bone name: mesh path} for the definition's two bones; side: the patient's
+    side (left/right). options: mirror (None: from the atlas and checked; True/False: force
+    TransferLandmarks Mirror and skip the side check), check_bones (True: refuse swapped
+    bones), subject (name for the tables), snap (True), max_radius_edge_ratio, and
+    TransferLandmarks properties (iteration_counts, observation_noise, number_of_threads,
+    maximum_pose_refinements, ...). Returns the run.json content (a dict, plus "output").
+    Raises InputError (bad input, nothing written) or LigamentError (a step failed; if some
+    ligaments failed, the folder is still written, run.json says which, and the error has
+    .result)."""
+    log = progress or _default_progress("patient")
+    t_start = time.time()
+    timings = {}
+    atlas = atlas_of(atlas)
+    definition = _definition(definition or atlas.definition)
+    ligs = select_ligaments(definition, ligaments)
+    side = normalise_side(side)
+    opts = dict(options)
+    mirror_override = opts.pop("mirror", None)
+    check_bones = opts.pop("check_bones", True)
+    subject = opts.pop("subject", None) or os.path.basename(os.path.abspath(output_dir))
+    snap = opts.pop("snap", True)
+    max_rer = opts.pop("max_radius_edge_ratio", None)
+    # inputs named as the definition's bones
+    roles = definition.bones
+    names = [roles["BoneA"], roles["BoneB"]]
+    given = {k.lower(): v for k, v in (bone_paths or {}).items()}
+    unknown = [k for k in given if k not in names]
+    missing = [n for n in names if n not in given]
+    if unknown or missing:
+        raise InputError("bones: the definition %s needs %s (got %s)%s"
+                         % (os.path.basename(definition.path), " and ".join(names),
+                            ", ".join(sorted(given)) or "none",
+                            ("; unknown: %s" % ", ".join(unknown)) if unknown else ""))
+    for n in names:
+        if not os.path.isfile(given[n]):
+            raise InputError("%s mesh not found: %s" % (n, given[n]))
+    models = {}
+    for n in names:
+        if n not in atlas.bones:
+            raise InputError("atlas %s has no model of the %s (it has %s)"
+                             % (atlas.path, n, ", ".join(atlas.bones)))
+        models[n] = atlas.model_path(n, side)
+    # definition landmark names against the atlas models
+    for lig in ligs:
+        for lmk in lig.landmarks:
+            bone = roles[lmk.bone]
+            if lmk.label not in atlas.labels(bone, side):
+                raise InputError("landmark %s of ligament %s (definition %s) is not in the atlas "
+                                 "%s model %s (its landmarks: %s): use the definition the atlas "
+                                 "was built with (%s) or rebuild the atlas"
+                                 % (lmk.label, lig.name, os.path.basename(definition.path),
+                                    bone, os.path.basename(models[bone][0]),
+                                    ", ".join(atlas.labels(bone, side)), atlas.definition))
+    out, partial = _prepare_output(output_dir)
+    old_handlers = _install_signal_handlers()
+    result = None
+    failed = []
+    before = None
+    try:
+        simple = _require_plugin()
+        before = _sources()
+        fit_props = _proxy_props("TransferLandmarks", opts, DEFAULT_FIT_OPTIONS)
+        t0 = time.time()
+        bones, data = {}, {}
+        for n in names:
+            bones[n], data[n] = read_polydata(simple, given[n], "%s mesh" % n, MESH_EXTENSIONS)
+            check_units(data[n], given[n], "%s mesh" % n)
+            log("%s: %s (%d vertices)" % (n, given[n], data[n].GetNumberOfPoints()))
+        readers = {}
+        for n in names:
+            readers[n] = simple.ShapeModelReader(FileName=models[n][0])
+            fetch(readers[n], "reading the %s model %s" % (n, models[n][0]))
+        timings["read"] = round(time.time() - t0, 3)
+
+        t0 = time.time()
+        if check_bones:
+            a, b = names
+            rms = {(m, x): _rigid_rms(simple, readers[m], bones[x], 2)[0]
+                   for m in names for x in names}
+            straight = rms[(a, a)] + rms[(b, b)]
+            crossed = rms[(a, b)] + rms[(b, a)]
+            log("bone check: rigid RMS as given %.2f mm, swapped %.2f mm" % (straight, crossed))
+            if crossed < SWAP_RATIO * straight:
+                raise InputError("the bones look swapped: %s given as the %s fits the %s model "
+                                 "better (rigid RMS %.2f vs %.2f mm) and %s given as the %s fits "
+                                 "the %s model better (%.2f vs %.2f mm); exchange the two files"
+                                 % (given[a], a, b, rms[(b, a)], rms[(a, a)], given[b], b, a,
+                                    rms[(a, b)], rms[(b, b)]))
+        mirror = {}
+        for n in names:
+            m = models[n][1]
+            if mirror_override is not None:
+                mirror[n] = bool(mirror_override)
+                continue
+            same = _rigid_rms(simple, readers[n], bones[n], int(m))[0]
+            flipped = _rigid_rms(simple, readers[n], bones[n], int(not m))[0]
+            log("side check %s: rigid RMS as a %s bone %.2f mm, as a %s bone %.2f mm"
+                % (n, side, same, [s for s in SIDES if s != side][0], flipped))
+            if flipped < SIDE_RATIO * same:
+                other = [s for s in SIDES if s != side][0]
+                raise InputError("%s %s looks like a %s %s, not %s (the %s model fits it "
+                                 "rigidly with RMS %.2f mm mirrored, %.2f mm as given): use "
+                                 "--side %s, or --mirror %s to force it"
+                                 % (n, given[n], other, n, side, n, flipped, same, other,
+                                    "off" if m else "on"))
+            mirror[n] = m
+        timings["checks"] = round(time.time() - t0, 3)
+
+        t0 = time.time()
+        transferred = {}
+        fits = {}
+        for n in names:
+            tl = simple.TransferLandmarks(Model=readers[n], Bone=bones[n],
+                                          Mirror=int(mirror[n]), **fit_props)
+            res = fetch(tl, "TransferLandmarks %s" % n)
+            from .ligaments import field
+            lab = res.GetPointData().GetAbstractArray("Label")
+            sd = res.GetPointData().GetArray("StandardDeviation")
+            for i in range(res.GetNumberOfPoints()):
+                transferred[lab.GetValue(i)] = (n, res.GetPoint(i),
+                                                float(sd.GetValue(i)) if sd else float("nan"))
+            fits[n] = {"model": os.path.relpath(models[n][0], atlas.folder),
+                       "mirror": mirror[n], "rms_mm": field(res, "RMSDistance"),
+                       "landmarks": res.GetNumberOfPoints()}
+            log("%s: %d landmarks transferred (model %s%s), fit RMS %.2f mm"
+                % (n, res.GetNumberOfPoints(), os.path.basename(models[n][0]),
+                   ", mirrored" if mirror[n] else "", fits[n]["rms_mm"]))
+        timings["transfer"] = round(time.time() - t0, 3)
+
+        labels = list(transferred)
+        lm_proxy = producer(simple, landmark_polydata(labels, [transferred[l][1] for l in labels]))
+        lines = ["label,x,y,z,bone,sd_mm"]
+        for l in labels:
+            n, p, s = transferred[l]
+            lines.append("%s,%.6f,%.6f,%.6f,%s,%.4f" % (l, p[0], p[1], p[2], n, s))
+        write_text(os.path.join(partial, "landmarks.csv"), "\n".join(lines) + "\n")
+        lmio.write_landmarks(os.path.join(partial, "landmarks.mrk.json"),
+                             [(l, transferred[l][1]) for l in labels])
+
+        t0 = time.time()
+        def after(lig, solid, row):
+            _test_hook_interrupt()
+
+        builder = LigamentBuilder(
+            simple, {"BoneA": bones[roles["BoneA"]], "BoneB": bones[roles["BoneB"]]}, lm_proxy,
+            definition, partial, snap=snap, tetrahedralize=tetrahedralize,
+            fe_formats=fe_formats, max_radius_edge_ratio=max_rer, log=log)
+        per_lig = {}
+        rows, failed = [], []
+        for lig in ligs:
+            tl0 = time.time()
+            r, f = builder.build_all([lig], after)
+            rows += r
+            failed += f
+            per_lig[lig.name] = round(time.time() - tl0, 3)
+        timings["ligaments"] = per_lig
+        write_metrics(partial, rows, definition, "Ligament metrics: %s (%s)" % (subject, side), [
+            "Definition `%s`; %s = `%s`, %s = `%s`; atlas `%s`; landmarks transferred by "
+            "TransferLandmarks (landmarks.csv, with their posterior standard deviation)."
+            % (os.path.basename(definition.path), roles["BoneA"],
+               os.path.basename(given[roles["BoneA"]]), roles["BoneB"],
+               os.path.basename(given[roles["BoneB"]]), atlas.folder)])
+        status = "ok" if not failed else "failed"
+        timings["total"] = round(time.time() - t_start, 3)
+        result = {
+            "status": status, "subject": subject, "side": side, "time": _now(),
+            "inputs": {"atlas": atlas.path, "bones": {n: os.path.abspath(given[n]) for n in names},
+                       "definition": os.path.abspath(definition.path)},
+            "options": {"ligaments": [l.name for l in ligs], "tetrahedralize": bool(tetrahedralize),
+                        "fe_formats": list(fe_formats or ()), "snap": bool(snap),
+                        "max_radius_edge_ratio": max_rer, "mirror": mirror_override,
+                        "check_bones": bool(check_bones), "transfer_landmarks": fit_props},
+            "fits": fits, "timings_s": timings,
+            "ligaments": {r["ligament"]: {"status": r["status"], "note": r.get("note", "")}
+                          for r in rows},
+            "failed": failed, "plugin": plugin_path(),
+        }
+        write_text(os.path.join(partial, "run.json"), json.dumps(result, indent=2) + "\n")
+        _commit_output(partial, out)
+        result["output"] = out
+    finally:
+        _restore_signal_handlers(old_handlers)
+        if before is not None:
+            _delete_new_sources(before)
+        if os.path.exists(partial):
+            shutil.rmtree(partial, ignore_errors=True)
+    log("%s: %s in %.1f s -> %s" % (subject, "done" if not failed else
+                                     "%d ligament(s) FAILED: %s" % (len(failed), ", ".join(failed)),
+                                     time.time() - t_start, out))
+    if failed:
+        err = LigamentError("%s: %d of %d ligaments failed: %s (see %s)"
+                            % (subject, len(failed), len(rows), ", ".join(failed),
+                               os.path.join(out, "metrics.md")))
+        err.result = result
+        raise err
+    return result
+
+
+# ----------------------------------------------------------------------------------------
+# a cohort (optionally over MPI ranks)
+
+def scan_patients(patients_dir, bone_names, side=None):
+    """[{"subject", "side", "bones": {bone: path}, "problem"}] of a patients folder, sorted by
+    subject. Accepted layouts (bone = a name of the definition's bones, ext a mesh extension):
+        <subject>_<side>_<bone>.<ext>   or   <subject>_<bone>.<ext>          (flat)
+        <subject>/<side>_<bone>.<ext>   or   <subject>/<bone>.<ext>          (one folder each)
+    The side comes from the name, else from `side`; a subject without a side, with a bone
+    missing, or with two files for a bone gets a "problem" (reported, not fatal)."""
+    if not os.path.isdir(patients_dir):
+        raise InputError("patients folder not found: %s" % patients_dir)
+    bones = "|".join(re.escape(b) for b in bone_names)
+    exts = "|".join(re.escape(e) for e in MESH_EXTENSIONS)
+    flat_side = re.compile(r"^(?P<subject>.+)_(?P<side>left|right|l|r)_(?P<bone>%s)(?:%s)$"
+                           % (bones, exts), re.I)
+    flat = re.compile(r"^(?P<subject>.+)_(?P<bone>%s)(?:%s)$" % (bones, exts), re.I)
+    inner_side = re.compile(r"^(?P<side>left|right|l|r)_(?P<bone>%s)(?:%s)$" % (bones, exts),
+                            re.I)
+    inner = re.compile(r"^(?P<bone>%s)(?:%s)$" % (bones, exts), re.I)
+    subjects = {}
+
+    def add(subject, bone, path, s):
+        e = subjects.setdefault(subject, {"subject": subject, "sides": set(), "bones": {},
+                                          "problem": ""})
+        bone = bone.lower()
+        if bone in e["bones"]:
+            e["problem"] = "two files for the %s: %s and %s" % (bone, e["bones"][bone], path)
+        e["bones"][bone] = path
+        if s:
+            e["sides"].add(normalise_side(s))
+
+    for name in sorted(os.listdir(patients_dir)):
+        path = os.path.join(patients_dir, name)
+        if name.startswith("."):
+            continue
+        if os.path.isdir(path):
+            for inner_name in sorted(os.listdir(path)):
+                m = inner_side.match(inner_name) or inner.match(inner_name)
+                if m:
+                    add(name, m.group("bone"), os.path.join(path, inner_name),
+                        m.groupdict().get("side"))
+            continue
+        m = flat_side.match(name) or flat.match(name)
+        if m:
+            add(m.group("subject"), m.group("bone"), path, m.groupdict().get("side"))
+    out = []
+    for subject in sorted(subjects):
+        e = subjects[subject]
+        sides = sorted(e.pop("sides"))
+        if len(sides) > 1:
+            e["problem"] = e["problem"] or "both sides in the file names (%s)" % ", ".join(sides)
+        s = sides[0] if sides else (normalise_side(side) if side else None)
+        if s is None and not e["problem"]:
+            e["problem"] = ("no side: name the files <subject>_<left|right>_<bone>.<ext> or "
+                            "give --side")
+        missing = [b for b in bone_names if b not in e["bones"]]
+        if missing and not e["problem"]:
+            e["problem"] = "no %s mesh in %s" % (" or ".join(missing), patients_dir)
+        e["side"] = s
+        out.append(e)
+    if not out:
+        raise InputError("patients folder %s holds no meshes named <subject>_[<side>_]<bone>.<ext>"
+                         " or <subject>/[<side>_]<bone>.<ext> (bones %s, ext %s)"
+                         % (patients_dir, ", ".join(bone_names), ", ".join(MESH_EXTENSIONS)))
+    return out
+
+
+def _mpi():
+    """(controller or None, rank, size) of pvbatch --symmetric (vtkMultiProcessController)."""
+    try:
+        from vtkmodules.vtkParallelCore import vtkMultiProcessController
+    except ImportError:
+        return None, 0, 1
+    c = vtkMultiProcessController.GetGlobalController()
+    if c is None or c.GetNumberOfProcesses() <= 1:
+        return None, 0, 1
+    return c, c.GetLocalProcessId(), c.GetNumberOfProcesses()
+
+
+def _complete(folder):
+    try:
+        with open(os.path.join(folder, "run.json"), "r", encoding="utf-8") as f:
+            return json.load(f).get("status") == "ok"
+    except (OSError, ValueError):
+        return False
+
+
+def _child_env():
+    """The environment of a per-subject child process: without the MPI launcher's variables,
+    so the child runs as a plain serial process."""
+    drop = ("OMPI_", "PMIX_", "PMI_", "OPAL_", "PRTE_", "HYDRA_", "MPI_LOCALRANKID")
+    return {k: v for k, v in os.environ.items() if not k.startswith(drop)}
+
+
+def _tool_path():
+    return os.path.join(project_root(), "Python", "ligament_model_patient.py")
+
+
+def _run_child(cmd, log, prefix):
+    """Run a per-subject child, relaying its output; returns (exit status, last error)."""
+    import subprocess
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            env=_child_env(), text=True, bufsize=1)
+    message = ""
+    try:
+        for line in proc.stdout:
+            line = line.rstrip("\n")
+            if "error:" in line:
+                message = line.split("error:", 1)[1].strip()
+            log("%s%s" % (prefix, line))
+        rc = proc.wait()
+    except BaseException:
+        proc.terminate()
+        try:
+            proc.wait(timeout=30)
+        except Exception:  # noqa: BLE001
+            proc.kill()
+        raise
+    return rc, message
+
+
+def _cohort_tables(output_dir, rows, atlas):
+    cols = ("subject", "side", "status", "seconds", "output", "message")
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(cols)
+    for r in rows:
+        w.writerow([fmt(r.get(c), 2) for c in cols])
+    write_text(os.path.join(output_dir, "cohort.csv"), buf.getvalue())
+    n = {s: sum(1 for r in rows if r["status"] == s) for s in ("ok", "skipped", "failed",
+                                                             "bad input")}
+    md = ["# Cohort: %s" % output_dir, "",
+          "Atlas `%s`; %d subjects: %d built, %d skipped (already complete), %d failed, "
+          "%d bad input." % (atlas.folder, len(rows), n["ok"], n["skipped"], n["failed"],
+                             n["bad input"]), "",
+          "| subject | side | status | seconds | message |", "|---|---|---|---|---|"]
+    for r in rows:
+        md.append("| %s | %s | %s | %s | %s |" % (r["subject"], r.get("side") or "", r["status"],
+                                                  fmt(r.get("seconds"), 1),
+                                                  (r.get("message") or "").replace("|", "/")))
+    write_text(os.path.join(output_dir, "cohort.md"), "\n".join(md) + "\n")
+
+
+def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, ligaments=None,
+                 tetrahedralize=True, fe_formats=("feb", "inp"), progress=None, force=False,
+                 isolate=None, **options):
+    """model_patient for every subject of patients_dir (see scan_patients) into
+    output_dir/<subject>/, then cohort.csv and cohort.md (status and message per subject).
+
+    Under `mpirun -np N pvbatch --symmetric`, subject i (sorted by name) runs on rank i % N;
+    each rank runs its subjects one after the other, each in a serial child process (pvpython
+    running Python/ligament_model_patient.py: ParaView's parallel pipeline would split every
+    filter over the ranks, and the filters compute on piece 0 only). isolate=True uses child
+    processes in a single process too (a crash then only loses that subject).
+    A failed subject does not stop the others. Subjects whose folder is complete (run.json with
+    status ok) are skipped unless force. Returns {"subjects": [rows], "failed": n, ...} on
+    every rank (rank 0 writes the tables)."""
+    log = progress or _default_progress("cohort")
+    atlas = atlas_of(atlas)
+    definition_obj = _definition(definition or atlas.definition)
+    select_ligaments(definition_obj, ligaments)        # unknown names: InputError up front
+    if side:
+        side = normalise_side(side, "--side")
+    controller, rank, size = _mpi()
+    if isolate is None:
+        isolate = size > 1
+    bone_names = [definition_obj.bones["BoneA"], definition_obj.bones["BoneB"]]
+    subjects = scan_patients(patients_dir, bone_names, side)
+    out = os.path.abspath(output_dir)
+    if rank == 0:
+        try:
+            os.makedirs(out, exist_ok=True)
+        except OSError as e:
+            raise InputError("output folder %s cannot be written: %s" % (out, e.strerror))
+        if not os.access(out, os.W_OK | os.X_OK):
+            raise InputError("output folder %s cannot be written (no permission)" % out)
+    if controller is not None:
+        controller.Barrier()
+    mine = [s for i, s in enumerate(subjects) if i % size == rank]
+    prefix = "rank %d: " % rank if size > 1 else ""
+    log("%s%d subjects in %s, %d on this rank%s" % (prefix, len(subjects), patients_dir,
+                                                    len(mine), " of %d" % size if size > 1 else ""))
+    rows = []
+    for s in mine:
+        t0 = time.time()
+        folder = os.path.join(out, s["subject"])
+        row = {"subject": s["subject"], "side": s["side"], "output": folder, "message": ""}
+        if s["problem"]:
+            row.update(status="bad input", message=s["problem"])
+            log("%s%s: bad input: %s" % (prefix, s["subject"], s["problem"]))
+        elif not force and _complete(folder):
+            row.update(status="skipped", message="already complete (run.json status ok)")
+            log("%s%s: skipped, already complete" % (prefix, s["subject"]))
+        elif isolate:
+            cmd = [os.environ.get("LIGAMENT_PVPYTHON") or shutil.which("pvpython") or "pvpython",
+                   _tool_path(), "--atlas", atlas.folder, "--side", s["side"],
+                   "--output", folder, "--subject", s["subject"]]
+            for b in bone_names:
+                cmd += ["--bone", "%s=%s" % (b, s["bones"][b])]
+            if definition:
+                cmd += ["--definition", definition_obj.path]
+            if ligaments:
+                cmd += ["--ligaments", ",".join(ligaments) if not isinstance(ligaments, str)
+                        else ligaments]
+            if not tetrahedralize:
+                cmd += ["--no-tets"]
+            cmd += ["--fe-formats", ",".join(fe_formats or ()) or "none",
+                    "--options-json", json.dumps(options)]
+            log("%s%s: %s" % (prefix, s["subject"], " ".join(cmd[1:2] + cmd[2:8])))
+            rc, message = _run_child(cmd, log, "%s%s: " % (prefix, s["subject"]))
+            if rc in (130, 143, -signal.SIGTERM, -signal.SIGINT):
+                raise Interrupted("%s: interrupted (child exit status %d)" % (s["subject"], rc))
+            row.update(status={0: "ok", 2: "bad input"}.get(rc, "failed"),
+                       message=message if rc else "")
+        else:
+            try:
+                model_patient(atlas, s["bones"], s["side"], folder, definition=definition,
+                              ligaments=ligaments, tetrahedralize=tetrahedralize,
+                              fe_formats=fe_formats, subject=s["subject"],
+                              progress=lambda m, p="%s%s: " % (prefix, s["subject"]): log(p + m),
+                              **options)
+                row["status"] = "ok"
+            except Interrupted:
+                raise
+            except InputError as e:
+                row.update(status="bad input", message=str(e))
+                log("%s%s: bad input: %s" % (prefix, s["subject"], e))
+            except LigamentError as e:
+                row.update(status="failed", message=str(e))
+                log("%s%s: FAILED: %s" % (prefix, s["subject"], e))
+        row["seconds"] = round(time.time() - t0, 2)
+        rows.append(row)
+
+    if controller is not None:
+        write_text(os.path.join(out, ".cohort-rank-%d.json" % rank), json.dumps(rows))
+        controller.Barrier()
+    if rank == 0:
+        if controller is not None:
+            rows = []
+            for r in range(size):
+                p = os.path.join(out, ".cohort-rank-%d.json" % r)
+                with open(p, "r", encoding="utf-8") as f:
+                    rows += json.load(f)
+                os.remove(p)
+        order = {s["subject"]: i for i, s in enumerate(subjects)}
+        rows.sort(key=lambda r: order[r["subject"]])
+        _cohort_tables(out, rows, atlas)
+    nfail = sum(1 for r in rows if r["status"] in ("failed", "bad input"))
+    if controller is not None:
+        import array
+        buf = array.array("i", [nfail])
+        controller.Broadcast(buf, 1, 0)
+        nfail = buf[0]
+        controller.Barrier()
+    summary = {"subjects": rows, "failed": nfail, "output": out,
+               "ok": sum(1 for r in rows if r["status"] == "ok"),
+               "skipped": sum(1 for r in rows if r["status"] == "skipped")}
+    if rank == 0:
+        log("cohort: %d subjects, %d built, %d skipped, %d failed -> %s"
+            % (len(rows), summary["ok"], summary["skipped"], nfail,
+               os.path.join(out, "cohort.md")))
+    return summary

@@ -1,0 +1,110 @@
+"""Benchmark of the whole patient run from the command line, and of the MPI cohort runner.
+
+1. `pvpython Python/ligament_model_patient.py --atlas A --bone radius=.. --bone ulna=..
+   --side right --output O`: wall time of the child process (pvpython start-up, plugin load,
+   two bones, the side and bone checks, TransferLandmarks x2, five IOM ligaments with
+   tetrahedra and .feb/.inp), on a SYNTHETIC held-out subject (ligament_modeling.demo_bones,
+   ~3k vertices a bone), atlas of 5 SYNTHETIC subjects built first (timed too). Goal: < 10 s.
+   Also the time of the same run from its run.json (without the process start-up).
+2. The cohort runner on 4 SYNTHETIC patients: `pvbatch ligament_model_patient.py --patients`
+   (1 rank) and `mpirun -np 2 pvbatch --symmetric ...` (2 ranks), wall time each.
+
+    pvpython Testing/Benchmarks/bench_patient_pipeline.py [repeats]     (or the build target
+    bench_patient_pipeline). Prints the numbers and a Markdown table for RESULTS.md.
+"""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "Python"))
+
+import ligament_modeling as lm  # noqa: E402
+from ligament_modeling import demo_bones  # noqa: E402
+from bench_common import machine  # noqa: E402
+from pipeline_testing import (FAST_ATLAS, TOOLS, executable, write_patient,  # noqa: E402
+                              write_training)
+
+
+def timed(cmd, env=None):
+    full = dict(os.environ)
+    full.update(env or {})
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, capture_output=True, text=True, env=full)
+    dt = time.perf_counter() - t0
+    if p.returncode != 0:
+        sys.stdout.write(p.stdout + p.stderr)
+        raise SystemExit("benchmark command failed (%d): %s" % (p.returncode, " ".join(cmd)))
+    return dt, p.stdout
+
+
+def main():
+    repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 3
+    lm.load_plugin()
+    print("machine: %s" % machine())
+    tmp = tempfile.mkdtemp(prefix="bench_pipeline_")
+    cohort = demo_bones.make_cohort(10, seed=21)
+    training = write_training(os.path.join(tmp, "training"), cohort[:5], left_bones=())
+    atlas = os.path.join(tmp, "atlas")
+    pvpython, pvbatch = executable("pvpython"), executable("pvbatch")
+    t_atlas, _ = timed([pvpython, os.path.join(TOOLS, "ligament_build_atlas.py"), "--training",
+                        training, "--output", atlas] + FAST_ATLAS)
+    print("atlas (5 subjects x 2 bones, rank 40): %.1f s" % t_atlas)
+    t_start, _ = timed([pvpython, "-c", "import ligament_modeling as lm; lm.load_plugin()"])
+    print("pvpython start-up + plugin load: %.2f s" % t_start)
+
+    bones = write_patient(os.path.join(tmp, "patient"), cohort[5], "p")
+    walls, inner = [], []
+    for k in range(repeats):
+        out = os.path.join(tmp, "out%d" % k)
+        dt, _ = timed([pvpython, os.path.join(TOOLS, "ligament_model_patient.py"), "--atlas",
+                       atlas, "--bone", "radius=" + bones["radius"], "--bone",
+                       "ulna=" + bones["ulna"], "--side", "right", "--output", out])
+        with open(os.path.join(out, "run.json")) as f:
+            run = json.load(f)
+        walls.append(dt)
+        inner.append(run["timings_s"])
+        print("patient run %d: wall %.2f s; inside: %s" % (k + 1, dt, run["timings_s"]))
+    best = min(range(repeats), key=lambda i: walls[i])
+    t = inner[best]
+
+    patients = os.path.join(tmp, "patients")
+    for i, fa in enumerate(cohort[6:10]):
+        write_patient(patients, fa, "c%d" % (i + 1), side="right")
+    cohort_args = [os.path.join(TOOLS, "ligament_model_patient.py"), "--atlas", atlas,
+                   "--patients", patients]
+    t1, _ = timed([pvbatch] + cohort_args + ["--output", os.path.join(tmp, "cohort1")])
+    t1i, _ = timed([pvbatch] + cohort_args + ["--output", os.path.join(tmp, "cohort1i"),
+                                              "--isolate"])
+    mpirun = os.environ.get("LIGAMENT_MPIEXEC") or shutil.which("mpirun")
+    t2, _ = timed([mpirun, "--allow-run-as-root", "--oversubscribe", "-np", "2", pvbatch,
+                   "--symmetric"] + cohort_args + ["--output", os.path.join(tmp, "cohort2")],
+                  env={"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"})
+    print("cohort of 4: 1 rank %.1f s (child process per subject: %.1f s), 2 ranks %.1f s, "
+          "speed-up %.2fx (%.2fx)" % (t1, t1i, t2, t1 / t2, t1i / t2))
+
+    print("\n| measurement | seconds |\n|---|---|")
+    print("| atlas: 5 subjects x 2 bones (ligament_build_atlas.py, rank 40) | %.1f |" % t_atlas)
+    print("| pvpython start-up + plugin load | %.2f |" % t_start)
+    print("| patient run, wall (best of %d; all: %s) | %.2f |"
+          % (repeats, ", ".join("%.2f" % w for w in walls), walls[best]))
+    print("| inside it: read | %.2f |" % t["read"])
+    print("| inside it: side and bone checks (6 RigidAlign) | %.2f |" % t["checks"])
+    print("| inside it: TransferLandmarks x2 | %.2f |" % t["transfer"])
+    print("| inside it: 5 ligaments with tets and FE files | %.2f (%s) |" % (
+        sum(t["ligaments"].values()), ", ".join("%s %.2f" % kv for kv in t["ligaments"].items())))
+    print("| inside it: total (model_patient) | %.2f |" % t["total"])
+    print("| cohort of 4, 1 rank (pvbatch, subjects in-process) | %.1f |" % t1)
+    print("| cohort of 4, 1 rank (pvbatch --isolate: a child process per subject) | %.1f |" % t1i)
+    print("| cohort of 4, 2 ranks (mpirun -np 2 pvbatch --symmetric; child per subject) | %.1f "
+          "(speed-up %.2fx over in-process, %.2fx over --isolate) |" % (t2, t1 / t2, t1i / t2))
+    print("load average after: %s" % " ".join("%.2f" % x for x in os.getloadavg()))
+    shutil.rmtree(tmp)
+
+
+main()

@@ -1,0 +1,121 @@
+"""Issue 4 "must show": the patient pipeline on real bone meshes. The OpenSim radius_lv / ulna_lv
+pair (../shared/data/forearm/opensim, metres x1000, refined by Loop subdivision; closed and
+manifold), labelled with the definition's IOM landmarks by PlaceLandmarksByPercentage. Training
+folder: 5 smoothly deformed copies of the pair (written as files, the atlas built by
+pipeline.build_atlas); patient: a further deformed copy, mirrored (a left arm: the right models
+serve it mirrored), rotated and translated, modelled by pipeline.model_patient with every IOM
+ligament and tetrahedra. Every transferred landmark must lie within 2 mm of its known vertex
+(the deformations keep the vertex correspondence). Run by CTest under pvpython."""
+
+import os
+import shutil
+import tempfile
+
+import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
+
+import ligament_modeling as lm
+from ligament_modeling import pipeline
+from ligament_modeling import landmarks as lmio
+from ligament_modeling.placement import place_iom_landmarks
+from ligament_testing import check, points_of, producer, read_bone, run_main, setup, triangles_of
+from pipeline_testing import read_csv_landmarks, write_mesh
+
+MAX_ERROR_MM = 2.0
+FAST = dict(Rank=40, IterationCounts=[10, 15, 20, 30])
+
+
+def rotation(axis, angle):
+    axis = np.asarray(axis, float) / np.linalg.norm(axis)
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
+
+
+class Pair:
+    """The two bones, their common length axis, the direction from the ulna to the radius and
+    the normal of the plane of the pair (deformations along it cannot make the bones collide)."""
+
+    def __init__(self, radius, ulna):
+        self.pts = {"radius": points_of(radius), "ulna": points_of(ulna)}
+        self.tris = {"radius": triangles_of(radius), "ulna": triangles_of(ulna)}
+        allp = np.vstack(list(self.pts.values()))
+        self.centre = allp.mean(axis=0)
+        _, _, vt = np.linalg.svd(allp - self.centre, full_matrices=False)
+        self.axis = vt[0]
+        across = self.pts["radius"].mean(axis=0) - self.pts["ulna"].mean(axis=0)
+        across -= (across @ self.axis) * self.axis
+        self.across = across / np.linalg.norm(across)
+        self.normal = np.cross(self.axis, self.across)
+        s = (allp - self.centre) @ self.axis
+        self.half = 0.5 * (s.max() - s.min())
+
+    def deformed(self, bone, c):
+        """c = (bend, s-bend, axial stretch, thickness): a bend and an S-bend of the whole pair
+        out of its plane (mm), a stretch along the length (fraction) and a thickening of each
+        bone about its own axis (fraction)."""
+        p = self.pts[bone]
+        t = ((p - self.centre) @ self.axis) / self.half          # -1 .. 1
+        q = p + np.outer(c[0] * t ** 2 + c[1] * np.sin(np.pi * t), self.normal)
+        q += np.outer(c[2] * (p - self.centre) @ self.axis, self.axis)
+        own = p.mean(axis=0)
+        radial = (p - own) - np.outer((p - own) @ self.axis, self.axis)
+        return q + c[3] * radial
+
+
+def main():
+    simple = setup()
+    radius = read_bone("opensim/radius_lv.vtp", 1000.0, 2)
+    ulna = read_bone("opensim/ulna_lv.vtp", 1000.0, 2)
+    pair = Pair(radius, ulna)
+    print("radius %d vertices, ulna %d vertices" % (radius.GetNumberOfPoints(),
+                                                   ulna.GetNumberOfPoints()))
+    placed = place_iom_landmarks(producer(radius), producer(ulna))
+    ids = {}
+    for bone in ("radius", "ulna"):
+        out = lm.fetch(placed[bone], "PlaceLandmarksByPercentage %s" % bone)
+        labels = out.GetPointData().GetAbstractArray("Label")
+        vid = vtk_to_numpy(out.GetPointData().GetArray("BoneVertexId"))
+        ids[bone] = {labels.GetValue(i): int(vid[i]) for i in range(out.GetNumberOfPoints())}
+    print("landmark vertices:", ids)
+
+    tmp = tempfile.mkdtemp(prefix="pipeline_real_")
+    training = os.path.join(tmp, "training")
+    os.makedirs(training)
+    coeffs = [(0, 0, 0, 0), (3, 0, 0.03, 0.04), (-3, 2, -0.03, -0.04), (1.5, -2.5, 0.02, -0.03),
+              (-2, -1.5, -0.02, 0.05)]
+    for k, c in enumerate(coeffs):
+        for bone in ("radius", "ulna"):
+            stem = os.path.join(training, "real%02d_right_%s" % (k, bone))
+            p = pair.deformed(bone, c)
+            write_mesh(stem + ".vtp", p, pair.tris[bone])
+            lmio.write_landmarks(stem + "_landmarks.csv", {l: p[i] for l, i in ids[bone].items()})
+    atlas_path = pipeline.build_atlas(training, os.path.join(tmp, "atlas"), **FAST)
+    atlas = pipeline.load_atlas(atlas_path)
+    check(atlas.model_path("radius", "left")[1] and atlas.model_path("ulna", "left")[1],
+          "left models served by the right ones mirrored")
+
+    # The patient: deformed inside the training span, mirrored (left), rotated, translated.
+    R, t = rotation((1.0, -2.0, 0.5), 0.7), np.array([40.0, -25.0, 80.0])
+    M = np.diag([-1.0, 1.0, 1.0])
+    patient, truth = {}, {}
+    for bone in ("radius", "ulna"):
+        p = (pair.deformed(bone, (1.5, 1.0, 0.01, 0.02)) - pair.centre) @ (R @ M).T + t
+        patient[bone] = write_mesh(os.path.join(tmp, "patient_left_%s.vtp" % bone), p,
+                                   pair.tris[bone][:, ::-1])
+        truth.update({l: p[i] for l, i in ids[bone].items()})
+    res = pipeline.model_patient(atlas, patient, "left", os.path.join(tmp, "out"))
+    check(res["status"] == "ok", "patient run: %s" % res["ligaments"])
+    got = read_csv_landmarks(os.path.join(res["output"], "landmarks.csv"))
+    err = {l: float(np.linalg.norm(got[l][0] - truth[l])) for l in truth}
+    print("transferred landmark errors (mm): %s" % {l: round(e, 3) for l, e in err.items()})
+    print("max %.3f mm, mean %.3f mm; fit RMS radius %.3f, ulna %.3f mm; %.1f s" % (
+        max(err.values()), np.mean(list(err.values())), res["fits"]["radius"]["rms_mm"],
+        res["fits"]["ulna"]["rms_mm"], res["timings_s"]["total"]))
+    check(sorted(got) == sorted(truth), "labels %s" % sorted(got))
+    check(max(err.values()) < MAX_ERROR_MM, "every transferred landmark within 2 mm: %s" % err)
+    for lig in ("CB", "AB", "DOAC", "DOB", "POC"):
+        check(os.path.getsize(os.path.join(res["output"], "%s_tets.vtu" % lig)) > 0, lig)
+    shutil.rmtree(tmp)
+
+
+run_main(main)
