@@ -24,6 +24,7 @@ import argparse
 import glob
 import json
 import os
+import shutil
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -161,28 +162,45 @@ def run(args):
         raise ev.EvaluationError("generated folder not found: %s" % args.generated)
     jobs = cohort_jobs(args, definition, names) if args.cohort else single_job(args, names)
     out = os.path.abspath(args.output)
+    created = not os.path.exists(out)
     try:
         os.makedirs(out, exist_ok=True)
     except OSError as e:
         raise UsageError("cannot create the output folder %s: %s" % (out, e.strerror))
     if not os.access(out, os.W_OK):
         raise UsageError("output folder %s is not writable" % out)
-    lm.load_plugin()
-    results = []
-    for i, job in enumerate(jobs):
-        log("subject %d/%d: %s (%s)" % (i + 1, len(jobs), job["subject"], job["generated"]))
-        truth_lms = None
-        if not args.no_landmarks:
-            truth_lms = merge_landmark_files(job["truth_landmark_files"])
-        res = ev.evaluate_subject(job["generated"], job["truth"], truth_lms, definition, names,
-                                  job["subject"], args.condition, args.threads, log,
-                                  distance_dir=os.path.join(out, "distances"))
-        res["bones"] = job["bones"]
-        res["generated"] = os.path.abspath(job["generated"])
-        res["truth_landmark_files"] = job["truth_landmark_files"]
-        res["side"] = job["side"]
-        results.append(res)
-    write_results(out, results, args)
+    # distances go to a hidden partial folder, renamed to distances/ when everything worked
+    partial = os.path.join(out, ".distances.partial-%d" % os.getpid())
+    try:
+        lm.load_plugin()
+        results = []
+        for i, job in enumerate(jobs):
+            log("subject %d/%d: %s (%s)" % (i + 1, len(jobs), job["subject"], job["generated"]))
+            truth_lms = None
+            if not args.no_landmarks:
+                truth_lms = merge_landmark_files(job["truth_landmark_files"])
+            res = ev.evaluate_subject(job["generated"], job["truth"], truth_lms, definition,
+                                      names, job["subject"], args.condition, args.threads, log,
+                                      distance_dir=partial)
+            res["bones"] = job["bones"]
+            res["generated"] = os.path.abspath(job["generated"])
+            res["truth_landmark_files"] = job["truth_landmark_files"]
+            res["side"] = job["side"]
+            results.append(res)
+        final = os.path.join(out, "distances")
+        for r in results:
+            for x in r["ligaments"]:
+                if x.get("distance_file"):
+                    x["distance_file"] = os.path.join(final, os.path.basename(x["distance_file"]))
+        if os.path.isdir(final):
+            shutil.rmtree(final)
+        os.replace(partial, final)
+        write_results(out, results, args)
+    finally:
+        if os.path.exists(partial):
+            shutil.rmtree(partial, ignore_errors=True)
+        if created and os.path.isdir(out) and not os.listdir(out):
+            os.rmdir(out)
     return results
 
 

@@ -277,19 +277,34 @@ def evaluate_subject(generated_dir, truth_ligaments, truth_landmarks=None, defin
                               % (", ".join(missing), ", ".join(truth_ligaments) or "none"))
     subject = subject or os.path.basename(os.path.normpath(generated_dir))
     say = progress or (lambda m: None)
-    rows, widths = [], []
+    # every input is checked before anything is computed or written
+    solids = {}
     for name in names:
         gen = os.path.join(generated_dir, "%s_solid.vtp" % name)
         if not os.path.isfile(gen):
             raise EvaluationError("%s: the generated solid %s is missing (was the ligament "
                                   "built? see the folder's metrics.md)" % (subject, gen))
+        if not os.path.isfile(truth_ligaments[name]):
+            raise EvaluationError("%s: truth mesh not found: %s" % (subject, truth_ligaments[name]))
+        solids[name] = gen
+    errs = None
+    if truth_landmarks is not None:
+        path = os.path.join(generated_dir, "landmarks.csv")
+        gen_lms, sds = read_generated_landmarks(path)
+        labels = list(dict.fromkeys(l for n in names for l in definition.ligament(n).labels()))
+        try:
+            errs = landmark_errors(gen_lms, truth_landmarks, labels)
+        except EvaluationError as e:
+            raise EvaluationError("%s (%s): %s" % (subject, path, e))
+    rows, widths = [], []
+    for name in names:
         save = None
         if distance_dir:
             os.makedirs(distance_dir, exist_ok=True)
             save = os.path.join(distance_dir, "%s%s_%s_distance.vtp"
                                 % (subject, "_" + condition if condition else "", name))
-        s = similarity(gen, truth_ligaments[name], threads=threads, save=save)
-        s.update(subject=subject, condition=condition, ligament=name, file=gen,
+        s = similarity(solids[name], truth_ligaments[name], threads=threads, save=save)
+        s.update(subject=subject, condition=condition, ligament=name, file=solids[name],
                  truth=truth_ligaments[name])
         rows.append(s)
         say("%s %s%s: Hausdorff %.2f, mean %.2f, ASSD %.2f, RMS %.2f mm"
@@ -305,21 +320,13 @@ def evaluate_subject(generated_dir, truth_ligaments, truth_landmarks=None, defin
                        "paper_width_mm": PAPER["widths_mm"].get(name)})
     result = {"subject": subject, "condition": condition, "ligaments": rows, "widths": widths,
               "landmarks": [], "midpoints": []}
-    if truth_landmarks is not None:
-        path = os.path.join(generated_dir, "landmarks.csv")
-        gen, sds = read_generated_landmarks(path)
-        labels = [l for n in names for l in definition.ligament(n).labels()]
-        labels = list(dict.fromkeys(labels))
-        try:
-            errs = landmark_errors(gen, truth_landmarks, labels)
-        except EvaluationError as e:
-            raise EvaluationError("%s (%s): %s" % (subject, path, e))
+    if errs is not None:
         bone_of = {l.label: definition.bones[l.bone] for lig in definition.ligaments
                    for l in lig.landmarks}
         result["landmarks"] = [{"subject": subject, "condition": condition, "label": l,
                                 "bone": bone_of.get(l, ""), "error_mm": e, "sd_mm": sds.get(l)}
                                for l, e in errs.items()]
-        for r in midpoint_errors(definition, gen, truth_landmarks, names):
+        for r in midpoint_errors(definition, gen_lms, truth_landmarks, names):
             r.update(subject=subject, condition=condition)
             result["midpoints"].append(r)
         say("%s: landmark error mean %.2f mm, max %.2f mm (%d landmarks)"

@@ -465,7 +465,8 @@ def _install_signal_handlers():
 
 def _restore_signal_handlers(old):
     for sig, h in old.items():
-        signal.signal(sig, h)
+        # None: the previous handler was not installed from Python (pvbatch's own)
+        signal.signal(sig, h if h is not None else signal.SIG_DFL)
 
 
 def _prepare_output(output_dir):
