@@ -1,307 +1,339 @@
-"""LigamentModeling main job: build every ligament of a definition between two bones.
+"""LigamentModeling main job: the paper's protocol on the built-in SYNTHETIC demo cohort.
 
-    pvbatch Python/ligament_demo.py --output DIR [options]      (or ./setup.sh demo)
+    pvbatch Python/ligament_demo.py --output DIR [options]          (or ./setup.sh demo)
+    pvbatch Python/ligament_demo.py --single-subject --output DIR   (the former single-subject
+                                                                     job, ligament_single_subject.py)
 
-By default it runs on the built-in SYNTHETIC demo subject Data/demo/demo01 (radius, ulna and
-IOM landmarks made by ligament_modeling.demo_bones; no real data needed) with the IOM
-definition Data/iom_definition.json. For each ligament:
+On the demo cohort Data/demo/cohort (12 training + 3 held-out synthetic forearms, right and
+left, with true landmarks and truth ligaments; ligament_modeling.cohort; no ../shared needed):
 
-    LigamentSheet (bones + landmarks) -> ExtrudeLigament (thickness)
-        -> TetrahedralizeLigament (if the plugin has it)
+ 1. atlas: pipeline.build_atlas on the training subjects (one PCA model per bone and side);
+ 2. held-out subjects: pipeline.model_patient (landmark transfer, all five ligaments as
+    sheet, solid, tetrahedra, FEBio and Abaqus files) -> DIR/patients/<subject>/transferred;
+ 3. the same ligaments from the true landmarks (the paper's known insertion sites)
+    -> DIR/patients/<subject>/known;
+ 4. leave-one-out landmark error over the training subjects (protocol.loo_fast by default:
+    CrossValidateShapeModel; --loo full: an atlas without subject i and model_patient on it)
+    -> DIR/loo/;
+ 5. evaluation of both ligament sets against the truth ligaments and of the transferred
+    landmarks against the true ones (MeshSimilarity: Hausdorff, mean Euclidean, average
+    symmetric, RMS; mid-point errors; widths) -> DIR/evaluation/;
+ 6. report (renders, plots, report.md/html; Python/ligament_report.py, under xvfb-run when
+    there is no display) -> DIR/report/; summary.md and run.json in DIR.
 
-and writes into DIR (every file atomically: a temporary name in DIR, then os.replace):
-    <LIG>_sheet.vtp, <LIG>_solid.vtp, <LIG>_tets.vtu      VTK XML, inline binary
-    <LIG>.feb, <LIG>.inp                                  if FEBio / Abaqus writers exist
-    <LIG>_perturbed_solid.vtp                             the ligament from perturbed landmarks
-    metrics.csv, metrics.md                               one row per ligament
-    perturbed_landmarks.csv                               the simulated labelling error
-    run.json                                              inputs, options, filters found
-
-When the MeshSimilarity filter is available, every landmark is moved by a simulated labelling
-error (default 2 mm along the bone surface in a random direction, seeded) and the ligament
-made from the moved landmarks is compared with the one from the exact landmarks (solid
-surfaces; Mesh = perturbed, Reference = exact; the filter's default point-to-point distance).
-
-Exit status: 0 all ligaments built; 1 a ligament failed (the others are still written, the
-metrics table says which and why); 2 bad arguments or unreadable inputs.
+Every file is written atomically. Progress lines start with [demo]. Exit status: 0 done;
+1 a step failed; 2 bad arguments or inputs.
 """
 
 import argparse
 import json
 import os
+import subprocess
 import sys
 import time
-import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 if HERE not in sys.path:
     sys.path.insert(0, HERE)
 
 import ligament_modeling as lm  # noqa: E402
+from ligament_modeling import evaluation as ev  # noqa: E402
+from ligament_modeling import protocol  # noqa: E402
 from ligament_modeling.definition import DefinitionError, load_definition  # noqa: E402
-from ligament_modeling.files import write_text, save_data, writer_for  # noqa: E402,F401
-from ligament_modeling.ligaments import (InputError, LigamentBuilder, fetch_with_warnings,  # noqa: E402,F401
-                                         field, fmt, landmark_polydata, producer,
-                                         read_landmarks, read_polydata, select_ligaments,
-                                         write_metrics, METRIC_COLUMNS)
+from ligament_modeling.files import write_text  # noqa: E402
+from ligament_modeling.ligaments import InputError  # noqa: E402
 
 ROOT = lm.project_root()
+STEPS = 6
+
 
 def log(message):
     print("[demo] %s" % message, flush=True)
 
 
+def sublog(prefix):
+    return lambda m: log("  %s%s" % (prefix, m))
+
+
 def parse_args(argv):
     ap = argparse.ArgumentParser(
         prog="pvbatch Python/ligament_demo.py",
-        description="Build the ligaments of a definition (default: the forearm IOM) between two "
-                    "bone meshes and write sheets, solids, tetrahedral meshes and a metrics "
-                    "table. Default input: the built-in SYNTHETIC demo subject Data/demo/demo01.",
+        description="The paper's protocol on the built-in SYNTHETIC demo cohort: atlas from "
+                    "the training subjects, IOM ligaments of the held-out subjects, "
+                    "leave-one-out landmark error, ligaments from known insertion sites and "
+                    "from transferred landmarks against the truth, report. "
+                    "--single-subject runs the former single-subject job instead "
+                    "(see pvbatch Python/ligament_single_subject.py --help).",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     ap.add_argument("--output", required=True, help="folder for the results (created)")
-    ap.add_argument("--definition", default=os.path.join(ROOT, "Data", "iom_definition.json"),
-                    help="ligament definition JSON")
-    ap.add_argument("--data", default=os.path.join(ROOT, "Data", "demo"),
-                    help="folder with <subject>_<bone>.vtp and <subject>_landmarks.vtp")
-    ap.add_argument("--subject", default="demo01", help="subject name in --data")
-    ap.add_argument("--bone-a", help="BoneA mesh (.vtp), overrides --data/--subject")
-    ap.add_argument("--bone-b", help="BoneB mesh (.vtp), overrides --data/--subject")
-    ap.add_argument("--landmarks",
-                    help="landmarks: .vtp with a string point array Label, or a landmark file "
-                         "(.mrk.json, .fcsv, .json Scalismo, .pp, .csv label,x,y,z; "
-                         "see docs/LandmarkFiles.md)")
-    ap.add_argument("--ligaments", help="comma-separated subset, e.g. CB,AB (default all)")
-    ap.add_argument("--labelling-error", type=float, default=2.0,
-                    help="simulated landmark labelling error in mm for the similarity check "
-                         "(0 disables it)")
-    ap.add_argument("--seed", type=int, default=2009, help="seed of the labelling error")
-    ap.add_argument("--max-radius-edge-ratio", type=float, default=None,
-                    help="TetGen quality bound passed to TetrahedralizeLigament; None = the "
-                         "filter's own default")
-    ap.add_argument("--snap", choices=("on", "off"), default="on",
-                    help="LigamentSheet SnapToBoneVertices: contact points on bone vertices "
-                         "(on, for FE boundary conditions) or projected onto the bone surface")
-    ap.add_argument("--threads", type=int, default=2,
-                    help="threads for MeshSimilarity (the filter's NumberOfThreads)")
+    ap.add_argument("--cohort", default=os.path.join(ROOT, "Data", "demo", "cohort"),
+                    help="cohort folder with cohort.json, training/, heldout/, truth/")
+    ap.add_argument("--definition", default=os.path.join(ROOT, "Data", "iom_definition.json"))
+    ap.add_argument("--rank", type=int, default=40,
+                    help="GP rank of the shape models (BuildShapeModel Rank)")
+    ap.add_argument("--iterations", default="10,15,20,30",
+                    help="L-BFGS iterations of the four fitting stages (IterationCounts)")
+    ap.add_argument("--loo", choices=("fast", "full", "off"), default="fast",
+                    help="leave-one-out: fast = CrossValidateShapeModel per bone and side; "
+                         "full = an atlas without each subject + model_patient (about 12 "
+                         "atlases); off")
+    ap.add_argument("--no-tets", action="store_true",
+                    help="no tetrahedral meshes / FE files for the held-out subjects")
+    ap.add_argument("--no-report", action="store_true", help="skip the renders and plots")
+    ap.add_argument("--threads", type=int, default=2, help="MeshSimilarity threads")
     return ap.parse_args(argv)
 
-
-# ----------------------------------------------------------------------------------------
-# labelling error
-
-def perturb_landmarks(bones, landmark_points, definition, error_mm, seed):
-    """Move each landmark by error_mm along its bone's surface in a random direction (seeded
-    per label, so the result does not depend on the order), then back onto the surface.
-    Returns {label: (point, actual displacement)}."""
-    import numpy as np
-    from vtkmodules.vtkCommonCore import reference
-    from vtkmodules.vtkCommonDataModel import vtkCellLocator
-    from vtkmodules.vtkFiltersCore import vtkTriangleFilter
-
-    locators = {}
-    for role, data in bones.items():
-        tri = vtkTriangleFilter()
-        tri.SetInputData(data)
-        tri.Update()
-        surf = tri.GetOutput()
-        loc = vtkCellLocator()
-        loc.SetDataSet(surf)
-        loc.BuildLocator()
-        locators[role] = (loc, surf)
-
-    def closest(role, p):
-        loc, surf = locators[role]
-        c = [0.0, 0.0, 0.0]
-        cid, sub, d2 = reference(0), reference(0), reference(0.0)
-        loc.FindClosestPoint([float(v) for v in p], c, cid, sub, d2)
-        cell = surf.GetCell(int(cid))
-        a, b, q = (np.array(cell.GetPoints().GetPoint(i)) for i in range(3))
-        n = np.cross(b - a, q - a)
-        n /= np.linalg.norm(n)
-        return np.array(c), n
-
-    bone_of = {lmk.label: lmk.bone for lig in definition.ligaments for lmk in lig.landmarks}
-    out = {}
-    for label, p in landmark_points.items():
-        if label not in bone_of:
-            continue
-        rng = np.random.default_rng([int(seed), zlib.crc32(label.encode("utf-8"))])
-        c, n = closest(bone_of[label], p)
-        v = rng.normal(size=3)
-        v -= (v @ n) * n                       # tangent to the bone surface
-        v /= np.linalg.norm(v)
-        q = np.array(p, float)
-        step = error_mm / 4.0                  # follow the surface in four steps
-        for _ in range(4):
-            q, n2 = closest(bone_of[label], q + step * v)
-            v -= (v @ n2) * n2
-            v /= np.linalg.norm(v)
-        out[label] = (tuple(float(x) for x in q), float(np.linalg.norm(q - np.array(p))))
-    return out
-
-
-# ----------------------------------------------------------------------------------------
-# the job
 
 class Job:
     def __init__(self, args):
         self.args = args
         self.out = os.path.abspath(args.output)
+        self.times = {}
+        self.t0 = time.time()
+
+    def step(self, k, what):
+        log("step %d/%d: %s (%.0f s so far)" % (k, STEPS, what, time.time() - self.t0))
 
     def setup(self):
-        args = self.args
+        a = self.args
         try:
-            self.definition = load_definition(args.definition)
+            self.definition = load_definition(a.definition)
         except DefinitionError as e:
             raise InputError(str(e))
-        self.ligaments = select_ligaments(self.definition, args.ligaments)
-        bones = self.definition.bones
-        self.paths = {
-            "BoneA": args.bone_a or os.path.join(args.data, "%s_%s.vtp" % (args.subject,
-                                                                           bones["BoneA"])),
-            "BoneB": args.bone_b or os.path.join(args.data, "%s_%s.vtp" % (args.subject,
-                                                                           bones["BoneB"])),
-            "Landmarks": args.landmarks or os.path.join(args.data,
-                                                        "%s_landmarks.vtp" % args.subject),
-        }
+        try:
+            self.iterations = [int(x) for x in a.iterations.split(",")]
+        except ValueError:
+            raise InputError("--iterations: give integers separated by commas, e.g. 10,15,20,30")
+        if a.rank < 1 or any(i < 1 for i in self.iterations):
+            raise InputError("--rank and --iterations must be positive")
+        from ligament_modeling.cohort import load_manifest
+        try:
+            self.manifest = load_manifest(a.cohort)
+        except lm.LigamentError as e:
+            raise InputError(str(e))
+        self.cohort = os.path.abspath(a.cohort)
+        self.heldout = [s for s in self.manifest["subjects"] if s["split"] == "heldout"]
+        for s in self.manifest["subjects"]:
+            for rel in list(s["files"].values()) + [t["file"] for t in s["truth"].values()]:
+                if not os.path.isfile(os.path.join(self.cohort, rel)):
+                    raise InputError("cohort %s: missing %s (regenerate it: see %s/README.md)"
+                                     % (a.cohort, rel, a.cohort))
         try:
             os.makedirs(self.out, exist_ok=True)
         except OSError as e:
             raise InputError("cannot create the output folder %s: %s" % (self.out, e.strerror))
         if not os.access(self.out, os.W_OK):
             raise InputError("output folder %s is not writable" % self.out)
-
         lm.load_plugin()
         from paraview import simple
         self.simple = simple
-        if not hasattr(simple, "LigamentSheet") or not hasattr(simple, "ExtrudeLigament"):
-            raise lm.LigamentError("the LigamentModeling plugin at %s lacks LigamentSheet or "
-                                   "ExtrudeLigament: rebuild it from this source tree"
-                                   % lm.plugin_path())
-        self.has_tets = hasattr(simple, "TetrahedralizeLigament")
-        self.has_similarity = hasattr(simple, "MeshSimilarity") and args.labelling_error > 0
+        self.model_options = {"Rank": a.rank, "IterationCounts": self.iterations}
         log("plugin %s" % lm.plugin_path())
-        log("filters: LigamentSheet, ExtrudeLigament%s%s"
-            % (", TetrahedralizeLigament" if self.has_tets else " (no TetrahedralizeLigament: "
-               "no tetrahedral meshes)",
-               ", MeshSimilarity" if hasattr(simple, "MeshSimilarity")
-               else " (no MeshSimilarity: no similarity metrics)"))
-        log("definition %s: %s" % (self.definition.path, ", ".join(l.name for l in self.ligaments)))
-        self.bone_proxies, self.bone_data = {}, {}
-        for role in ("BoneA", "BoneB"):
-            proxy, data = read_polydata(simple, self.paths[role],
-                                        "%s (%s)" % (role, bones[role]))
-            self.bone_proxies[role], self.bone_data[role] = proxy, data
-            log("%s = %s: %s (%d vertices, %d cells)" % (role, bones[role], self.paths[role],
-                                                          data.GetNumberOfPoints(),
-                                                          data.GetNumberOfCells()))
-        self.landmarks, self.landmark_points = read_landmarks(simple, self.paths["Landmarks"])
-        needed = [l for lig in self.ligaments for l in lig.labels()]
-        missing = [l for l in needed if l not in self.landmark_points]
-        if missing:
-            raise InputError("%s lacks the landmarks %s needed by the definition"
-                             % (self.paths["Landmarks"], ", ".join(missing)))
-        log("landmarks %s: %d points" % (self.paths["Landmarks"], len(self.landmark_points)))
-        self.builder = LigamentBuilder(
-            simple, self.bone_proxies, self.landmarks, self.definition, self.out,
-            snap=args.snap == "on", tetrahedralize=self.has_tets,
-            max_radius_edge_ratio=args.max_radius_edge_ratio, log=log)
-        self.perturbed_proxy = None
-        if self.has_similarity:
-            moved = perturb_landmarks(self.bone_data, self.landmark_points, self.definition,
-                                      self.args.labelling_error, self.args.seed)
-            labels = list(self.landmark_points)
-            pts = [moved[l][0] if l in moved else self.landmark_points[l] for l in labels]
-            self.perturbed_proxy = producer(simple, landmark_polydata(labels, pts))
-            lines = ["label,x,y,z,displacement_mm"]
-            for l in labels:
-                if l in moved:
-                    p, d = moved[l]
-                    lines.append("%s,%.6f,%.6f,%.6f,%.4f" % (l, p[0], p[1], p[2], d))
-            write_text(os.path.join(self.out, "perturbed_landmarks.csv"), "\n".join(lines) + "\n")
-            disp = [moved[l][1] for l in moved]
-            log("simulated labelling error: %.1f mm along the bone surface, seed %d "
-                "(actual displacement %.2f to %.2f mm) -> perturbed_landmarks.csv"
-                % (self.args.labelling_error, self.args.seed, min(disp), max(disp)))
+        log("cohort %s (SYNTHETIC): %d training, %d held-out subjects; definition %s: %s"
+            % (self.cohort, len(self.manifest["training"]), len(self.heldout),
+               os.path.basename(self.definition.path), ", ".join(self.definition.names())))
 
-    def similarity_checked(self, lig, solid, row):
-        """After each ligament's files: the similarity check, a failure of which is a note."""
-        if not self.has_similarity:
-            return
-        try:
-            self.similarity(lig, solid, row)
-        except lm.LigamentError as e:
-            row["note"] = "; ".join(filter(None, [row["note"],
-                                                  "similarity not computed: %s" % e]))
-            log("%s: warning: %s" % (lig.name, row["note"]))
+    def bone_paths(self, s):
+        return {b: os.path.join(self.cohort, s["files"][b]) for b in self.definition.bones.values()}
 
-    def similarity(self, lig, solid, row):
-        s = self.simple
-        psheet = self.builder.sheet(lig, self.perturbed_proxy)
-        _, warnings = fetch_with_warnings(psheet, "LigamentSheet %s (perturbed landmarks)"
-                                          % lig.name)
-        for w in warnings:
-            log("%s: warning (perturbed landmarks): %s" % (lig.name, w))
-        psolid = s.ExtrudeLigament(Input=psheet, Thickness=lig.thickness)
-        lm.update(psolid, "ExtrudeLigament %s (perturbed landmarks)" % lig.name)
-        save_data(s, os.path.join(self.out, "%s_perturbed_solid.vtp" % lig.name), psolid)
-        sim = s.MeshSimilarity(Mesh=psolid, Reference=solid)
-        if "NumberOfThreads" in sim.ListProperties():
-            sim.NumberOfThreads = max(1, self.args.threads)
-        sd = lm.fetch(sim, "MeshSimilarity %s" % lig.name)
-        row.update(hausdorff_mm=field(sd, "HausdorffDistance"),
-                   mean_euclidean_mm=field(sd, "MeanEuclideanDistance"),
-                   assd_mm=field(sd, "AverageSymmetricSurfaceDistance"),
-                   rmssd_mm=field(sd, "RMSSymmetricSurfaceDistance"))
-        log("%s: %.1f mm labelling error -> Hausdorff %s, mean %s, ASSD %s, RMS %s mm"
-            % (lig.name, self.args.labelling_error, fmt(row["hausdorff_mm"], 2),
-               fmt(row["mean_euclidean_mm"], 2), fmt(row["assd_mm"], 2),
-               fmt(row["rmssd_mm"], 2)))
-
-    def write_tables(self, rows):
-        bones = self.definition.bones
-        title = ("Ligament metrics: %s" % self.args.subject
-                 if not (self.args.bone_a or self.args.bone_b) else "Ligament metrics")
-        md = ["Definition `%s`; BoneA = %s (`%s`), BoneB = %s (`%s`), landmarks `%s`."
-              % (os.path.basename(self.definition.path), bones["BoneA"],
-                 os.path.basename(self.paths["BoneA"]), bones["BoneB"],
-                 os.path.basename(self.paths["BoneB"]),
-                 os.path.basename(self.paths["Landmarks"]))]
-        if os.path.abspath(self.paths["BoneA"]).startswith(os.path.join(ROOT, "Data", "demo")):
-            md.append("The demo bones are SYNTHETIC (ligament_modeling.demo_bones).")
-        if self.has_similarity:
-            md.append("Similarity: ligament from landmarks moved by a simulated %.1f mm "
-                      "labelling error (seed %d) against the one from the exact landmarks "
-                      "(solid surfaces, MeshSimilarity defaults)."
-                      % (self.args.labelling_error, self.args.seed))
-        else:
-            md.append("Similarity: not computed (%s)." % (
-                "MeshSimilarity filter not available" if self.args.labelling_error > 0
-                else "--labelling-error 0"))
-        if not self.has_tets:
-            md.append("Tetrahedral meshes: not made (TetrahedralizeLigament filter not "
-                      "available).")
-        write_metrics(self.out, rows, self.definition, title, md)
+    def truth_landmarks(self, s):
+        pts = {}
+        for b in self.definition.bones.values():
+            pts.update(lmio_read(os.path.join(self.cohort, s["files"][b + "_landmarks"])))
+        return pts
 
     def run(self):
-        t0 = time.time()
+        from ligament_modeling import pipeline
+        a = self.args
         self.setup()
-        rows, failed = self.builder.build_all(self.ligaments, self.similarity_checked)
-        self.write_tables(rows)
-        info = {"definition": self.definition.path, "inputs": self.paths,
+        # 1. atlas
+        self.step(1, "atlas from the %d training subjects" % len(self.manifest["training"]))
+        t = time.time()
+        atlas_path = pipeline.build_atlas(os.path.join(self.cohort, "training"),
+                                          os.path.join(self.out, "atlas"), self.definition,
+                                          progress=sublog(""), **self.model_options)
+        atlas = pipeline.load_atlas(atlas_path)
+        self.times["atlas"] = time.time() - t
+        # 2. held-out subjects: transferred landmarks
+        self.step(2, "held-out subjects %s: landmark transfer and ligaments"
+                  % ", ".join(s["subject"] for s in self.heldout))
+        t = time.time()
+        patients = os.path.join(self.out, "patients")
+        self.transferred = {}
+        for s in self.heldout:
+            out = os.path.join(patients, s["subject"], "transferred")
+            os.makedirs(os.path.dirname(out), exist_ok=True)
+            res = pipeline.model_patient(atlas, self.bone_paths(s), s["side"], out,
+                                         self.definition, tetrahedralize=not a.no_tets,
+                                         progress=sublog("%s: " % s["subject"]),
+                                         subject=s["subject"])
+            self.transferred[s["subject"]] = res
+        self.times["patients"] = time.time() - t
+        # 3. known insertion sites
+        self.step(3, "ligaments from the known insertion sites (true landmarks)")
+        t = time.time()
+        for s in self.heldout:
+            rows, failed = protocol.known_site_ligaments(
+                self.simple, self.bone_paths(s), self.truth_landmarks(s), self.definition,
+                os.path.join(patients, s["subject"], "known"),
+                progress=sublog("%s known: " % s["subject"]))
+            if failed:
+                raise lm.LigamentError("%s: ligaments from the true landmarks failed: %s"
+                                       % (s["subject"], ", ".join(failed)))
+        self.times["known"] = time.time() - t
+        # 4. leave-one-out
+        self.step(4, "leave-one-out landmark error (%s)" % a.loo)
+        t = time.time()
+        self.loo_rows, self.loo_csv = [], None
+        if a.loo != "off":
+            training = os.path.join(self.cohort, "training")
+            if a.loo == "fast":
+                self.loo_rows = protocol.loo_fast(training, self.definition, self.model_options,
+                                                  sublog(""))
+                self.loo_method = ("CrossValidateShapeModel per bone and side, Rank %d"
+                                   % a.rank)
+            else:
+                self.loo_rows = protocol.loo_full(training, os.path.join(self.out, "loo", "folds"),
+                                                  self.definition, self.model_options, sublog(""))
+                self.loo_method = "atlas without the subject + model_patient, Rank %d" % a.rank
+            os.makedirs(os.path.join(self.out, "loo"), exist_ok=True)
+            self.loo_csv = os.path.join(self.out, "loo", "loo_landmarks.csv")
+            write_text(self.loo_csv, ",".join(protocol.LOO_COLUMNS) + "\n" + "".join(
+                "%s,%s,%s,%s,%.6f\n" % tuple(r[c] for c in protocol.LOO_COLUMNS)
+                for r in self.loo_rows))
+            write_text(os.path.join(self.out, "loo", "loo.md"), "\n".join(
+                ["# Leave-one-out landmark error (SYNTHETIC demo cohort)", ""] +
+                protocol.loo_markdown(self.loo_rows, self.loo_method,
+                                      ev.PAPER["loo_landmark_error_mm"])) + "\n")
+        self.times["loo"] = time.time() - t
+        # 5. evaluation
+        self.step(5, "evaluation against the truth")
+        t = time.time()
+        results = []
+        for s in self.heldout:
+            truth = {k: os.path.join(self.cohort, v["file"]) for k, v in s["truth"].items()}
+            for cond in ("known", "transferred"):
+                gen = os.path.join(patients, s["subject"], cond)
+                res = ev.evaluate_subject(
+                    gen, truth, self.truth_landmarks(s) if cond == "transferred" else None,
+                    self.definition, None, s["subject"], cond, a.threads, sublog(""),
+                    distance_dir=os.path.join(self.out, "evaluation", "distances"))
+                res["bones"] = self.bone_paths(s)
+                res["generated"] = gen
+                res["truth_landmark_files"] = [
+                    os.path.join(self.cohort, s["files"][b + "_landmarks"])
+                    for b in self.definition.bones.values()]
+                res["side"] = s["side"]
+                results.append(res)
+        self.results = results
+        self.summary = ev.summarise(results)
+        notes = self.notes()
+        ev.write_results(os.path.join(self.out, "evaluation"), results, vars(a), notes)
+        self.times["evaluation"] = time.time() - t
+        # 6. report
+        t = time.time()
+        if a.no_report:
+            self.step(6, "report skipped (--no-report)")
+        else:
+            self.step(6, "report (renders, plots)")
+            self.report()
+        self.times["report"] = time.time() - t
+        self.write_summary()
+
+    # ------------------------------------------------------------------------------------
+    def notes(self):
+        return ["**The data are SYNTHETIC**: the demo cohort of `ligament_modeling.cohort` "
+                "(parametric radius/ulna shapes, not from any person); the paper's numbers "
+                "are from cadaver specimens and manual segmentations, so the comparison shows "
+                "the method behaves as published, not that it is validated.", ""]
+
+    def protocol_table(self):
+        sim = self.summary["similarity"]
+        paper = ev.PAPER["similarity"]
+        lines = ["| quantity (mm) | ours: known insertion sites | paper: known insertion sites "
+                 "| ours: transferred landmarks | paper: shape-model landmarks |",
+                 "|---|---|---|---|---|"]
+        for key, _, title in ev.METRICS:
+            lines.append("| %s | %.2f | %.2f | %.2f | %.2f |"
+                         % (title, sim["known"][key]["mean"], paper["known"][key],
+                            sim["transferred"][key]["mean"], paper["transferred"][key]))
+        if self.loo_rows:
+            m = protocol.loo_summary(self.loo_rows)["all"]["mean"]
+            lines.append("| leave-one-out landmark error, mean | | | %.2f | %.2f |"
+                         % (m, ev.PAPER["loo_landmark_error_mm"]))
+        lmk = self.summary["landmarks"].get("transferred")
+        if lmk:
+            lines.append("| held-out transferred landmark error, mean | | | %.2f | |" % lmk["mean"])
+        n = sim["known"]["hausdorff_mm"]["n"]
+        return ["## The paper's protocol: ours beside theirs", "",
+                "Similarity: averages over %d ligaments of %d held-out subjects (paper: 15 "
+                "ligaments in 5 specimens); leave-one-out: %d training subjects (paper: 18 "
+                "forearms)." % (n, len(self.heldout), len(self.manifest["training"])), ""] + lines
+
+    def report(self):
+        tool = os.path.join(HERE, "ligament_report.py")
+        notes = os.path.join(self.out, "evaluation", "protocol.md")
+        write_text(notes, "\n".join(self.notes() + self.protocol_table() + [""] + (
+            ["## Leave-one-out", ""] + protocol.loo_markdown(self.loo_rows, self.loo_method,
+                                                             ev.PAPER["loo_landmark_error_mm"])
+            if self.loo_rows else [])) + "\n")
+        cmd = ["pvbatch", tool, "--evaluation", os.path.join(self.out, "evaluation"),
+               "--output", os.path.join(self.out, "report"), "--notes-file", notes,
+               "--title", "IOM modelling on the SYNTHETIC demo cohort"]
+        if self.loo_csv:
+            cmd += ["--loo", self.loo_csv]
+        env = dict(os.environ)
+        env.setdefault("LIGAMENT_PLUGIN", lm.plugin_path())
+        env["PYTHONPATH"] = HERE + os.pathsep + env.get("PYTHONPATH", "")
+        proc = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                              text=True)
+        for line in proc.stdout.splitlines():
+            if line.startswith("[report]"):
+                log("  " + line)
+        if proc.returncode != 0:
+            raise lm.LigamentError("the report failed (exit %d):\n%s"
+                                   % (proc.returncode, proc.stdout[-3000:]))
+
+    def write_summary(self):
+        total = time.time() - self.t0
+        lines = ["# Main job: the paper's protocol on the SYNTHETIC demo cohort", ""]
+        lines += self.notes() + self.protocol_table()
+        lines += ["", "Times (s): " + ", ".join("%s %.1f" % kv for kv in self.times.items())
+                  + ", total %.1f." % total, "",
+                  "Files: `atlas/`, `patients/<subject>/{transferred,known}/`, `loo/`, "
+                  "`evaluation/` (tables: evaluation.md), `report/` (report.md, report.html)."]
+        write_text(os.path.join(self.out, "summary.md"), "\n".join(lines) + "\n")
+        sim = self.summary["similarity"]
+        info = {"cohort": self.cohort, "seed": self.manifest["seed"],
                 "options": vars(self.args), "plugin": lm.plugin_path(),
-                "tetrahedralize": self.has_tets, "similarity": self.has_similarity,
-                "failed": failed, "seconds": round(time.time() - t0, 2)}
-        write_text(os.path.join(self.out, "run.json"), json.dumps(info, indent=2) + "\n")
-        log("wrote metrics.csv, metrics.md, run.json in %s (%.1f s)"
-            % (self.out, time.time() - t0))
-        if failed:
-            raise lm.LigamentError("%d of %d ligaments failed: %s (see metrics.md)"
-                                   % (len(failed), len(rows), ", ".join(failed)))
+                "times_s": {k: round(v, 2) for k, v in self.times.items()},
+                "total_s": round(total, 2),
+                "similarity": {c: {k: sim[c][k]["mean"] for k, _, _ in ev.METRICS}
+                               for c in sim},
+                "transferred_landmark_error_mm": self.summary["landmarks"].get("transferred"),
+                "loo": protocol.loo_summary(self.loo_rows) if self.loo_rows else None,
+                "loo_method": getattr(self, "loo_method", None),
+                "paper": ev.PAPER}
+        write_text(os.path.join(self.out, "run.json"), json.dumps(info, indent=1) + "\n")
+        for line in self.protocol_table()[4:]:
+            log(line)
+        log("wrote summary.md, run.json, evaluation/, report/ in %s (%.1f s)" % (self.out, total))
+
+
+def lmio_read(path):
+    from ligament_modeling import landmarks as lmio
+    try:
+        return lmio.read_landmarks(path)
+    except lmio.LandmarkError as e:
+        raise InputError(str(e))
 
 
 def main(argv=None):
-    args = parse_args(sys.argv[1:] if argv is None else argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if "--single-subject" in argv:
+        import ligament_single_subject
+        return ligament_single_subject.main([x for x in argv if x != "--single-subject"])
+    args = parse_args(argv)
     try:
         Job(args).run()
     except InputError as e:
@@ -313,12 +345,6 @@ def main(argv=None):
     except KeyboardInterrupt:
         print("[demo] error: interrupted", file=sys.stderr, flush=True)
         return 130
-    except Exception as e:  # a bug: say so, with the details for the report
-        import traceback
-        traceback.print_exc()
-        print("[demo] error: internal error %s: %s (please report it with the lines above)"
-              % (type(e).__name__, e), file=sys.stderr, flush=True)
-        return 1
     log("finished")
     return 0
 

@@ -22,7 +22,6 @@ Exit status: 0 done; 1 a computation failed; 2 bad arguments or missing / incons
 
 import argparse
 import glob
-import json
 import os
 import shutil
 import sys
@@ -204,29 +203,16 @@ def run(args):
     return results
 
 
-def strip_arrays(results):
-    """results without the numpy distance arrays (for results.json)."""
-    clean = []
-    for r in results:
-        c = dict(r)
-        c["ligaments"] = [{k: v for k, v in x.items() if k != "distances"} for x in r["ligaments"]]
-        clean.append(c)
-    return clean
-
-
 def write_results(out, results, args=None, notes=()):
-    paths = ev.write_tables(out, results, "Evaluation against the ground truth", notes)
+    paths = ev.write_results(out, results, vars(args) if args is not None else {}, notes)
     summary = ev.summarise(results)
-    info = {"paper": ev.PAPER, "summary": summary, "results": strip_arrays(results),
-            "options": vars(args) if args is not None else {}}
-    write_text(os.path.join(out, "results.json"), json.dumps(info, indent=1) + "\n")
     for cond, sims in summary["similarity"].items():
         log("dataset%s: Hausdorff %.2f, mean Euclidean %.2f, ASSD %.2f, RMS %.2f mm "
             "(n = %d ligaments)" % (" (%s)" % cond if cond else "",
                                     sims["hausdorff_mm"]["mean"],
                                     sims["mean_euclidean_mm"]["mean"], sims["assd_mm"]["mean"],
                                     sims["rmssd_mm"]["mean"], sims["hausdorff_mm"]["n"]))
-    log("wrote %s and results.json in %s" % (", ".join(sorted(paths)), out))
+    log("wrote %s in %s" % (", ".join(sorted(paths)), out))
     return paths
 
 

@@ -45,6 +45,7 @@ def parse_args(argv):
     ap.add_argument("--loo", help="CSV with a column error_mm of leave-one-out landmark errors")
     ap.add_argument("--title", default="Ligament modelling report")
     ap.add_argument("--note", action="append", default=[], help="a line for the report's top")
+    ap.add_argument("--notes-file", help="Markdown file inserted after the title")
     ap.add_argument("--size", type=int, nargs=2, default=[1200, 900], metavar=("W", "H"),
                     help="render size in pixels")
     ap.add_argument("--no-render", action="store_true", help="plots and text only")
@@ -78,10 +79,17 @@ def main(argv=None):
             raise report.ReportError("evaluation folder not found: %s" % args.evaluation)
         if args.loo and not os.path.isfile(args.loo):
             raise report.ReportError("--loo: file not found: %s" % args.loo)
+        if args.notes_file and not os.path.isfile(args.notes_file):
+            raise report.ReportError("--notes-file: file not found: %s" % args.notes_file)
         if needs_display(args):
             return rerun_under_xvfb(argv)
+        sections = []
+        if args.notes_file:
+            with open(args.notes_file, encoding="utf-8") as f:
+                sections.append(f.read().splitlines())
         out = report.make_report(args.evaluation, args.output, args.loo, args.title,
-                                 args.note, tuple(args.size), not args.no_render, progress=log)
+                                 args.note, tuple(args.size), not args.no_render,
+                                 extra_sections=sections, progress=log)
     except report.ReportError as e:
         print("[report] error: %s" % e, file=sys.stderr, flush=True)
         return 2

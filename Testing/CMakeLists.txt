@@ -85,3 +85,15 @@ if(XVFB_RUN_EXECUTABLE AND PARAVIEW_EXECUTABLE)
     LABELS "gui" TIMEOUT 300
     PASS_REGULAR_EXPRESSION "GUI smoke test PASSED")
 endif()
+
+# The report's ParaView renders need an X display: pvbatch under Xvfb.
+if(XVFB_RUN_EXECUTABLE)
+  add_test(NAME py.report_render
+    COMMAND "${XVFB_RUN_EXECUTABLE}" -a -s "-screen 0 1600x1200x24"
+      "${PVBATCH_EXECUTABLE}" --force-offscreen-rendering
+      "${CMAKE_CURRENT_SOURCE_DIR}/Python/report_render.py")
+  set_tests_properties(py.report_render PROPERTIES
+    ENVIRONMENT "${ligament_py_env}" LABELS "python;gui" TIMEOUT 300
+    FAIL_REGULAR_EXPRESSION "Traceback"
+    PASS_REGULAR_EXPRESSION "report_render: OK")
+endif()

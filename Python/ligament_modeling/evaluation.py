@@ -38,7 +38,7 @@ from .files import write_text
 
 __all__ = ["EvaluationError", "PAPER", "METRICS", "similarity", "landmark_errors",
            "midpoint_errors", "read_generated_landmarks", "evaluate_subject", "summarise",
-           "write_tables", "write_text", "find_truth_ligaments"]
+           "write_tables", "write_results", "strip_arrays", "find_truth_ligaments"]
 
 
 class EvaluationError(LigamentError):
@@ -492,4 +492,27 @@ def write_tables(output, results, title="Evaluation", notes=()):
         path = os.path.join(output, name)
         write_text(path, text)
         paths[name] = path
+    return paths
+
+
+def strip_arrays(results):
+    """results without the numpy distance arrays (for results.json)."""
+    clean = []
+    for r in results:
+        c = dict(r)
+        c["ligaments"] = [{k: v for k, v in x.items() if k != "distances"} for x in r["ligaments"]]
+        clean.append(c)
+    return clean
+
+
+def write_results(output, results, options=None, notes=(), title="Evaluation against the "
+                  "ground truth"):
+    """write_tables() plus results.json (the paper's values, the summary, every row without
+    the distance arrays, the options): what ligament_report.py reads."""
+    import json
+    paths = write_tables(output, results, title, notes)
+    info = {"paper": PAPER, "summary": summarise(results), "results": strip_arrays(results),
+            "options": options or {}}
+    paths["results.json"] = write_text(os.path.join(output, "results.json"),
+                                       json.dumps(info, indent=1) + "\n")
     return paths

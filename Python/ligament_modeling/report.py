@@ -357,11 +357,13 @@ def make_report(evaluation_dir, output, loo_csv=None, title="Ligament modelling 
             name = "%s%s_render.png" % (r["subject"], "_" + r["condition"] if r["condition"]
                                         else "")
             path = os.path.join(output, name)
-            render_subject(path, r["bones"], {x["ligament"]: x["distance_file"]
+            used = render_subject(path, r["bones"], {x["ligament"]: x["distance_file"]
                                               for x in r["ligaments"]},
                            lms, truth, size, crange,
                            title="%s %s: ligaments coloured by distance to truth"
                            % (r["subject"], r["condition"]))
+            if abs(used[0] - crange[0]) > 1e-9 or abs(used[1] - crange[1]) > 1e-9:
+                raise ReportError("render %s: colour range %s, distances %s" % (name, used, crange))
             images.append((r["subject"], r["condition"], name))
             written[name] = path
             say("rendered %s" % path)
@@ -412,4 +414,9 @@ def make_report(evaluation_dir, output, loo_csv=None, title="Ligament modelling 
     text = "\n".join(md) + "\n"
     written["report.md"] = write_text(os.path.join(output, "report.md"), text)
     written["report.html"] = write_text(os.path.join(output, "report.html"), _md_to_html(text))
+    written["report.json"] = os.path.join(output, "report.json")
+    write_text(written["report.json"], json.dumps(
+        {"color_range": list(crange), "distance_files": dfiles, "size": list(size),
+         "images": [n for _, _, n in images],
+         "files": sorted(os.path.basename(p) for p in written.values())}, indent=1) + "\n")
     return {"files": written, "color_range": crange}

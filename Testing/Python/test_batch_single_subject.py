@@ -14,7 +14,7 @@ SRC = os.environ.get("LIGAMENT_SOURCE_DIR",
 sys.path.insert(0, os.path.join(SRC, "Python"))
 
 import ligament_modeling as lm  # noqa: E402
-import ligament_demo  # noqa: E402
+import ligament_single_subject as ligament_demo  # noqa: E402
 from ligament_modeling.definition import load_definition  # noqa: E402
 
 
