@@ -1,6 +1,9 @@
-"""LigamentModeling main job: build every ligament of a definition between two bones.
+"""Single-subject job: build every ligament of a definition between two bones.
 
-    pvbatch Python/ligament_demo.py --output DIR [options]      (or ./setup.sh demo)
+    pvbatch Python/ligament_single_subject.py --output DIR [options]
+    pvbatch Python/ligament_demo.py --single-subject --output DIR [options]
+
+(The project's main job before the cohort protocol; the main job is now ligament_demo.py.)
 
 By default it runs on the built-in SYNTHETIC demo subject Data/demo/demo01 (radius, ulna and
 IOM landmarks made by ligament_modeling.demo_bones; no real data needed) with the IOM
@@ -53,7 +56,7 @@ def log(message):
 
 def parse_args(argv):
     ap = argparse.ArgumentParser(
-        prog="pvbatch Python/ligament_demo.py",
+        prog="pvbatch Python/ligament_single_subject.py",
         description="Build the ligaments of a definition (default: the forearm IOM) between two "
                     "bone meshes and write sheets, solids, tetrahedral meshes and a metrics "
                     "table. Default input: the built-in SYNTHETIC demo subject Data/demo/demo01.",

@@ -1,5 +1,7 @@
-"""Runs the main job (Python/ligament_demo.py) on the built-in SYNTHETIC demo subject into a
-temporary folder and checks its files and metrics; also its failure exits. Run by pvbatch."""
+"""Runs the single-subject job (Python/ligament_single_subject.py, also
+`ligament_demo.py --single-subject`; the main job before the cohort protocol) on the built-in
+SYNTHETIC demo subject demo01 into a temporary folder and checks its files and metrics; also
+its failure exits. Run by pvbatch."""
 import csv
 import io
 import contextlib
