@@ -40,7 +40,7 @@ import ligament_modeling as lm  # noqa: E402
 from ligament_modeling import evaluation as ev  # noqa: E402
 from ligament_modeling import protocol  # noqa: E402
 from ligament_modeling.definition import DefinitionError, load_definition  # noqa: E402
-from ligament_modeling.files import write_text  # noqa: E402
+from ligament_modeling.files import make_output_folder, write_text  # noqa: E402
 from ligament_modeling.ligaments import InputError  # noqa: E402
 
 ROOT = lm.project_root()
@@ -118,12 +118,7 @@ class Job:
                 if not os.path.isfile(os.path.join(self.cohort, rel)):
                     raise InputError("cohort %s: missing %s (regenerate it: see %s/README.md)"
                                      % (a.cohort, rel, a.cohort))
-        try:
-            os.makedirs(self.out, exist_ok=True)
-        except OSError as e:
-            raise InputError("cannot create the output folder %s: %s" % (self.out, e.strerror))
-        if not os.access(self.out, os.W_OK):
-            raise InputError("output folder %s is not writable" % self.out)
+        make_output_folder(self.out, InputError)
         lm.load_plugin()
         from paraview import simple
         self.simple = simple
@@ -333,20 +328,12 @@ def main(argv=None):
     if "--single-subject" in argv:
         import ligament_single_subject
         return ligament_single_subject.main([x for x in argv if x != "--single-subject"])
+    from ligament_modeling.cli import run_tool
     args = parse_args(argv)
-    try:
-        Job(args).run()
-    except InputError as e:
-        print("[demo] error: %s" % e, file=sys.stderr, flush=True)
-        return 2
-    except lm.LigamentError as e:
-        print("[demo] error: %s" % e, file=sys.stderr, flush=True)
-        return 1
-    except KeyboardInterrupt:
-        print("[demo] error: interrupted", file=sys.stderr, flush=True)
-        return 130
-    log("finished")
-    return 0
+    status = run_tool("demo", Job(args).run)
+    if status == 0:
+        log("finished")
+    return status
 
 
 if __name__ == "__main__":

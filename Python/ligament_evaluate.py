@@ -33,7 +33,8 @@ if HERE not in sys.path:
 import ligament_modeling as lm  # noqa: E402
 from ligament_modeling import evaluation as ev  # noqa: E402
 from ligament_modeling.definition import DefinitionError, load_definition  # noqa: E402
-from ligament_modeling.files import write_text  # noqa: E402
+from ligament_modeling.files import make_output_folder  # noqa: E402
+from ligament_modeling.ligaments import InputError  # noqa: E402
 
 ROOT = lm.project_root()
 
@@ -42,8 +43,8 @@ def log(message):
     print("[evaluate] %s" % message, flush=True)
 
 
-class UsageError(lm.LigamentError):
-    pass
+class UsageError(InputError):
+    """Bad arguments: exit status 2."""
 
 
 def parse_args(argv):
@@ -162,12 +163,7 @@ def run(args):
     jobs = cohort_jobs(args, definition, names) if args.cohort else single_job(args, names)
     out = os.path.abspath(args.output)
     created = not os.path.exists(out)
-    try:
-        os.makedirs(out, exist_ok=True)
-    except OSError as e:
-        raise UsageError("cannot create the output folder %s: %s" % (out, e.strerror))
-    if not os.access(out, os.W_OK):
-        raise UsageError("output folder %s is not writable" % out)
+    make_output_folder(out, UsageError)
     # distances go to a hidden partial folder, renamed to distances/ when everything worked
     partial = os.path.join(out, ".distances.partial-%d" % os.getpid())
     try:
@@ -217,17 +213,12 @@ def write_results(out, results, args=None, notes=()):
 
 
 def main(argv=None):
+    from ligament_modeling.cli import run_tool
     args = parse_args(sys.argv[1:] if argv is None else argv)
-    try:
-        run(args)
-    except (ev.EvaluationError, UsageError) as e:
-        print("[evaluate] error: %s" % e, file=sys.stderr, flush=True)
-        return 2
-    except lm.LigamentError as e:
-        print("[evaluate] error: %s" % e, file=sys.stderr, flush=True)
-        return 1
-    log("finished")
-    return 0
+    status = run_tool("evaluate", run, args)
+    if status == 0:
+        log("finished")
+    return status
 
 
 if __name__ == "__main__":

@@ -24,7 +24,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 if HERE not in sys.path:
     sys.path.insert(0, HERE)
 
-import ligament_modeling as lm  # noqa: E402
 from ligament_modeling import report  # noqa: E402
 
 WRAPPED = "LIGAMENT_REPORT_XVFB"
@@ -74,31 +73,37 @@ def rerun_under_xvfb(argv):
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
     args = parse_args(argv)
-    try:
-        if not os.path.isdir(args.evaluation):
-            raise report.ReportError("evaluation folder not found: %s" % args.evaluation)
-        if args.loo and not os.path.isfile(args.loo):
-            raise report.ReportError("--loo: file not found: %s" % args.loo)
-        if args.notes_file and not os.path.isfile(args.notes_file):
-            raise report.ReportError("--notes-file: file not found: %s" % args.notes_file)
-        if needs_display(args):
-            return rerun_under_xvfb(argv)
-        sections = []
-        if args.notes_file:
-            with open(args.notes_file, encoding="utf-8") as f:
-                sections.append(f.read().splitlines())
-        out = report.make_report(args.evaluation, args.output, args.loo, args.title,
-                                 args.note, tuple(args.size), not args.no_render,
-                                 extra_sections=sections, progress=log)
-    except report.ReportError as e:
-        print("[report] error: %s" % e, file=sys.stderr, flush=True)
-        return 2
-    except lm.LigamentError as e:
-        print("[report] error: %s" % e, file=sys.stderr, flush=True)
-        return 1
+    from ligament_modeling.cli import run_tool
+    status = run_tool("report", check_args, args)
+    if status == 0 and needs_display(args):
+        child = []   # the child's exit status (it prints its own messages)
+        status = run_tool("report", lambda: child.append(rerun_under_xvfb(argv)))
+        return child[0] if status == 0 else status
+    if status == 0:
+        status = run_tool("report", job, args)
+    if status == 0:
+        log("finished")
+    return status
+
+
+def check_args(args):
+    if not os.path.isdir(args.evaluation):
+        raise report.ReportError("evaluation folder not found: %s" % args.evaluation)
+    if args.loo and not os.path.isfile(args.loo):
+        raise report.ReportError("--loo: file not found: %s" % args.loo)
+    if args.notes_file and not os.path.isfile(args.notes_file):
+        raise report.ReportError("--notes-file: file not found: %s" % args.notes_file)
+
+
+def job(args):
+    sections = []
+    if args.notes_file:
+        with open(args.notes_file, encoding="utf-8") as f:
+            sections.append(f.read().splitlines())
+    out = report.make_report(args.evaluation, args.output, args.loo, args.title, args.note,
+                             tuple(args.size), not args.no_render, extra_sections=sections,
+                             progress=log)
     log("wrote %s in %s" % (", ".join(sorted(out["files"])), args.output))
-    log("finished")
-    return 0
 
 
 if __name__ == "__main__":

@@ -42,7 +42,7 @@ if HERE not in sys.path:
 
 import ligament_modeling as lm  # noqa: E402
 from ligament_modeling.definition import DefinitionError, load_definition  # noqa: E402
-from ligament_modeling.files import write_text, save_data, writer_for  # noqa: E402,F401
+from ligament_modeling.files import make_output_folder, write_text, save_data, writer_for  # noqa: E402,F401
 from ligament_modeling.ligaments import (InputError, LigamentBuilder, fetch_with_warnings,  # noqa: E402,F401
                                          field, fmt, landmark_polydata, producer,
                                          read_landmarks, read_polydata, select_ligaments,
@@ -167,12 +167,7 @@ class Job:
             "Landmarks": args.landmarks or os.path.join(args.data,
                                                         "%s_landmarks.vtp" % args.subject),
         }
-        try:
-            os.makedirs(self.out, exist_ok=True)
-        except OSError as e:
-            raise InputError("cannot create the output folder %s: %s" % (self.out, e.strerror))
-        if not os.access(self.out, os.W_OK):
-            raise InputError("output folder %s is not writable" % self.out)
+        make_output_folder(self.out, InputError)
 
         lm.load_plugin()
         from paraview import simple
@@ -304,26 +299,12 @@ class Job:
 
 
 def main(argv=None):
+    from ligament_modeling.cli import run_tool
     args = parse_args(sys.argv[1:] if argv is None else argv)
-    try:
-        Job(args).run()
-    except InputError as e:
-        print("[demo] error: %s" % e, file=sys.stderr, flush=True)
-        return 2
-    except lm.LigamentError as e:
-        print("[demo] error: %s" % e, file=sys.stderr, flush=True)
-        return 1
-    except KeyboardInterrupt:
-        print("[demo] error: interrupted", file=sys.stderr, flush=True)
-        return 130
-    except Exception as e:  # a bug: say so, with the details for the report
-        import traceback
-        traceback.print_exc()
-        print("[demo] error: internal error %s: %s (please report it with the lines above)"
-              % (type(e).__name__, e), file=sys.stderr, flush=True)
-        return 1
-    log("finished")
-    return 0
+    status = run_tool("demo", Job(args).run)
+    if status == 0:
+        log("finished")
+    return status
 
 
 if __name__ == "__main__":

@@ -44,6 +44,11 @@ foreach(t IN LISTS ligament_py_tests)
     TIMEOUT 600
     FAIL_REGULAR_EXPRESSION "Traceback")
 endforeach()
+# The main job runs the whole protocol on the demo cohort (about 80 s of CPU; several
+# minutes of wall time when the machine is shared).
+if(TEST py.test_batch_demo)
+  set_tests_properties(py.test_batch_demo PROPERTIES TIMEOUT 1500)
+endif()
 
 add_subdirectory(Benchmarks)
 

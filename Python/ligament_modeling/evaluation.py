@@ -33,16 +33,16 @@ import os
 
 import numpy as np
 
-from . import LigamentError
 from .files import write_text
+from .ligaments import InputError
 
 __all__ = ["EvaluationError", "PAPER", "METRICS", "similarity", "landmark_errors",
            "midpoint_errors", "read_generated_landmarks", "evaluate_subject", "summarise",
            "write_tables", "write_results", "strip_arrays", "find_truth_ligaments"]
 
 
-class EvaluationError(LigamentError):
-    """Missing or inconsistent evaluation inputs."""
+class EvaluationError(InputError):
+    """Missing or inconsistent evaluation inputs (exit status 2 of the tools)."""
 
 
 # metric key, MeshSimilarity field data, title

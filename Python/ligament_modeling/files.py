@@ -14,7 +14,7 @@ import re
 
 from . import LigamentError, update
 
-__all__ = ["tmp_name", "write_text", "save_data", "writer_for"]
+__all__ = ["tmp_name", "make_output_folder", "write_text", "save_data", "writer_for"]
 
 
 def tmp_name(path):
@@ -22,6 +22,19 @@ def tmp_name(path):
     folder, name = os.path.split(os.path.abspath(path))
     base, ext = os.path.splitext(name)
     return os.path.join(folder, ".%s.tmp-%d%s" % (base, os.getpid(), ext))
+
+
+def make_output_folder(path, error=LigamentError):
+    """Create the output folder `path` (and parents) and check it is writable; raises
+    `error` (e.g. an InputError class) with a message otherwise. Returns the absolute path."""
+    out = os.path.abspath(path)
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        raise error("cannot create the output folder %s: %s" % (out, e.strerror))
+    if not os.access(out, os.W_OK):
+        raise error("output folder %s is not writable" % out)
+    return out
 
 
 def write_text(path, text):

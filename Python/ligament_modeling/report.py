@@ -26,8 +26,8 @@ import os
 
 import numpy as np
 
-from . import LigamentError
 from .files import tmp_name, write_text
+from .ligaments import InputError
 
 __all__ = ["ReportError", "render_subject", "distance_boxplot", "error_histogram",
            "make_report", "read_png"]
@@ -37,8 +37,8 @@ GENERATED_COLOUR = [0.85, 0.1, 0.1]
 TRUTH_COLOUR = [0.1, 0.65, 0.2]
 
 
-class ReportError(LigamentError):
-    """Missing or unusable report inputs."""
+class ReportError(InputError):
+    """Missing or unusable report inputs (exit status 2 of the tool)."""
 
 
 def _save_atomic(path, save):
@@ -90,16 +90,10 @@ def _points_polydata(points):
 
 def distance_range(distance_files):
     """(0, largest Distance) over the given distance meshes."""
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
     hi = 0.0
     for p in distance_files:
-        r = vtkXMLPolyDataReader()
-        r.SetFileName(p)
-        r.Update()
-        arr = r.GetOutput().GetPointData().GetArray("Distance")
-        if arr is None:
-            raise ReportError("%s has no Distance point array (not a MeshSimilarity output)" % p)
-        hi = max(hi, arr.GetRange()[1])
+        d = _distances(p)
+        hi = max(hi, float(d.max()) if len(d) else 0.0)
     return 0.0, hi
 
 
@@ -211,19 +205,26 @@ def render_subject(path, bones, distance_files, landmarks=None, truth_landmarks=
 # --------------------------------------------------------------------------------------
 # plots (matplotlib, Agg)
 
-def _pyplot():
+def _figure(size):
+    """(pyplot, figure, axes) of size (width, height) pixels at 100 dpi, Agg backend."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    return plt
+    fig = plt.figure(figsize=(size[0] / 100.0, size[1] / 100.0), dpi=100)
+    return plt, fig, fig.add_subplot(111)
+
+
+def _save_figure(plt, fig, path):
+    fig.tight_layout()
+    _save_atomic(path, lambda tmp: fig.savefig(tmp, format="png", dpi=100))
+    plt.close(fig)
+    return path
 
 
 def distance_boxplot(path, groups, size=(1000, 600), title="Distance of the generated "
                      "ligament vertices to the truth"):
     """groups: ordered list of (label, 1-D array of distances). One box per group."""
-    plt = _pyplot()
-    fig = plt.figure(figsize=(size[0] / 100.0, size[1] / 100.0), dpi=100)
-    ax = fig.add_subplot(111)
+    plt, fig, ax = _figure(size)
     labels = [g[0] for g in groups]
     data = [np.asarray(g[1], float) for g in groups]
     ax.boxplot(data, labels=labels, showfliers=True)
@@ -233,18 +234,13 @@ def distance_boxplot(path, groups, size=(1000, 600), title="Distance of the gene
     for tick in ax.get_xticklabels():
         tick.set_rotation(30)
         tick.set_ha("right")
-    fig.tight_layout()
-    _save_atomic(path, lambda tmp: fig.savefig(tmp, format="png", dpi=100))
-    plt.close(fig)
-    return path
+    return _save_figure(plt, fig, path)
 
 
 def error_histogram(path, series, size=(1000, 600), reference=None,
                     title="Landmark errors"):
     """series: list of (label, errors); reference: (label, value) drawn as a vertical line."""
-    plt = _pyplot()
-    fig = plt.figure(figsize=(size[0] / 100.0, size[1] / 100.0), dpi=100)
-    ax = fig.add_subplot(111)
+    plt, fig, ax = _figure(size)
     allv = np.concatenate([np.asarray(s[1], float) for s in series if len(s[1])] or [[0.0]])
     bins = np.linspace(0.0, max(float(allv.max()), 1e-3) * 1.05, 21)
     for label, values in series:
@@ -257,10 +253,7 @@ def error_histogram(path, series, size=(1000, 600), reference=None,
     ax.set_ylabel("landmarks")
     ax.set_title(title)
     ax.legend()
-    fig.tight_layout()
-    _save_atomic(path, lambda tmp: fig.savefig(tmp, format="png", dpi=100))
-    plt.close(fig)
-    return path
+    return _save_figure(plt, fig, path)
 
 
 # --------------------------------------------------------------------------------------
@@ -279,7 +272,7 @@ def _distances(path):
     r.Update()
     arr = r.GetOutput().GetPointData().GetArray("Distance")
     if arr is None:
-        raise ReportError("%s has no Distance point array" % path)
+        raise ReportError("%s has no Distance point array (not a MeshSimilarity output)" % path)
     return vtk_to_numpy(arr).astype(float)
 
 

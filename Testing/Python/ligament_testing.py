@@ -155,6 +155,35 @@ def facing_landmarks(bone_a, bone_b, fractions, prefix_a="A", prefix_b="B", axis
     return out, axis
 
 
+def run_tool(main, argv):
+    """A command-line tool's main(argv) in this process, its output captured (and echoed);
+    returns (exit status, stdout + stderr text)."""
+    import contextlib
+    import io
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
+        try:
+            rc = main(argv)
+        except SystemExit as e:
+            rc = e.code
+    text = buf.getvalue()
+    sys.stdout.write(text)
+    return rc, text
+
+
+def read_mesh(path):
+    """(points V x 3 float, triangles F x 3) of a triangle .vtp file."""
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    pd = r.GetOutput()
+    check(pd.GetNumberOfPoints() > 0, "%s reads back empty" % path)
+    pts = vtk_to_numpy(pd.GetPoints().GetData()).astype(float)
+    tris = vtk_to_numpy(pd.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+    return pts, tris
+
+
 def run_main(fn):
     """Run a test function; print a clear failure and exit non-zero on any error."""
     try:

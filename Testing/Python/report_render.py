@@ -7,8 +7,6 @@ their colour range must equal the range of the Distance arrays (0 to the largest
 the plots must exist at their size, and report.md / report.html must embed them and the
 paper's values."""
 
-import contextlib
-import io
 import json
 import os
 import shutil
@@ -22,7 +20,7 @@ SRC = os.environ.get("LIGAMENT_SOURCE_DIR",
 sys.path.insert(0, os.path.join(SRC, "Python"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from ligament_testing import check, close, run_main, setup  # noqa: E402
+from ligament_testing import check, run_tool, close, run_main, setup  # noqa: E402
 from ligament_modeling import report  # noqa: E402
 import ligament_evaluate  # noqa: E402
 import ligament_report  # noqa: E402
@@ -31,14 +29,7 @@ COHORT = os.path.join(SRC, "Data", "demo", "cohort")
 
 
 def run(tool, argv):
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
-        try:
-            rc = tool.main(argv)
-        except SystemExit as e:
-            rc = e.code
-    sys.stdout.write(buf.getvalue())
-    return rc, buf.getvalue()
+    return run_tool(tool.main, argv)
 
 
 def moved_copy(src, dst, offset, noise, seed):

@@ -19,9 +19,7 @@ Bounds (the data are synthetic, so they are the construction's own limits, not t
   per model, folds whose subject lies outside the others' range are not predicted well.
 """
 
-import contextlib
 import csv
-import io
 import json
 import os
 import sys
@@ -34,7 +32,7 @@ SRC = os.environ.get("LIGAMENT_SOURCE_DIR",
 sys.path.insert(0, os.path.join(SRC, "Python"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from ligament_testing import check, run_main  # noqa: E402
+from ligament_testing import check, run_tool, run_main  # noqa: E402
 import ligament_modeling as lm  # noqa: E402
 import ligament_demo  # noqa: E402
 from ligament_modeling import report  # noqa: E402
@@ -42,15 +40,7 @@ from ligament_modeling.definition import load_definition  # noqa: E402
 
 
 def run(argv):
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
-        try:
-            rc = ligament_demo.main(argv)
-        except SystemExit as e:
-            rc = e.code
-    text = buf.getvalue()
-    sys.stdout.write(text)
-    return rc, text
+    return run_tool(ligament_demo.main, argv)
 
 
 def rows(path):

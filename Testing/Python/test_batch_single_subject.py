@@ -3,8 +3,6 @@
 SYNTHETIC demo subject demo01 into a temporary folder and checks its files and metrics; also
 its failure exits. Run by pvbatch."""
 import csv
-import io
-import contextlib
 import os
 import sys
 import tempfile
@@ -14,15 +12,12 @@ import numpy as np
 SRC = os.environ.get("LIGAMENT_SOURCE_DIR",
                      os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 sys.path.insert(0, os.path.join(SRC, "Python"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
+from ligament_testing import check, read_mesh, run_tool  # noqa: E402
 import ligament_modeling as lm  # noqa: E402
 import ligament_single_subject as ligament_demo  # noqa: E402
 from ligament_modeling.definition import load_definition  # noqa: E402
-
-
-def check(cond, message):
-    if not cond:
-        raise AssertionError(message)
 
 
 def read_xml(path):
@@ -37,18 +32,6 @@ def read_xml(path):
     out = r.GetOutput()
     check(out.GetNumberOfPoints() > 0, "%s reads back empty" % path)
     return out
-
-
-def bone_mesh(path):
-    from vtkmodules.util.numpy_support import vtk_to_numpy
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
-    r = vtkXMLPolyDataReader()
-    r.SetFileName(path)
-    r.Update()
-    pd = r.GetOutput()
-    pts = vtk_to_numpy(pd.GetPoints().GetData()).astype(float)
-    tris = vtk_to_numpy(pd.GetPolys().GetConnectivityArray()).reshape(-1, 3)
-    return pts, tris
 
 
 def axial_spacing(mesh, near, radius=6.0):
@@ -68,16 +51,8 @@ def num(row, key):
 
 
 def run(argv):
-    """ligament_demo.main in this process; returns (exit status, stdout+stderr text)."""
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
-        try:
-            rc = ligament_demo.main(argv)
-        except SystemExit as e:
-            rc = e.code
-    text = buf.getvalue()
-    sys.stdout.write(text)
-    return rc, text
+    """ligament_single_subject.main in this process: (exit status, output)."""
+    return run_tool(ligament_demo.main, argv)
 
 
 def main():
@@ -93,7 +68,7 @@ def main():
         for row in csv.DictReader(f):
             landmarks[row["label"]] = np.array([float(row[k]) for k in "xyz"])
 
-    bones = {role: bone_mesh(os.path.join(SRC, "Data", "demo", "demo01_%s.vtp" % name))
+    bones = {role: read_mesh(os.path.join(SRC, "Data", "demo", "demo01_%s.vtp" % name))
              for role, name in definition.bones.items()}
 
     rc, text = run(["--help"])

@@ -16,7 +16,7 @@ SRC = os.environ.get("LIGAMENT_SOURCE_DIR",
 sys.path.insert(0, os.path.join(SRC, "Python"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from ligament_testing import check, close, run_main  # noqa: E402
+from ligament_testing import check, close, read_mesh, run_main  # noqa: E402
 from ligament_modeling import cohort, demo_bones as db  # noqa: E402
 from ligament_modeling.definition import load_definition  # noqa: E402
 
@@ -33,19 +33,6 @@ def digest(folder):
             with open(p, "rb") as fh:
                 out[os.path.relpath(p, folder)] = hashlib.sha256(fh.read()).hexdigest()
     return out
-
-
-def read_mesh(path):
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
-    from vtkmodules.util.numpy_support import vtk_to_numpy
-    r = vtkXMLPolyDataReader()
-    r.SetFileName(path)
-    r.Update()
-    pd = r.GetOutput()
-    check(pd.GetNumberOfPoints() > 0, "%s reads back empty" % path)
-    pts = vtk_to_numpy(pd.GetPoints().GetData()).astype(float)
-    tris = vtk_to_numpy(pd.GetPolys().GetConnectivityArray()).reshape(-1, 3)
-    return pts, tris
 
 
 def read_csv(path):

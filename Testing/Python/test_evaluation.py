@@ -2,9 +2,7 @@
 answers and VTK's vtkHausdorffDistancePointSetFilter, landmark and mid-point errors of known
 displacements, the tables and the tool's errors (exit codes, messages, no partial files)."""
 
-import contextlib
 import csv
-import io
 import json
 import os
 import shutil
@@ -18,7 +16,7 @@ SRC = os.environ.get("LIGAMENT_SOURCE_DIR",
 sys.path.insert(0, os.path.join(SRC, "Python"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from ligament_testing import check, close, run_main, setup, polydata  # noqa: E402
+from ligament_testing import check, run_tool, close, run_main, setup, polydata  # noqa: E402
 import ligament_modeling as lm  # noqa: E402
 from ligament_modeling import evaluation as ev  # noqa: E402
 from ligament_modeling.definition import load_definition  # noqa: E402
@@ -70,15 +68,7 @@ def grid(n, h, z=0.0):
 
 
 def run(argv):
-    buf = io.StringIO()
-    with contextlib.redirect_stdout(buf), contextlib.redirect_stderr(buf):
-        try:
-            rc = ligament_evaluate.main(argv)
-        except SystemExit as e:
-            rc = e.code
-    text = buf.getvalue()
-    sys.stdout.write(text)
-    return rc, text
+    return run_tool(ligament_evaluate.main, argv)
 
 
 def read_csv(path):
