@@ -253,9 +253,9 @@ class Job:
                          % (title, sim["known"][key]["mean"], paper["known"][key],
                             sim["transferred"][key]["mean"], paper["transferred"][key]))
         if self.loo_rows:
-            m = protocol.loo_summary(self.loo_rows)["all"]["mean"]
-            lines.append("| leave-one-out landmark error, mean | | | %.2f | %.2f |"
-                         % (m, ev.PAPER["loo_landmark_error_mm"]))
+            m = protocol.loo_summary(self.loo_rows)["all"]
+            lines.append("| leave-one-out landmark error, mean (median) | | | %.2f (%.2f) | %.2f |"
+                         % (m["mean"], m["median"], ev.PAPER["loo_landmark_error_mm"]))
         lmk = self.summary["landmarks"].get("transferred")
         if lmk:
             lines.append("| held-out transferred landmark error, mean | | | %.2f | |" % lmk["mean"])

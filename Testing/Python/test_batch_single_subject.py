@@ -193,7 +193,7 @@ def main():
             rows = {r["ligament"]: r for r in csv.DictReader(f)}
         check(rows["CB"]["status"] == "failed" and rows["DOB"]["status"] == "ok",
               "partial failure rows %s" % rows)
-    print("test_batch_demo: OK")
+    print("test_batch_single_subject: OK")
 
 
 if __name__ == "__main__":
