@@ -64,6 +64,9 @@ def main():
 
     rc, text = run(["--help"])
     check(rc == 0 and "--output" in text and "--loo" in text, "--help")
+    rc, text = run(["--single-subject", "--help"])
+    check(rc == 0 and "--bone-a" in text and "ligament_single_subject.py" in text,
+          "--single-subject dispatches to the single-subject job")
     with tempfile.TemporaryDirectory() as tmp:
         # errors first (cheap): exit 2, a clear message
         rc, text = run(["--output", os.path.join(tmp, "x"), "--cohort", os.path.join(tmp, "none")])
