@@ -66,8 +66,17 @@ def rerun_under_xvfb(argv):
     env = dict(os.environ, **{WRAPPED: "1"})
     cmd = [xvfb, "-a", "-s", "-screen 0 1600x1200x24", pvbatch, "--force-offscreen-rendering",
            os.path.abspath(__file__)] + list(argv)
-    log("no DISPLAY: running under %s" % " ".join(cmd[:4]))
-    return subprocess.call(cmd, env=env)
+    status = None
+    for attempt in (1, 2, 3):
+        log("no DISPLAY: running under %s%s" % (" ".join(cmd[:4]),
+                                                 " (attempt %d)" % attempt if attempt > 1 else ""))
+        status = subprocess.call(cmd, env=env)
+        # 0/1/2 are the tool's own answers; anything else (SIGABRT 134 when the X server was
+        # not reachable, e.g. two xvfb-run -a picking the same display at once) is retried
+        if status in (0, 1, 2):
+            return status
+        log("the renderer under xvfb-run ended with status %d" % status)
+    return status
 
 
 def main(argv=None):
