@@ -24,13 +24,6 @@ from ligament_modeling import cli, pipeline  # noqa: E402
 from ligament_modeling.ligaments import InputError  # noqa: E402
 
 
-def numbers(text, kind=int):
-    try:
-        return [kind(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise argparse.ArgumentTypeError("expected comma-separated numbers, got %r" % text)
-
-
 def parse_args(argv):
     ap = argparse.ArgumentParser(
         prog="pvpython Python/ligament_build_atlas.py",
@@ -50,7 +43,7 @@ def parse_args(argv):
                     help="number of PCA modes kept (BuildShapeModel NumberOfModes; default all)")
     ap.add_argument("--rank", type=int, default=pipeline.DEFAULT_MODEL_OPTIONS["Rank"],
                     help="low-rank basis of the registration model (BuildShapeModel Rank)")
-    ap.add_argument("--iterations", type=numbers,
+    ap.add_argument("--iterations", type=cli.numbers,
                     default=pipeline.DEFAULT_MODEL_OPTIONS["IterationCounts"],
                     help="L-BFGS iterations per registration stage, comma-separated "
                          "(BuildShapeModel IterationCounts)")

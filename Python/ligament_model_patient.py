@@ -32,13 +32,6 @@ from ligament_modeling import cli, pipeline  # noqa: E402
 from ligament_modeling.ligaments import InputError  # noqa: E402
 
 
-def numbers(text, kind=int):
-    try:
-        return [kind(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise argparse.ArgumentTypeError("expected comma-separated numbers, got %r" % text)
-
-
 def parse_args(argv):
     ap = argparse.ArgumentParser(
         prog="pvpython Python/ligament_model_patient.py",
@@ -67,7 +60,7 @@ def parse_args(argv):
     ap.add_argument("--no-bone-check", action="store_true",
                     help="do not check whether the bones were given swapped")
     ap.add_argument("--subject", help="subject name in the tables (default the output name)")
-    ap.add_argument("--iterations", type=numbers, default=None,
+    ap.add_argument("--iterations", type=cli.numbers, default=None,
                     help="TransferLandmarks IterationCounts per fitting stage (default the "
                          "filter's)")
     ap.add_argument("--observation-noise", type=float, default=None,

@@ -9,9 +9,18 @@ import sys
 
 from . import LigamentError
 
-__all__ = ["run_tool", "EXIT_OK", "EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERRUPTED"]
+__all__ = ["run_tool", "numbers", "EXIT_OK", "EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERRUPTED"]
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+def numbers(text, kind=int):
+    """argparse type: comma-separated numbers, e.g. "10,15,20,30"."""
+    import argparse
+    try:
+        return [kind(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError("expected comma-separated numbers, got %r" % text)
 
 
 def run_tool(prefix, fn, *args):

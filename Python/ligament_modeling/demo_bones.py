@@ -495,9 +495,12 @@ def x_gap(points_r, tris_r, points_u, tris_u):
 # writing (needs VTK: pvpython / pvbatch)
 
 def _atomic_target(path):
-    folder, name = os.path.split(os.path.abspath(path))
-    base, ext = os.path.splitext(name)
-    return os.path.join(folder, ".%s.tmp-%d%s" % (base, os.getpid(), ext))
+    try:
+        from .files import tmp_name
+    except ImportError:  # run as a plain script
+        sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+        from ligament_modeling.files import tmp_name
+    return tmp_name(path)
 
 
 def _write_polydata(polydata, path):

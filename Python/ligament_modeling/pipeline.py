@@ -59,8 +59,10 @@ SIDES = ("left", "right")
 LANDMARK_SUFFIXES = (".mrk.json", ".fcsv", ".json", ".pp", ".csv", ".vtp")
 # Fast defaults for BuildShapeModel (the filter's own: Rank 100, IterationCounts 20 30 40 50).
 DEFAULT_MODEL_OPTIONS = {"Rank": 40, "IterationCounts": [10, 15, 20, 30]}
-# TransferLandmarks options (the filter's defaults unless given).
-DEFAULT_FIT_OPTIONS = {}
+# TransferLandmarks options: fewer iterations and pose refinements than the filter's defaults
+# (20 30 40 50; 10): on the synthetic test the fit RMS and the landmarks are the same, in a third
+# of the time.
+DEFAULT_FIT_OPTIONS = {"IterationCounts": [10, 15, 20, 30], "MaximumPoseRefinements": 3}
 # Plausible bone extents in mm (largest bounding-box side). Below: metre/centimetre-scaled.
 MIN_EXTENT_MM, MAX_EXTENT_MM = 10.0, 1500.0
 # The side check: the declared side is refused when the model fits the bone this much better
@@ -177,22 +179,27 @@ def scan_training(training_dir):
 
 def _definition_labels(definition, bone):
     """Labels the definition places on the bone named `bone` (any role)."""
-    return [lab for lab, b, _ in definition.landmark_specs() if b == bone]
+    return [lab for lab, b, _ in definition.landmark_specs() if b.lower() == bone.lower()]
 
 
 def _proxy_props(proxy_xml_name, options, defaults):
     """Merge options (CamelCase property names, or snake_case: iteration_counts) over defaults;
     check every name against the filter's properties."""
-    from paraview import simple
     out = dict(defaults)
     for key, value in (options or {}).items():
         if value is None:
             continue
         name = key if key[:1].isupper() else "".join(p.capitalize() for p in key.split("_"))
         out[name] = value
-    probe = getattr(simple, proxy_xml_name)()
-    known = set(probe.ListProperties())
-    simple.Delete(probe)
+    from paraview import servermanager
+    proto = servermanager.ProxyManager().SMProxyManager.GetPrototypeProxy("filters",
+                                                                          proxy_xml_name)
+    it = proto.NewPropertyIterator()
+    known = set()
+    it.Begin()
+    while not it.IsAtEnd():
+        known.add(it.GetKey())
+        it.Next()
     unknown = sorted(set(out) - known)
     if unknown:
         raise InputError("%s has no options %s (it has %s)" % (proxy_xml_name, ", ".join(unknown),
@@ -465,7 +472,7 @@ def _install_signal_handlers():
 
 def _restore_signal_handlers(old):
     for sig, h in old.items():
-        signal.signal(sig, h)
+        signal.signal(sig, h if h is not None else signal.SIG_DFL)
 
 
 def _prepare_output(output_dir):
@@ -534,15 +541,38 @@ def _commit_output(partial, out):
         shutil.rmtree(old, ignore_errors=True)
 
 
-def _rigid_rms(simple, moving, fixed, mirror):
-    """RMS distance (mm) of RigidAlign of moving onto fixed with Mirror 0/1/2."""
-    from .ligaments import field
-    ra = simple.RigidAlign(Moving=moving, Fixed=fixed, Mirror=int(mirror))
-    out = fetch(ra, "RigidAlign")
-    rms = field(out, "RMSDistance")
-    mirrored = field(out, "Mirrored")
+def _rigid(simple, moving, fixed, mirror, scaling=False):
+    """(RMS distance mm, scale) of RigidAlign of moving onto fixed with Mirror 0/1/2 (its
+    convergence warnings are collected, not printed)."""
+    from .ligaments import fetch_with_warnings, field
+    ra = simple.RigidAlign(Moving=moving, Fixed=fixed, Mirror=int(mirror),
+                           AllowScaling=int(bool(scaling)))
+    out, _ = fetch_with_warnings(ra, "RigidAlign")
+    rms, scale = field(out, "RMSDistance"), field(out, "Scale")
     simple.Delete(ra)
-    return rms, bool(mirrored)
+    return rms, scale
+
+
+def _side_fit(simple, model, bone, mirror):
+    """RMS of the model mean fitted rigidly with one uniform scale (so that the size of the
+    patient does not hide the shape) with the given mirroring, for the side check. A degenerate
+    scaled fit (scale outside 0.5..2) falls back to the plain rigid fit for both mirrorings."""
+    fits = [_rigid(simple, model, bone, m, scaling=True) for m in (int(mirror), int(not mirror))]
+    if all(f[1] is not None and 0.5 < f[1] < 2.0 for f in fits):
+        return fits[0][0], fits[1][0], "rigid + scale"
+    fits = [_rigid(simple, model, bone, m) for m in (int(mirror), int(not mirror))]
+    return fits[0][0], fits[1][0], "rigid"
+
+
+def _length(data):
+    """Extent of a mesh along its principal axis (mm)."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    p = vtk_to_numpy(data.GetPoints().GetData()).astype(float)
+    c = p - p.mean(axis=0)
+    axis = np.linalg.svd(c, full_matrices=False)[2][0]
+    s = c @ axis
+    return float(s.max() - s.min())
 
 
 _BUILT = [0]
@@ -556,6 +586,40 @@ def _test_hook_interrupt():
     if n and _BUILT[0] >= int(n):
         os.kill(os.getpid(), signal.SIGTERM)
         time.sleep(1.0)  # the handler raises Interrupted
+
+
+def _check_swapped(simple, names, given, data, bones, readers, log):
+    """Refuse two bones given the wrong way round. First cue: the length ratio of the two
+    bones against that of the two atlas means (when those differ by more than 3 %, e.g. ulna /
+    radius 1.08): swapped when the patient's ratio is nearer the inverse. Otherwise: the rigid
+    fit of each model mean onto each bone, swapped when crosswise fits better than SWAP_RATIO x
+    as given."""
+    import math
+    a, b = names
+    mean = {n: fetch(readers[n], "the %s model" % n) for n in names}
+    model_ratio = math.log(_length(mean[a]) / _length(mean[b]))
+    ratio = math.log(_length(data[a]) / _length(data[b]))
+    if abs(model_ratio) > math.log(1.03):
+        log("bone check: length %s / %s %.3f (atlas means %.3f)"
+            % (a, b, math.exp(ratio), math.exp(model_ratio)))
+        if abs(ratio + model_ratio) < abs(ratio - model_ratio):
+            raise InputError("the bones look swapped: %s given as the %s and %s given as the %s "
+                             "have the length ratio %s / %s = %.3f, but the atlas's is %.3f (the "
+                             "%s is the %s one); exchange the two files"
+                             % (given[a], a, given[b], b, a, b, math.exp(ratio),
+                                math.exp(model_ratio), a if model_ratio > 0 else b,
+                                "longer" if model_ratio > 0 else "shorter"))
+        return
+    rms = {(m, x): _rigid(simple, readers[m], bones[x], 2)[0] for m in names for x in names}
+    straight = rms[(a, a)] + rms[(b, b)]
+    crossed = rms[(a, b)] + rms[(b, a)]
+    log("bone check: rigid RMS as given %.2f mm, swapped %.2f mm" % (straight, crossed))
+    if crossed < SWAP_RATIO * straight:
+        raise InputError("the bones look swapped: %s given as the %s fits the %s model better "
+                         "(rigid RMS %.2f vs %.2f mm) and %s given as the %s fits the %s model "
+                         "better (%.2f vs %.2f mm); exchange the two files"
+                         % (given[a], a, b, rms[(b, a)], rms[(a, a)], given[b], b, a,
+                            rms[(a, b)], rms[(b, b)]))
 
 
 def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligaments=None,
@@ -585,7 +649,8 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     snap = opts.pop("snap", True)
     max_rer = opts.pop("max_radius_edge_ratio", None)
     # inputs named as the definition's bones
-    roles = definition.bones
+    # bone names are compared in lower case (training file names are lower-cased too)
+    roles = {r: n.lower() for r, n in definition.bones.items()}
     names = [roles["BoneA"], roles["BoneB"]]
     given = {k.lower(): v for k, v in (bone_paths or {}).items()}
     unknown = [k for k in given if k not in names]
@@ -638,34 +703,22 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
 
         t0 = time.time()
         if check_bones:
-            a, b = names
-            rms = {(m, x): _rigid_rms(simple, readers[m], bones[x], 2)[0]
-                   for m in names for x in names}
-            straight = rms[(a, a)] + rms[(b, b)]
-            crossed = rms[(a, b)] + rms[(b, a)]
-            log("bone check: rigid RMS as given %.2f mm, swapped %.2f mm" % (straight, crossed))
-            if crossed < SWAP_RATIO * straight:
-                raise InputError("the bones look swapped: %s given as the %s fits the %s model "
-                                 "better (rigid RMS %.2f vs %.2f mm) and %s given as the %s fits "
-                                 "the %s model better (%.2f vs %.2f mm); exchange the two files"
-                                 % (given[a], a, b, rms[(b, a)], rms[(a, a)], given[b], b, a,
-                                    rms[(a, b)], rms[(b, b)]))
+            _check_swapped(simple, names, given, data, bones, readers, log)
         mirror = {}
         for n in names:
             m = models[n][1]
             if mirror_override is not None:
                 mirror[n] = bool(mirror_override)
                 continue
-            same = _rigid_rms(simple, readers[n], bones[n], int(m))[0]
-            flipped = _rigid_rms(simple, readers[n], bones[n], int(not m))[0]
-            log("side check %s: rigid RMS as a %s bone %.2f mm, as a %s bone %.2f mm"
-                % (n, side, same, [s for s in SIDES if s != side][0], flipped))
+            same, flipped, how = _side_fit(simple, readers[n], bones[n], m)
+            other = [s for s in SIDES if s != side][0]
+            log("side check %s (%s): RMS as a %s bone %.2f mm, as a %s bone %.2f mm"
+                % (n, how, side, same, other, flipped))
             if flipped < SIDE_RATIO * same:
-                other = [s for s in SIDES if s != side][0]
                 raise InputError("%s %s looks like a %s %s, not %s (the %s model fits it "
-                                 "rigidly with RMS %.2f mm mirrored, %.2f mm as given): use "
+                                 "with RMS %.2f mm mirrored, %.2f mm as given, %s): use "
                                  "--side %s, or --mirror %s to force it"
-                                 % (n, given[n], other, n, side, n, flipped, same, other,
+                                 % (n, given[n], other, n, side, n, flipped, same, how, other,
                                     "off" if m else "on"))
             mirror[n] = m
         timings["checks"] = round(time.time() - t0, 3)
@@ -676,8 +729,10 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
         for n in names:
             tl = simple.TransferLandmarks(Model=readers[n], Bone=bones[n],
                                           Mirror=int(mirror[n]), **fit_props)
-            res = fetch(tl, "TransferLandmarks %s" % n)
-            from .ligaments import field
+            from .ligaments import fetch_with_warnings, field
+            res, warnings = fetch_with_warnings(tl, "TransferLandmarks %s" % n)
+            for w in warnings:
+                log("%s: TransferLandmarks warning: %s" % (n, w))
             lab = res.GetPointData().GetAbstractArray("Label")
             sd = res.GetPointData().GetArray("StandardDeviation")
             for i in range(res.GetNumberOfPoints()):
@@ -904,6 +959,59 @@ def _cohort_tables(output_dir, rows, atlas):
     write_text(os.path.join(output_dir, "cohort.md"), "\n".join(md) + "\n")
 
 
+def _cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names, definition,
+                    definition_obj, ligaments, tetrahedralize, fe_formats, options):
+    """Run one subject of a cohort; returns its row of cohort.csv."""
+    t0 = time.time()
+    folder = os.path.join(out, s["subject"])
+    row = {"subject": s["subject"], "side": s["side"], "output": folder, "message": ""}
+    if s["problem"]:
+        row.update(status="bad input", message=s["problem"])
+        log("%s%s: bad input: %s" % (prefix, s["subject"], s["problem"]))
+    elif not force and _complete(folder):
+        row.update(status="skipped", message="already complete (run.json status ok)")
+        log("%s%s: skipped, already complete" % (prefix, s["subject"]))
+    elif isolate:
+        cmd = [os.environ.get("LIGAMENT_PVPYTHON") or shutil.which("pvpython") or "pvpython",
+               _tool_path(), "--atlas", atlas.folder, "--side", s["side"],
+               "--output", folder, "--subject", s["subject"]]
+        for b in bone_names:
+            cmd += ["--bone", "%s=%s" % (b, s["bones"][b])]
+        if definition:
+            cmd += ["--definition", definition_obj.path]
+        if ligaments:
+            cmd += ["--ligaments", ",".join(ligaments) if not isinstance(ligaments, str)
+                    else ligaments]
+        if not tetrahedralize:
+            cmd += ["--no-tets"]
+        cmd += ["--fe-formats", ",".join(fe_formats or ()) or "none",
+                "--options-json", json.dumps(options)]
+        log("%s%s: in a child process (%s)" % (prefix, s["subject"], os.path.basename(cmd[0])))
+        rc, message = _run_child(cmd, log, "%s%s: " % (prefix, s["subject"]))
+        if rc in (130, 143, -signal.SIGTERM, -signal.SIGINT):
+            raise Interrupted("%s: interrupted (child exit status %d)" % (s["subject"], rc))
+        row.update(status={0: "ok", 2: "bad input"}.get(rc, "failed"),
+                   message=message if rc else "")
+    else:
+        try:
+            model_patient(atlas, s["bones"], s["side"], folder, definition=definition,
+                          ligaments=ligaments, tetrahedralize=tetrahedralize,
+                          fe_formats=fe_formats, subject=s["subject"],
+                          progress=lambda m, p="%s%s: " % (prefix, s["subject"]): log(p + m),
+                          **options)
+            row["status"] = "ok"
+        except Interrupted:
+            raise
+        except InputError as e:
+            row.update(status="bad input", message=str(e))
+            log("%s%s: bad input: %s" % (prefix, s["subject"], e))
+        except LigamentError as e:
+            row.update(status="failed", message=str(e))
+            log("%s%s: FAILED: %s" % (prefix, s["subject"], e))
+    row["seconds"] = round(time.time() - t0, 2)
+    return row
+
+
 def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, ligaments=None,
                  tetrahedralize=True, fe_formats=("feb", "inp"), progress=None, force=False,
                  isolate=None, **options):
@@ -927,7 +1035,7 @@ def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, li
     controller, rank, size = _mpi()
     if isolate is None:
         isolate = size > 1
-    bone_names = [definition_obj.bones["BoneA"], definition_obj.bones["BoneB"]]
+    bone_names = [definition_obj.bones["BoneA"].lower(), definition_obj.bones["BoneB"].lower()]
     subjects = scan_patients(patients_dir, bone_names, side)
     out = os.path.abspath(output_dir)
     if rank == 0:
@@ -944,55 +1052,14 @@ def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, li
     log("%s%d subjects in %s, %d on this rank%s" % (prefix, len(subjects), patients_dir,
                                                     len(mine), " of %d" % size if size > 1 else ""))
     rows = []
-    for s in mine:
-        t0 = time.time()
-        folder = os.path.join(out, s["subject"])
-        row = {"subject": s["subject"], "side": s["side"], "output": folder, "message": ""}
-        if s["problem"]:
-            row.update(status="bad input", message=s["problem"])
-            log("%s%s: bad input: %s" % (prefix, s["subject"], s["problem"]))
-        elif not force and _complete(folder):
-            row.update(status="skipped", message="already complete (run.json status ok)")
-            log("%s%s: skipped, already complete" % (prefix, s["subject"]))
-        elif isolate:
-            cmd = [os.environ.get("LIGAMENT_PVPYTHON") or shutil.which("pvpython") or "pvpython",
-                   _tool_path(), "--atlas", atlas.folder, "--side", s["side"],
-                   "--output", folder, "--subject", s["subject"]]
-            for b in bone_names:
-                cmd += ["--bone", "%s=%s" % (b, s["bones"][b])]
-            if definition:
-                cmd += ["--definition", definition_obj.path]
-            if ligaments:
-                cmd += ["--ligaments", ",".join(ligaments) if not isinstance(ligaments, str)
-                        else ligaments]
-            if not tetrahedralize:
-                cmd += ["--no-tets"]
-            cmd += ["--fe-formats", ",".join(fe_formats or ()) or "none",
-                    "--options-json", json.dumps(options)]
-            log("%s%s: %s" % (prefix, s["subject"], " ".join(cmd[1:2] + cmd[2:8])))
-            rc, message = _run_child(cmd, log, "%s%s: " % (prefix, s["subject"]))
-            if rc in (130, 143, -signal.SIGTERM, -signal.SIGINT):
-                raise Interrupted("%s: interrupted (child exit status %d)" % (s["subject"], rc))
-            row.update(status={0: "ok", 2: "bad input"}.get(rc, "failed"),
-                       message=message if rc else "")
-        else:
-            try:
-                model_patient(atlas, s["bones"], s["side"], folder, definition=definition,
-                              ligaments=ligaments, tetrahedralize=tetrahedralize,
-                              fe_formats=fe_formats, subject=s["subject"],
-                              progress=lambda m, p="%s%s: " % (prefix, s["subject"]): log(p + m),
-                              **options)
-                row["status"] = "ok"
-            except Interrupted:
-                raise
-            except InputError as e:
-                row.update(status="bad input", message=str(e))
-                log("%s%s: bad input: %s" % (prefix, s["subject"], e))
-            except LigamentError as e:
-                row.update(status="failed", message=str(e))
-                log("%s%s: FAILED: %s" % (prefix, s["subject"], e))
-        row["seconds"] = round(time.time() - t0, 2)
-        rows.append(row)
+    old_handlers = _install_signal_handlers()   # SIGTERM: stop the child, remove partials
+    try:
+        for s in mine:
+            rows.append(_cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names,
+                                        definition, definition_obj, ligaments, tetrahedralize,
+                                        fe_formats, options))
+    finally:
+        _restore_signal_handlers(old_handlers)
 
     if controller is not None:
         write_text(os.path.join(out, ".cohort-rank-%d.json" % rank), json.dumps(rows))

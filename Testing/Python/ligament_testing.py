@@ -155,6 +155,21 @@ def facing_landmarks(bone_a, bone_b, fractions, prefix_a="A", prefix_b="B", axis
     return out, axis
 
 
+def read_xml(path):
+    """Read back a .vtp / .vtu written by the tools: inline binary (never appended), not empty."""
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLUnstructuredGridReader
+    with open(path, "rb") as f:
+        head = f.read(400000)
+    check(b"<AppendedData" not in head, "%s is in appended mode" % path)
+    check(b'format="binary"' in head, "%s is not inline binary" % path)
+    r = vtkXMLPolyDataReader() if path.endswith(".vtp") else vtkXMLUnstructuredGridReader()
+    r.SetFileName(path)
+    r.Update()
+    out = r.GetOutput()
+    check(out.GetNumberOfPoints() > 0, "%s reads back empty" % path)
+    return out
+
+
 def run_main(fn):
     """Run a test function; print a clear failure and exit non-zero on any error."""
     try:

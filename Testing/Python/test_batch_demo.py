@@ -16,25 +16,7 @@ sys.path.insert(0, os.path.join(SRC, "Python"))
 import ligament_modeling as lm  # noqa: E402
 import ligament_demo  # noqa: E402
 from ligament_modeling.definition import load_definition  # noqa: E402
-
-
-def check(cond, message):
-    if not cond:
-        raise AssertionError(message)
-
-
-def read_xml(path):
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLUnstructuredGridReader
-    with open(path, "rb") as f:
-        head = f.read(400000)
-    check(b"<AppendedData" not in head, "%s is in appended mode" % path)
-    check(b'format="binary"' in head, "%s is not inline binary" % path)
-    r = vtkXMLPolyDataReader() if path.endswith(".vtp") else vtkXMLUnstructuredGridReader()
-    r.SetFileName(path)
-    r.Update()
-    out = r.GetOutput()
-    check(out.GetNumberOfPoints() > 0, "%s reads back empty" % path)
-    return out
+from ligament_testing import check, read_xml  # noqa: E402
 
 
 def bone_mesh(path):

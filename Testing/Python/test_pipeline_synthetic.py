@@ -6,41 +6,38 @@ held-out subject modelled with ligament_model_patient.py (rigidly moved) and thr
 points, every output file read back, tetrahedra and FE files for all five IOM ligaments, the
 exit codes. Run by CTest under pvpython."""
 
+import contextlib
+import io
 import json
 import os
+import sys
 import tempfile
 
 import numpy as np
-from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLUnstructuredGridReader
 
 from ligament_modeling import demo_bones, pipeline
 from ligament_modeling import landmarks as lmio
-from ligament_testing import check, run_main, setup
-from pipeline_testing import (DEFINITION, FAST_ATLAS, leftovers, read_csv_landmarks, run_tool,
-                              truth_landmarks, write_patient, write_training)
+from ligament_testing import check, read_xml as read, run_main, setup
+from pipeline_testing import (DEFINITION, FAST_ATLAS, TOOLS, leftovers, read_csv_landmarks,
+                              run_tool, truth_landmarks, write_patient, write_training)
+
+sys.path.insert(0, TOOLS)
+import ligament_build_atlas  # noqa: E402
+import ligament_model_patient  # noqa: E402
 
 # Landmark error bound (mm). A transferred landmark is moved to the nearest patient vertex,
 # while the truth is the exact crest point, which lies on an edge of the crest vertex column:
-# with ~2 mm edges along the bone a perfect fit is up to ~1 mm off. The synthetic subjects
-# vary in length by +/-5 % around 240 mm, bow and size, and the model has only 5 shapes, so we
-# allow one more vertex spacing: 3 mm (the paper's leave-one-out mean is 3 mm on real bones).
-MAX_ERROR_MM = 3.0
-MEAN_ERROR_MM = 1.5
+# with ~2 mm edges along the bone even a perfect fit is up to ~1 mm off (measured: max 0.91,
+# mean 0.35 mm). The bound allows that vertex offset plus 0.5 mm of fitting error; the mean
+# bound is twice the measured mean.
+MAX_ERROR_MM = 1.5
+MEAN_ERROR_MM = 0.75
 
 
 def rotation(axis, angle):
     axis = np.asarray(axis, float) / np.linalg.norm(axis)
     k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
     return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
-
-
-def read(path):
-    r = vtkXMLPolyDataReader() if path.endswith(".vtp") else vtkXMLUnstructuredGridReader()
-    r.SetFileName(path)
-    r.Update()
-    out = r.GetOutput()
-    check(out.GetNumberOfPoints() > 0, "%s reads back empty" % path)
-    return out
 
 
 def landmark_errors(folder, truth):
@@ -91,10 +88,12 @@ def main():
     held = cohort[5]
     atlas_dir = os.path.join(tmp, "atlas")
 
-    rc, out, err = run_tool("ligament_build_atlas.py", ["--help"])
-    check(rc == 0 and "--training" in out and "Exit status" in out, "build_atlas --help")
-    rc, out, err = run_tool("ligament_model_patient.py", ["--help"])
-    check(rc == 0 and "--patients" in out and "--bone" in out, "model_patient --help")
+    for tool, words in ((ligament_build_atlas, ("--training", "Exit status")),
+                        (ligament_model_patient, ("--patients", "--bone", "Exit status"))):
+        buf = io.StringIO()
+        with contextlib.redirect_stdout(buf):
+            rc = tool.main(["--help"])
+        check(rc == 0 and all(w in buf.getvalue() for w in words), "%s --help" % tool.__name__)
 
     rc, out, err = run_tool("ligament_build_atlas.py",
                             ["--training", training, "--output", atlas_dir] + FAST_ATLAS)
