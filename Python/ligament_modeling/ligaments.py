@@ -31,7 +31,7 @@ from . import LigamentError, fetch, update, _strip_vtk_prefix
 from . import landmarks as lmio
 from .files import save_data, write_text, writer_for
 
-__all__ = ["InputError", "MESH_EXTENSIONS", "METRIC_COLUMNS", "read_polydata",
+__all__ = ["InputError", "Interrupted", "MESH_EXTENSIONS", "METRIC_COLUMNS", "read_polydata",
            "landmark_polydata", "producer", "read_landmarks", "field", "radius_edge_ratios",
            "fetch_with_warnings", "fmt", "LigamentBuilder", "write_metrics", "select_ligaments"]
 
@@ -62,6 +62,10 @@ METRIC_COLUMNS = [
 
 class InputError(LigamentError):
     """Bad command line or unreadable / unusable input: exit status 2 of the tools."""
+
+
+class Interrupted(LigamentError):
+    """SIGTERM / SIGINT during a run (the partial output is removed); exit status 130."""
 
 
 # ----------------------------------------------------------------------------------------
@@ -360,6 +364,8 @@ class LigamentBuilder:
         for lig in ligaments:
             try:
                 rows.append(self.build(lig, extra)[0])
+            except Interrupted:
+                raise
             except LigamentError as e:
                 failed.append(lig.name)
                 self.log("%s: FAILED: %s" % (lig.name, e))

@@ -46,7 +46,7 @@ from . import LigamentError, fetch, load_plugin, plugin_path, project_root
 from . import landmarks as lmio
 from .definition import DefinitionError, load_definition
 from .files import write_text
-from .ligaments import (InputError, LigamentBuilder, MESH_EXTENSIONS, landmark_polydata,
+from .ligaments import (InputError, Interrupted, LigamentBuilder, MESH_EXTENSIONS, landmark_polydata,
                         producer, read_landmarks, read_polydata, select_ligaments,
                         write_metrics, fmt)
 
@@ -65,16 +65,12 @@ DEFAULT_MODEL_OPTIONS = {"Rank": 40, "IterationCounts": [10, 15, 20, 30]}
 DEFAULT_FIT_OPTIONS = {"IterationCounts": [10, 15, 20, 30], "MaximumPoseRefinements": 3}
 # Plausible bone extents in mm (largest bounding-box side). Below: metre/centimetre-scaled.
 MIN_EXTENT_MM, MAX_EXTENT_MM = 10.0, 1500.0
-# The side check: the declared side is refused when the model fits the bone this much better
-# mirrored the other way (ratio of rigid RMS distances) ...
-SIDE_RATIO = 0.7
+# The side check: the declared side is refused when the models fit the two bones this much
+# better mirrored the other way (ratio of the sums of the model-fit RMS distances) ...
+SIDE_RATIO = 0.85
 # ... and the bones-swapped check: when the two models fit the two bones crosswise this much
 # better than as given.
 SWAP_RATIO = 0.7
-
-
-class Interrupted(LigamentError):
-    """SIGTERM / SIGINT during a run (the partial output has been removed)."""
 
 
 def _default_progress(prefix):
@@ -553,17 +549,6 @@ def _rigid(simple, moving, fixed, mirror, scaling=False):
     return rms, scale
 
 
-def _side_fit(simple, model, bone, mirror):
-    """RMS of the model mean fitted rigidly with one uniform scale (so that the size of the
-    patient does not hide the shape) with the given mirroring, for the side check. A degenerate
-    scaled fit (scale outside 0.5..2) falls back to the plain rigid fit for both mirrorings."""
-    fits = [_rigid(simple, model, bone, m, scaling=True) for m in (int(mirror), int(not mirror))]
-    if all(f[1] is not None and 0.5 < f[1] < 2.0 for f in fits):
-        return fits[0][0], fits[1][0], "rigid + scale"
-    fits = [_rigid(simple, model, bone, m) for m in (int(mirror), int(not mirror))]
-    return fits[0][0], fits[1][0], "rigid"
-
-
 def _length(data):
     """Extent of a mesh along its principal axis (mm)."""
     import numpy as np
@@ -586,6 +571,46 @@ def _test_hook_interrupt():
     if n and _BUILT[0] >= int(n):
         os.kill(os.getpid(), signal.SIGTERM)
         time.sleep(1.0)  # the handler raises Interrupted
+
+
+SIDE_CHECK_FIT = {"IterationCounts": [10, 20], "RegularisationWeights": [0.1, 0.01],
+                  "MaximumPoseRefinements": 1}
+
+
+def _side_fit(simple, name, side, reader, bone, mirror, fit, fit_props, log):
+    """A quick TransferLandmarks fit (SIDE_CHECK_FIT) with the opposite mirroring; its RMS goes
+    into fit["side_check_rms_mm"] beside the full fit's."""
+    from .ligaments import fetch_with_warnings, field
+    props = dict(fit_props)
+    props.update(SIDE_CHECK_FIT)
+    tl = simple.TransferLandmarks(Model=reader, Bone=bone, Mirror=int(not mirror), **props)
+    res, _ = fetch_with_warnings(tl, "TransferLandmarks %s (side check)" % name)
+    opposite = field(res, "RMSDistance")
+    simple.Delete(tl)
+    other = [s for s in SIDES if s != side][0]
+    fit["side_check_rms_mm"] = {side: fit["rms_mm"], other: opposite}
+    log("side check %s: model fit RMS as a %s bone %.2f mm, as a %s bone %.2f mm"
+        % (name, side, fit["rms_mm"], other, opposite))
+
+
+def _check_side(names, given, side, mirror, fits):
+    """Refuse bones of the other side: the two bones (one arm) fitted with the opposite
+    mirroring (quick fits, _side_fit) fit better in sum than SIDE_RATIO x the full fits as
+    declared. A shape model of one side fits a mirrored bone worse; the quick fits are less
+    converged, so the test leans towards the declared side."""
+    other = [s for s in SIDES if s != side][0]
+    declared = sum(fits[n]["side_check_rms_mm"][side] for n in names)
+    opposite = sum(fits[n]["side_check_rms_mm"][other] for n in names)
+    if opposite < SIDE_RATIO * declared:
+        raise InputError("the bones look like %s bones, not %s: the atlas models fit %s with "
+                         "RMS %s mm as %s bones and %s mm as %s bones; use --side %s, or "
+                         "--mirror %s to force the declared side"
+                         % (other, side, " and ".join(given[n] for n in names),
+                            " + ".join("%.2f" % fits[n]["side_check_rms_mm"][other]
+                                       for n in names), other,
+                            " + ".join("%.2f" % fits[n]["side_check_rms_mm"][side]
+                                       for n in names), side, other,
+                            "on" if mirror[names[0]] else "off"))
 
 
 def _check_swapped(simple, names, given, data, bones, readers, log):
@@ -704,23 +729,8 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
         t0 = time.time()
         if check_bones:
             _check_swapped(simple, names, given, data, bones, readers, log)
-        mirror = {}
-        for n in names:
-            m = models[n][1]
-            if mirror_override is not None:
-                mirror[n] = bool(mirror_override)
-                continue
-            same, flipped, how = _side_fit(simple, readers[n], bones[n], m)
-            other = [s for s in SIDES if s != side][0]
-            log("side check %s (%s): RMS as a %s bone %.2f mm, as a %s bone %.2f mm"
-                % (n, how, side, same, other, flipped))
-            if flipped < SIDE_RATIO * same:
-                raise InputError("%s %s looks like a %s %s, not %s (the %s model fits it "
-                                 "with RMS %.2f mm mirrored, %.2f mm as given, %s): use "
-                                 "--side %s, or --mirror %s to force it"
-                                 % (n, given[n], other, n, side, n, flipped, same, how, other,
-                                    "off" if m else "on"))
-            mirror[n] = m
+        mirror = {n: bool(mirror_override) if mirror_override is not None else models[n][1]
+                  for n in names}
         timings["checks"] = round(time.time() - t0, 3)
 
         t0 = time.time()
@@ -741,9 +751,14 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
             fits[n] = {"model": os.path.relpath(models[n][0], atlas.folder),
                        "mirror": mirror[n], "rms_mm": field(res, "RMSDistance"),
                        "landmarks": res.GetNumberOfPoints()}
+            if mirror_override is None:
+                _side_fit(simple, n, side, readers[n], bones[n], mirror[n], fits[n], fit_props,
+                          log)
             log("%s: %d landmarks transferred (model %s%s), fit RMS %.2f mm"
                 % (n, res.GetNumberOfPoints(), os.path.basename(models[n][0]),
                    ", mirrored" if mirror[n] else "", fits[n]["rms_mm"]))
+        if mirror_override is None:
+            _check_side(names, given, side, mirror, fits)
         timings["transfer"] = round(time.time() - t0, 3)
 
         labels = list(transferred)

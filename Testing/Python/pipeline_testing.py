@@ -34,11 +34,24 @@ def write_mesh(path, points, triangles):
     return path
 
 
-def bone_geometry(forearm, bone, mirror=False, transform=None):
-    """(points, triangles) of a synthetic bone; mirrored in x (a left bone) with the triangles
-    reversed so that they stay outward; then transform(points) if given."""
+def anterior_bump(bone, points):
+    """A smooth 5 mm bump towards anterior (+y) on the lateral side of the proximal shaft (the
+    side away from the other bone): an asymmetry the synthetic bones lack (they are almost
+    symmetric front to back, so a mirrored bone fits nearly as well rotated), so that a left
+    and a right bone can be told apart. Demo frame: radius at x > 0, ulna at x < 0."""
+    c = np.array([19.0, 5.0, 170.0]) if bone == "radius" else np.array([-19.0, 5.0, 190.0])
+    w = np.exp(-np.sum((points - c) ** 2, axis=1) / 12.0 ** 2)
+    return points + 5.0 * np.outer(w, [0.0, 1.0, 0.0])
+
+
+def bone_geometry(forearm, bone, mirror=False, transform=None, feature=None):
+    """(points, triangles) of a synthetic bone, with feature(bone, points) added if given (e.g.
+    anterior_bump); mirrored in x (a left bone) with the triangles reversed so that they stay
+    outward; then transform(points) if given."""
     b = forearm.bone(bone)
     pts, tris = np.asarray(b.points, float), np.asarray(b.triangles)
+    if feature is not None:
+        pts = feature(bone, pts)
     if mirror:
         pts, tris = pts @ MIRROR, tris[:, ::-1]
     if transform is not None:
@@ -46,13 +59,16 @@ def bone_geometry(forearm, bone, mirror=False, transform=None):
     return pts, tris
 
 
-def truth_landmarks(forearm, bone, mirror=False, transform=None, definition=DEFINITION):
+def truth_landmarks(forearm, bone, mirror=False, transform=None, definition=DEFINITION,
+                    feature=None):
     """{label: point} of the definition's landmarks on the bone (the generator's crest points,
     exactly on the mesh), mirrored / transformed like bone_geometry."""
     out = {}
     for label, b, pct in definition.landmark_specs():
         if b == bone:
             p = np.asarray(demo_bones.crest_landmark(forearm.bone(bone), pct)["point"], float)
+            if feature is not None:
+                p = feature(bone, p[None, :])[0]
             if mirror:
                 p = p @ MIRROR
             if transform is not None:
@@ -62,7 +78,7 @@ def truth_landmarks(forearm, bone, mirror=False, transform=None, definition=DEFI
 
 
 def write_training(folder, forearms, left_bones=("radius",), definition=DEFINITION,
-                   landmark_format="csv"):
+                   landmark_format="csv", feature=None):
     """<subject>_right_<bone>.vtp + _landmarks.<fmt> for every subject and bone, and mirrored
     copies <subject>m_left_<bone> for the bones in left_bones."""
     os.makedirs(folder, exist_ok=True)
@@ -72,13 +88,14 @@ def write_training(folder, forearms, left_bones=("radius",), definition=DEFINITI
             for side, mirror in sides:
                 subject = fa.subject + ("m" if mirror else "")
                 stem = os.path.join(folder, "%s_%s_%s" % (subject, side, bone))
-                write_mesh(stem + ".vtp", *bone_geometry(fa, bone, mirror))
+                write_mesh(stem + ".vtp", *bone_geometry(fa, bone, mirror, feature=feature))
                 lmio.write_landmarks(stem + "_landmarks." + landmark_format,
-                                     truth_landmarks(fa, bone, mirror, definition=definition))
+                                     truth_landmarks(fa, bone, mirror, definition=definition,
+                                                     feature=feature))
     return folder
 
 
-def write_patient(folder, forearm, name, mirror=False, transform=None, side=None):
+def write_patient(folder, forearm, name, mirror=False, transform=None, side=None, feature=None):
     """<name>_[<side>_]radius.vtp and ..._ulna.vtp of one synthetic patient; returns
     {bone: path}."""
     os.makedirs(folder, exist_ok=True)
@@ -86,7 +103,7 @@ def write_patient(folder, forearm, name, mirror=False, transform=None, side=None
     for bone in ("radius", "ulna"):
         stem = "%s_%s%s" % (name, (side + "_") if side else "", bone)
         out[bone] = write_mesh(os.path.join(folder, stem + ".vtp"),
-                               *bone_geometry(forearm, bone, mirror, transform))
+                               *bone_geometry(forearm, bone, mirror, transform, feature))
     return out
 
 

@@ -18,8 +18,8 @@ import numpy as np
 import ligament_modeling as lm
 from ligament_modeling import demo_bones
 from ligament_testing import check, run_main, setup
-from pipeline_testing import (DEFINITION, FAST_ATLAS, TOOLS, leftovers, write_mesh,
-                              write_patient, write_training, bone_geometry)
+from pipeline_testing import (DEFINITION, FAST_ATLAS, TOOLS, anterior_bump, bone_geometry,
+                              leftovers, write_mesh, write_patient, write_training)
 
 sys.path.insert(0, TOOLS)
 import ligament_build_atlas  # noqa: E402
@@ -50,13 +50,16 @@ def expect(tool, argv, status, words, what, nothing_at=None):
 def main():
     setup()
     tmp = tempfile.mkdtemp(prefix="pipeline_errors_")
-    cohort = demo_bones.make_cohort(4, seed=5)
-    training = write_training(os.path.join(tmp, "training"), cohort[:3], left_bones=())
+    cohort = demo_bones.make_cohort(5, seed=5)
+    # The bones carry an anterior bump (pipeline_testing.anterior_bump) so that left and right
+    # differ enough for the side check.
+    training = write_training(os.path.join(tmp, "training"), cohort[:4], left_bones=(),
+                              feature=anterior_bump)
     atlas = os.path.join(tmp, "atlas")
     rc, out, err = run(ligament_build_atlas, ["--training", training, "--output", atlas] + FAST_ATLAS)
     check(rc == 0, "atlas: %s" % err)
-    held = cohort[3]
-    good = write_patient(os.path.join(tmp, "patient"), held, "p")
+    held = cohort[4]
+    good = write_patient(os.path.join(tmp, "patient"), held, "p", feature=anterior_bump)
     args = lambda bones, out: ["--atlas", atlas, "--bone", "radius=" + bones["radius"],  # noqa: E731
                                "--bone", "ulna=" + bones["ulna"], "--output", out]
     outputs = os.path.join(tmp, "outputs")
@@ -79,7 +82,7 @@ def main():
            o("b"))
     # side mismatch: right bones declared left (the right models mirrored fit them worse)
     expect(ligament_model_patient, args(good, o("c")) + ["--side", "left"], 2,
-           ["looks like a right", "--side right"], "side mismatch", o("c"))
+           ["look like right bones, not left", "--side right"], "side mismatch", o("c"))
     # bones swapped
     swapped = {"radius": good["ulna"], "ulna": good["radius"]}
     expect(ligament_model_patient, args(swapped, o("d")) + ["--side", "right"], 2,
