@@ -52,7 +52,7 @@ from .ligaments import (InputError, Interrupted, LigamentBuilder, MESH_EXTENSION
 
 __all__ = ["ATLAS_FORMAT_VERSION", "DEFAULT_MODEL_OPTIONS", "DEFAULT_FIT_OPTIONS", "Atlas",
            "build_atlas", "load_atlas", "model_patient", "model_cohort", "scan_training",
-           "scan_patients", "normalise_side", "Interrupted", "InputError"]
+           "scan_patients", "normalise_side", "child_environment", "Interrupted", "InputError"]
 
 ATLAS_FORMAT_VERSION = 1
 SIDES = ("left", "right")
@@ -918,11 +918,14 @@ def _complete(folder):
         return False
 
 
-def _child_env():
-    """The environment of a per-subject child process: without the MPI launcher's variables,
-    so the child runs as a plain serial process."""
+def child_environment():
+    """The environment for a child process started from pvpython / pvbatch: without the MPI
+    launcher's and MPI singleton's variables (OMPI_*, PMIX_*, ...; pvpython initialises MPI as a
+    singleton and leaves them), so that the child, or an mpirun started by it, starts afresh.
+    OMPI_ALLOW_RUN_AS_ROOT* are kept."""
     drop = ("OMPI_", "PMIX_", "PMI_", "OPAL_", "PRTE_", "HYDRA_", "MPI_LOCALRANKID")
-    return {k: v for k, v in os.environ.items() if not k.startswith(drop)}
+    return {k: v for k, v in os.environ.items()
+            if not k.startswith(drop) or k.startswith("OMPI_ALLOW_RUN_AS_ROOT")}
 
 
 def _tool_path():
@@ -933,7 +936,7 @@ def _run_child(cmd, log, prefix):
     """Run a per-subject child, relaying its output; returns (exit status, last error)."""
     import subprocess
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            env=_child_env(), text=True, bufsize=1)
+                            env=child_environment(), text=True, bufsize=1)
     message = ""
     try:
         for line in proc.stdout:

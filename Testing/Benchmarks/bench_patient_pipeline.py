@@ -26,13 +26,14 @@ sys.path.insert(0, os.path.join(HERE, "..", "Python"))
 
 import ligament_modeling as lm  # noqa: E402
 from ligament_modeling import demo_bones  # noqa: E402
+from ligament_modeling.pipeline import child_environment  # noqa: E402
 from bench_common import machine  # noqa: E402
 from pipeline_testing import (FAST_ATLAS, TOOLS, executable, write_patient,  # noqa: E402
                               write_training)
 
 
 def timed(cmd, env=None):
-    full = dict(os.environ)
+    full = child_environment()
     full.update(env or {})
     t0 = time.perf_counter()
     p = subprocess.run(cmd, capture_output=True, text=True, env=full)

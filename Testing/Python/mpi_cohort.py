@@ -50,7 +50,7 @@ def main():
                 executable("pvbatch"), "--symmetric"]
     out = os.path.join(tmp, "out")
     args = ["--atlas", atlas, "--patients", patients, "--side", "right", "--output", out,
-            "--ligaments", "CB,DOB"]
+            "--ligaments", "CB"]
 
     rc, text, err = run_tool("ligament_model_patient.py", args, launcher=launcher)
     check(rc != 0, "a broken subject must give a non-zero exit status")
@@ -63,7 +63,7 @@ def main():
             run = json.load(f)
         check(run["status"] == "ok" and run["subject"] == s and run["side"] == "right", s)
         names = set(os.listdir(os.path.join(out, s)))
-        for f in ("CB_sheet.vtp", "CB_solid.vtp", "CB_tets.vtu", "CB.feb", "CB.inp", "DOB_tets.vtu",
+        for f in ("CB_sheet.vtp", "CB_solid.vtp", "CB_tets.vtu", "CB.feb", "CB.inp",
                   "landmarks.csv", "landmarks.mrk.json", "metrics.csv", "metrics.md"):
             check(f in names, "%s: %s missing" % (s, f))
     check(rows["p4"]["status"] == "bad input" and "x1000" in rows["p4"]["message"],

@@ -13,6 +13,7 @@ from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
 import ligament_modeling as lm
 from ligament_modeling import demo_bones
 from ligament_modeling.definition import load_definition
+from ligament_modeling.pipeline import child_environment
 from ligament_modeling import landmarks as lmio
 from ligament_testing import polydata
 
@@ -116,7 +117,7 @@ def run_tool(script, args, env=None, launcher=None, timeout=600):
     """Run Python/<script> with pvpython (or launcher + [script, args]); returns
     (exit status, stdout, stderr), echoing both for the test log."""
     cmd = (launcher or [executable("pvpython")]) + [os.path.join(TOOLS, script)] + list(args)
-    full_env = dict(os.environ)
+    full_env = child_environment()   # without pvpython's MPI singleton variables
     full_env.update(env or {})
     p = subprocess.run(cmd, capture_output=True, text=True, env=full_env, timeout=timeout)
     sys.stdout.write("$ %s\n%s" % (" ".join(cmd), p.stdout))
