@@ -2,7 +2,7 @@
 
 1. `pvpython Python/ligament_model_patient.py --atlas A --bone radius=.. --bone ulna=..
    --side right --output O`: wall time of the child process (pvpython start-up, plugin load,
-   two bones, the side and bone checks, TransferLandmarks x2, five IOM ligaments with
+   two bones, the bone check, TransferLandmarks x2 and the side check, five IOM ligaments with
    tetrahedra and .feb/.inp), on a SYNTHETIC held-out subject (ligament_modeling.demo_bones,
    ~3k vertices a bone), atlas of 5 SYNTHETIC subjects built first (timed too). Goal: < 10 s.
    Also the time of the same run from its run.json (without the process start-up).
@@ -95,8 +95,8 @@ def main():
     print("| patient run, wall (best of %d; all: %s) | %.2f |"
           % (repeats, ", ".join("%.2f" % w for w in walls), walls[best]))
     print("| inside it: read | %.2f |" % t["read"])
-    print("| inside it: side and bone checks (6 RigidAlign) | %.2f |" % t["checks"])
-    print("| inside it: TransferLandmarks x2 | %.2f |" % t["transfer"])
+    print("| inside it: bone check (length ratio) | %.2f |" % t["checks"])
+    print("| inside it: TransferLandmarks x2 + side-check quick fits x2 | %.2f |" % t["transfer"])
     print("| inside it: 5 ligaments with tets and FE files | %.2f (%s) |" % (
         sum(t["ligaments"].values()), ", ".join("%s %.2f" % kv for kv in t["ligaments"].items())))
     print("| inside it: total (model_patient) | %.2f |" % t["total"])
