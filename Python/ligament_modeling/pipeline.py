@@ -46,33 +46,31 @@ from . import LigamentError, fetch, load_plugin, plugin_path, project_root
 from . import landmarks as lmio
 from .definition import DefinitionError, load_definition
 from .files import write_text
-from .ligaments import (InputError, LigamentBuilder, MESH_EXTENSIONS, landmark_polydata,
+from .ligaments import (InputError, Interrupted, LigamentBuilder, MESH_EXTENSIONS, landmark_polydata,
                         producer, read_landmarks, read_polydata, select_ligaments,
                         write_metrics, fmt)
 
 __all__ = ["ATLAS_FORMAT_VERSION", "DEFAULT_MODEL_OPTIONS", "DEFAULT_FIT_OPTIONS", "Atlas",
            "build_atlas", "load_atlas", "model_patient", "model_cohort", "scan_training",
-           "scan_patients", "normalise_side", "Interrupted", "InputError"]
+           "scan_patients", "normalise_side", "child_environment", "Interrupted", "InputError"]
 
 ATLAS_FORMAT_VERSION = 1
 SIDES = ("left", "right")
 LANDMARK_SUFFIXES = (".mrk.json", ".fcsv", ".json", ".pp", ".csv", ".vtp")
 # Fast defaults for BuildShapeModel (the filter's own: Rank 100, IterationCounts 20 30 40 50).
 DEFAULT_MODEL_OPTIONS = {"Rank": 40, "IterationCounts": [10, 15, 20, 30]}
-# TransferLandmarks options (the filter's defaults unless given).
-DEFAULT_FIT_OPTIONS = {}
+# TransferLandmarks options: fewer iterations and pose refinements than the filter's defaults
+# (20 30 40 50; 10): on the synthetic test the fit RMS and the landmarks are the same, in a third
+# of the time.
+DEFAULT_FIT_OPTIONS = {"IterationCounts": [10, 15, 20, 30], "MaximumPoseRefinements": 3}
 # Plausible bone extents in mm (largest bounding-box side). Below: metre/centimetre-scaled.
 MIN_EXTENT_MM, MAX_EXTENT_MM = 10.0, 1500.0
-# The side check: the declared side is refused when the model fits the bone this much better
-# mirrored the other way (ratio of rigid RMS distances) ...
-SIDE_RATIO = 0.7
+# The side check: the declared side is refused when the models fit the two bones this much
+# better mirrored the other way (ratio of the sums of the model-fit RMS distances) ...
+SIDE_RATIO = 0.85
 # ... and the bones-swapped check: when the two models fit the two bones crosswise this much
 # better than as given.
 SWAP_RATIO = 0.7
-
-
-class Interrupted(LigamentError):
-    """SIGTERM / SIGINT during a run (the partial output has been removed)."""
 
 
 def _default_progress(prefix):
@@ -177,22 +175,27 @@ def scan_training(training_dir):
 
 def _definition_labels(definition, bone):
     """Labels the definition places on the bone named `bone` (any role)."""
-    return [lab for lab, b, _ in definition.landmark_specs() if b == bone]
+    return [lab for lab, b, _ in definition.landmark_specs() if b.lower() == bone.lower()]
 
 
 def _proxy_props(proxy_xml_name, options, defaults):
     """Merge options (CamelCase property names, or snake_case: iteration_counts) over defaults;
     check every name against the filter's properties."""
-    from paraview import simple
     out = dict(defaults)
     for key, value in (options or {}).items():
         if value is None:
             continue
         name = key if key[:1].isupper() else "".join(p.capitalize() for p in key.split("_"))
         out[name] = value
-    probe = getattr(simple, proxy_xml_name)()
-    known = set(probe.ListProperties())
-    simple.Delete(probe)
+    from paraview import servermanager
+    proto = servermanager.ProxyManager().SMProxyManager.GetPrototypeProxy("filters",
+                                                                          proxy_xml_name)
+    it = proto.NewPropertyIterator()
+    known = set()
+    it.Begin()
+    while not it.IsAtEnd():
+        known.add(it.GetKey())
+        it.Next()
     unknown = sorted(set(out) - known)
     if unknown:
         raise InputError("%s has no options %s (it has %s)" % (proxy_xml_name, ", ".join(unknown),
@@ -465,7 +468,6 @@ def _install_signal_handlers():
 
 def _restore_signal_handlers(old):
     for sig, h in old.items():
-        # None: the previous handler was not installed from Python (pvbatch's own)
         signal.signal(sig, h if h is not None else signal.SIG_DFL)
 
 
@@ -535,15 +537,27 @@ def _commit_output(partial, out):
         shutil.rmtree(old, ignore_errors=True)
 
 
-def _rigid_rms(simple, moving, fixed, mirror):
-    """RMS distance (mm) of RigidAlign of moving onto fixed with Mirror 0/1/2."""
-    from .ligaments import field
-    ra = simple.RigidAlign(Moving=moving, Fixed=fixed, Mirror=int(mirror))
-    out = fetch(ra, "RigidAlign")
-    rms = field(out, "RMSDistance")
-    mirrored = field(out, "Mirrored")
+def _rigid(simple, moving, fixed, mirror, scaling=False):
+    """(RMS distance mm, scale) of RigidAlign of moving onto fixed with Mirror 0/1/2 (its
+    convergence warnings are collected, not printed)."""
+    from .ligaments import fetch_with_warnings, field
+    ra = simple.RigidAlign(Moving=moving, Fixed=fixed, Mirror=int(mirror),
+                           AllowScaling=int(bool(scaling)))
+    out, _ = fetch_with_warnings(ra, "RigidAlign")
+    rms, scale = field(out, "RMSDistance"), field(out, "Scale")
     simple.Delete(ra)
-    return rms, bool(mirrored)
+    return rms, scale
+
+
+def _length(data):
+    """Extent of a mesh along its principal axis (mm)."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    p = vtk_to_numpy(data.GetPoints().GetData()).astype(float)
+    c = p - p.mean(axis=0)
+    axis = np.linalg.svd(c, full_matrices=False)[2][0]
+    s = c @ axis
+    return float(s.max() - s.min())
 
 
 _BUILT = [0]
@@ -557,6 +571,80 @@ def _test_hook_interrupt():
     if n and _BUILT[0] >= int(n):
         os.kill(os.getpid(), signal.SIGTERM)
         time.sleep(1.0)  # the handler raises Interrupted
+
+
+SIDE_CHECK_FIT = {"IterationCounts": [10, 20], "RegularisationWeights": [0.1, 0.01],
+                  "MaximumPoseRefinements": 1}
+
+
+def _side_fit(simple, name, side, reader, bone, mirror, fit, fit_props, log):
+    """A quick TransferLandmarks fit (SIDE_CHECK_FIT) with the opposite mirroring; its RMS goes
+    into fit["side_check_rms_mm"] beside the full fit's."""
+    from .ligaments import fetch_with_warnings, field
+    props = dict(fit_props)
+    props.update(SIDE_CHECK_FIT)
+    tl = simple.TransferLandmarks(Model=reader, Bone=bone, Mirror=int(not mirror), **props)
+    res, _ = fetch_with_warnings(tl, "TransferLandmarks %s (side check)" % name)
+    opposite = field(res, "RMSDistance")
+    simple.Delete(tl)
+    other = [s for s in SIDES if s != side][0]
+    fit["side_check_rms_mm"] = {side: fit["rms_mm"], other: opposite}
+    log("side check %s: model fit RMS as a %s bone %.2f mm, as a %s bone %.2f mm"
+        % (name, side, fit["rms_mm"], other, opposite))
+
+
+def _check_side(names, given, side, mirror, fits):
+    """Refuse bones of the other side: the two bones (one arm) fitted with the opposite
+    mirroring (quick fits, _side_fit) fit better in sum than SIDE_RATIO x the full fits as
+    declared. A shape model of one side fits a mirrored bone worse; the quick fits are less
+    converged, so the test leans towards the declared side."""
+    other = [s for s in SIDES if s != side][0]
+    declared = sum(fits[n]["side_check_rms_mm"][side] for n in names)
+    opposite = sum(fits[n]["side_check_rms_mm"][other] for n in names)
+    if opposite < SIDE_RATIO * declared:
+        raise InputError("the bones look like %s bones, not %s: the atlas models fit %s with "
+                         "RMS %s mm as %s bones and %s mm as %s bones; use --side %s, or "
+                         "--mirror %s to force the declared side"
+                         % (other, side, " and ".join(given[n] for n in names),
+                            " + ".join("%.2f" % fits[n]["side_check_rms_mm"][other]
+                                       for n in names), other,
+                            " + ".join("%.2f" % fits[n]["side_check_rms_mm"][side]
+                                       for n in names), side, other,
+                            "on" if mirror[names[0]] else "off"))
+
+
+def _check_swapped(simple, names, given, data, bones, readers, log):
+    """Refuse two bones given the wrong way round. First cue: the length ratio of the two
+    bones against that of the two atlas means (when those differ by more than 3 %, e.g. ulna /
+    radius 1.08): swapped when the patient's ratio is nearer the inverse. Otherwise: the rigid
+    fit of each model mean onto each bone, swapped when crosswise fits better than SWAP_RATIO x
+    as given."""
+    import math
+    a, b = names
+    mean = {n: fetch(readers[n], "the %s model" % n) for n in names}
+    model_ratio = math.log(_length(mean[a]) / _length(mean[b]))
+    ratio = math.log(_length(data[a]) / _length(data[b]))
+    if abs(model_ratio) > math.log(1.03):
+        log("bone check: length %s / %s %.3f (atlas means %.3f)"
+            % (a, b, math.exp(ratio), math.exp(model_ratio)))
+        if abs(ratio + model_ratio) < abs(ratio - model_ratio):
+            raise InputError("the bones look swapped: %s given as the %s and %s given as the %s "
+                             "have the length ratio %s / %s = %.3f, but the atlas's is %.3f (the "
+                             "%s is the %s one); exchange the two files"
+                             % (given[a], a, given[b], b, a, b, math.exp(ratio),
+                                math.exp(model_ratio), a if model_ratio > 0 else b,
+                                "longer" if model_ratio > 0 else "shorter"))
+        return
+    rms = {(m, x): _rigid(simple, readers[m], bones[x], 2)[0] for m in names for x in names}
+    straight = rms[(a, a)] + rms[(b, b)]
+    crossed = rms[(a, b)] + rms[(b, a)]
+    log("bone check: rigid RMS as given %.2f mm, swapped %.2f mm" % (straight, crossed))
+    if crossed < SWAP_RATIO * straight:
+        raise InputError("the bones look swapped: %s given as the %s fits the %s model better "
+                         "(rigid RMS %.2f vs %.2f mm) and %s given as the %s fits the %s model "
+                         "better (%.2f vs %.2f mm); exchange the two files"
+                         % (given[a], a, b, rms[(b, a)], rms[(a, a)], given[b], b, a,
+                            rms[(a, b)], rms[(b, b)]))
 
 
 def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligaments=None,
@@ -586,7 +674,8 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     snap = opts.pop("snap", True)
     max_rer = opts.pop("max_radius_edge_ratio", None)
     # inputs named as the definition's bones
-    roles = definition.bones
+    # bone names are compared in lower case (training file names are lower-cased too)
+    roles = {r: n.lower() for r, n in definition.bones.items()}
     names = [roles["BoneA"], roles["BoneB"]]
     given = {k.lower(): v for k, v in (bone_paths or {}).items()}
     unknown = [k for k in given if k not in names]
@@ -639,36 +728,9 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
 
         t0 = time.time()
         if check_bones:
-            a, b = names
-            rms = {(m, x): _rigid_rms(simple, readers[m], bones[x], 2)[0]
-                   for m in names for x in names}
-            straight = rms[(a, a)] + rms[(b, b)]
-            crossed = rms[(a, b)] + rms[(b, a)]
-            log("bone check: rigid RMS as given %.2f mm, swapped %.2f mm" % (straight, crossed))
-            if crossed < SWAP_RATIO * straight:
-                raise InputError("the bones look swapped: %s given as the %s fits the %s model "
-                                 "better (rigid RMS %.2f vs %.2f mm) and %s given as the %s fits "
-                                 "the %s model better (%.2f vs %.2f mm); exchange the two files"
-                                 % (given[a], a, b, rms[(b, a)], rms[(a, a)], given[b], b, a,
-                                    rms[(a, b)], rms[(b, b)]))
-        mirror = {}
-        for n in names:
-            m = models[n][1]
-            if mirror_override is not None:
-                mirror[n] = bool(mirror_override)
-                continue
-            same = _rigid_rms(simple, readers[n], bones[n], int(m))[0]
-            flipped = _rigid_rms(simple, readers[n], bones[n], int(not m))[0]
-            log("side check %s: rigid RMS as a %s bone %.2f mm, as a %s bone %.2f mm"
-                % (n, side, same, [s for s in SIDES if s != side][0], flipped))
-            if flipped < SIDE_RATIO * same:
-                other = [s for s in SIDES if s != side][0]
-                raise InputError("%s %s looks like a %s %s, not %s (the %s model fits it "
-                                 "rigidly with RMS %.2f mm mirrored, %.2f mm as given): use "
-                                 "--side %s, or --mirror %s to force it"
-                                 % (n, given[n], other, n, side, n, flipped, same, other,
-                                    "off" if m else "on"))
-            mirror[n] = m
+            _check_swapped(simple, names, given, data, bones, readers, log)
+        mirror = {n: bool(mirror_override) if mirror_override is not None else models[n][1]
+                  for n in names}
         timings["checks"] = round(time.time() - t0, 3)
 
         t0 = time.time()
@@ -677,8 +739,10 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
         for n in names:
             tl = simple.TransferLandmarks(Model=readers[n], Bone=bones[n],
                                           Mirror=int(mirror[n]), **fit_props)
-            res = fetch(tl, "TransferLandmarks %s" % n)
-            from .ligaments import field
+            from .ligaments import fetch_with_warnings, field
+            res, warnings = fetch_with_warnings(tl, "TransferLandmarks %s" % n)
+            for w in warnings:
+                log("%s: TransferLandmarks warning: %s" % (n, w))
             lab = res.GetPointData().GetAbstractArray("Label")
             sd = res.GetPointData().GetArray("StandardDeviation")
             for i in range(res.GetNumberOfPoints()):
@@ -687,9 +751,14 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
             fits[n] = {"model": os.path.relpath(models[n][0], atlas.folder),
                        "mirror": mirror[n], "rms_mm": field(res, "RMSDistance"),
                        "landmarks": res.GetNumberOfPoints()}
+            if mirror_override is None:
+                _side_fit(simple, n, side, readers[n], bones[n], mirror[n], fits[n], fit_props,
+                          log)
             log("%s: %d landmarks transferred (model %s%s), fit RMS %.2f mm"
                 % (n, res.GetNumberOfPoints(), os.path.basename(models[n][0]),
                    ", mirrored" if mirror[n] else "", fits[n]["rms_mm"]))
+        if mirror_override is None:
+            _check_side(names, given, side, mirror, fits)
         timings["transfer"] = round(time.time() - t0, 3)
 
         labels = list(transferred)
@@ -849,11 +918,14 @@ def _complete(folder):
         return False
 
 
-def _child_env():
-    """The environment of a per-subject child process: without the MPI launcher's variables,
-    so the child runs as a plain serial process."""
+def child_environment():
+    """The environment for a child process started from pvpython / pvbatch: without the MPI
+    launcher's and MPI singleton's variables (OMPI_*, PMIX_*, ...; pvpython initialises MPI as a
+    singleton and leaves them), so that the child, or an mpirun started by it, starts afresh.
+    OMPI_ALLOW_RUN_AS_ROOT* are kept."""
     drop = ("OMPI_", "PMIX_", "PMI_", "OPAL_", "PRTE_", "HYDRA_", "MPI_LOCALRANKID")
-    return {k: v for k, v in os.environ.items() if not k.startswith(drop)}
+    return {k: v for k, v in os.environ.items()
+            if not k.startswith(drop) or k.startswith("OMPI_ALLOW_RUN_AS_ROOT")}
 
 
 def _tool_path():
@@ -864,7 +936,7 @@ def _run_child(cmd, log, prefix):
     """Run a per-subject child, relaying its output; returns (exit status, last error)."""
     import subprocess
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            env=_child_env(), text=True, bufsize=1)
+                            env=child_environment(), text=True, bufsize=1)
     message = ""
     try:
         for line in proc.stdout:
@@ -905,6 +977,59 @@ def _cohort_tables(output_dir, rows, atlas):
     write_text(os.path.join(output_dir, "cohort.md"), "\n".join(md) + "\n")
 
 
+def _cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names, definition,
+                    definition_obj, ligaments, tetrahedralize, fe_formats, options):
+    """Run one subject of a cohort; returns its row of cohort.csv."""
+    t0 = time.time()
+    folder = os.path.join(out, s["subject"])
+    row = {"subject": s["subject"], "side": s["side"], "output": folder, "message": ""}
+    if s["problem"]:
+        row.update(status="bad input", message=s["problem"])
+        log("%s%s: bad input: %s" % (prefix, s["subject"], s["problem"]))
+    elif not force and _complete(folder):
+        row.update(status="skipped", message="already complete (run.json status ok)")
+        log("%s%s: skipped, already complete" % (prefix, s["subject"]))
+    elif isolate:
+        cmd = [os.environ.get("LIGAMENT_PVPYTHON") or shutil.which("pvpython") or "pvpython",
+               _tool_path(), "--atlas", atlas.folder, "--side", s["side"],
+               "--output", folder, "--subject", s["subject"]]
+        for b in bone_names:
+            cmd += ["--bone", "%s=%s" % (b, s["bones"][b])]
+        if definition:
+            cmd += ["--definition", definition_obj.path]
+        if ligaments:
+            cmd += ["--ligaments", ",".join(ligaments) if not isinstance(ligaments, str)
+                    else ligaments]
+        if not tetrahedralize:
+            cmd += ["--no-tets"]
+        cmd += ["--fe-formats", ",".join(fe_formats or ()) or "none",
+                "--options-json", json.dumps(options)]
+        log("%s%s: in a child process (%s)" % (prefix, s["subject"], os.path.basename(cmd[0])))
+        rc, message = _run_child(cmd, log, "%s%s: " % (prefix, s["subject"]))
+        if rc in (130, 143, -signal.SIGTERM, -signal.SIGINT):
+            raise Interrupted("%s: interrupted (child exit status %d)" % (s["subject"], rc))
+        row.update(status={0: "ok", 2: "bad input"}.get(rc, "failed"),
+                   message=message if rc else "")
+    else:
+        try:
+            model_patient(atlas, s["bones"], s["side"], folder, definition=definition,
+                          ligaments=ligaments, tetrahedralize=tetrahedralize,
+                          fe_formats=fe_formats, subject=s["subject"],
+                          progress=lambda m, p="%s%s: " % (prefix, s["subject"]): log(p + m),
+                          **options)
+            row["status"] = "ok"
+        except Interrupted:
+            raise
+        except InputError as e:
+            row.update(status="bad input", message=str(e))
+            log("%s%s: bad input: %s" % (prefix, s["subject"], e))
+        except LigamentError as e:
+            row.update(status="failed", message=str(e))
+            log("%s%s: FAILED: %s" % (prefix, s["subject"], e))
+    row["seconds"] = round(time.time() - t0, 2)
+    return row
+
+
 def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, ligaments=None,
                  tetrahedralize=True, fe_formats=("feb", "inp"), progress=None, force=False,
                  isolate=None, **options):
@@ -928,7 +1053,7 @@ def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, li
     controller, rank, size = _mpi()
     if isolate is None:
         isolate = size > 1
-    bone_names = [definition_obj.bones["BoneA"], definition_obj.bones["BoneB"]]
+    bone_names = [definition_obj.bones["BoneA"].lower(), definition_obj.bones["BoneB"].lower()]
     subjects = scan_patients(patients_dir, bone_names, side)
     out = os.path.abspath(output_dir)
     if rank == 0:
@@ -945,55 +1070,14 @@ def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, li
     log("%s%d subjects in %s, %d on this rank%s" % (prefix, len(subjects), patients_dir,
                                                     len(mine), " of %d" % size if size > 1 else ""))
     rows = []
-    for s in mine:
-        t0 = time.time()
-        folder = os.path.join(out, s["subject"])
-        row = {"subject": s["subject"], "side": s["side"], "output": folder, "message": ""}
-        if s["problem"]:
-            row.update(status="bad input", message=s["problem"])
-            log("%s%s: bad input: %s" % (prefix, s["subject"], s["problem"]))
-        elif not force and _complete(folder):
-            row.update(status="skipped", message="already complete (run.json status ok)")
-            log("%s%s: skipped, already complete" % (prefix, s["subject"]))
-        elif isolate:
-            cmd = [os.environ.get("LIGAMENT_PVPYTHON") or shutil.which("pvpython") or "pvpython",
-                   _tool_path(), "--atlas", atlas.folder, "--side", s["side"],
-                   "--output", folder, "--subject", s["subject"]]
-            for b in bone_names:
-                cmd += ["--bone", "%s=%s" % (b, s["bones"][b])]
-            if definition:
-                cmd += ["--definition", definition_obj.path]
-            if ligaments:
-                cmd += ["--ligaments", ",".join(ligaments) if not isinstance(ligaments, str)
-                        else ligaments]
-            if not tetrahedralize:
-                cmd += ["--no-tets"]
-            cmd += ["--fe-formats", ",".join(fe_formats or ()) or "none",
-                    "--options-json", json.dumps(options)]
-            log("%s%s: %s" % (prefix, s["subject"], " ".join(cmd[1:2] + cmd[2:8])))
-            rc, message = _run_child(cmd, log, "%s%s: " % (prefix, s["subject"]))
-            if rc in (130, 143, -signal.SIGTERM, -signal.SIGINT):
-                raise Interrupted("%s: interrupted (child exit status %d)" % (s["subject"], rc))
-            row.update(status={0: "ok", 2: "bad input"}.get(rc, "failed"),
-                       message=message if rc else "")
-        else:
-            try:
-                model_patient(atlas, s["bones"], s["side"], folder, definition=definition,
-                              ligaments=ligaments, tetrahedralize=tetrahedralize,
-                              fe_formats=fe_formats, subject=s["subject"],
-                              progress=lambda m, p="%s%s: " % (prefix, s["subject"]): log(p + m),
-                              **options)
-                row["status"] = "ok"
-            except Interrupted:
-                raise
-            except InputError as e:
-                row.update(status="bad input", message=str(e))
-                log("%s%s: bad input: %s" % (prefix, s["subject"], e))
-            except LigamentError as e:
-                row.update(status="failed", message=str(e))
-                log("%s%s: FAILED: %s" % (prefix, s["subject"], e))
-        row["seconds"] = round(time.time() - t0, 2)
-        rows.append(row)
+    old_handlers = _install_signal_handlers()   # SIGTERM: stop the child, remove partials
+    try:
+        for s in mine:
+            rows.append(_cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names,
+                                        definition, definition_obj, ligaments, tetrahedralize,
+                                        fe_formats, options))
+    finally:
+        _restore_signal_handlers(old_handlers)
 
     if controller is not None:
         write_text(os.path.join(out, ".cohort-rank-%d.json" % rank), json.dumps(rows))

@@ -2,7 +2,7 @@
 
 1. `pvpython Python/ligament_model_patient.py --atlas A --bone radius=.. --bone ulna=..
    --side right --output O`: wall time of the child process (pvpython start-up, plugin load,
-   two bones, the side and bone checks, TransferLandmarks x2, five IOM ligaments with
+   two bones, the bone check, TransferLandmarks x2 and the side check, five IOM ligaments with
    tetrahedra and .feb/.inp), on a SYNTHETIC held-out subject (ligament_modeling.demo_bones,
    ~3k vertices a bone), atlas of 5 SYNTHETIC subjects built first (timed too). Goal: < 10 s.
    Also the time of the same run from its run.json (without the process start-up).
@@ -26,13 +26,14 @@ sys.path.insert(0, os.path.join(HERE, "..", "Python"))
 
 import ligament_modeling as lm  # noqa: E402
 from ligament_modeling import demo_bones  # noqa: E402
+from ligament_modeling.pipeline import child_environment  # noqa: E402
 from bench_common import machine  # noqa: E402
 from pipeline_testing import (FAST_ATLAS, TOOLS, executable, write_patient,  # noqa: E402
                               write_training)
 
 
 def timed(cmd, env=None):
-    full = dict(os.environ)
+    full = child_environment()
     full.update(env or {})
     t0 = time.perf_counter()
     p = subprocess.run(cmd, capture_output=True, text=True, env=full)
@@ -94,8 +95,8 @@ def main():
     print("| patient run, wall (best of %d; all: %s) | %.2f |"
           % (repeats, ", ".join("%.2f" % w for w in walls), walls[best]))
     print("| inside it: read | %.2f |" % t["read"])
-    print("| inside it: side and bone checks (6 RigidAlign) | %.2f |" % t["checks"])
-    print("| inside it: TransferLandmarks x2 | %.2f |" % t["transfer"])
+    print("| inside it: bone check (length ratio) | %.2f |" % t["checks"])
+    print("| inside it: TransferLandmarks x2 + side-check quick fits x2 | %.2f |" % t["transfer"])
     print("| inside it: 5 ligaments with tets and FE files | %.2f (%s) |" % (
         sum(t["ligaments"].values()), ", ".join("%s %.2f" % kv for kv in t["ligaments"].items())))
     print("| inside it: total (model_patient) | %.2f |" % t["total"])

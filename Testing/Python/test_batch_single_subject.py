@@ -14,24 +14,10 @@ SRC = os.environ.get("LIGAMENT_SOURCE_DIR",
 sys.path.insert(0, os.path.join(SRC, "Python"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from ligament_testing import check, read_mesh, run_tool  # noqa: E402
+from ligament_testing import check, read_mesh, read_xml, run_tool  # noqa: E402
 import ligament_modeling as lm  # noqa: E402
 import ligament_single_subject as ligament_demo  # noqa: E402
 from ligament_modeling.definition import load_definition  # noqa: E402
-
-
-def read_xml(path):
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLUnstructuredGridReader
-    with open(path, "rb") as f:
-        head = f.read(400000)
-    check(b"<AppendedData" not in head, "%s is in appended mode" % path)
-    check(b'format="binary"' in head, "%s is not inline binary" % path)
-    r = vtkXMLPolyDataReader() if path.endswith(".vtp") else vtkXMLUnstructuredGridReader()
-    r.SetFileName(path)
-    r.Update()
-    out = r.GetOutput()
-    check(out.GetNumberOfPoints() > 0, "%s reads back empty" % path)
-    return out
 
 
 def axial_spacing(mesh, near, radius=6.0):
