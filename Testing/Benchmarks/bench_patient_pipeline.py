@@ -32,12 +32,21 @@ from pipeline_testing import (FAST_ATLAS, TOOLS, executable, write_patient,  # n
                               write_training)
 
 
+CPU = []   # user + system CPU seconds of each timed command (children included)
+
+
 def timed(cmd, env=None):
+    """Wall time of a command; its CPU time (user + system) is appended to CPU: on a machine
+    loaded by other work the CPU time is what the run itself costs."""
+    import resource
     full = child_environment()
     full.update(env or {})
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     p = subprocess.run(cmd, capture_output=True, text=True, env=full)
     dt = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    CPU.append((r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime))
     if p.returncode != 0:
         sys.stdout.write(p.stdout + p.stderr)
         raise SystemExit("benchmark command failed (%d): %s" % (p.returncode, " ".join(cmd)))
@@ -57,10 +66,11 @@ def main():
                         training, "--output", atlas] + FAST_ATLAS)
     print("atlas (5 subjects x 2 bones, rank 40): %.1f s" % t_atlas)
     t_start, _ = timed([pvpython, "-c", "import ligament_modeling as lm; lm.load_plugin()"])
-    print("pvpython start-up + plugin load: %.2f s" % t_start)
+    cpu_start = CPU[-1]
+    print("pvpython start-up + plugin load: %.2f s (CPU %.2f s)" % (t_start, cpu_start))
 
     bones = write_patient(os.path.join(tmp, "patient"), cohort[5], "p")
-    walls, inner = [], []
+    walls, inner, cpus = [], [], []
     for k in range(repeats):
         out = os.path.join(tmp, "out%d" % k)
         dt, _ = timed([pvpython, os.path.join(TOOLS, "ligament_model_patient.py"), "--atlas",
@@ -69,8 +79,10 @@ def main():
         with open(os.path.join(out, "run.json")) as f:
             run = json.load(f)
         walls.append(dt)
+        cpus.append(CPU[-1])
         inner.append(run["timings_s"])
-        print("patient run %d: wall %.2f s; inside: %s" % (k + 1, dt, run["timings_s"]))
+        print("patient run %d: wall %.2f s, CPU %.2f s; inside: %s" % (k + 1, dt, CPU[-1],
+                                                                      run["timings_s"]))
     best = min(range(repeats), key=lambda i: walls[i])
     t = inner[best]
 
@@ -89,21 +101,25 @@ def main():
     print("cohort of 4: 1 rank %.1f s (child process per subject: %.1f s), 2 ranks %.1f s, "
           "speed-up %.2fx (%.2fx)" % (t1, t1i, t2, t1 / t2, t1i / t2))
 
-    print("\n| measurement | seconds |\n|---|---|")
-    print("| atlas: 5 subjects x 2 bones (ligament_build_atlas.py, rank 40) | %.1f |" % t_atlas)
-    print("| pvpython start-up + plugin load | %.2f |" % t_start)
-    print("| patient run, wall (best of %d; all: %s) | %.2f |"
-          % (repeats, ", ".join("%.2f" % w for w in walls), walls[best]))
-    print("| inside it: read | %.2f |" % t["read"])
-    print("| inside it: bone check (length ratio) | %.2f |" % t["checks"])
-    print("| inside it: TransferLandmarks x2 + side-check quick fits x2 | %.2f |" % t["transfer"])
-    print("| inside it: 5 ligaments with tets and FE files | %.2f (%s) |" % (
+    print("\n| measurement | wall seconds | CPU seconds (user + system) |\n|---|---|---|")
+    print("| atlas: 5 subjects x 2 bones (ligament_build_atlas.py, rank 40) | %.1f | %.1f |"
+          % (t_atlas, CPU[0]))
+    print("| pvpython start-up + plugin load | %.2f | %.2f |" % (t_start, cpu_start))
+    print("| **patient run** (best of %d; all: %s) | **%.2f** | %.2f |"
+          % (repeats, ", ".join("%.2f" % w for w in walls), walls[best], cpus[best]))
+    print("| inside it: read | %.2f | |" % t["read"])
+    print("| inside it: bone check (length ratio) | %.2f | |" % t["checks"])
+    print("| inside it: TransferLandmarks x2 + side-check quick fits x2 | %.2f | |" % t["transfer"])
+    print("| inside it: 5 ligaments with tets and FE files | %.2f (%s) | |" % (
         sum(t["ligaments"].values()), ", ".join("%s %.2f" % kv for kv in t["ligaments"].items())))
-    print("| inside it: total (model_patient) | %.2f |" % t["total"])
-    print("| cohort of 4, 1 rank (pvbatch, subjects in-process) | %.1f |" % t1)
-    print("| cohort of 4, 1 rank (pvbatch --isolate: a child process per subject) | %.1f |" % t1i)
+    print("| inside it: total (model_patient, plugin load included) | %.2f | |" % t["total"])
+    c1, c1i, c2 = CPU[-3:]
+    print("| cohort of 4, 1 rank (pvbatch, subjects in-process) | %.1f | %.1f |" % (t1, c1))
+    print("| cohort of 4, 1 rank (pvbatch --isolate: a child process per subject) | %.1f | %.1f |"
+          % (t1i, c1i))
     print("| cohort of 4, 2 ranks (mpirun -np 2 pvbatch --symmetric; child per subject) | %.1f "
-          "(speed-up %.2fx over in-process, %.2fx over --isolate) |" % (t2, t1 / t2, t1i / t2))
+          "(speed-up %.2fx over in-process, %.2fx over --isolate) | %.1f |"
+          % (t2, t1 / t2, t1i / t2, c2))
     print("load average after: %s" % " ".join("%.2f" % x for x in os.getloadavg()))
     shutil.rmtree(tmp)
 
