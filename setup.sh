@@ -29,7 +29,7 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libtet1.5-dev liblbfgspp-dev
   libspectra-dev libnanoflann-dev nlohmann-json3-dev
   libgtest-dev googletest
-  python3-numpy python3-matplotlib xvfb xauth
+  python3-numpy python3-matplotlib python3-pyqt5 xvfb xauth
 )
 
 missing=()

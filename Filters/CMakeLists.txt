@@ -15,3 +15,8 @@ vtk_module_add_module(LigamentModeling::Filters
   SOURCES MeshConversion.cxx
   PRIVATE_HEADERS MeshConversion.h)
 vtk_module_link(LigamentModeling::Filters PRIVATE LigamentCore)
+# vtkIOMLigaments finds the shipped definition in the source tree (or installed beside the plugin).
+vtk_module_definitions(LigamentModeling::Filters PRIVATE
+  LIGAMENT_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/Data")
+install(FILES "${PROJECT_SOURCE_DIR}/Data/iom_definition.json"
+  DESTINATION "${CMAKE_INSTALL_DATADIR}/LigamentModeling")

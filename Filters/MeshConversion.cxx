@@ -188,7 +188,14 @@ void addField(vtkFieldData* fd, const char* name, const Vec3& value)
 
 ProgressFn progressOf(vtkAlgorithm* self, double from, double to)
 {
-  return [self, from, to](double f) { self->UpdateProgress(from + (to - from) * f); };
+  return [self, from, to](double f) {
+    self->UpdateProgress(from + (to - from) * f);
+    if (self->GetAbortExecute())
+    {
+      self->SetAbortExecute(0); // honoured: the next run starts afresh
+      throw AlgorithmError(std::string(self->GetClassName()) + ": aborted by the user");
+    }
+  };
 }
 
 } // namespace vtk

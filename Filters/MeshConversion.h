@@ -71,7 +71,9 @@ int requestWholeInputs(vtkAlgorithm* self, vtkInformationVector** inputVector,
 /// True when this execution is for a piece other than 0 (nothing to compute, see above).
 bool isSecondaryPiece(vtkInformationVector* outputVector);
 
-/// Reports progress on `self` from a LigamentCore progress callback.
+/// Reports progress on `self` from a LigamentCore progress callback; when the run was aborted
+/// (self->GetAbortExecute(), e.g. ParaView's Abort), clears the flag and throws AlgorithmError
+/// to stop the loop.
 ProgressFn progressOf(vtkAlgorithm* self, double from = 0.0, double to = 1.0);
 
 } // namespace vtk

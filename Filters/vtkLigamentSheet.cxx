@@ -14,6 +14,7 @@
 #include <vtkPointData.h>
 #include <vtkPointSet.h>
 #include <vtkPolyData.h>
+#include <vtkAlgorithmOutput.h>
 #include <vtkVariant.h>
 
 #include <map>
@@ -114,6 +115,31 @@ ligament::Vec3 landmark(const std::map<std::string, ligament::Vec3>& all, const 
   return it->second;
 }
 } // namespace
+
+vtkStringArray* vtkLigamentSheet::GetLandmarkLabels()
+{
+  this->LandmarkLabels->Reset();
+  if (this->GetNumberOfInputConnections(2) == 0)
+  {
+    return this->LandmarkLabels;
+  }
+  // Like ParaView's array-list domains, which read the input's data information: bring the
+  // landmark input up to date (a no-op when it has run, as in the GUI after Apply).
+  if (vtkAlgorithm* producer = this->GetInputAlgorithm(2, 0))
+  {
+    producer->Update(this->GetInputConnection(2, 0)->GetIndex());
+  }
+  auto* ps = vtkPointSet::SafeDownCast(this->GetInputDataObject(2, 0));
+  vtkAbstractArray* labels = ps ? ps->GetPointData()->GetAbstractArray("Label") : nullptr;
+  if (labels)
+  {
+    for (vtkIdType i = 0; i < labels->GetNumberOfTuples(); ++i)
+    {
+      this->LandmarkLabels->InsertNextValue(labels->GetVariantValue(i).ToString());
+    }
+  }
+  return this->LandmarkLabels;
+}
 
 int vtkLigamentSheet::RequestUpdateExtent(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)

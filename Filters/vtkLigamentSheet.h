@@ -16,7 +16,9 @@
 
 #include "LigamentModelingFiltersModule.h"
 
+#include <vtkNew.h>
 #include <vtkPolyDataAlgorithm.h>
+#include <vtkStringArray.h>
 
 class LIGAMENTMODELINGFILTERS_EXPORT vtkLigamentSheet : public vtkPolyDataAlgorithm
 {
@@ -76,6 +78,10 @@ public:
   vtkBooleanMacro(SnapToBoneVertices, bool);
   ///@}
 
+  /// The labels of the current Landmarks input (port 2, its string point array Label), for the
+  /// GUI's drop-downs; updates that input first when it has not run yet. Empty without input.
+  vtkStringArray* GetLandmarkLabels();
+
   /// Landmarks farther than this from their bone (mm) are refused (default 5).
   vtkSetMacro(MaxLandmarkDistance, double);
   vtkGetMacro(MaxLandmarkDistance, double);
@@ -104,6 +110,7 @@ protected:
   int InterBoneSamples = 12;
   bool SnapToBoneVertices = true;
   double MaxLandmarkDistance = 5.0;
+  vtkNew<vtkStringArray> LandmarkLabels;
 
 private:
   vtkLigamentSheet(const vtkLigamentSheet&) = delete;

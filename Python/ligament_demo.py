@@ -443,20 +443,9 @@ class Job:
 
     def sheet(self, lig, landmarks, snap=True):
         s = self.simple
-        props = dict(BoneA=self.bone_proxies["BoneA"], BoneB=self.bone_proxies["BoneB"],
-                     Landmarks=landmarks, LigamentName=lig.name,
-                     EndPointMode=lig.end_point_mode, IntraBoneSamples=lig.intra_samples,
-                     InterBoneSamples=lig.inter_samples, SnapToBoneVertices=int(bool(snap)),
-                     ComputeBoneAxes=1)
-        if lig.end_point_mode == 0:
-            props.update(BoneALandmark1=lig.landmark("BoneA1").label,
-                         BoneALandmark2=lig.landmark("BoneA2").label,
-                         BoneBLandmark1=lig.landmark("BoneB1").label,
-                         BoneBLandmark2=lig.landmark("BoneB2").label)
-        else:
-            props.update(BoneAMidLandmark=lig.landmark("BoneAMid").label,
-                         BoneBMidLandmark=lig.landmark("BoneBMid").label,
-                         BoneAWidth=lig.width_a, BoneBWidth=lig.width_b)
+        props = lig.sheet_properties()
+        props.update(BoneA=self.bone_proxies["BoneA"], BoneB=self.bone_proxies["BoneB"],
+                     Landmarks=landmarks, SnapToBoneVertices=int(bool(snap)))
         return s.LigamentSheet(**props)
 
     def tetrahedralize(self, solid):

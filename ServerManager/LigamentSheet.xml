@@ -48,6 +48,12 @@
         <Documentation>Landmark points with a string point array named Label.</Documentation>
       </InputProperty>
 
+      <StringVectorProperty name="LandmarkLabels" command="GetLandmarkLabels"
+        information_only="1">
+        <StringArrayHelper />
+        <Documentation>The labels of the Landmarks input (its string point array Label): the choices of the landmark properties.</Documentation>
+      </StringVectorProperty>
+
       <StringVectorProperty name="LigamentName" command="SetLigamentName"
         number_of_elements="1" default_values="Ligament">
         <Documentation>Name stored in the output's field data (for example CB).</Documentation>
@@ -64,37 +70,55 @@
         </Documentation>
       </IntVectorProperty>
       <StringVectorProperty name="BoneALandmark1" command="SetBoneALandmark1"
-        number_of_elements="1" default_values="">
+        number_of_elements="1" default_values="CBP_R">
+        <StringListDomain name="labels">
+          <RequiredProperties><Property name="LandmarkLabels" function="ArrayList" /></RequiredProperties>
+        </StringListDomain>
         <Documentation>Label of end vertex A1 on bone A (for the CB: CBP_R).</Documentation>
         <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
           property="EndPointMode" value="0" /></Hints>
       </StringVectorProperty>
       <StringVectorProperty name="BoneALandmark2" command="SetBoneALandmark2"
-        number_of_elements="1" default_values="">
+        number_of_elements="1" default_values="CBD_R">
+        <StringListDomain name="labels">
+          <RequiredProperties><Property name="LandmarkLabels" function="ArrayList" /></RequiredProperties>
+        </StringListDomain>
         <Documentation>Label of end vertex A2 on bone A (for the CB: CBD_R).</Documentation>
         <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
           property="EndPointMode" value="0" /></Hints>
       </StringVectorProperty>
       <StringVectorProperty name="BoneBLandmark1" command="SetBoneBLandmark1"
-        number_of_elements="1" default_values="">
+        number_of_elements="1" default_values="CBP_U">
+        <StringListDomain name="labels">
+          <RequiredProperties><Property name="LandmarkLabels" function="ArrayList" /></RequiredProperties>
+        </StringListDomain>
         <Documentation>Label of end vertex B1 on bone B, same end as A1 (CB: CBP_U).</Documentation>
         <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
           property="EndPointMode" value="0" /></Hints>
       </StringVectorProperty>
       <StringVectorProperty name="BoneBLandmark2" command="SetBoneBLandmark2"
-        number_of_elements="1" default_values="">
+        number_of_elements="1" default_values="CBD_U">
+        <StringListDomain name="labels">
+          <RequiredProperties><Property name="LandmarkLabels" function="ArrayList" /></RequiredProperties>
+        </StringListDomain>
         <Documentation>Label of end vertex B2 on bone B, same end as A2 (CB: CBD_U).</Documentation>
         <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
           property="EndPointMode" value="0" /></Hints>
       </StringVectorProperty>
       <StringVectorProperty name="BoneAMidLandmark" command="SetBoneAMidLandmark"
-        number_of_elements="1" default_values="">
+        number_of_elements="1" default_values="AB_R">
+        <StringListDomain name="labels">
+          <RequiredProperties><Property name="LandmarkLabels" function="ArrayList" /></RequiredProperties>
+        </StringListDomain>
         <Documentation>Label of the attachment mid-point on bone A (for example AB_R).</Documentation>
         <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
           property="EndPointMode" value="1" /></Hints>
       </StringVectorProperty>
       <StringVectorProperty name="BoneBMidLandmark" command="SetBoneBMidLandmark"
-        number_of_elements="1" default_values="">
+        number_of_elements="1" default_values="AB_U">
+        <StringListDomain name="labels">
+          <RequiredProperties><Property name="LandmarkLabels" function="ArrayList" /></RequiredProperties>
+        </StringListDomain>
         <Documentation>Label of the attachment mid-point on bone B (for example AB_U).</Documentation>
         <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
           property="EndPointMode" value="1" /></Hints>

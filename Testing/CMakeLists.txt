@@ -13,19 +13,21 @@ target_link_libraries(LigamentCoreTests PRIVATE LigamentCore GTest::gtest_main C
   PkgConfig::LIGAMENT_HDF5) # the Statismo file tests inspect the files with HDF5 directly
 target_compile_definitions(LigamentCoreTests PRIVATE
   CGAL_NDEBUG
-  LIGAMENT_SHARED_DATA="${LIGAMENT_SHARED_DATA}")
+  LIGAMENT_SHARED_DATA="${LIGAMENT_SHARED_DATA}"
+  LIGAMENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)
 gtest_discover_tests(LigamentCoreTests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cxx)
 
-# Python tests: each Testing/Python/test_*.py runs under pvpython (and those named
-# test_batch_*.py under pvbatch), with the plugin path and the data folders in the environment.
 find_program(PVPYTHON_EXECUTABLE pvpython REQUIRED)
 find_program(PVBATCH_EXECUTABLE pvbatch REQUIRED)
+# Python tests: each Testing/Python/test_*.py runs under pvpython (and those named
+# test_batch_*.py under pvbatch), with the plugin path and the data folders in the environment.
 set(ligament_py_env
   "LIGAMENT_PLUGIN=${LIGAMENT_PLUGIN_PATH}"
   "LIGAMENT_SHARED_DATA=${LIGAMENT_SHARED_DATA}"
   "LIGAMENT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-  "PYTHONPATH=${PROJECT_SOURCE_DIR}/Python"
+  "PYTHONPATH=${PROJECT_SOURCE_DIR}/Python:${CMAKE_CURRENT_SOURCE_DIR}/Python"
+  "PVBATCH=${PVBATCH_EXECUTABLE}"
   "OMPI_ALLOW_RUN_AS_ROOT=1"
   "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 file(GLOB ligament_py_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_*.py")
@@ -65,15 +67,25 @@ if(MPIEXEC_EXECUTABLE)
     FAIL_REGULAR_EXPRESSION "Traceback")
 endif()
 
-# The plugin in the real ParaView GUI, under Xvfb.
+# The plugin in the real ParaView GUI, under Xvfb: each gui_*.py runs inside `paraview
+# --script` (Qt access through PyQt5) and prints "<name> PASSED" at the end.
 find_program(XVFB_RUN_EXECUTABLE xvfb-run)
 find_program(PARAVIEW_EXECUTABLE paraview)
 if(XVFB_RUN_EXECUTABLE AND PARAVIEW_EXECUTABLE)
-  add_test(NAME gui.smoke
-    COMMAND "${XVFB_RUN_EXECUTABLE}" -a -s "-screen 0 1280x1024x24"
-      "${PARAVIEW_EXECUTABLE}" "--script=${CMAKE_CURRENT_SOURCE_DIR}/Python/gui_smoke.py" --exit)
-  set_tests_properties(gui.smoke PROPERTIES
-    ENVIRONMENT "${ligament_py_env};LIGAMENT_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}"
-    LABELS "gui" TIMEOUT 300
-    PASS_REGULAR_EXPRESSION "GUI smoke test PASSED")
+  foreach(gui IN ITEMS "smoke|gui_smoke.py|GUI smoke test PASSED"
+                       "iom|gui_iom.py|GUI IOM test PASSED"
+                       "screenshots|gui_screenshots.py|GUI screenshots PASSED")
+    string(REPLACE "|" ";" gui "${gui}")
+    list(GET gui 0 name)
+    list(GET gui 1 script)
+    list(GET gui 2 pass)
+    add_test(NAME gui.${name}
+      COMMAND "${XVFB_RUN_EXECUTABLE}" -a -s "-screen 0 1280x1024x24"
+        "${PARAVIEW_EXECUTABLE}" "--script=${CMAKE_CURRENT_SOURCE_DIR}/Python/${script}" --exit)
+    set_tests_properties(gui.${name} PROPERTIES
+      ENVIRONMENT "${ligament_py_env};LIGAMENT_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}"
+      LABELS "gui" TIMEOUT 300 RESOURCE_LOCK xvfb
+      PASS_REGULAR_EXPRESSION "${pass}"
+      FAIL_REGULAR_EXPRESSION "FAILED")
+  endforeach()
 endif()

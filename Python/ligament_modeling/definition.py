@@ -79,6 +79,23 @@ class Ligament:
     def labels(self):
         return [lm.label for lm in self.landmarks]
 
+    def sheet_properties(self):
+        """The LigamentSheet properties of this ligament (labels, widths, samples), as the
+        demo and the IOM Ligaments filter set them; add BoneA, BoneB and Landmarks."""
+        props = dict(LigamentName=self.name, EndPointMode=self.end_point_mode,
+                     IntraBoneSamples=self.intra_samples, InterBoneSamples=self.inter_samples,
+                     ComputeBoneAxes=1)
+        if self.end_point_mode == 0:
+            props.update(BoneALandmark1=self.landmark("BoneA1").label,
+                         BoneALandmark2=self.landmark("BoneA2").label,
+                         BoneBLandmark1=self.landmark("BoneB1").label,
+                         BoneBLandmark2=self.landmark("BoneB2").label)
+        else:
+            props.update(BoneAMidLandmark=self.landmark("BoneAMid").label,
+                         BoneBMidLandmark=self.landmark("BoneBMid").label,
+                         BoneAWidth=self.width_a, BoneBWidth=self.width_b)
+        return props
+
 
 @dataclass
 class Definition:

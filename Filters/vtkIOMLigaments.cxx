@@ -1,0 +1,389 @@
+#include "vtkIOMLigaments.h"
+
+#include "LigamentDefinition.h"
+#include "MeshConversion.h"
+#include "vtkExtrudeLigament.h"
+#include "vtkLigamentSheet.h"
+#include "vtkTetrahedralizeLigament.h"
+#include "vtkTransferLandmarks.h"
+
+#include <vtkAppendPolyData.h>
+#include <vtkCommand.h>
+#include <vtkCompositeDataSet.h>
+#include <vtkDataArraySelection.h>
+#include <vtkExecutive.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkMultiBlockDataSet.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointSet.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtksys/SystemTools.hxx>
+
+#include <algorithm>
+#include <cctype>
+#include <dlfcn.h>
+#include <map>
+
+vtkStandardNewMacro(vtkIOMLigaments);
+
+namespace
+{
+const std::string kWhat = "IOMLigaments";
+
+/// Watches an inner filter of the one-step pipeline: maps its progress into [from, to] of
+/// the outer filter, passes the outer Abort on, and keeps its error and warning messages
+/// (an observed ErrorEvent is not printed) so that the outer filter reports them once.
+class InnerWatcher : public vtkCommand
+{
+public:
+  static InnerWatcher* New() { return new InnerWatcher; }
+  vtkAlgorithm* Outer = nullptr;
+  double From = 0, To = 1;
+  std::string Error;
+  std::vector<std::string> Warnings;
+
+  void Execute(vtkObject* caller, unsigned long event, void* data) override
+  {
+    auto* inner = vtkAlgorithm::SafeDownCast(caller);
+    if (event == vtkCommand::ProgressEvent && inner)
+    {
+      this->Outer->UpdateProgress(this->From + (this->To - this->From) * inner->GetProgress());
+      if (this->Outer->GetAbortExecute())
+        inner->SetAbortExecute(1);
+    }
+    else if (event == vtkCommand::ErrorEvent)
+    {
+      // The first error is the filter's own; its executive then reports the failed request.
+      if (this->Error.empty())
+        this->Error = strip(data ? static_cast<const char*>(data) : "");
+    }
+    else if (event == vtkCommand::WarningEvent)
+    {
+      this->Warnings.push_back(strip(data ? static_cast<const char*>(data) : ""));
+    }
+  }
+
+  /// "ERROR: In file, line N\nvtkClass (0x..): message\n\n" -> "message".
+  static std::string strip(std::string m)
+  {
+    const auto p = m.find("): ");
+    if (p != std::string::npos)
+      m = m.substr(p + 3);
+    while (!m.empty() && std::isspace(static_cast<unsigned char>(m.back())))
+      m.pop_back();
+    return m;
+  }
+};
+
+/// Ends the run when it was aborted (the flag is cleared: the next run starts afresh).
+void throwIfAborted(vtkAlgorithm* self, const std::string& where)
+{
+  if (self->GetAbortExecute())
+  {
+    self->SetAbortExecute(0);
+    throw ligament::AlgorithmError(kWhat + ": aborted by the user " + where);
+  }
+}
+
+/// Updates `last` (the end of an inner pipeline) and throws the first error of any of
+/// `filters` as an InputError prefixed with `context`; warnings go to the outer filter.
+void run(vtkIOMLigaments* self, vtkAlgorithm* last, const std::vector<vtkAlgorithm*>& filters,
+  double from, double to, const std::string& context)
+{
+  vtkNew<InnerWatcher> w;
+  w->Outer = self;
+  const double step = (to - from) / static_cast<double>(filters.size());
+  std::vector<std::pair<vtkAlgorithm*, unsigned long>> tags;
+  std::vector<std::pair<vtkExecutive*, unsigned long>> execs;
+  for (std::size_t i = 0; i < filters.size(); ++i)
+  {
+    // One watcher per filter for the progress range, all sharing the messages.
+    vtkNew<InnerWatcher> range;
+    range->Outer = self;
+    range->From = from + step * static_cast<double>(i);
+    range->To = from + step * static_cast<double>(i + 1);
+    tags.emplace_back(filters[i], filters[i]->AddObserver(vtkCommand::ProgressEvent, range));
+    tags.emplace_back(filters[i], filters[i]->AddObserver(vtkCommand::ErrorEvent, w));
+    tags.emplace_back(filters[i], filters[i]->AddObserver(vtkCommand::WarningEvent, w));
+    execs.emplace_back(filters[i]->GetExecutive(),
+      filters[i]->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, w));
+  }
+  last->Update();
+  for (const auto& [f, tag] : tags)
+    f->RemoveObserver(tag);
+  for (const auto& [e, tag] : execs)
+    e->RemoveObserver(tag);
+  for (const auto& m : w->Warnings)
+    vtkWarningWithObjectMacro(self, << kWhat << ": " << context << ": " << m);
+  throwIfAborted(self, "(" + context + ")");
+  if (!w->Error.empty())
+    throw ligament::InputError(kWhat + ": " + context + ": " + w->Error);
+}
+
+template <class T>
+vtkSmartPointer<T> copyOf(T* in)
+{
+  auto out = vtkSmartPointer<T>::Take(in->NewInstance());
+  out->ShallowCopy(in);
+  return out;
+}
+} // namespace
+
+vtkIOMLigaments::vtkIOMLigaments()
+{
+  this->SetNumberOfInputPorts(5);
+  this->SetNumberOfOutputPorts(2);
+  this->UpdateLigamentSelection();
+}
+
+vtkIOMLigaments::~vtkIOMLigaments() = default;
+
+void vtkIOMLigaments::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "DefinitionFile: " << this->GetResolvedDefinitionFile() << "\n"
+     << indent << "Tetrahedralize: " << this->Tetrahedralize << "\n"
+     << indent << "MaxRadiusEdgeRatio: " << this->MaxRadiusEdgeRatio << "\n"
+     << indent << "Mirror: " << this->Mirror << "\n";
+}
+
+std::string vtkIOMLigaments::DefaultDefinitionFile()
+{
+  std::vector<std::string> candidates;
+  // Installed: <prefix>/lib/paraview-5.11/plugins/LigamentModeling/LigamentModeling.so and
+  // <prefix>/share/LigamentModeling/iom_definition.json.
+  Dl_info info;
+  if (dladdr(reinterpret_cast<void*>(&vtkIOMLigaments::DefaultDefinitionFile), &info) &&
+    info.dli_fname)
+  {
+    const std::string dir = vtksys::SystemTools::GetFilenamePath(
+      vtksys::SystemTools::CollapseFullPath(info.dli_fname));
+    candidates.push_back(dir + "/../../../../share/LigamentModeling/iom_definition.json");
+    candidates.push_back(dir + "/../../../share/LigamentModeling/iom_definition.json");
+  }
+#ifdef LIGAMENT_SOURCE_DATA_DIR
+  candidates.push_back(std::string(LIGAMENT_SOURCE_DATA_DIR) + "/iom_definition.json");
+#endif
+  for (const auto& c : candidates)
+  {
+    if (vtksys::SystemTools::FileExists(c, true))
+      return vtksys::SystemTools::CollapseFullPath(c);
+  }
+  return std::string();
+}
+
+std::string vtkIOMLigaments::GetResolvedDefinitionFile() const
+{
+  return this->DefinitionFile.empty() ? DefaultDefinitionFile() : this->DefinitionFile;
+}
+
+void vtkIOMLigaments::SetDefinitionFile(const char* path)
+{
+  const std::string p = path ? path : "";
+  if (p == this->DefinitionFile)
+    return;
+  this->DefinitionFile = p;
+  this->UpdateLigamentSelection();
+  this->Modified();
+}
+
+vtkDataArraySelection* vtkIOMLigaments::GetLigamentSelection()
+{
+  return this->LigamentSelection;
+}
+
+void vtkIOMLigaments::UpdateLigamentSelection()
+{
+  // The names of the current definition, keeping the user's choices for known names. A
+  // definition that cannot be read leaves the list empty; RequestData reports why.
+  std::vector<std::string> names;
+  try
+  {
+    names = ligament::readLigamentDefinition(this->GetResolvedDefinitionFile()).names();
+  }
+  catch (const std::exception&)
+  {
+  }
+  std::map<std::string, int> old;
+  for (int i = 0; i < this->LigamentSelection->GetNumberOfArrays(); ++i)
+    old[this->LigamentSelection->GetArrayName(i)] =
+      this->LigamentSelection->GetArraySetting(i);
+  this->LigamentSelection->RemoveAllArrays();
+  for (const auto& n : names)
+  {
+    const auto it = old.find(n);
+    this->LigamentSelection->AddArray(n.c_str(), it == old.end() ? true : it->second != 0);
+  }
+}
+
+vtkMTimeType vtkIOMLigaments::GetMTime()
+{
+  return std::max(this->Superclass::GetMTime(), this->LigamentSelection->GetMTime());
+}
+
+int vtkIOMLigaments::FillInputPortInformation(int port, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port == 2 ? "vtkPointSet" : "vtkPolyData");
+  if (port >= 2)
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return 1;
+}
+
+int vtkIOMLigaments::FillOutputPortInformation(int port, vtkInformation* info)
+{
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), port == 0 ? "vtkMultiBlockDataSet" : "vtkPolyData");
+  return 1;
+}
+
+int vtkIOMLigaments::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
+}
+
+int vtkIOMLigaments::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  return ligament::vtk::guarded(this, [&]() {
+    if (ligament::vtk::isSecondaryPiece(outputVector))
+    {
+      return 1;
+    }
+    using ligament::InputError;
+    auto* output = vtkMultiBlockDataSet::GetData(outputVector, 0);
+    auto* landmarksOut = vtkPolyData::GetData(outputVector, 1);
+    this->UpdateProgress(0.0);
+
+    const std::string file = this->GetResolvedDefinitionFile();
+    if (file.empty())
+    {
+      throw InputError(kWhat + ": the shipped ligament definition (Data/iom_definition.json) "
+                               "was not found; set Definition File to a definition (.json)");
+    }
+    const ligament::LigamentDefinition def = ligament::readLigamentDefinition(file);
+    std::vector<const ligament::LigamentSpec*> chosen;
+    for (int i = 0; i < this->LigamentSelection->GetNumberOfArrays(); ++i)
+    {
+      if (this->LigamentSelection->GetArraySetting(i))
+        chosen.push_back(&def.ligament(this->LigamentSelection->GetArrayName(i)));
+    }
+    if (chosen.empty())
+    {
+      throw InputError(kWhat + ": no ligament selected; tick at least one of the definition's "
+                               "ligaments (Ligaments)");
+    }
+
+    auto bone = [&](int port, const char* name) {
+      vtkPolyData* in = vtkPolyData::GetData(inputVector[port], 0);
+      if (!in || in->GetNumberOfPoints() == 0)
+        throw InputError(kWhat + ": input " + name + " is missing or empty; connect the " +
+          name + " surface (mm)");
+      return copyOf(in);
+    };
+    const auto radius = bone(0, "Radius");
+    const auto ulna = bone(1, "Ulna");
+    auto optional = [&](int port) -> vtkDataObject* {
+      return inputVector[port]->GetNumberOfInformationObjects() > 0
+        ? inputVector[port]->GetInformationObject(0)->Get(vtkDataObject::DATA_OBJECT())
+        : nullptr;
+    };
+    auto* givenLandmarks = vtkPointSet::SafeDownCast(optional(2));
+    auto* radiusModel = vtkPolyData::SafeDownCast(optional(3));
+    auto* ulnaModel = vtkPolyData::SafeDownCast(optional(4));
+
+    // Landmarks: given, or transferred from the atlas (the first 30 % of the progress).
+    vtkSmartPointer<vtkPointSet> landmarks;
+    double start = 0.02;
+    if (givenLandmarks)
+    {
+      if (radiusModel || ulnaModel)
+        vtkWarningMacro(<< kWhat << ": Landmarks is connected, so RadiusModel and UlnaModel are "
+                                    "not used (disconnect Landmarks to transfer the atlas landmarks)");
+      landmarks = copyOf(givenLandmarks);
+    }
+    else if (radiusModel && ulnaModel)
+    {
+      vtkNew<vtkAppendPolyData> both;
+      std::vector<vtkSmartPointer<vtkTransferLandmarks>> transfers;
+      const std::pair<vtkPolyData*, vtkPolyData*> pairs[2] = { { radiusModel, radius },
+        { ulnaModel, ulna } };
+      const char* names[2] = { "radius", "ulna" };
+      for (int b = 0; b < 2; ++b)
+      {
+        auto t = vtkSmartPointer<vtkTransferLandmarks>::New();
+        t->SetInputData(0, copyOf(pairs[b].first));
+        t->SetInputData(1, pairs[b].second);
+        t->SetMirror(this->Mirror);
+        run(this, t, { t }, 0.02 + 0.14 * b, 0.16 + 0.14 * b,
+          std::string("landmark transfer to the ") + names[b]);
+        both->AddInputData(copyOf(vtkPolyData::SafeDownCast(t->GetOutputDataObject(0))));
+        transfers.push_back(t);
+      }
+      both->Update();
+      landmarks = copyOf(both->GetOutput());
+      start = 0.3;
+    }
+    else
+    {
+      throw InputError(kWhat + ": no landmarks: connect either Landmarks (labelled points with "
+                               "a string point array Label) or both RadiusModel and UlnaModel "
+                               "(shape models with landmarks, e.g. from the Shape Model Reader)");
+    }
+    landmarksOut->ShallowCopy(landmarks);
+
+    output->SetNumberOfBlocks(static_cast<unsigned int>(chosen.size()));
+    const double span = (1.0 - start) / static_cast<double>(chosen.size());
+    for (std::size_t i = 0; i < chosen.size(); ++i)
+    {
+      throwIfAborted(this,
+        "after " + std::to_string(i) + " of " + std::to_string(chosen.size()) + " ligaments");
+      const ligament::LigamentSpec& s = *chosen[i];
+      vtkNew<vtkLigamentSheet> sheet;
+      sheet->SetInputData(0, radius);
+      sheet->SetInputData(1, ulna);
+      sheet->SetInputData(2, landmarks);
+      sheet->SetLigamentName(s.name.c_str());
+      sheet->SetEndPointMode(s.endPointMode);
+      if (s.endPointMode == vtkLigamentSheet::FOUR_LANDMARKS)
+      {
+        sheet->SetBoneALandmark1(s.label("BoneA1").c_str());
+        sheet->SetBoneALandmark2(s.label("BoneA2").c_str());
+        sheet->SetBoneBLandmark1(s.label("BoneB1").c_str());
+        sheet->SetBoneBLandmark2(s.label("BoneB2").c_str());
+      }
+      else
+      {
+        sheet->SetBoneAMidLandmark(s.label("BoneAMid").c_str());
+        sheet->SetBoneBMidLandmark(s.label("BoneBMid").c_str());
+        sheet->SetBoneAWidth(s.widthA);
+        sheet->SetBoneBWidth(s.widthB);
+      }
+      sheet->SetComputeBoneAxes(true);
+      sheet->SetIntraBoneSamples(s.intraBoneSamples);
+      sheet->SetInterBoneSamples(s.interBoneSamples);
+      sheet->SetSnapToBoneVertices(this->SnapToBoneVertices);
+      sheet->SetMaxLandmarkDistance(this->MaxLandmarkDistance);
+      vtkNew<vtkExtrudeLigament> solid;
+      solid->SetInputConnection(sheet->GetOutputPort());
+      solid->SetThickness(s.thickness);
+      vtkNew<vtkTetrahedralizeLigament> tets;
+      tets->SetInputConnection(solid->GetOutputPort());
+      tets->SetMaxRadiusEdgeRatio(this->MaxRadiusEdgeRatio);
+      vtkAlgorithm* last = this->Tetrahedralize ? static_cast<vtkAlgorithm*>(tets.Get())
+                                                : static_cast<vtkAlgorithm*>(solid.Get());
+      std::vector<vtkAlgorithm*> steps = { sheet, solid };
+      if (this->Tetrahedralize)
+        steps.push_back(tets);
+      const double from = start + span * static_cast<double>(i);
+      run(this, last, steps, from, start + span * static_cast<double>(i + 1), "ligament " + s.name);
+      auto block = copyOf(vtkDataObject::SafeDownCast(last->GetOutputDataObject(0)));
+      output->SetBlock(static_cast<unsigned int>(i), block);
+      output->GetMetaData(static_cast<unsigned int>(i))->Set(vtkCompositeDataSet::NAME(), s.name.c_str());
+    }
+    ligament::vtk::addField(output->GetFieldData(), "DefinitionFile", file);
+    this->UpdateProgress(1.0);
+    return 1;
+  });
+}

@@ -1,0 +1,87 @@
+/**
+ * @class vtkIOMLigaments
+ * @brief All ligaments of a definition (the forearm IOM) in one step, as a multiblock (mm).
+ *
+ * Input port 0 Radius and port 1 Ulna (bone surfaces, mm; BoneA and BoneB of the definition).
+ * Landmarks from either port 2 Landmarks (labelled points, string point array Label) or the
+ * atlas: port 3 RadiusModel and port 4 UlnaModel (shape models with landmarks, from
+ * BuildShapeModel or the Shape Model Reader), whose landmarks are transferred to the bones
+ * exactly as the Transfer Landmarks filter does with its default settings.
+ * For each selected ligament of the definition file (DefinitionFile; empty = the project's
+ * Data/iom_definition.json): Ligament Sheet -> Extrude Ligament (the ligament's thickness) ->
+ * optionally Tetrahedralize Ligament, the same filters with the same settings as when applied
+ * one by one. Output 0: a vtkMultiBlockDataSet with one block per ligament, named after it
+ * (the closed solid, or its tetrahedra). Output 1: the landmarks used (both bones).
+ * Progress is reported across the ligaments; Abort stops between and inside the steps.
+ */
+#pragma once
+
+#include "LigamentModelingFiltersModule.h"
+
+#include <vtkMultiBlockDataSetAlgorithm.h>
+#include <vtkNew.h>
+
+#include <string>
+
+class vtkDataArraySelection;
+class vtkStringArray;
+
+class LIGAMENTMODELINGFILTERS_EXPORT vtkIOMLigaments : public vtkMultiBlockDataSetAlgorithm
+{
+public:
+  static vtkIOMLigaments* New();
+  vtkTypeMacro(vtkIOMLigaments, vtkMultiBlockDataSetAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// The ligament definition (.json). Empty (default): the project's Data/iom_definition.json,
+  /// looked up beside the plugin (share/LigamentModeling) and in the source tree.
+  void SetDefinitionFile(const char* path);
+  vtkGetCharFromStdStringMacro(DefinitionFile);
+  /// The definition file actually read (DefinitionFile, or the shipped one when empty).
+  std::string GetResolvedDefinitionFile() const;
+  /// The project's shipped definition (empty when it cannot be found).
+  static std::string DefaultDefinitionFile();
+
+  /// Which ligaments to build: one entry per ligament of the definition, all on by default.
+  vtkDataArraySelection* GetLigamentSelection();
+
+  /// Also fill every solid with tetrahedra (Tetrahedralize Ligament). Default on.
+  vtkSetMacro(Tetrahedralize, bool);
+  vtkGetMacro(Tetrahedralize, bool);
+  vtkBooleanMacro(Tetrahedralize, bool);
+  /// TetGen radius-edge bound (Tetrahedralize Ligament MaxRadiusEdgeRatio). Default 1.5.
+  vtkSetMacro(MaxRadiusEdgeRatio, double);
+  vtkGetMacro(MaxRadiusEdgeRatio, double);
+  /// Ligament Sheet SnapToBoneVertices. Default on.
+  vtkSetMacro(SnapToBoneVertices, bool);
+  vtkGetMacro(SnapToBoneVertices, bool);
+  /// Ligament Sheet MaxLandmarkDistance (mm). Default 5.
+  vtkSetMacro(MaxLandmarkDistance, double);
+  vtkGetMacro(MaxLandmarkDistance, double);
+  /// Atlas mode: Transfer Landmarks Mirror (0 off, 1 on, 2 automatic). Default 0.
+  vtkSetClampMacro(Mirror, int, 0, 2);
+  vtkGetMacro(Mirror, int);
+
+  vtkMTimeType GetMTime() override;
+
+protected:
+  vtkIOMLigaments();
+  ~vtkIOMLigaments() override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  std::string DefinitionFile;
+  bool Tetrahedralize = true;
+  double MaxRadiusEdgeRatio = 1.5;
+  bool SnapToBoneVertices = true;
+  double MaxLandmarkDistance = 5.0;
+  int Mirror = 0;
+  vtkNew<vtkDataArraySelection> LigamentSelection;
+
+private:
+  void UpdateLigamentSelection();
+  vtkIOMLigaments(const vtkIOMLigaments&) = delete;
+  void operator=(const vtkIOMLigaments&) = delete;
+};
