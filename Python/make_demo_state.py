@@ -1,0 +1,76 @@
+"""Writes Data/iom_demo.pvsm, the ParaView state of the demo: the demo radius and ulna
+(bone-coloured), the landmarks (red spheres) and IOM Ligaments (one colour per ligament,
+tetrahedral meshes) with a front view. File names in the state are relative to Data/
+(demo/demo01_radius.vtp, ...); open it with the data directory set to the Data folder:
+
+    GUI:      File > Load State > Data/iom_demo.pvsm, Load State Data File Options:
+              "Search files under specified directory" (the state file's folder, the default)
+    pvpython: LoadState("Data/iom_demo.pvsm", data_directory="Data")
+
+Usage: xvfb-run -a pvpython Python/make_demo_state.py [OUTPUT.pvsm]   (default Data/iom_demo.pvsm;
+it renders once to place the camera, hence a display)
+The file is written under a temporary name and renamed."""
+
+import os
+import sys
+
+import ligament_modeling as lm
+
+
+def build(simple):
+    data = os.path.join(lm.project_root(), "Data")
+    read = lambda n: simple.XMLPolyDataReader(registrationName=n, FileName=[os.path.join(data, "demo", n)])
+    radius, ulna = read("demo01_radius.vtp"), read("demo01_ulna.vtp")
+    marks = read("demo01_landmarks.vtp")
+    iom = simple.IOMLigaments(registrationName="IOMLigaments", Radius=radius, Ulna=ulna,
+                              Landmarks=marks)
+    lm.update(iom, "IOMLigaments")
+    view = simple.GetActiveViewOrCreate("RenderView")
+    view.OrientationAxesVisibility = 1
+    for bone, colour in ((radius, [0.93, 0.89, 0.80]), (ulna, [0.86, 0.82, 0.72])):
+        d = simple.Show(bone, view)
+        d.ColorArrayName = [None, ""]
+        d.DiffuseColor = colour
+        d.Opacity = 0.6
+    d = simple.Show(marks, view)
+    d.ColorArrayName = [None, ""]
+    d.SetRepresentationType("Points")
+    d.PointSize = 10
+    d.RenderPointsAsSpheres = 1
+    d.DiffuseColor = [0.85, 0.1, 0.1]
+    d = simple.Show(iom, view)
+    d.ColorArrayName = [None, ""]
+    d.DiffuseColor = [0.1, 0.35, 0.9]
+    d.SetRepresentationType("Surface With Edges")
+    view.CameraPosition = [0, -600, 120]
+    view.CameraFocalPoint = [0, 0, 120]
+    view.CameraViewUp = [0, 0, 1]
+    simple.ResetCamera(view)
+    return data
+
+
+def main(argv):
+    if argv and argv[0] in ("-h", "--help"):
+        print(__doc__)
+        return 0
+    lm.load_plugin()
+    from paraview import simple
+    data = build(simple)
+    out = argv[0] if argv else os.path.join(data, "iom_demo.pvsm")
+    tmp = out + ".tmp.pvsm"
+    simple.SaveState(tmp)
+    text = open(tmp).read()
+    # Relative file names (the state must load from any checkout).
+    text = text.replace(os.path.join(data, "demo") + os.sep, "demo/")
+    if lm.project_root() in text:
+        os.remove(tmp)
+        raise lm.LigamentError("the state still holds an absolute path of this checkout")
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, out)
+    print("[state] wrote %s" % out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
