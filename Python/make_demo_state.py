@@ -15,6 +15,7 @@ import os
 import sys
 
 import ligament_modeling as lm
+from ligament_modeling.display import show_demo
 
 
 def build(simple):
@@ -26,26 +27,8 @@ def build(simple):
                               Landmarks=marks)
     lm.update(iom, "IOMLigaments")
     view = simple.GetActiveViewOrCreate("RenderView")
-    view.OrientationAxesVisibility = 1
-    for bone, colour in ((radius, [0.93, 0.89, 0.80]), (ulna, [0.86, 0.82, 0.72])):
-        d = simple.Show(bone, view)
-        d.ColorArrayName = [None, ""]
-        d.DiffuseColor = colour
-        d.Opacity = 0.6
-    d = simple.Show(marks, view)
-    d.ColorArrayName = [None, ""]
-    d.SetRepresentationType("Points")
-    d.PointSize = 10
-    d.RenderPointsAsSpheres = 1
-    d.DiffuseColor = [0.85, 0.1, 0.1]
-    d = simple.Show(iom, view)
-    d.ColorArrayName = [None, ""]
-    d.DiffuseColor = [0.1, 0.35, 0.9]
-    d.SetRepresentationType("Surface With Edges")
-    view.CameraPosition = [0, -600, 120]
-    view.CameraFocalPoint = [0, 0, 120]
-    view.CameraViewUp = [0, 0, 1]
-    simple.ResetCamera(view)
+    show_demo(simple, view, (radius, ulna), marks, iom, bone_opacity=0.6,
+              ligament_representation="Surface With Edges")
     return data
 
 

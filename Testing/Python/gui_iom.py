@@ -13,6 +13,7 @@ import os
 
 import gui_testing as gt
 import ligament_modeling as lm
+from ligament_modeling.display import show_demo
 
 
 def main():
@@ -28,23 +29,7 @@ def main():
     view.OrientationAxesVisibility = 0
     view.UseColorPaletteForBackground = 0
     view.Background = [1.0, 1.0, 1.0]
-    for bone in (radius, ulna):
-        d = simple.Show(bone, view)
-        d.ColorArrayName = [None, ""]
-        d.DiffuseColor = [0.89, 0.85, 0.79]
-    d = simple.Show(marks, view)
-    d.ColorArrayName = [None, ""]
-    d.SetRepresentationType("Points")
-    d.PointSize = 8
-    d.RenderPointsAsSpheres = 1
-    d.DiffuseColor = [0.85, 0.1, 0.1]
-    ligaments = simple.Show(iom, view)
-    ligaments.ColorArrayName = [None, ""]
-    ligaments.DiffuseColor = [0.1, 0.35, 0.9]
-    view.CameraPosition = [0, -600, 120]
-    view.CameraFocalPoint = [0, 0, 120]
-    view.CameraViewUp = [0, 0, 1]
-    simple.ResetCamera(view)
+    show_demo(simple, view, (radius, ulna), marks, iom)
     view.CameraParallelProjection = 0
     simple.GetActiveCamera().Zoom(2.2)  # the middle of the forearm: CB, AB, DOAC
     simple.Render(view)

@@ -12,6 +12,7 @@ import shutil
 
 import gui_testing as gt
 import ligament_modeling as lm
+from ligament_modeling.display import show_demo
 
 
 def grab(widget, name):
@@ -44,13 +45,7 @@ def main():
     win.resize(1280, 960)
     radius, ulna, marks, iom = gt.demo_pipeline(simple)
     view = simple.GetActiveViewOrCreate("RenderView")
-    for p in (radius, ulna):
-        simple.Show(p, view)
-    shown = simple.Show(iom, view)
-    shown.ColorArrayName = [None, ""]
-    shown.DiffuseColor = [0.1, 0.35, 0.9]
-    view.CameraPosition, view.CameraFocalPoint, view.CameraViewUp = [0, -600, 120], [0, 0, 120], [0, 0, 1]
-    simple.ResetCamera(view)
+    show_demo(simple, view, (radius, ulna), marks, iom)
     simple.SetActiveSource(iom)
     simple.Render(view)
     grab(win, "gui_main_window.png")

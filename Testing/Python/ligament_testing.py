@@ -10,7 +10,7 @@ import sys
 import numpy as np
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray
-from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkMultiBlockDataSet, vtkPolyData
 
 import ligament_modeling as lm
 
@@ -43,6 +43,14 @@ def producer(data):
     p.GetClientSideObject().SetOutput(data)
     p.UpdatePipeline()
     return p
+
+
+def multiblock(items):
+    """A vtkMultiBlockDataSet of the data objects `items` (blocks 0, 1, ...)."""
+    mb = vtkMultiBlockDataSet()
+    for i, d in enumerate(items):
+        mb.SetBlock(i, d)
+    return mb
 
 
 def polydata(points, triangles):

@@ -7,7 +7,6 @@ separate filters on those landmarks."""
 import os
 
 import numpy as np
-from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
 
 import ligament_testing as lt
 import ligament_modeling as lm
@@ -21,13 +20,6 @@ FAST = dict(Rank=30, IterationCounts=[10, 15, 20, 30])
 
 def read(name):
     return simple.XMLPolyDataReader(FileName=[os.path.join(DEMO, name)])
-
-
-def multiblock(items):
-    mb = vtkMultiBlockDataSet()
-    for i, d in enumerate(items):
-        mb.SetBlock(i, d)
-    return mb
 
 
 def labelled(data):
@@ -51,8 +43,8 @@ def model_of(bone, marks):
         p = c + (p0 - c) * s + np.outer(a * t ** 2, side)
         shapes.append(lt.polydata(p, tris))
         sets.append(lt.landmarks({k: p[i] for k, i in ids.items()}))
-    return simple.BuildShapeModel(Shapes=lt.producer(multiblock(shapes)),
-                                  Landmarks=lt.producer(multiblock(sets)), **FAST)
+    return simple.BuildShapeModel(Shapes=lt.producer(lt.multiblock(shapes)),
+                                  Landmarks=lt.producer(lt.multiblock(sets)), **FAST)
 
 
 def main():
