@@ -80,7 +80,10 @@ def main():
     expect_error(simple.LigamentSheet(BoneA=a, BoneB=b, Landmarks=lms, BoneALandmark1="NOPE",
                                       BoneALandmark2="CBD_R", BoneBLandmark1="CBP_U",
                                       BoneBLandmark2="CBD_U"), ["'NOPE'", "CBP_R"])
-    expect_error(simple.LigamentSheet(BoneA=a, BoneB=b, Landmarks=lms), ["BoneALandmark1"])
+    # The proxy's defaults are the IOM's CB labels (drop-downs of the landmark labels); an
+    # emptied label is refused naming the property.
+    expect_error(simple.LigamentSheet(BoneA=a, BoneB=b, Landmarks=lms, BoneALandmark1=""),
+                 ["BoneALandmark1", "not set"])
     expect_error(simple.LigamentSheet(BoneA=a, BoneB=b, Landmarks=lms, BoneALandmark1="FAR",
                                       BoneALandmark2="CBD_R", BoneBLandmark1="CBP_U",
                                       BoneBLandmark2="CBD_U"), ["FAR", "mm from BoneA"])
