@@ -264,21 +264,10 @@ class LigamentBuilder:
     def sheet(self, lig, landmarks=None, snap=None):
         """The LigamentSheet proxy of one ligament (landmarks: default the builder's)."""
         snap = self.snap if snap is None else snap
-        props = dict(BoneA=self.bone_proxies["BoneA"], BoneB=self.bone_proxies["BoneB"],
+        props = lig.sheet_properties()
+        props.update(BoneA=self.bone_proxies["BoneA"], BoneB=self.bone_proxies["BoneB"],
                      Landmarks=self.landmarks if landmarks is None else landmarks,
-                     LigamentName=lig.name,
-                     EndPointMode=lig.end_point_mode, IntraBoneSamples=lig.intra_samples,
-                     InterBoneSamples=lig.inter_samples, SnapToBoneVertices=int(bool(snap)),
-                     ComputeBoneAxes=1)
-        if lig.end_point_mode == 0:
-            props.update(BoneALandmark1=lig.landmark("BoneA1").label,
-                         BoneALandmark2=lig.landmark("BoneA2").label,
-                         BoneBLandmark1=lig.landmark("BoneB1").label,
-                         BoneBLandmark2=lig.landmark("BoneB2").label)
-        else:
-            props.update(BoneAMidLandmark=lig.landmark("BoneAMid").label,
-                         BoneBMidLandmark=lig.landmark("BoneBMid").label,
-                         BoneAWidth=lig.width_a, BoneBWidth=lig.width_b)
+                     SnapToBoneVertices=int(bool(snap)))
         return self.simple.LigamentSheet(**props)
 
     def tetrahedralize(self, solid):
