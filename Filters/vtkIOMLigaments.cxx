@@ -135,7 +135,7 @@ vtkIOMLigaments::vtkIOMLigaments()
 {
   this->SetNumberOfInputPorts(5);
   this->SetNumberOfOutputPorts(2);
-  this->UpdateLigamentSelection();
+  this->UpdateLigamentInfo();
 }
 
 vtkIOMLigaments::~vtkIOMLigaments() = default;
@@ -185,19 +185,45 @@ void vtkIOMLigaments::SetDefinitionFile(const char* path)
   if (p == this->DefinitionFile)
     return;
   this->DefinitionFile = p;
-  this->UpdateLigamentSelection();
+  this->UpdateLigamentInfo();
   this->Modified();
 }
 
-vtkDataArraySelection* vtkIOMLigaments::GetLigamentSelection()
+vtkDataArraySelection* vtkIOMLigaments::GetLigamentInfo()
 {
-  return this->LigamentSelection;
+  this->UpdateLigamentInfo();
+  return this->LigamentInfo;
 }
 
-void vtkIOMLigaments::UpdateLigamentSelection()
+void vtkIOMLigaments::ClearLigamentStatus()
 {
-  // The names of the current definition, keeping the user's choices for known names. A
-  // definition that cannot be read leaves the list empty; RequestData reports why.
+  this->LigamentSelection->RemoveAllArrays();
+  this->ExplicitSelection = true;
+  this->Modified();
+}
+
+void vtkIOMLigaments::SetLigamentStatus(const char* name, int status)
+{
+  if (!name)
+    return;
+  this->LigamentSelection->AddArray(name, status != 0);
+  this->LigamentSelection->SetArraySetting(name, status != 0);
+  this->ExplicitSelection = true;
+  this->Modified();
+}
+
+bool vtkIOMLigaments::IsLigamentChosen(const std::string& name) const
+{
+  if (!this->ExplicitSelection)
+    return true;
+  return this->LigamentSelection->ArrayExists(name.c_str()) &&
+    this->LigamentSelection->ArrayIsEnabled(name.c_str());
+}
+
+void vtkIOMLigaments::UpdateLigamentInfo()
+{
+  // The names of the current definition with the current choice. A definition that cannot
+  // be read leaves the list empty; RequestData reports why.
   std::vector<std::string> names;
   try
   {
@@ -206,16 +232,9 @@ void vtkIOMLigaments::UpdateLigamentSelection()
   catch (const std::exception&)
   {
   }
-  std::map<std::string, int> old;
-  for (int i = 0; i < this->LigamentSelection->GetNumberOfArrays(); ++i)
-    old[this->LigamentSelection->GetArrayName(i)] =
-      this->LigamentSelection->GetArraySetting(i);
-  this->LigamentSelection->RemoveAllArrays();
+  this->LigamentInfo->RemoveAllArrays();
   for (const auto& n : names)
-  {
-    const auto it = old.find(n);
-    this->LigamentSelection->AddArray(n.c_str(), it == old.end() ? true : it->second != 0);
-  }
+    this->LigamentInfo->AddArray(n.c_str(), this->IsLigamentChosen(n));
 }
 
 vtkMTimeType vtkIOMLigaments::GetMTime()
@@ -263,11 +282,18 @@ int vtkIOMLigaments::RequestData(
                                "was not found; set Definition File to a definition (.json)");
     }
     const ligament::LigamentDefinition def = ligament::readLigamentDefinition(file);
-    std::vector<const ligament::LigamentSpec*> chosen;
+    // The chosen ligaments in the definition's order; a chosen name that the definition
+    // does not have (an old state file, a typo in a script) is refused.
     for (int i = 0; i < this->LigamentSelection->GetNumberOfArrays(); ++i)
     {
-      if (this->LigamentSelection->GetArraySetting(i))
-        chosen.push_back(&def.ligament(this->LigamentSelection->GetArrayName(i)));
+      if (this->ExplicitSelection && this->LigamentSelection->GetArraySetting(i))
+        def.ligament(this->LigamentSelection->GetArrayName(i));
+    }
+    std::vector<const ligament::LigamentSpec*> chosen;
+    for (const auto& n : def.names())
+    {
+      if (this->IsLigamentChosen(n))
+        chosen.push_back(&def.ligament(n));
     }
     if (chosen.empty())
     {

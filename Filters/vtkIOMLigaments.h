@@ -42,8 +42,15 @@ public:
   /// The project's shipped definition (empty when it cannot be found).
   static std::string DefaultDefinitionFile();
 
-  /// Which ligaments to build: one entry per ligament of the definition, all on by default.
-  vtkDataArraySelection* GetLigamentSelection();
+  /// The ligaments of the definition, each with whether it will be built (the information
+  /// behind the Ligaments check list).
+  vtkDataArraySelection* GetLigamentInfo();
+  /// Which ligaments to build. Until the first ClearLigamentStatus every ligament of the
+  /// definition is built; after it, only those given ON by SetLigamentStatus (a name that is
+  /// not in the definition is refused when the filter runs). ParaView's Ligaments property
+  /// clears and then sets every pair, so IOMLigaments(..., Ligaments=["CB"]) builds the CB only.
+  void ClearLigamentStatus();
+  void SetLigamentStatus(const char* name, int status);
 
   /// Also fill every solid with tetrahedra (Tetrahedralize Ligament). Default on.
   vtkSetMacro(Tetrahedralize, bool);
@@ -78,10 +85,13 @@ protected:
   bool SnapToBoneVertices = true;
   double MaxLandmarkDistance = 5.0;
   int Mirror = 0;
-  vtkNew<vtkDataArraySelection> LigamentSelection;
+  vtkNew<vtkDataArraySelection> LigamentSelection; // the user's choice
+  vtkNew<vtkDataArraySelection> LigamentInfo;      // the definition's ligaments
+  bool ExplicitSelection = false;                  // LigamentSelection holds the choice
 
 private:
-  void UpdateLigamentSelection();
+  void UpdateLigamentInfo();
+  bool IsLigamentChosen(const std::string& name) const;
   vtkIOMLigaments(const vtkIOMLigaments&) = delete;
   void operator=(const vtkIOMLigaments&) = delete;
 };

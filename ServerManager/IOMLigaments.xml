@@ -79,14 +79,14 @@
         <Documentation>The ligament definition (.json, the format of Data/iom_definition.json). Empty: the shipped IOM definition.</Documentation>
         <Hints><FileChooser extensions="json" file_description="Ligament definition" /></Hints>
       </StringVectorProperty>
-      <StringVectorProperty name="LigamentInfo" command="GetLigamentSelection"
+      <StringVectorProperty name="LigamentInfo" command="GetLigamentInfo"
         number_of_elements_per_command="2" information_only="1"
         si_class="vtkSIDataArraySelectionProperty">
         <Documentation>The ligaments of the definition file.</Documentation>
       </StringVectorProperty>
-      <StringVectorProperty name="Ligaments" command="GetLigamentSelection"
-        information_property="LigamentInfo" number_of_elements_per_command="2"
-        element_types="2 0" repeat_command="1" si_class="vtkSIDataArraySelectionProperty">
+      <StringVectorProperty name="Ligaments" command="SetLigamentStatus"
+        clean_command="ClearLigamentStatus" information_property="LigamentInfo"
+        number_of_elements_per_command="2" element_types="2 0" repeat_command="1">
         <ArraySelectionDomain name="array_list">
           <RequiredProperties><Property name="LigamentInfo" function="ArrayList" /></RequiredProperties>
         </ArraySelectionDomain>

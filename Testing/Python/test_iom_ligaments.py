@@ -116,6 +116,16 @@ def main():
     two = blocks(lm.fetch(iom, "IOMLigaments CB, POC"))
     check(list(two) == ["CB", "POC"], "selected blocks: %s" % list(two))
     same(two["CB"], cb_solid, "CB solid (Tetrahedralize off)")
+    # The same choice given when the filter is created (the property is set before its list
+    # of names is known): exactly the named ligaments, in the definition's order.
+    made = simple.IOMLigaments(Radius=radius, Ulna=ulna, Landmarks=marks, Tetrahedralize=0,
+                               Ligaments=["POC", "CB"])
+    two_kw = blocks(lm.fetch(made, "IOMLigaments(Ligaments=[POC, CB])"))
+    check(list(two_kw) == ["CB", "POC"], "constructor keyword Ligaments: blocks %s" % list(two_kw))
+    same(two_kw["CB"], cb_solid, "CB solid (constructor keyword)")
+    check(list(made.Ligaments.Available) == definition.names(),
+          "the check list still offers every ligament: %s" % list(made.Ligaments.Available))
+    simple.Delete(made)
 
     # Abort from a progress observer: the run stops before the last ligament.
     iom.Ligaments = definition.names()

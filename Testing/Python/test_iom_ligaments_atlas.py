@@ -57,7 +57,7 @@ def main():
         lm.update(models[name], "BuildShapeModel %s" % name)
     iom = simple.IOMLigaments(Radius=radius, Ulna=ulna, RadiusModel=models["radius"],
                               UlnaModel=models["ulna"])
-    iom.Ligaments = ["CB", "DOB"]  # after creation: see docs/GUI.md
+    iom.Ligaments = ["CB", "DOB"]
     data = lm.fetch(iom, "IOMLigaments (atlas)")
     used = labelled(simple.servermanager.Fetch(iom, idx=1))
 
