@@ -1,9 +1,12 @@
 """Helpers shared by the benchmark scripts: the real manske meshes, clustering to a target
 resolution, and a one-line description of the machine for RESULTS.md."""
 
+import math
 import os
 import platform
 import subprocess
+
+import numpy as np
 
 from vtkmodules.vtkFiltersCore import vtkQuadricClustering, vtkTriangleFilter
 from vtkmodules.vtkIOLegacy import vtkPolyDataReader
@@ -46,3 +49,103 @@ def machine():
     return "%s, %d logical CPUs, %s %s, Python %s, ParaView %d.%d, load average %s" % (
         cpu, os.cpu_count(), platform.system(), platform.release(), platform.python_version(),
         v.major, v.minor, " ".join("%.2f" % x for x in os.getloadavg()))
+
+
+# --- numpy <-> VTK and small geometry helpers shared by the benchmark scripts ---------------
+
+def pts(data):
+    """The points of a vtkPolyData as an (N, 3) float64 array."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    return vtk_to_numpy(data.GetPoints().GetData()).astype(np.float64)
+
+
+def tris(data):
+    """The triangles of an all-triangle vtkPolyData as an (M, 3) int array."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    return vtk_to_numpy(data.GetPolys().GetConnectivityArray()).reshape(-1, 3).astype(np.int64)
+
+
+def fast_polydata(points, triangles):
+    """vtkPolyData from numpy points and triangles without a Python loop (1M-vertex meshes)."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+    pd = vtkPolyData()
+    p = vtkPoints()
+    p.SetData(numpy_to_vtk(np.ascontiguousarray(points, dtype=np.float64), deep=True))
+    pd.SetPoints(p)
+    t = np.ascontiguousarray(triangles, dtype=np.int64)
+    cells = vtkCellArray()
+    cells.SetData(numpy_to_vtkIdTypeArray(np.arange(0, 3 * len(t) + 1, 3, dtype=np.int64), deep=True),
+                  numpy_to_vtkIdTypeArray(t.ravel(), deep=True))
+    pd.SetPolys(cells)
+    return pd
+
+
+def with_points(data, points):
+    """A copy of `data` (triangles and arrays) with other point coordinates (float64)."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkPolyData
+    out = vtkPolyData()
+    out.DeepCopy(data)
+    p = vtkPoints()
+    p.SetData(numpy_to_vtk(np.ascontiguousarray(points, dtype=np.float64), deep=True))
+    out.SetPoints(p)
+    return out
+
+
+def transformed(data, A):
+    """`data` moved by the 4x4 affine A."""
+    return with_points(data, pts(data) @ A[:3, :3].T + A[:3, 3])
+
+
+def rotation(deg, axis):
+    """Rotation matrix of `deg` degrees about `axis` (Rodrigues)."""
+    axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    a = math.radians(deg)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + math.sin(a) * K + (1 - math.cos(a)) * K @ K
+
+
+def affine(R, t):
+    A = np.eye(4)
+    A[:3, :3] = R
+    A[:3, 3] = t
+    return A
+
+
+def smooth_field(points, rng, centres=12, sigma=30.0, amplitude=2.0):
+    """Sum of Gaussian bumps with random 3D weights: a smooth displacement field (mm)."""
+    c = points[rng.choice(len(points), centres, replace=False)]
+    w = rng.normal(0.0, amplitude, (centres, 3))
+    out = np.zeros_like(points)
+    for k in range(centres):  # one bump at a time: no (N, centres, 3) temporary at 1M vertices
+        out += np.exp(-((points - c[k]) ** 2).sum(axis=1) / sigma ** 2)[:, None] * w[k]
+    return out
+
+
+def subdivided(data, max_edge):
+    """vtkAdaptiveSubdivisionFilter to a maximum edge length (mm): a finer copy of the surface."""
+    from vtkmodules.vtkFiltersModeling import vtkAdaptiveSubdivisionFilter
+    a = vtkAdaptiveSubdivisionFilter()
+    a.SetMaximumEdgeLength(max_edge)
+    a.SetMaximumNumberOfPasses(20)
+    a.SetInputData(data)
+    a.Update()
+    return a.GetOutput()
+
+
+def write_ply(data, path):
+    """Binary little-endian PLY with double coordinates (exact) and int triangles, for the C++
+    benchmark executable (CGAL reads it as a polygon soup)."""
+    p, t = pts(data), tris(data)
+    faces = np.zeros(len(t), dtype=[("n", "u1"), ("i", "<i4", (3,))])
+    faces["n"] = 3
+    faces["i"] = t
+    with open(path, "wb") as f:
+        f.write(("ply\nformat binary_little_endian 1.0\nelement vertex %d\nproperty double x\n"
+                 "property double y\nproperty double z\nelement face %d\n"
+                 "property list uchar int vertex_indices\nend_header\n" % (len(p), len(t))).encode())
+        f.write(np.ascontiguousarray(p, dtype="<f8").tobytes())
+        f.write(faces.tobytes())

@@ -24,40 +24,14 @@ import numpy as np
 import ligament_modeling as lm
 
 lm.load_plugin()
-from bench_common import decimated, machine, read_manske  # noqa: E402
+from bench_common import decimated, machine, pts, read_manske, subdivided, with_points  # noqa: E402
 from ligament_testing import producer  # noqa: E402
 from paraview import simple  # noqa: E402
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
-from vtkmodules.vtkCommonCore import vtkPoints  # noqa: E402
-from vtkmodules.vtkCommonDataModel import vtkPolyData  # noqa: E402
-from vtkmodules.vtkFiltersModeling import (  # noqa: E402
-    vtkAdaptiveSubdivisionFilter, vtkHausdorffDistancePointSetFilter)
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
+from vtkmodules.vtkFiltersModeling import vtkHausdorffDistancePointSetFilter  # noqa: E402
 
 REPEATS = int(sys.argv[1]) if len(sys.argv) > 1 else 5
 RTOL = 1e-9
-
-
-
-
-def translated(data, offset):
-    out = vtkPolyData()
-    out.DeepCopy(data)
-    p = vtkPoints()
-    pts = vtk_to_numpy(data.GetPoints().GetData()).astype(np.float64) + offset
-    p.SetData(numpy_to_vtk(np.ascontiguousarray(pts), deep=True))
-    out.SetPoints(p)
-    return out
-
-
-
-
-def subdivided(data, max_edge):
-    a = vtkAdaptiveSubdivisionFilter()
-    a.SetMaximumEdgeLength(max_edge)
-    a.SetMaximumNumberOfPasses(10)
-    a.SetInputData(data)
-    a.Update()
-    return a.GetOutput()
 
 
 
@@ -200,7 +174,7 @@ cs1 = read_manske("ControlSample1_R_Radius_Mesh.vtk")
 cs2_raw = read_manske("ControlSample2_L_Radius_Mesh.vtk")
 c1 = vtk_to_numpy(cs1.GetPoints().GetData()).astype(np.float64).mean(axis=0)
 c2 = vtk_to_numpy(cs2_raw.GetPoints().GetData()).astype(np.float64).mean(axis=0)
-cs2 = translated(cs2_raw, c1 - c2)
+cs2 = with_points(cs2_raw, pts(cs2_raw) + (c1 - c2))
 
 small = (decimated(cs1, 30), decimated(cs2, 30))
 large = (subdivided(cs1, 0.27), subdivided(cs2, 0.27))

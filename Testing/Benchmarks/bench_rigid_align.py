@@ -31,48 +31,18 @@ import numpy as np
 import ligament_modeling as lm
 
 lm.load_plugin()
-from bench_common import decimated, machine, read_manske  # noqa: E402
+from bench_common import (affine, decimated, machine, pts, read_manske, rotation,  # noqa: E402
+                          transformed)
 from ligament_testing import producer  # noqa: E402
 from paraview import simple  # noqa: E402
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkCommonCore import reference as vtk_reference  # noqa: E402
-from vtkmodules.vtkCommonCore import vtkPoints  # noqa: E402
 from vtkmodules.vtkCommonDataModel import (  # noqa: E402
-    vtkCellLocator, vtkGenericCell, vtkIterativeClosestPointTransform, vtkPolyData)
+    vtkCellLocator, vtkGenericCell, vtkIterativeClosestPointTransform)
 
 REPEATS = int(sys.argv[1]) if len(sys.argv) > 1 else 5
 VTK_REPEATS = int(sys.argv[2]) if len(sys.argv) > 2 else min(REPEATS, 3)
 
 
-
-
-
-
-def pts(data):
-    return vtk_to_numpy(data.GetPoints().GetData()).astype(np.float64)
-
-
-def transformed(data, A):
-    out = vtkPolyData()
-    out.DeepCopy(data)
-    p = vtkPoints()
-    p.SetData(numpy_to_vtk(np.ascontiguousarray(pts(data) @ A[:3, :3].T + A[:3, 3]), deep=True))
-    out.SetPoints(p)
-    return out
-
-
-def rotation(deg, axis):
-    axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
-    a = math.radians(deg)
-    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + math.sin(a) * K + (1 - math.cos(a)) * K @ K
-
-
-def affine(R, t):
-    A = np.eye(4)
-    A[:3, :3] = R
-    A[:3, 3] = t
-    return A
 
 
 

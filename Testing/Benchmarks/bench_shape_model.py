@@ -17,11 +17,10 @@ import numpy as np
 import ligament_modeling as lm
 
 lm.load_plugin()
-from bench_common import machine  # noqa: E402
+from bench_common import machine, smooth_field, with_points  # noqa: E402
 from ligament_testing import producer  # noqa: E402
 from paraview import simple  # noqa: E402
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
-from vtkmodules.vtkCommonCore import vtkPoints  # noqa: E402
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet, vtkPolyData  # noqa: E402
 from vtkmodules.vtkIOLegacy import vtkPolyDataReader  # noqa: E402
 from vtkmodules.vtkFiltersCore import (vtkCleanPolyData, vtkQuadricClustering,  # noqa: E402
@@ -53,23 +52,6 @@ def bone_3k():
     out.GetPointData().Initialize()
     out.GetCellData().Initialize()
     return out
-
-
-def with_points(pd, pts):
-    out = vtkPolyData()
-    out.DeepCopy(pd)
-    p = vtkPoints()
-    p.SetData(numpy_to_vtk(np.ascontiguousarray(pts, dtype=float), deep=True))
-    out.SetPoints(p)
-    return out
-
-
-def smooth_field(pts, rng, centres=12, sigma=30.0, amplitude=2.0):
-    """Sum of Gaussian bumps with random 3D weights: a smooth displacement field (mm)."""
-    c = pts[rng.choice(len(pts), centres, replace=False)]
-    w = rng.normal(0.0, amplitude, (centres, 3))
-    d2 = ((pts[:, None, :] - c[None, :, :]) ** 2).sum(axis=2)
-    return np.exp(-d2 / sigma ** 2) @ w
 
 
 def rotation(rng, max_angle):
