@@ -5,6 +5,8 @@
 #   ./setup.sh          install + build
 #   ./setup.sh demo     install + build + main job on the built-in demo data (writes ./output)
 #   ./setup.sh test     install + build + the full CTest suite (C++ and Python tests)
+#   ./setup.sh bench    install + build + every benchmark (writes Testing/Benchmarks/BENCHMARKS.md
+#                       and plots/; about 15-20 min on 2 cores)
 #
 # Idempotent: packages already present are not reinstalled, the build is incremental.
 set -euo pipefail
@@ -30,6 +32,7 @@ packages=(
   libspectra-dev libnanoflann-dev nlohmann-json3-dev
   libgtest-dev googletest
   python3-numpy python3-matplotlib xvfb xauth
+  valgrind
 )
 
 missing=()
@@ -64,8 +67,11 @@ case "$mode" in
   test)
     ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 900
     ;;
+  bench)
+    cmake --build "$build" --target benchmarks
+    ;;
   *)
-    echo "usage: $0 [build|demo|test]" >&2
+    echo "usage: $0 [build|demo|test|bench]" >&2
     exit 2
     ;;
 esac

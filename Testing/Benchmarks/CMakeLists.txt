@@ -20,3 +20,35 @@ ligament_add_benchmark(shape_model
   "RegisterShapeModel (rank 100, 3k-vertex radius) and BuildShapeModel (18 bones of 3k)")
 ligament_add_benchmark(rigid_align
   "RigidAlign vs vtkIterativeClosestPointTransform (rigid, 100 iterations)")
+
+# The C++ side of the benchmarks: CGAL's approximate_Hausdorff_distance and TetGen's own
+# tetrahedralize() as peers, and ligament::computeSimilarity alone for profiling (callgrind).
+add_executable(ligament_bench_core cxx/bench_core.cxx)
+target_link_libraries(ligament_bench_core PRIVATE LigamentCore CGAL::CGAL TetGen::TetGen)
+target_compile_definitions(ligament_bench_core PRIVATE CGAL_NDEBUG)
+
+# All benchmarks in one run (about 15-20 min on 2 cores): writes BENCHMARKS.md, results.json
+# and plots/ into this source folder. Extra arguments: -DLIGAMENT_BENCH_ARGS="--cap;30".
+set(LIGAMENT_BENCH_ARGS "" CACHE STRING "Extra arguments of run_benchmarks.py (a CMake list)")
+set(ligament_bench_env ${ligament_py_env}
+  "PYTHONPATH=${PROJECT_SOURCE_DIR}/Python:${PROJECT_SOURCE_DIR}/Testing/Python:${CMAKE_CURRENT_SOURCE_DIR}")
+add_custom_target(benchmarks
+  COMMAND "${CMAKE_COMMAND}" -E env ${ligament_bench_env}
+    "LIGAMENT_BENCH_COMMAND=cmake --build ${CMAKE_BINARY_DIR} --target benchmarks"
+    "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+    "${CMAKE_CURRENT_SOURCE_DIR}/run_benchmarks.py" --core "$<TARGET_FILE:ligament_bench_core>"
+    --output "${CMAKE_CURRENT_SOURCE_DIR}" ${LIGAMENT_BENCH_ARGS}
+  DEPENDS LigamentModeling ligament_bench_core
+  USES_TERMINAL
+  COMMENT "Benchmarks: every stage against its peer and the scaling studies (BENCHMARKS.md)")
+
+# Smoke test (CTest, label bench): every stage of run_benchmarks.py on its smallest size, one
+# repeat, output in the build folder. Checks that the benchmarks run and agree with their peers;
+# no timing is asserted.
+add_test(NAME bench.smoke
+  COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+    "${CMAKE_CURRENT_SOURCE_DIR}/run_benchmarks.py" --quick
+    --core "$<TARGET_FILE:ligament_bench_core>" --output "${CMAKE_CURRENT_BINARY_DIR}/smoke")
+set_tests_properties(bench.smoke PROPERTIES
+  ENVIRONMENT "${ligament_bench_env}" LABELS "bench" TIMEOUT 300
+  FAIL_REGULAR_EXPRESSION "Traceback")
