@@ -149,3 +149,20 @@ def write_ply(data, path):
                  "property list uchar int vertex_indices\nend_header\n" % (len(p), len(t))).encode())
         f.write(np.ascontiguousarray(p, dtype="<f8").tobytes())
         f.write(faces.tobytes())
+
+
+def vtk_icp(source, target):
+    """VTK's vtkIterativeClosestPointTransform set up as in ../shared/reference/platform-notes.md:
+    rigid body, 100 iterations, 3000 landmarks, StartByMatchingCentroids on, mean-distance check
+    off (so always 100 iterations), RMS mean distance."""
+    from vtkmodules.vtkCommonDataModel import vtkIterativeClosestPointTransform
+    icp = vtkIterativeClosestPointTransform()
+    icp.SetSource(source)
+    icp.SetTarget(target)
+    icp.GetLandmarkTransform().SetModeToRigidBody()
+    icp.SetMaximumNumberOfIterations(100)
+    icp.SetMaximumNumberOfLandmarks(3000)
+    icp.StartByMatchingCentroidsOn()
+    icp.CheckMeanDistanceOff()
+    icp.SetMeanDistanceModeToRMS()
+    return icp

@@ -32,12 +32,12 @@ import ligament_modeling as lm
 
 lm.load_plugin()
 from bench_common import (affine, decimated, machine, pts, read_manske, rotation,  # noqa: E402
-                          transformed)
+                          transformed, vtk_icp)
 from ligament_testing import producer  # noqa: E402
 from paraview import simple  # noqa: E402
 from vtkmodules.vtkCommonCore import reference as vtk_reference  # noqa: E402
 from vtkmodules.vtkCommonDataModel import (  # noqa: E402
-    vtkCellLocator, vtkGenericCell, vtkIterativeClosestPointTransform)
+    vtkCellLocator, vtkGenericCell)
 
 REPEATS = int(sys.argv[1]) if len(sys.argv) > 1 else 5
 VTK_REPEATS = int(sys.argv[2]) if len(sys.argv) > 2 else min(REPEATS, 3)
@@ -108,15 +108,7 @@ def bench(label, moving, original, A):
     t1, T1, _, _ = ours(1)
     check_same = float(np.abs(T2 - T1).max())
 
-    icp = vtkIterativeClosestPointTransform()
-    icp.SetSource(moving)
-    icp.SetTarget(fixed)
-    icp.GetLandmarkTransform().SetModeToRigidBody()
-    icp.SetMaximumNumberOfIterations(100)
-    icp.SetMaximumNumberOfLandmarks(3000)
-    icp.StartByMatchingCentroidsOn()
-    icp.CheckMeanDistanceOff()
-    icp.SetMeanDistanceModeToRMS()
+    icp = vtk_icp(moving, fixed)
 
     def run_vtk():
         icp.Modified()

@@ -12,7 +12,7 @@ Run:  cmake --build <build> --target benchmarks          (about 15-20 min on 2 c
 
 --quick: the smallest size of every stage only, one repeat (the CTest smoke test; about 30 s).
 --cap S: a peer or stage is skipped at a size when the time predicted from the two previous
-sizes (power law, exponent at least 1) exceeds S seconds; the tables say so.
+sizes (power law, exponent between 1 and 3) exceeds S seconds; the tables say so.
 Exit status 1 when a result disagrees with its peer beyond the stated tolerance.
 """
 
@@ -31,14 +31,13 @@ import ligament_modeling as lm
 
 lm.load_plugin()
 from bench_common import (affine, decimated, fast_polydata, machine, pts, read_manske,  # noqa: E402
-                          rotation, smooth_field, subdivided, transformed, tris, with_points,
-                          write_ply)
+                          rotation, smooth_field, subdivided, transformed, tris, vtk_icp,
+                          with_points, write_ply)
 from ligament_modeling import statismo  # noqa: E402
 from ligament_testing import cylinder, landmarks, producer  # noqa: E402
 from paraview import simple  # noqa: E402
 from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
-from vtkmodules.vtkCommonDataModel import (vtkIterativeClosestPointTransform,  # noqa: E402
-                                           vtkMultiBlockDataSet)
+from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet  # noqa: E402
 from vtkmodules.vtkFiltersModeling import vtkHausdorffDistancePointSetFilter  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -87,7 +86,7 @@ class Timer:
         if len(h) >= 2:
             n0, t0 = h[-2]
             if t0 > 0.05 and n1 > n0:  # exponent from the last two sizes, when measurable
-                p = max(1.0, math.log(t1 / t0) / math.log(n1 / n0))
+                p = min(3.0, max(1.0, math.log(t1 / t0) / math.log(n1 / n0)))
         return t1 * (n / n1) ** p
 
     def capped(self, key, n, fn):
@@ -286,14 +285,7 @@ def bench_rigid_pair(ctx, label, moving, fixed, A, key_suffix=""):
         return t
 
     def vtk():
-        icp = vtkIterativeClosestPointTransform()
-        icp.SetSource(moving)
-        icp.SetTarget(fixed)
-        icp.GetLandmarkTransform().SetModeToRigidBody()
-        icp.SetMaximumNumberOfIterations(100)
-        icp.SetMaximumNumberOfLandmarks(3000)
-        icp.StartByMatchingCentroidsOn()
-        icp.CheckMeanDistanceOff()
+        icp = vtk_icp(moving, fixed)
 
         def run():
             icp.Modified()
@@ -568,7 +560,7 @@ def write_report(ctx, res, out_dir):
       "minimum of up to %d repeats within %.0f s (median in parentheses when repeated); the C++ "
       "peers (CGAL, TetGen library) are timed inside `ligament_bench_core` around the library call. "
       "Cap: a method is skipped at a size when the power-law prediction from its two previous "
-      "sizes exceeds %.0f s (model building: %.0f s)." % (ctx.timer.max_repeats, ctx.timer.budget,
+      "sizes (exponent between 1 and 3) exceeds %.0f s (model building: %.0f s)." % (ctx.timer.max_repeats, ctx.timer.budget,
                                                           ctx.timer.cap, ctx.build_cap))
     w("- **The machine was shared** (2 cores, other builds and tests running; see the load "
       "averages): absolute times are inflated and noisy; ratios measured seconds apart are fairer. "
@@ -821,6 +813,9 @@ def main():
     ap.add_argument("--quick", action="store_true", help="smallest sizes only, one repeat (smoke test)")
     ap.add_argument("--stages", default="similarity,rigid,transfer,register,tetgen,build",
                     help="comma-separated subset of similarity,rigid,transfer,register,tetgen,build")
+    ap.add_argument("--export-meshes", metavar="DIR",
+                    help="only write the similarity pairs as PLY (DIR/a_<level>.ply, b_<level>.ply) "
+                         "for ligament_bench_core (profiling), up to --max-level, and exit")
     ap.add_argument("--max-level", default="1M", help="largest vertex level (1k 3k 10k 36k 100k 300k 1M)")
     args = ap.parse_args()
     t_start = time.perf_counter()
@@ -829,6 +824,14 @@ def main():
     if args.quick:
         levels, args.repeats = LEVELS[:1], 1
     stages = args.stages.split(",")
+    if args.export_meshes:
+        meshes = Meshes(levels)
+        os.makedirs(args.export_meshes, exist_ok=True)
+        for name, _ in levels:
+            for which, prefix in ((1, "a"), (2, "b")):
+                write_ply(meshes.get(which, name), os.path.join(args.export_meshes, "%s_%s.ply" % (prefix, name)))
+        print("wrote the meshes to", args.export_meshes)
+        return
 
     class Ctx:
         pass
