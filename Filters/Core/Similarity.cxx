@@ -23,15 +23,20 @@ const char* const kMeshName = "MeshSimilarity input Mesh";
 const char* const kReferenceName = "MeshSimilarity input Reference";
 
 /// fn(i) for i in [0, n) on `threads` threads, progress mapped onto [from, to].
+/// `progress` with [0, 1] mapped onto [from, to] (empty if progress is empty).
+ProgressFn mappedProgress(const ProgressFn& progress, double from, double to)
+{
+  if (!progress)
+  {
+    return {};
+  }
+  return [progress, from, to](double f) { progress(from + (to - from) * f); };
+}
+
 template <class Fn>
 void parallelFor(std::size_t n, int threads, const ProgressFn& progress, double from,
   double to, const Fn& fn)
 {
-  ProgressFn mapped;
-  if (progress)
-  {
-    mapped = [&](double f) { progress(from + (to - from) * f); };
-  }
   detail::parallelChunks(
     n, threads, 1024,
     [&](std::size_t lo, std::size_t hi) {
@@ -40,7 +45,7 @@ void parallelFor(std::size_t n, int threads, const ProgressFn& progress, double 
         fn(i);
       }
     },
-    mapped);
+    mappedProgress(progress, from, to));
 }
 
 /// Builds a(), then b(), concurrently when threads > 1 (exceptions rethrown in order a, b).
@@ -168,12 +173,28 @@ std::vector<double> pointToPoint(const std::vector<Vec3>& query, const std::vect
   return d;
 }
 
+/// Directed point-to-surface distances. The queries run in Hilbert-curve order and each one
+/// starts the AABB-tree search from the previous query's closest point (as CGAL's own
+/// approximate_Hausdorff_distance does): the distances are those of independent queries (up
+/// to ties between triangles at the same distance), at a fraction of the tree traversal.
 std::vector<double> pointToSurface(const std::vector<Vec3>& query, const SurfaceIndex& index,
   int threads, const ProgressFn& progress, double from, double to)
 {
   std::vector<double> d(query.size());
-  parallelFor(query.size(), threads, progress, from, to,
-    [&](std::size_t i) { d[i] = index.closest(query[i]).distance; });
+  const std::vector<std::size_t> order = spatialOrder(query);
+  detail::parallelChunks(
+    query.size(), threads, 1024,
+    [&](std::size_t lo, std::size_t hi) {
+      SurfaceIndex::Hit previous = index.closest(query[order[lo]]);
+      d[order[lo]] = previous.distance;
+      for (std::size_t k = lo + 1; k < hi; ++k)
+      {
+        const std::size_t i = order[k];
+        previous = index.closest(query[i], previous);
+        d[i] = previous.distance;
+      }
+    },
+    mappedProgress(progress, from, to));
   return d;
 }
 

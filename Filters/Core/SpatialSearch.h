@@ -48,6 +48,11 @@ public:
     double distance = 0;
   };
   Hit closest(const Vec3& query) const;
+  /// Same closest point (up to ties between triangles at the same distance), the search
+  /// started from `hint`, a hit of an earlier query (a point on the surface and its
+  /// triangle): when the hint is near, as for the previous query in spatialOrder(), the tree
+  /// is pruned from the start and the internal k-d tree search for a first hint is skipped.
+  Hit closest(const Vec3& query, const Hit& hint) const;
 
   /// True if the open segment (a,b) crosses the surface (end points on it are ignored
   /// when they lie within `tolerance` of it).
@@ -61,5 +66,9 @@ private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The indices 0..n-1 of `points` in Hilbert-curve order (CGAL::hilbert_sort, deterministic):
+/// consecutive points are near each other, so each query can start from the previous hit.
+std::vector<std::size_t> spatialOrder(const std::vector<Vec3>& points);
 
 } // namespace ligament

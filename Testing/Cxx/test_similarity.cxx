@@ -2,8 +2,10 @@
 // analytic distances, brute force on random sets, threads, and the error cases.
 #include "Similarity.h"
 
+#include "SpatialSearch.h"
 #include "TestMeshes.h"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -211,6 +213,72 @@ TEST(Similarity, PointsAboveAPlaneAtRandomHeights)
   const SimilarityResult one = computeSimilarity(M, R, opt);
   EXPECT_EQ(one.meshToReference.distance, r.meshToReference.distance);
   EXPECT_EQ(one.referenceToMesh.distance, r.referenceToMesh.distance);
+}
+
+TEST(Similarity, PointToSurfaceMatchesBruteForceOnACurvedSurface)
+{
+  // The point-to-surface queries run in Hilbert order, each started from the previous
+  // query's closest point (SurfaceIndex::closest with a hint). That must not change any
+  // distance: compare with CGAL's squared_distance(point, triangle) minimised over every
+  // triangle, for two closed cylinders (curved, with caps) crossing each other, and for
+  // random points around them.
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  const TriMesh M = cylinder(0, 8.0, 40, 48, 30);
+  TriMesh R = cylinder(3, 6.0, 50, 40, 25, 0.3);
+  for (auto& p : R.points)
+    p = Vec3(p.x(), p.z() - 25, p.y() + 20); // along y, through M
+  auto brute = [](const std::vector<Vec3>& q, const TriMesh& t) {
+    std::vector<K::Triangle_3> tri;
+    for (const auto& f : t.triangles)
+    {
+      auto c = [&](int i) { return K::Point_3(t.points[i].x(), t.points[i].y(), t.points[i].z()); };
+      tri.emplace_back(c(f[0]), c(f[1]), c(f[2]));
+    }
+    std::vector<double> d(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i)
+    {
+      const K::Point_3 p(q[i].x(), q[i].y(), q[i].z());
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& x : tri)
+        best = std::min(best, CGAL::to_double(CGAL::squared_distance(p, x)));
+      d[i] = std::sqrt(best);
+    }
+    return d;
+  };
+  SimilarityOptions opt;
+  opt.method = DistanceMethod::PointToSurface;
+  opt.threads = 2;
+  const SimilarityResult r = computeSimilarity(M, R, opt);
+  const auto bMR = brute(M.points, R), bRM = brute(R.points, M);
+  ASSERT_EQ(r.meshToReference.distance.size(), bMR.size());
+  for (std::size_t i = 0; i < bMR.size(); ++i)
+    EXPECT_NEAR(r.meshToReference.distance[i], bMR[i], 1e-9 * (1 + bMR[i])) << "M vertex " << i;
+  for (std::size_t i = 0; i < bRM.size(); ++i)
+    EXPECT_NEAR(r.referenceToMesh.distance[i], bRM[i], 1e-9 * (1 + bRM[i])) << "R vertex " << i;
+  opt.threads = 1;
+  const SimilarityResult one = computeSimilarity(M, R, opt);
+  EXPECT_EQ(one.meshToReference.distance, r.meshToReference.distance);
+  EXPECT_EQ(one.referenceToMesh.distance, r.referenceToMesh.distance);
+
+  // SurfaceIndex::closest from any hint (far, near, on another triangle) = without a hint.
+  const SurfaceIndex index(R);
+  const auto q = randomPoints(2000, 9, 40.0);
+  const auto bq = brute(q, R);
+  SurfaceIndex::Hit previous = index.closest(q[0]);
+  for (std::size_t i = 0; i < q.size(); ++i)
+  {
+    const SurfaceIndex::Hit plain = index.closest(q[i]);
+    const SurfaceIndex::Hit hinted = index.closest(q[i], previous);
+    EXPECT_NEAR(plain.distance, bq[i], 1e-9 * (1 + bq[i])) << "query " << i;
+    EXPECT_NEAR(hinted.distance, bq[i], 1e-9 * (1 + bq[i])) << "query " << i;
+    EXPECT_NEAR((hinted.point - q[i]).norm(), hinted.distance, 1e-12);
+    previous = i % 3 ? hinted : index.closest(q[(i * 7919) % q.size()]); // unrelated hints too
+  }
+  // The Hilbert order is a permutation.
+  std::vector<std::size_t> order = spatialOrder(q);
+  std::sort(order.begin(), order.end());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    ASSERT_EQ(order[i], i);
 }
 
 TEST(Similarity, ProgressIsMonotoneAndEndsAtOne)
