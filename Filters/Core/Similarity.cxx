@@ -22,7 +22,6 @@ namespace
 const char* const kMeshName = "MeshSimilarity input Mesh";
 const char* const kReferenceName = "MeshSimilarity input Reference";
 
-/// fn(i) for i in [0, n) on `threads` threads, progress mapped onto [from, to].
 /// `progress` with [0, 1] mapped onto [from, to] (empty if progress is empty).
 ProgressFn mappedProgress(const ProgressFn& progress, double from, double to)
 {
@@ -33,6 +32,7 @@ ProgressFn mappedProgress(const ProgressFn& progress, double from, double to)
   return [progress, from, to](double f) { progress(from + (to - from) * f); };
 }
 
+/// fn(i) for i in [0, n) on `threads` threads, progress mapped onto [from, to].
 template <class Fn>
 void parallelFor(std::size_t n, int threads, const ProgressFn& progress, double from,
   double to, const Fn& fn)
