@@ -844,6 +844,9 @@ def main():
     try:
         commit = subprocess.run(["git", "-C", HERE, "rev-parse", "--short", "HEAD"], capture_output=True,
                                 text=True).stdout.strip() or "?"
+        if subprocess.run(["git", "-C", HERE, "status", "--porcelain", "--untracked-files=no"],
+                          capture_output=True, text=True).stdout.strip():
+            commit += " with uncommitted changes"
     except OSError:
         commit = "?"
     res = dict(machine=machine(), date=time.strftime("%Y-%m-%d %H:%M", time.gmtime()), commit=commit,
