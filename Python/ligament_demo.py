@@ -43,7 +43,7 @@ from ligament_modeling.files import write_text, save_data, writer_for  # noqa: E
 from ligament_modeling.ligaments import (InputError, LigamentBuilder, fetch_with_warnings,  # noqa: E402,F401
                                          field, fmt, landmark_polydata, producer,
                                          read_landmarks, read_polydata, select_ligaments,
-                                         write_metrics, METRIC_COLUMNS)
+                                         write_metrics)
 
 ROOT = lm.project_root()
 

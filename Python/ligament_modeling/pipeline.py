@@ -932,15 +932,28 @@ def _tool_path():
     return os.path.join(project_root(), "Python", "ligament_model_patient.py")
 
 
+def _die_with_parent():
+    """In the child (Linux): receive SIGTERM when the parent dies (e.g. an MPI rank killed by
+    mpirun), so that the child removes its partial output instead of running on orphaned."""
+    try:
+        import ctypes
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
 def _run_child(cmd, log, prefix):
     """Run a per-subject child, relaying its output; returns (exit status, last error)."""
     import subprocess
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            env=child_environment(), text=True, bufsize=1)
+                            env=child_environment(), text=True, bufsize=1,
+                            preexec_fn=_die_with_parent)
     message = ""
     try:
         for line in proc.stdout:
             line = line.rstrip("\n")
+            if line.startswith("[cohort] "):
+                line = line[len("[cohort] "):]
             if "error:" in line:
                 message = line.split("error:", 1)[1].strip()
             log("%s%s" % (prefix, line))
@@ -990,20 +1003,12 @@ def _cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names, defi
         row.update(status="skipped", message="already complete (run.json status ok)")
         log("%s%s: skipped, already complete" % (prefix, s["subject"]))
     elif isolate:
-        cmd = [os.environ.get("LIGAMENT_PVPYTHON") or shutil.which("pvpython") or "pvpython",
-               _tool_path(), "--atlas", atlas.folder, "--side", s["side"],
+        cmd = [_pvpython(), _tool_path(), "--atlas", atlas.folder, "--side", s["side"],
                "--output", folder, "--subject", s["subject"]]
         for b in bone_names:
             cmd += ["--bone", "%s=%s" % (b, s["bones"][b])]
-        if definition:
-            cmd += ["--definition", definition_obj.path]
-        if ligaments:
-            cmd += ["--ligaments", ",".join(ligaments) if not isinstance(ligaments, str)
-                    else ligaments]
-        if not tetrahedralize:
-            cmd += ["--no-tets"]
-        cmd += ["--fe-formats", ",".join(fe_formats or ()) or "none",
-                "--options-json", json.dumps(options)]
+        cmd += _child_common_args(definition, definition_obj, ligaments, tetrahedralize,
+                                  fe_formats, options)
         log("%s%s: in a child process (%s)" % (prefix, s["subject"], os.path.basename(cmd[0])))
         rc, message = _run_child(cmd, log, "%s%s: " % (prefix, s["subject"]))
         if rc in (130, 143, -signal.SIGTERM, -signal.SIGINT):
@@ -1030,17 +1035,65 @@ def _cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names, defi
     return row
 
 
+def _child_common_args(definition, definition_obj, ligaments, tetrahedralize, fe_formats,
+                       options):
+    cmd = []
+    if definition:
+        cmd += ["--definition", definition_obj.path]
+    if ligaments:
+        cmd += ["--ligaments", ",".join(ligaments) if not isinstance(ligaments, str)
+                else ligaments]
+    if not tetrahedralize:
+        cmd += ["--no-tets"]
+    return cmd + ["--fe-formats", ",".join(fe_formats or ()) or "none",
+                  "--options-json", json.dumps(options)]
+
+
+def _pvpython():
+    return os.environ.get("LIGAMENT_PVPYTHON") or shutil.which("pvpython") or "pvpython"
+
+
+def _rank_child(mine, atlas, patients_dir, out, side, rank, prefix, log, force, common):
+    """Run this rank's subjects in one serial child process (the cohort tool with --only);
+    returns their rows (written by the child into a hidden file)."""
+    rows_file = os.path.join(out, ".cohort-rank-%d.child.json" % rank)
+    if os.path.exists(rows_file):
+        os.remove(rows_file)
+    cmd = [_pvpython(), _tool_path(), "--atlas", atlas.folder, "--patients", patients_dir,
+           "--output", out, "--only", ",".join(s["subject"] for s in mine),
+           "--rows-file", rows_file] + (["--side", side] if side else []) + \
+        (["--force"] if force else []) + common
+    log("%s%d subjects in one child process (%s)" % (prefix, len(mine),
+                                                     os.path.basename(cmd[0])))
+    rc, message = _run_child(cmd, log, prefix)
+    if rc in (130, 143, -signal.SIGTERM, -signal.SIGINT):
+        raise Interrupted("rank %d: interrupted (child exit status %d)" % (rank, rc))
+    try:
+        with open(rows_file, "r", encoding="utf-8") as f:
+            rows = json.load(f)
+        os.remove(rows_file)
+        return rows
+    except (OSError, ValueError):
+        return [{"subject": s["subject"], "side": s["side"], "status": "failed",
+                 "output": os.path.join(out, s["subject"]), "seconds": None,
+                 "message": "the child process of rank %d ended with exit status %d%s"
+                            % (rank, rc, (": " + message) if message else "")} for s in mine]
+
+
 def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, ligaments=None,
                  tetrahedralize=True, fe_formats=("feb", "inp"), progress=None, force=False,
-                 isolate=None, **options):
+                 isolate=None, only=None, rows_file=None, **options):
     """model_patient for every subject of patients_dir (see scan_patients) into
     output_dir/<subject>/, then cohort.csv and cohort.md (status and message per subject).
 
     Under `mpirun -np N pvbatch --symmetric`, subject i (sorted by name) runs on rank i % N;
-    each rank runs its subjects one after the other, each in a serial child process (pvpython
-    running Python/ligament_model_patient.py: ParaView's parallel pipeline would split every
-    filter over the ranks, and the filters compute on piece 0 only). isolate=True uses child
-    processes in a single process too (a crash then only loses that subject).
+    each rank runs its subjects one after the other in one serial child process (pvpython
+    running Python/ligament_model_patient.py --only ...: ParaView's parallel pipeline would
+    split every filter over the ranks, and the filters compute on piece 0 only).
+    isolate=True runs every subject in a child process of its own (on one rank too; a crash
+    then only loses that subject). only: subject names to run (the others are left out);
+    rows_file: write this process's rows there (JSON) instead of the tables (used by the
+    per-rank child).
     A failed subject does not stop the others. Subjects whose folder is complete (run.json with
     status ok) are skipped unless force. Returns {"subjects": [rows], "failed": n, ...} on
     every rank (rank 0 writes the tables)."""
@@ -1051,10 +1104,13 @@ def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, li
     if side:
         side = normalise_side(side, "--side")
     controller, rank, size = _mpi()
-    if isolate is None:
-        isolate = size > 1
+    per_rank_child = isolate is None and size > 1
+    isolate = bool(isolate)
     bone_names = [definition_obj.bones["BoneA"].lower(), definition_obj.bones["BoneB"].lower()]
     subjects = scan_patients(patients_dir, bone_names, side)
+    if only:
+        wanted = set(only.split(",") if isinstance(only, str) else only)
+        subjects = [s for s in subjects if s["subject"] in wanted]
     out = os.path.abspath(output_dir)
     if rank == 0:
         try:
@@ -1072,12 +1128,24 @@ def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, li
     rows = []
     old_handlers = _install_signal_handlers()   # SIGTERM: stop the child, remove partials
     try:
-        for s in mine:
-            rows.append(_cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names,
-                                        definition, definition_obj, ligaments, tetrahedralize,
-                                        fe_formats, options))
+        if per_rank_child:
+            if mine:
+                rows = _rank_child(mine, atlas, patients_dir, out, side, rank, prefix, log, force,
+                                   _child_common_args(definition, definition_obj, ligaments,
+                                                      tetrahedralize, fe_formats, options))
+        else:
+            for s in mine:
+                rows.append(_cohort_subject(s, atlas, out, prefix, log, force, isolate,
+                                            bone_names, definition, definition_obj, ligaments,
+                                            tetrahedralize, fe_formats, options))
     finally:
         _restore_signal_handlers(old_handlers)
+    if rows_file:
+        write_text(rows_file, json.dumps(rows))
+        nfail = sum(1 for r in rows if r["status"] in ("failed", "bad input"))
+        return {"subjects": rows, "failed": nfail, "output": out,
+                "ok": sum(1 for r in rows if r["status"] == "ok"),
+                "skipped": sum(1 for r in rows if r["status"] == "skipped")}
 
     if controller is not None:
         write_text(os.path.join(out, ".cohort-rank-%d.json" % rank), json.dumps(rows))

@@ -12,6 +12,7 @@ import json
 import os
 import shutil
 import tempfile
+import time
 
 from ligament_modeling import demo_bones
 from ligament_testing import check, run_main, setup
@@ -96,6 +97,13 @@ def main():
     left = sorted(os.listdir(out2)) if os.path.isdir(out2) else []
     check(not [n for n in left if n in ("p1", "p2", "p3")], "subject folders after the "
           "interruption: %s" % left)
+    # When the first rank stops, mpirun kills the other; that rank's child process gets SIGTERM
+    # (it dies with its parent) and removes its partial folder as soon as its current filter
+    # returns: wait for that (at most 60 s).
+    for _ in range(60):
+        if not leftovers(out2):
+            break
+        time.sleep(1)
     check(leftovers(out2) == [], "partial files after the interruption: %s" % leftovers(out2))
     shutil.rmtree(tmp)
 
