@@ -39,16 +39,15 @@ import os
 import re
 import shutil
 import signal
-import sys
 import time
 
 from . import LigamentError, fetch, load_plugin, plugin_path, project_root
 from . import landmarks as lmio
 from .definition import DefinitionError, load_definition
 from .files import write_text
-from .ligaments import (InputError, Interrupted, LigamentBuilder, MESH_EXTENSIONS, landmark_polydata,
-                        producer, read_landmarks, read_polydata, select_ligaments,
-                        write_metrics, fmt)
+from .ligaments import (InputError, Interrupted, LigamentBuilder, MESH_EXTENSIONS,
+                        landmark_polydata, producer, read_landmarks, read_polydata,
+                        select_ligaments, write_metrics, fmt)
 
 __all__ = ["ATLAS_FORMAT_VERSION", "DEFAULT_MODEL_OPTIONS", "DEFAULT_FIT_OPTIONS", "Atlas",
            "build_atlas", "load_atlas", "model_patient", "model_cohort", "scan_training",

@@ -117,7 +117,7 @@ def main():
     print("| cohort of 4, 1 rank (pvbatch, subjects in-process) | %.1f | %.1f |" % (t1, c1))
     print("| cohort of 4, 1 rank (pvbatch --isolate: a child process per subject) | %.1f | %.1f |"
           % (t1i, c1i))
-    print("| cohort of 4, 2 ranks (mpirun -np 2 pvbatch --symmetric; child per subject) | %.1f "
+    print("| cohort of 4, 2 ranks (mpirun -np 2 pvbatch --symmetric; one child process per rank) | %.1f "
           "(speed-up %.2fx over in-process, %.2fx over --isolate) | %.1f |"
           % (t2, t1 / t2, t1i / t2, c2))
     print("load average after: %s" % " ".join("%.2f" % x for x in os.getloadavg()))

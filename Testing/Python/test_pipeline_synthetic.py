@@ -7,6 +7,7 @@ points, every output file read back, tetrahedra and FE files for all five IOM li
 exit codes. Run by CTest under pvpython."""
 
 import contextlib
+import csv
 import io
 import json
 import os
@@ -131,6 +132,16 @@ def main():
         truth.update(truth_landmarks(held, bone, transform=move))
     landmark_errors(out_dir, truth)
     check(leftovers(os.path.join(tmp, "out")) == [], "partial files left")
+
+    # The cohort runner in this process (one rank): the subject just modelled is complete and
+    # skipped; cohort.csv / cohort.md say so.
+    summary = pipeline.model_cohort(atlas, os.path.join(tmp, "patients"), os.path.join(tmp, "out"),
+                                    side="right")
+    check(summary["skipped"] == 1 and summary["failed"] == 0 and summary["ok"] == 0,
+          "cohort summary %s" % summary)
+    with open(os.path.join(tmp, "out", "cohort.csv")) as f:
+        rows = list(csv.DictReader(f))
+    check([(r["subject"], r["status"]) for r in rows] == [("p01", "skipped")], "cohort.csv %s" % rows)
 
     # The same subject as a left arm (mirrored), through the API: the left radius model and
     # the right ulna model mirrored.
