@@ -537,28 +537,21 @@ def bone_polydata(bone, subject=""):
 
 
 def landmarks_polydata(lms):
-    from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray, vtkDoubleArray
-    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
-    pd = vtkPolyData()
-    pts = vtkPoints()
-    pts.SetDataTypeToDouble()
-    verts = vtkCellArray()
-    label = vtkStringArray()
-    label.SetName("Label")
+    from vtkmodules.vtkCommonCore import vtkStringArray, vtkDoubleArray
+    try:
+        from .ligaments import landmark_polydata
+    except ImportError:  # run as a plain script
+        sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+        from ligament_modeling.ligaments import landmark_polydata
+    pd = landmark_polydata([lm["label"] for lm in lms], [lm["point"] for lm in lms])
     bone = vtkStringArray()
     bone.SetName("Bone")
     pct = vtkDoubleArray()
     pct.SetName("PercentOfLength")
-    for i, lm in enumerate(lms):
-        pts.InsertNextPoint(*[float(v) for v in lm["point"]])
-        verts.InsertNextCell(1)
-        verts.InsertCellPoint(i)
-        label.InsertNextValue(lm["label"])
+    for lm in lms:
         bone.InsertNextValue(lm["bone"])
         pct.InsertNextValue(lm["percent"])
-    pd.SetPoints(pts)
-    pd.SetVerts(verts)
-    for a in (label, bone, pct):
+    for a in (bone, pct):
         pd.GetPointData().AddArray(a)
     note = vtkStringArray()
     note.SetName("Note")
