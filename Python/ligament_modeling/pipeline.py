@@ -932,8 +932,13 @@ def _tool_path():
 
 
 def _die_with_parent():
-    """In the child (Linux): receive SIGTERM when the parent dies (e.g. an MPI rank killed by
-    mpirun), so that the child removes its partial output instead of running on orphaned."""
+    """In the child (Linux): its own session (so that a kill of the rank's process group does
+    not SIGKILL it too), and SIGTERM when the parent dies (e.g. an MPI rank killed by mpirun),
+    so that the child removes its partial output instead of running on orphaned."""
+    try:
+        os.setsid()
+    except OSError:
+        pass
     try:
         import ctypes
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG

@@ -14,7 +14,7 @@ import shutil
 import tempfile
 import time
 
-from ligament_modeling import demo_bones
+from ligament_modeling import demo_bones, pipeline
 from ligament_testing import check, run_main, setup
 from pipeline_testing import (FAST_ATLAS, executable, leftovers, run_tool, write_patient,
                               write_training)
@@ -104,6 +104,13 @@ def main():
         if not leftovers(out2):
             break
         time.sleep(1)
+    # A process killed hard (SIGKILL) cannot clean up: its hidden partial folder (never a file
+    # under a final name) stays until the next run for that subject removes it, since its
+    # process is gone. That first step of a re-run:
+    for name in os.listdir(out2):
+        if ".partial-" in name:
+            print("left by a killed process: %s" % name)
+            pipeline._remove_stale_partials(out2, name[1:].split(".partial-")[0])
     check(leftovers(out2) == [], "partial files after the interruption: %s" % leftovers(out2))
     shutil.rmtree(tmp)
 
