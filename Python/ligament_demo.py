@@ -40,9 +40,10 @@ if HERE not in sys.path:
 import ligament_modeling as lm  # noqa: E402
 from ligament_modeling.definition import DefinitionError, load_definition  # noqa: E402
 from ligament_modeling.files import write_text, save_data, writer_for  # noqa: E402,F401
-from ligament_modeling.ligaments import (  # noqa: E402
-    InputError, LigamentBuilder, fetch_with_warnings, field, fmt, landmark_polydata, producer,
-    read_landmarks, read_polydata, select_ligaments, write_metrics)
+from ligament_modeling.ligaments import (InputError, LigamentBuilder, fetch_with_warnings,  # noqa: E402,F401
+                                         field, fmt, landmark_polydata, producer,
+                                         read_landmarks, read_polydata, select_ligaments,
+                                         write_metrics, METRIC_COLUMNS)
 
 ROOT = lm.project_root()
 
