@@ -59,6 +59,8 @@ def parse_args(argv):
                     help="force TransferLandmarks' mirroring of the model (skips the side check)")
     ap.add_argument("--no-bone-check", action="store_true",
                     help="do not check whether the bones were given swapped")
+    ap.add_argument("--no-side-check", action="store_true",
+                    help="do not check the side (saves two quick model fits)")
     ap.add_argument("--subject", help="subject name in the tables (default the output name)")
     ap.add_argument("--iterations", type=cli.numbers, default=None,
                     help="TransferLandmarks IterationCounts per fitting stage (default the "
@@ -99,6 +101,8 @@ def options_of(args):
         opts["mirror"] = args.mirror == "on"
     if args.no_bone_check:
         opts["check_bones"] = False
+    if args.no_side_check:
+        opts["check_side"] = False
     return opts
 
 

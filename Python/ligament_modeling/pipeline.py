@@ -652,8 +652,8 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
 
     bone_paths: {bone name: mesh path} for the definition's two bones; side: the patient's
     side (left/right). options: mirror (None: from the atlas and checked; True/False: force
-    TransferLandmarks Mirror and skip the side check), check_bones (True: refuse swapped
-    bones), subject (name for the tables), snap (True), max_radius_edge_ratio, and
+    TransferLandmarks Mirror and skip the side check), check_side (True: the side check, two
+    quick extra fits; False skips it), check_bones (True: refuse swapped bones), subject (name for the tables), snap (True), max_radius_edge_ratio, and
     TransferLandmarks properties (iteration_counts, observation_noise, number_of_threads,
     maximum_pose_refinements, ...). Returns the run.json content (a dict, plus "output").
     Raises InputError (bad input, nothing written) or LigamentError (a step failed; if some
@@ -669,6 +669,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     opts = dict(options)
     mirror_override = opts.pop("mirror", None)
     check_bones = opts.pop("check_bones", True)
+    check_side = opts.pop("check_side", True) and mirror_override is None
     subject = opts.pop("subject", None) or os.path.basename(os.path.abspath(output_dir))
     snap = opts.pop("snap", True)
     max_rer = opts.pop("max_radius_edge_ratio", None)
@@ -750,13 +751,13 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
             fits[n] = {"model": os.path.relpath(models[n][0], atlas.folder),
                        "mirror": mirror[n], "rms_mm": field(res, "RMSDistance"),
                        "landmarks": res.GetNumberOfPoints()}
-            if mirror_override is None:
+            if check_side:
                 _side_fit(simple, n, side, readers[n], bones[n], mirror[n], fits[n], fit_props,
                           log)
             log("%s: %d landmarks transferred (model %s%s), fit RMS %.2f mm"
                 % (n, res.GetNumberOfPoints(), os.path.basename(models[n][0]),
                    ", mirrored" if mirror[n] else "", fits[n]["rms_mm"]))
-        if mirror_override is None:
+        if check_side:
             _check_side(names, given, side, mirror, fits)
         timings["transfer"] = round(time.time() - t0, 3)
 
@@ -802,7 +803,8 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
             "options": {"ligaments": [l.name for l in ligs], "tetrahedralize": bool(tetrahedralize),
                         "fe_formats": list(fe_formats or ()), "snap": bool(snap),
                         "max_radius_edge_ratio": max_rer, "mirror": mirror_override,
-                        "check_bones": bool(check_bones), "transfer_landmarks": fit_props},
+                        "check_bones": bool(check_bones), "check_side": bool(check_side),
+                        "transfer_landmarks": fit_props},
             "fits": fits, "timings_s": timings,
             "ligaments": {r["ligament"]: {"status": r["status"], "note": r.get("note", "")}
                           for r in rows},
