@@ -15,8 +15,22 @@ include(GNUInstallDirs)
 include(CTest)
 
 option(LIGAMENT_ENABLE_SANITIZERS "Build the core library and C++ tests with ASan/UBSan" OFF)
+option(LIGAMENT_ENABLE_FUZZING
+  "Build the libFuzzer targets (Testing/Fuzz; needs clang; implies LIGAMENT_ENABLE_SANITIZERS and LIGAMENT_CORE_ONLY)" OFF)
+option(LIGAMENT_CORE_ONLY
+  "Build only LigamentCore and its C++ tests (and fuzz targets), without ParaView and the plugin" OFF)
+if(LIGAMENT_ENABLE_FUZZING)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "LIGAMENT_ENABLE_FUZZING needs clang (libFuzzer): configure with "
+      "CC=clang CXX=clang++ (Debian clang-14, libclang-rt-14-dev)")
+  endif()
+  set(LIGAMENT_ENABLE_SANITIZERS ON CACHE BOOL "" FORCE)
+  set(LIGAMENT_CORE_ONLY ON CACHE BOOL "" FORCE)
+endif()
 
-find_package(ParaView 5.11 REQUIRED)
+if(NOT LIGAMENT_CORE_ONLY)
+  find_package(ParaView 5.11 REQUIRED)
+endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL 5.5 REQUIRED)
 find_package(nanoflann REQUIRED)
@@ -35,6 +49,7 @@ add_subdirectory(Filters/Core)
 
 # The ParaView plugin (VTK module in Filters/, proxies in ServerManager/): a shared
 # library that LoadPlugin takes in the GUI, pvpython and pvbatch.
+if(NOT LIGAMENT_CORE_ONLY)
 set(BUILD_SHARED_LIBS ON)
 paraview_plugin_scan(
   PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
@@ -50,6 +65,7 @@ paraview_plugin_build(
 # Where the built plugin library lives, for tests and the command-line tools.
 set(LIGAMENT_PLUGIN_PATH
   "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-5.11/plugins/LigamentModeling/LigamentModeling.so")
+endif()
 
 if(BUILD_TESTING)
   add_subdirectory(Testing)

@@ -4,13 +4,19 @@
 #
 #   ./setup.sh          install + build
 #   ./setup.sh demo     install + build + main job on the built-in demo data (writes ./output)
-#   ./setup.sh test     install + build + the full CTest suite (C++ and Python tests)
+#   ./setup.sh test     install + build + the full CTest suite (C++ and Python tests, the
+#                       bad-input catalogue), then the sanitizer build (build-asan/: the core
+#                       library and its C++ tests under ASan+UBSan, the libFuzzer targets) and
+#                       its tests: the C++ suite under the sanitizers and bounded fuzzing
+#   ./setup.sh sanitizers   only the sanitizer build and the C++ suite under ASan+UBSan
+#   ./setup.sh fuzz         only the sanitizer build and the bounded fuzzing
 #
 # Idempotent: packages already present are not reinstalled, the build is incremental.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 build="${LIGAMENT_BUILD_DIR:-$here/build}"
+asan_build="${LIGAMENT_SANITIZER_BUILD_DIR:-$here/build-asan}"
 jobs="$(nproc 2>/dev/null || echo 2)"
 mode="${1:-build}"
 
@@ -29,6 +35,7 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libtet1.5-dev liblbfgspp-dev
   libspectra-dev libnanoflann-dev nlohmann-json3-dev
   libgtest-dev googletest
+  clang libclang-rt-14-dev
   python3-numpy python3-matplotlib xvfb xauth
 )
 
@@ -49,23 +56,84 @@ else
   echo "[setup] all ${#packages[@]} Debian packages present"
 fi
 
-echo "[setup] configuring and building in $build"
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >"$here/.setup-configure.log" 2>&1 || {
-  cat "$here/.setup-configure.log" >&2; exit 1; }
-cmake --build "$build" -j "$jobs"
+# The normal build (plugin + tests).
+build_main() {
+  echo "[setup] configuring and building in $build"
+  cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release >"$here/.setup-configure.log" 2>&1 || {
+    cat "$here/.setup-configure.log" >&2; exit 1; }
+  cmake --build "$build" -j "$jobs"
+}
+
+# The sanitizer build (docs/Robustness.md): clang, LigamentCore + LigamentCoreTests + the
+# fuzz targets under ASan+UBSan, no ParaView plugin.
+build_asan() {
+  echo "[setup] configuring and building the sanitizer build (ASan+UBSan, libFuzzer) in $asan_build"
+  local t0=$SECONDS
+  CC=clang CXX=clang++ cmake -S "$here" -B "$asan_build" -DCMAKE_BUILD_TYPE=Release \
+    -DLIGAMENT_ENABLE_FUZZING=ON >"$here/.setup-configure-asan.log" 2>&1 || {
+    cat "$here/.setup-configure-asan.log" >&2; exit 1; }
+  cmake --build "$asan_build" -j "$jobs"
+  echo "[setup] sanitizer build took $((SECONDS - t0)) s"
+}
+
+# ctest on a build folder and a label filter; returns ctest's status, never exits.
+run_ctest() {
+  local dir="$1"; shift
+  local t0=$SECONDS rc=0
+  ctest --test-dir "$dir" --output-on-failure -j "$jobs" --timeout 900 "$@" || rc=$?
+  echo "[setup] ctest ${*:-(all)} in $dir: $((SECONDS - t0)) s, status $rc"
+  return "$rc"
+}
+
+# The counts the robustness tests print (catalogue cases, fuzz executions, sanitizer tests).
+summary() {
+  local log="$build/Testing/Temporary/LastTest.log" alog="$asan_build/Testing/Temporary/LastTest.log"
+  echo "[setup] ---- robustness summary ----"
+  if [ -f "$log" ]; then
+    grep -h "^bad-input catalogue:" "$log" | sed 's/^/[setup] /' || true
+  fi
+  if [ -f "$alog" ]; then
+    local n
+    n="$(ctest --test-dir "$asan_build" -N -L sanitizers | sed -n 's/^Total Tests: //p')"
+    echo "[setup] C++ tests under ASan+UBSan: ${n:-0} (LigamentCoreTests, $asan_build)"
+    echo "[setup] fuzz targets: $(grep -ch '^fuzz fuzz_.*: [0-9]* executions' "$alog" || true)"
+    grep -h "^fuzz fuzz_.*executions\|^fuzz fuzz_.*FAILED" "$alog" | sed 's/^/[setup]   /' || true
+  fi
+}
 
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 case "$mode" in
-  build) ;;
+  build) build_main ;;
   demo)
+    build_main
     LIGAMENT_BUILD_DIR="$build" PYTHONPATH="$here/Python" \
       pvbatch "$here/Python/ligament_demo.py" --output "${LIGAMENT_OUTPUT:-$here/output}"
     ;;
   test)
-    ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 900
+    build_main
+    status=0
+    run_ctest "$build" || status=1
+    build_asan
+    run_ctest "$asan_build" || status=1
+    summary
+    exit "$status"
+    ;;
+  sanitizers)
+    build_asan
+    status=0
+    run_ctest "$asan_build" -L sanitizers || status=1
+    summary
+    exit "$status"
+    ;;
+  fuzz)
+    build_asan
+    status=0
+    run_ctest "$asan_build" -L fuzz || status=1
+    summary
+    exit "$status"
     ;;
   *)
-    echo "usage: $0 [build|demo|test]" >&2
+    echo "usage: $0 [build|demo|test|sanitizers|fuzz]" >&2
     exit 2
     ;;
 esac

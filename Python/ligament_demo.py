@@ -174,10 +174,41 @@ def read_polydata(simple, path, what):
     if not path.lower().endswith(".vtp"):
         raise InputError("%s must be a .vtp file: %s" % (what, path))
     reader = simple.XMLPolyDataReader(FileName=[path])
-    data = lm.fetch(reader, "reading %s %s" % (what, path))
+    try:
+        data = lm.fetch(reader, "reading %s %s" % (what, path))
+    except lm.LigamentError as e:
+        raise InputError("%s; is it a complete VTK XML PolyData file?" % e)
     if data.GetNumberOfPoints() == 0:
         raise InputError("%s has no points: %s" % (what, path))
     return reader, data
+
+
+def check_bone(data, what, path):
+    """Bad bones are bad input (exit 2, nothing written), found before any ligament is built:
+    the checks of the filters' requireBoneSurface (Filters/Core/MeshChecks) that need no
+    topology: triangles present, finite coordinates in millimetres."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    if data.GetNumberOfPolys() == 0:
+        raise InputError("%s has no triangles (%d points, %d cells of other types): %s; give a "
+                         "triangle surface" % (what, data.GetNumberOfPoints(),
+                                               data.GetNumberOfCells(), path))
+    p = vtk_to_numpy(data.GetPoints().GetData()).astype(float)
+    bad = np.nonzero(~np.isfinite(p).all(axis=1))[0]
+    if len(bad):
+        raise InputError("%s: point %d has a non-finite coordinate (NaN or Inf): %s; fix or "
+                         "remove it" % (what, bad[0], path))
+    extent = float((p.max(axis=0) - p.min(axis=0)).max())
+    if np.abs(p).max() > 1e6:
+        raise InputError("%s: coordinates up to %g mm from the origin (limit 1e6 mm): %s is "
+                         "not in millimetres of a patient frame" % (what, np.abs(p).max(), path))
+    if extent < 10.0:
+        raise InputError("%s: the bone is only %g units long in its largest extent: %s looks "
+                         "like metres (scale by 1000) or centimetres (scale by 10); scale it "
+                         "to millimetres" % (what, extent, path))
+    if extent > 3000.0:
+        raise InputError("%s: the bone is %g units long, larger than any bone in millimetres: "
+                         "%s looks like micrometres (scale by 0.001)" % (what, extent, path))
 
 
 def landmark_polydata(labels, points):
@@ -412,6 +443,7 @@ class Job:
         for role in ("BoneA", "BoneB"):
             proxy, data = read_polydata(simple, self.paths[role],
                                         "%s (%s)" % (role, bones[role]))
+            check_bone(data, "%s (%s)" % (role, bones[role]), self.paths[role])
             self.bone_proxies[role], self.bone_data[role] = proxy, data
             log("%s = %s: %s (%d vertices, %d cells)" % (role, bones[role], self.paths[role],
                                                           data.GetNumberOfPoints(),

@@ -14,8 +14,24 @@ target_link_libraries(LigamentCoreTests PRIVATE LigamentCore GTest::gtest_main C
 target_compile_definitions(LigamentCoreTests PRIVATE
   CGAL_NDEBUG
   LIGAMENT_SHARED_DATA="${LIGAMENT_SHARED_DATA}")
+if(LIGAMENT_ENABLE_SANITIZERS)
+  # The sanitizer run-time options (halt on the first report, leak checking) and the
+  # suppressions of third-party reports, compiled in so that every run (CTest, test discovery,
+  # by hand) uses them: Testing/Sanitizers/sanitizer_defaults.cxx.
+  target_sources(LigamentCoreTests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Sanitizers/sanitizer_defaults.cxx")
+  set(ligament_cxx_labels "cxx;sanitizers")
+else()
+  set(ligament_cxx_labels "cxx")
+endif()
 include(GoogleTest)
-gtest_discover_tests(LigamentCoreTests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cxx)
+gtest_discover_tests(LigamentCoreTests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${ligament_cxx_labels}")
+
+if(LIGAMENT_ENABLE_FUZZING)
+  add_subdirectory(Fuzz)
+endif()
+if(LIGAMENT_CORE_ONLY)
+  return() # no ParaView: no Python, MPI, GUI tests, no benchmarks
+endif()
 
 # Python tests: each Testing/Python/test_*.py runs under pvpython (and those named
 # test_batch_*.py under pvbatch), with the plugin path and the data folders in the environment.

@@ -17,9 +17,20 @@ target_link_libraries(LigamentCore
 # CGAL in release with CGAL_NDEBUG: CGAL's debug preconditions abort on real bone meshes
 # (see ../shared/reference/platform-notes.md); errors are caught at the filter boundary.
 target_compile_definitions(LigamentCore PRIVATE CGAL_NDEBUG)
+# AddressSanitizer + UndefinedBehaviorSanitizer (docs/Robustness.md): on LigamentCore and,
+# through PUBLIC, on everything linking it (LigamentCoreTests, the fuzz targets). Any UBSan
+# report is fatal (-fno-sanitize-recover), as ASan's are; line tables for readable reports.
 if(LIGAMENT_ENABLE_SANITIZERS)
-  target_compile_options(LigamentCore PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_compile_options(LigamentCore PUBLIC -fsanitize=address,undefined
+    -fno-sanitize-recover=all -fno-omit-frame-pointer
+    $<IF:$<CXX_COMPILER_ID:Clang>,-gline-tables-only,-g1>)
   target_link_options(LigamentCore PUBLIC -fsanitize=address,undefined)
+endif()
+# libFuzzer's coverage instrumentation of the parsers under test (the fuzz targets link
+# -fsanitize=fuzzer; LigamentCoreTests runs the same instrumented library without it, the
+# sanitizer runtime provides the coverage callbacks).
+if(LIGAMENT_ENABLE_FUZZING)
+  target_compile_options(LigamentCore PRIVATE -fsanitize=fuzzer-no-link)
 endif()
 # Shape models (GaussianProcess, ShapeModelFitting, ShapeModelBuilder): Spectra (Debian
 # libspectra-dev) for large eigen-problems; LBFGS++ (liblbfgspp-dev) is header-only in /usr/include.

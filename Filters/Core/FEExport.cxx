@@ -185,6 +185,12 @@ std::vector<BoundaryFace> boundaryFaces(const TetMesh& mesh)
     int tet;
     int face;
   };
+  const long long n = static_cast<long long>(mesh.points.size());
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+    for (int v : mesh.tets[t])
+      if (v < 0 || v >= n)
+        throw InputError("FE export: tetrahedron " + std::to_string(t) + " references node " +
+          std::to_string(v) + " outside 0.." + std::to_string(n - 1) + "; the mesh is corrupt");
   std::vector<Entry> all;
   all.reserve(4 * mesh.tets.size());
   for (std::size_t t = 0; t < mesh.tets.size(); ++t)

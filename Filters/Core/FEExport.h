@@ -36,6 +36,7 @@ struct FEExportOptions
 };
 
 /// Faces of the tetrahedra that belong to one tetrahedron only, sorted by (tet, face).
+/// Throws InputError when a tetrahedron references a node outside the mesh.
 std::vector<BoundaryFace> boundaryFaces(const TetMesh& mesh);
 
 /// One node set per label value 1..names.size(): nodes whose label is k go into the set named

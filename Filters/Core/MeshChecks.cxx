@@ -167,8 +167,33 @@ void requireTriangleIndices(const TriMesh& m, const std::string& what)
   }
 }
 
+void requireMillimetreCoordinates(const std::vector<Vec3>& points, const std::string& what)
+{
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    if (points[i].cwiseAbs().maxCoeff() > kMaxCoordinateMM)
+    {
+      std::ostringstream os;
+      os << what << ": point " << i << " is at (" << points[i].x() << ", " << points[i].y()
+         << ", " << points[i].z() << "), more than " << kMaxCoordinateMM
+         << " mm (1 km) from the origin; the mesh is not in millimetres of a patient frame "
+         << "(or is corrupt). Scale or move it to millimetres near the origin and try again";
+      throw InputError(os.str());
+    }
+  }
+}
+
 void requireMillimetreExtent(double extent, const std::string& what)
 {
+  if (extent > kMaxBoneExtentMM)
+  {
+    std::ostringstream os;
+    os << what << ": the bone is " << extent << " units long in its largest extent, larger "
+       << "than any bone in millimetres (limit " << kMaxBoneExtentMM << " mm); this looks like "
+       << "micrometres (scale by 0.001) or a wrong scale factor. Scale the mesh to millimetres "
+       << "and try again";
+    throw InputError(os.str());
+  }
   if (extent < kMinBoneExtentMM)
   {
     std::ostringstream os;
@@ -184,6 +209,7 @@ SurfaceReport requireBoneSurface(
   const TriMesh& bone, const std::string& what, std::vector<std::string>* warnings)
 {
   requireValidSurface(bone, what);
+  requireMillimetreCoordinates(bone.points, what);
   SurfaceReport r = analyseSurface(bone);
   requireMillimetreExtent(r.maxExtent(), what);
   if (warnings)

@@ -44,14 +44,28 @@ void requireFinitePoints(const std::vector<Vec3>& points, const std::string& wha
 /// metres or centimetres (the data sets users bring mix them).
 constexpr double kMinBoneExtentMM = 10.0;
 
+/// The largest largest-extent a bone may have, in mm: no bone is 3 m long, so a larger one is
+/// taken to be in micrometres or scaled wrongly.
+constexpr double kMaxBoneExtentMM = 3000.0;
+
+/// The largest coordinate magnitude accepted for a bone, in mm (1 km): beyond it the mesh is
+/// not in millimetres of a patient frame, and double precision (let alone the float32 of
+/// VTK files) no longer resolves sub-millimetre geometry.
+constexpr double kMaxCoordinateMM = 1e6;
+
+/// Throws InputError naming `what` when a point lies farther than kMaxCoordinateMM from the
+/// origin along any axis.
+void requireMillimetreCoordinates(const std::vector<Vec3>& points, const std::string& what);
+
 /// Throws InputError naming `what` when a triangle references a vertex outside the mesh.
 void requireTriangleIndices(const TriMesh& mesh, const std::string& what);
 
 /// Throws InputError naming `what`, with the units advice, when a bone's largest extent
-/// (mm) is below kMinBoneExtentMM.
+/// (mm) is below kMinBoneExtentMM or above kMaxBoneExtentMM.
 void requireMillimetreExtent(double extent, const std::string& what);
 
-/// Validates a bone surface: requireValidSurface plus a millimetre-scale check. Open or
+/// Validates a bone surface: requireValidSurface plus the millimetre coordinate and scale
+/// checks. Open or
 /// non-manifold bones are accepted (real segmentations are), with a warning appended.
 SurfaceReport requireBoneSurface(const TriMesh& bone, const std::string& what,
   std::vector<std::string>* warnings);

@@ -481,9 +481,9 @@ void requireOptions(const RigidAlignmentOptions& o)
     fail("Mirror must be 0 (off), 1 (on) or 2 (automatic)");
 }
 
-/// The checks of requireBoneSurface (empty, non-finite, bad indices, metre scale) without its
-/// edge-topology analysis, which would cost more than the alignment of a 35k-vertex bone;
-/// open and non-manifold surfaces are fine here. Returns the largest bounding-box extent.
+/// The checks of requireBoneSurface (empty, non-finite, bad indices, millimetre coordinates and
+/// scale) without its edge-topology analysis, which would cost more than the alignment of a
+/// 35k-vertex bone; open and non-manifold surfaces are fine here. Returns the largest bounding-box extent.
 double requireAlignableSurface(const TriMesh& m, const char* what)
 {
   if (m.points.empty() || m.triangles.empty())
@@ -502,6 +502,7 @@ double requireAlignableSurface(const TriMesh& m, const char* what)
     }
   }
   requireFinitePoints(m.points, what);
+  requireMillimetreCoordinates(m.points, what);
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
   Vec3 hi = -lo;
   for (std::size_t i = 0; i < m.points.size(); ++i)

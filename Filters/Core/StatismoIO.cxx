@@ -464,6 +464,33 @@ public:
     }
   }
 
+  /// Before allocating for a dataset: its declared shape must be backed by data in the file
+  /// (a hostile or truncated file may declare [3, 2^40] with no data, and a dataset that was
+  /// never written would read as fill values, a silently wrong model). Contiguous and
+  /// compact datasets store exactly elements x type size bytes; chunked ones may be
+  /// compressed, by at most deflate's ratio (about 1032:1).
+  void requireStoredData(hid_t d, const std::string& path, hsize_t elements) const
+  {
+    if (elements == 0)
+    {
+      return;
+    }
+    Handle t = type(H5Dget_type(d));
+    // variable-length strings: at least one byte each (the heap ids are stored elsewhere)
+    const double size = H5Tis_variable_str(t.get()) > 0 ? 1.0 : static_cast<double>(H5Tget_size(t.get()));
+    const double bytes = static_cast<double>(elements) * size;
+    const double stored = static_cast<double>(H5Dget_storage_size(d));
+    Handle dcpl = plist(H5Dget_create_plist(d));
+    const H5D_layout_t layout = dcpl ? H5Pget_layout(dcpl.get()) : H5D_LAYOUT_ERROR;
+    const bool chunked = layout == H5D_CHUNKED;
+    if ((!chunked && stored < bytes) || (chunked && bytes > 1100.0 * stored + 1048576.0))
+    {
+      fail(path + " declares " + std::to_string(elements) + " values but the file holds " +
+        (stored == 0 ? std::string("no data for it") : std::to_string(static_cast<long long>(stored)) + " bytes of them") +
+        "; the file is truncated or corrupt");
+    }
+  }
+
   /// A float dataset read as double (float32 on disk converts exactly). `shape` entries of 0
   /// are free; the actual dims are returned.
   std::vector<double> readFloats(const std::string& path, std::vector<hsize_t> shape,
@@ -486,6 +513,7 @@ public:
     {
       n *= v;
     }
+    requireStoredData(d.get(), path, n);
     std::vector<double> out(static_cast<std::size_t>(n));
     if (n > 0 && H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     {
@@ -1051,6 +1079,7 @@ ShapeModel readStatismoModel(const std::string& path, std::vector<std::string>* 
     {
       r.fail(cpath + " is empty: the model has no triangles");
     }
+    r.requireStoredData(d.get(), cpath, 3 * static_cast<hsize_t>(nt));
     std::vector<long long> cells(3 * nt);
     if (H5Dread(d.get(), H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, cells.data()) < 0)
     {
@@ -1170,6 +1199,7 @@ ShapeModel readStatismoModel(const std::string& path, std::vector<std::string>* 
     }
     const std::size_t nl = static_cast<std::size_t>(ld[0]);
     Handle t = type(H5Dget_type(d.get()));
+    r.requireStoredData(d.get(), "/landmarks/labels", nl);
     std::vector<std::string> labels(nl);
     if (H5Tis_variable_str(t.get()) > 0)
     {
@@ -1209,6 +1239,7 @@ ShapeModel readStatismoModel(const std::string& path, std::vector<std::string>* 
       r.fail("/landmarks/pointIds has shape " + Reader::shapeText(idd) + ", expected [" +
         std::to_string(nl) + "] (one per label)");
     }
+    r.requireStoredData(di.get(), "/landmarks/pointIds", nl);
     std::vector<int> ids(nl);
     if (nl && H5Dread(di.get(), H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, ids.data()) < 0)
     {

@@ -1,0 +1,8 @@
+<!DOCTYPE PickedPoints>
+<PickedPoints>
+ <DocumentData>
+  <DataFileName name="" />
+  <templateName name="" />
+ </DocumentData>
+ <point x="0.0" y="0.0" z="0.0" active="1" name="A" />
+</PickedPoints>

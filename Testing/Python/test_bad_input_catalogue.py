@@ -1,0 +1,1048 @@
+"""The bad-input catalogue (docs/Robustness.md): malformed and hostile inputs, each generated in
+a temporary folder and fed to the filter, reader, writer or command-line tool it targets.
+Every case states what must happen:
+
+  error    the step fails with a message matching the case's pattern (what is wrong, which
+           input, what to do), through lm.update/fetch (a LigamentError) or, for the command
+           line, a non-zero exit status with the message on stderr;
+  warning  the input is legitimate but unusual (open bone, ...): the step succeeds and warns;
+
+and, for every case, no crash, no hang (a time limit per case) and no partial output (the
+case's output folder holds no file afterwards, temporary files included).
+
+The filter cases run in worker processes (pvpython, plugin loaded once per worker): a case
+that crashes its worker fails with its name and the worker is restarted for the rest; a case
+that hangs is killed after CASE_TIMEOUT seconds. The command-line cases run pvbatch
+Python/ligament_demo.py one process each. Prints "bad-input catalogue: N cases, N passed".
+
+Run by CTest under pvpython; alone: ctest --test-dir build -R bad_input_catalogue
+--output-on-failure (or pvpython Testing/Python/test_bad_input_catalogue.py with
+LIGAMENT_PLUGIN and PYTHONPATH=Python set; one case: ... --case NAME)."""
+
+import json
+import os
+import re
+import select
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.environ.get("LIGAMENT_SOURCE_DIR", os.path.dirname(os.path.dirname(HERE)))
+DEMO = os.path.join(ROOT, "Data", "demo")
+DEMO_A = os.path.join(DEMO, "demo01_radius.vtp")
+DEMO_B = os.path.join(DEMO, "demo01_ulna.vtp")
+DEMO_LANDMARKS = os.path.join(DEMO, "demo01_landmarks.vtp")
+DEMO_CSV = os.path.join(DEMO, "demo01_landmarks.csv")
+CASE_TIMEOUT = 120.0   # seconds per case (a hang fails the case)
+CB = dict(BoneALandmark1="CBP_R", BoneALandmark2="CBD_R",
+          BoneBLandmark1="CBP_U", BoneBLandmark2="CBD_U")
+
+CASES = []   # (name, kind, function, expected, pattern)
+
+
+def case(expected, pattern, kind="filter"):
+    """Register a case. expected: 'error' or 'warning'; pattern: regex the message must
+    match (case-insensitive)."""
+    def register(fn):
+        CASES.append((fn.__name__, kind, fn, expected, pattern))
+        return fn
+    return register
+
+
+# ----------------------------------------------------------------------------------------
+# inputs (worker side: paraview.simple and the plugin are loaded)
+
+def simple():
+    from paraview import simple as s
+    return s
+
+
+def lt():
+    import ligament_testing
+    return ligament_testing
+
+
+def read_vtp(path):
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    return r.GetOutput()
+
+
+def demo_bone(path=DEMO_A):
+    return read_vtp(path)
+
+
+def demo_landmarks():
+    return read_vtp(DEMO_LANDMARKS)
+
+
+def with_points(data, fn):
+    """Copy of a polydata with its points array replaced by fn(numpy points)."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkPolyData
+    out = vtkPolyData()
+    out.DeepCopy(data)
+    p = fn(vtk_to_numpy(data.GetPoints().GetData()).astype(float).copy())
+    pts = vtkPoints()
+    pts.SetData(numpy_to_vtk(np.ascontiguousarray(p), deep=True))
+    out.SetPoints(pts)
+    return out
+
+
+def sheet(bone_a=None, bone_b=None, landmarks=None, **props):
+    """LigamentSheet (CB of the demo subject) on the given data objects (defaults: demo)."""
+    s = simple()
+    P = lt().producer
+    args = dict(CB)
+    args.update(props)
+    inputs = {}
+    for name, data, default in (("BoneA", bone_a, DEMO_A), ("BoneB", bone_b, DEMO_B),
+                                ("Landmarks", landmarks, None)):
+        if data is False:
+            continue   # input left unconnected
+        if data is None:
+            data = demo_landmarks() if default is None else demo_bone(default)
+        inputs[name] = P(data)
+    return s.LigamentSheet(LigamentName="CB", **inputs, **args)
+
+
+def run(proxy, what):
+    """Update; returns the output and the filter's warnings (raises LigamentError)."""
+    import ligament_modeling as lm
+    from vtkmodules.util.vtkConstants import VTK_STRING
+    warnings = []
+
+    def on_warning(obj, event, data=None):
+        warnings.append(str(data))
+
+    on_warning.CallDataType = VTK_STRING
+    obj = proxy.GetClientSideObject()
+    tag = obj.AddObserver("WarningEvent", on_warning)
+    try:
+        data = lm.fetch(proxy, what)
+    finally:
+        obj.RemoveObserver(tag)
+    return data, warnings
+
+
+def good_solid():
+    s = simple()
+    return s.ExtrudeLigament(Input=sheet(), Thickness=1.3)
+
+
+def tets_proxy():
+    return simple().TetrahedralizeLigament(Input=good_solid())
+
+
+def polydata(points, triangles):
+    return lt().polydata(points, triangles)
+
+
+def cylinder(open_ends=False, scale=1.0):
+    pts, tris = lt().cylinder(0.0, 5.0, 60.0, 24, 12)
+    if open_ends:
+        n = 24 * 13
+        tris = [t for t in tris if max(t) < n]
+        pts = pts[:n]
+    return polydata(pts * scale, tris)
+
+
+# ----------------------------------------------------------------------------------------
+# bone geometry (LigamentSheet)
+
+@case("error", r"BoneA.*(NaN|finite)")
+def bone_nan_coordinate(tmp):
+    def f(p):
+        p[5, 1] = float("nan")
+        return p
+    return run(sheet(bone_a=with_points(demo_bone(), f)), "LigamentSheet")
+
+
+@case("error", r"BoneA.*(NaN|Inf|finite)")
+def bone_inf_coordinate(tmp):
+    def f(p):
+        p[0, 2] = float("inf")
+        return p
+    return run(sheet(bone_a=with_points(demo_bone(), f)), "LigamentSheet")
+
+
+@case("error", r"BoneA.*(1e\+?0?6|too far|coordinates).*mm")
+def bone_huge_coordinates(tmp):
+    return run(sheet(bone_a=with_points(demo_bone(), lambda p: p + 1e30)), "LigamentSheet")
+
+
+@case("error", r"BoneA.*(metre|centimetre).*scale")
+def bone_metre_scaled_with_mm_landmarks(tmp):
+    return run(sheet(bone_a=with_points(demo_bone(), lambda p: p / 1000.0)), "LigamentSheet")
+
+
+@case("error", r"BoneA.*(larger|extent|too large).*(scale|unit|mm)")
+def bone_micrometre_scaled(tmp):
+    return run(sheet(bone_a=with_points(demo_bone(), lambda p: p * 1000.0)), "LigamentSheet")
+
+
+@case("error", r"BoneA.*(empty|no points|no triangles)")
+def bone_empty(tmp):
+    from vtkmodules.vtkCommonDataModel import vtkPolyData
+    return run(sheet(bone_a=vtkPolyData()), "LigamentSheet")
+
+
+@case("error", r"BoneA.*(no triangles|triangle surface|empty)")
+def bone_points_only(tmp):
+    from vtkmodules.vtkCommonDataModel import vtkCellArray
+    d = demo_bone()
+    verts = vtkCellArray()
+    for i in range(d.GetNumberOfPoints()):
+        verts.InsertNextCell(1, [i])
+    d.SetPolys(vtkCellArray())
+    d.SetVerts(verts)
+    return run(sheet(bone_a=d), "LigamentSheet")
+
+
+@case("error", r"BoneA.*(no triangles|triangle surface|lines|empty)")
+def bone_lines_only(tmp):
+    from vtkmodules.vtkCommonDataModel import vtkCellArray
+    d = demo_bone()
+    lines = vtkCellArray()
+    for i in range(d.GetNumberOfPoints() - 1):
+        lines.InsertNextCell(2, [i, i + 1])
+    d.SetPolys(vtkCellArray())
+    d.SetLines(lines)
+    return run(sheet(bone_a=d), "LigamentSheet")
+
+
+@case("error", r"BoneA.*degenerate")
+def bone_all_degenerate_triangles(tmp):
+    import numpy as np
+    pts = np.array([[0, 0, 0], [50, 0, 0], [100, 0, 0], [0, 0, 0.0]])
+    return run(sheet(bone_a=polydata(pts, [(0, 1, 2), (0, 3, 1), (1, 1, 2)])), "LigamentSheet")
+
+
+@case("error", r"BoneA.*point id outside")
+def bone_triangle_index_out_of_range(tmp):
+    from vtkmodules.vtkCommonDataModel import vtkCellArray
+    d = demo_bone()
+    polys = vtkCellArray()
+    polys.DeepCopy(d.GetPolys())
+    polys.InsertNextCell(3, [0, 1, d.GetNumberOfPoints() + 1000])
+    d.SetPolys(polys)
+    return run(sheet(bone_a=d), "LigamentSheet")
+
+
+@case("warning", r"(duplicate|non-manifold)")
+def bone_duplicate_triangles(tmp):
+    from vtkmodules.vtkCommonDataModel import vtkCellArray
+    d = demo_bone()
+    polys = vtkCellArray()
+    polys.DeepCopy(d.GetPolys())
+    polys.Append(d.GetPolys())   # every triangle twice
+    d.SetPolys(polys)
+    return run(sheet(bone_a=d), "LigamentSheet")
+
+
+@case("warning", r"open")
+def bone_open_surface(tmp):
+    from vtkmodules.vtkCommonDataModel import vtkCellArray
+    d = demo_bone()
+    polys = vtkCellArray()
+    src = d.GetPolys()
+    src.InitTraversal()
+    from vtkmodules.vtkCommonCore import vtkIdList
+    ids = vtkIdList()
+    i = 0
+    while src.GetNextCell(ids):
+        if i % 50 != 7:   # punch holes
+            polys.InsertNextCell(ids)
+        i += 1
+    d.SetPolys(polys)
+    return run(sheet(bone_a=d), "LigamentSheet")
+
+
+@case("warning", r"non-manifold")
+def bone_non_manifold(tmp):
+    import numpy as np
+    from vtkmodules.vtkCommonDataModel import vtkCellArray
+    d = demo_bone()
+    # a fin: a triangle on an existing edge of the bone (three triangles on one edge)
+    n = d.GetNumberOfPoints()
+    pts = d.GetPoints()
+    ids = d.GetPolys().GetConnectivityArray()
+    a, b = int(ids.GetValue(0)), int(ids.GetValue(1))
+    pa, pb = np.array(pts.GetPoint(a)), np.array(pts.GetPoint(b))
+    pts.InsertNextPoint(*((pa + pb) / 2 + np.array([0.0, 0.0, 3.0])))
+    polys = vtkCellArray()
+    polys.DeepCopy(d.GetPolys())
+    polys.InsertNextCell(3, [a, b, n])
+    d.SetPolys(polys)
+    return run(sheet(bone_a=d), "LigamentSheet")
+
+
+@case("error", r"(both bones|same bone|coincide|overlap|pass(es)? through|farther)")
+def bone_a_equals_bone_b(tmp):
+    return run(sheet(bone_b=demo_bone(DEMO_A)), "LigamentSheet")
+
+
+# ----------------------------------------------------------------------------------------
+# landmarks (LigamentSheet)
+
+def landmark_dict():
+    d = demo_landmarks()
+    arr = d.GetPointData().GetAbstractArray("Label")
+    return {arr.GetValue(i): d.GetPoint(i) for i in range(d.GetNumberOfPoints())}
+
+
+@case("error", r"(CBP_U|CBD_U).*(farther|distance|not on|from its bone)")
+def landmarks_wrong_side(tmp):
+    # the ulna's landmarks given for the radius and the other way round
+    return run(sheet(BoneALandmark1="CBP_U", BoneALandmark2="CBD_U",
+                     BoneBLandmark1="CBP_R", BoneBLandmark2="CBD_R"), "LigamentSheet")
+
+
+@case("error", r"(cross|twist|fold|order|same end)")
+def landmarks_crossed_sheet(tmp):
+    # B1 and B2 swapped: the quadrilateral A1-A2-B2-B1 is a bow tie, the sheet crosses itself
+    return run(sheet(BoneBLandmark1="CBD_U", BoneBLandmark2="CBP_U"), "LigamentSheet")
+
+
+@case("error", r"(cross|twist|fold|order|self-intersect)")
+def landmarks_folding_sheet(tmp):
+    # the two attachments of bone B in the opposite order along the bone and nearly
+    # coincident on bone A: the sheet folds back over itself
+    return run(sheet(BoneALandmark1="CBP_R", BoneALandmark2="CBD_R",
+                     BoneBLandmark1="CBD_U", BoneBLandmark2="DOBD_U"), "LigamentSheet")
+
+
+@case("error", r"NOPE.*(labels present|unknown|not found|missing)")
+def landmarks_missing_label(tmp):
+    return run(sheet(BoneALandmark1="NOPE"), "LigamentSheet")
+
+
+@case("error", r"(duplicate|more than once|twice)")
+def landmarks_duplicate_label(tmp):
+    lm = landmark_dict()
+    items = list(lm.items()) + [("CBP_R", lm["CBP_R"])]
+    from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+    pd, pts, arr, verts = vtkPolyData(), vtkPoints(), vtkStringArray(), vtkCellArray()
+    arr.SetName("Label")
+    for i, (l, p) in enumerate(items):
+        pts.InsertNextPoint(*p)
+        arr.InsertNextValue(l)
+        verts.InsertNextCell(1, [i])
+    pd.SetPoints(pts)
+    pd.SetVerts(verts)
+    pd.GetPointData().AddArray(arr)
+    return run(sheet(landmarks=pd), "LigamentSheet")
+
+
+@case("error", r"Label")
+def landmarks_without_label_array(tmp):
+    d = demo_landmarks()
+    d.GetPointData().RemoveArray("Label")
+    return run(sheet(landmarks=d), "LigamentSheet")
+
+
+@case("error", r"Label.*(string|text)")
+def landmarks_numeric_label_array(tmp):
+    from vtkmodules.vtkCommonCore import vtkIntArray
+    d = demo_landmarks()
+    d.GetPointData().RemoveArray("Label")
+    a = vtkIntArray()
+    a.SetName("Label")
+    for i in range(d.GetNumberOfPoints()):
+        a.InsertNextValue(i)
+    d.GetPointData().AddArray(a)
+    return run(sheet(landmarks=d), "LigamentSheet")
+
+
+@case("error", r"(NaN|Inf|finite)")
+def landmarks_nan_position(tmp):
+    def f(p):
+        p[:, 0] = float("nan")
+        return p
+    return run(sheet(landmarks=with_points(demo_landmarks(), f)), "LigamentSheet")
+
+
+@case("error", r"(BoneB|input port 1|port 1).*(missing|connect|connection)")
+def sheet_missing_input_port(tmp):
+    return run(sheet(bone_b=False), "LigamentSheet")
+
+
+@case("error", r"(vtkPolyData|triangle surface|polydata|type)")
+def sheet_wrong_input_type(tmp):
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    img = vtkImageData()
+    img.SetDimensions(4, 4, 4)
+    img.AllocateScalars(10, 1)
+    return run(sheet(bone_a=img), "LigamentSheet")
+
+
+# ----------------------------------------------------------------------------------------
+# other filters
+
+@case("error", r"[Tt]hickness")
+def extrude_nan_thickness(tmp):
+    return run(simple().ExtrudeLigament(Input=sheet(), Thickness=float("nan")), "Extrude")
+
+
+@case("error", r"(closed|boundary|open sheet)")
+def extrude_closed_surface(tmp):
+    return run(simple().ExtrudeLigament(Input=lt().producer(cylinder()), Thickness=1.0),
+               "Extrude")
+
+
+@case("error", r"(closed|watertight|open|boundary)")
+def tetrahedralize_open_surface(tmp):
+    return run(simple().TetrahedralizeLigament(Input=lt().producer(cylinder(open_ends=True))),
+               "Tetrahedralize")
+
+
+@case("error", r"self-intersect")
+def tetrahedralize_self_intersecting_surface(tmp):
+    import numpy as np
+    from vtkmodules.vtkFiltersCore import vtkAppendPolyData
+    # two closed cylinders that pass through each other: one closed, oriented surface that
+    # intersects itself
+    a = cylinder()
+    b = with_points(cylinder(), lambda p: p @ np.array([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]])
+                    + np.array([0, 30.0, 30.0]))
+    ap = vtkAppendPolyData()
+    ap.AddInputData(a)
+    ap.AddInputData(b)
+    ap.Update()
+    return run(simple().TetrahedralizeLigament(Input=lt().producer(ap.GetOutput())),
+               "Tetrahedralize")
+
+
+@case("error", r"(Reference|Mesh).*(empty|no points)")
+def similarity_empty_reference(tmp):
+    from vtkmodules.vtkCommonDataModel import vtkPolyData
+    P = lt().producer
+    return run(simple().MeshSimilarity(Mesh=P(demo_bone()), Reference=P(vtkPolyData())),
+               "MeshSimilarity")
+
+
+@case("error", r"(NaN|Inf|finite)")
+def similarity_nan_mesh(tmp):
+    P = lt().producer
+
+    def f(p):
+        p[3] = float("nan")
+        return p
+    return run(simple().MeshSimilarity(Mesh=P(with_points(demo_bone(), f)),
+                                       Reference=P(demo_bone())), "MeshSimilarity")
+
+
+@case("error", r"(NaN|Inf|finite)")
+def rigid_align_nan_fixed(tmp):
+    P = lt().producer
+
+    def f(p):
+        p[0] = float("inf")
+        return p
+    return run(simple().RigidAlign(Moving=P(demo_bone()), Fixed=P(with_points(demo_bone(), f))),
+               "RigidAlign")
+
+
+# ----------------------------------------------------------------------------------------
+# files: bones (readers -> LigamentSheet), landmarks (LandmarkReader), models (ShapeModelReader)
+
+def bone_file_sheet(path):
+    s = simple()
+    reader = s.OpenDataFile(path)
+    if reader is None:
+        import ligament_modeling as lm
+        raise lm.LigamentError("no reader for %s" % path)
+    surf = s.ExtractSurface(Input=reader)
+    return run(s.LigamentSheet(BoneA=surf, BoneB=lt().producer(demo_bone(DEMO_B)),
+                               Landmarks=lt().producer(demo_landmarks()), LigamentName="CB",
+                               **CB), "LigamentSheet on " + os.path.basename(path))
+
+
+def binary_stl(path, tris, declared=None, cut=None):
+    data = bytearray(b"LigamentModeling catalogue".ljust(80, b" "))
+    data += struct.pack("<I", len(tris) if declared is None else declared)
+    for t in tris:
+        data += struct.pack("<12fH", 0, 0, 1, *t[0], *t[1], *t[2], 0)
+    if cut:
+        data = data[:cut]
+    with open(path, "wb") as f:
+        f.write(bytes(data))
+
+
+def demo_triangles():
+    d = demo_bone()
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    p = vtk_to_numpy(d.GetPoints().GetData()).astype(float)
+    c = vtk_to_numpy(d.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+    return [tuple(map(tuple, p[t])) for t in c]
+
+
+@case("error", r"(STL|stl).*(truncat|premature|short|end of file|read)")
+def stl_truncated(tmp):
+    p = os.path.join(tmp, "bone.stl")
+    tris = demo_triangles()
+    binary_stl(p, tris, cut=84 + 50 * (len(tris) // 2) + 17)
+    return bone_file_sheet(p)
+
+
+@case("error", r"(STL|stl|BoneA).*")
+def stl_garbage(tmp):
+    p = os.path.join(tmp, "bone.stl")
+    with open(p, "wb") as f:
+        f.write(os.urandom(3000))
+    return bone_file_sheet(p)
+
+
+@case("error", r"(STL|stl|BoneA|empty)")
+def stl_empty_file(tmp):
+    p = os.path.join(tmp, "bone.stl")
+    open(p, "wb").close()
+    return bone_file_sheet(p)
+
+
+@case("error", r"(PLY|ply|BoneA)")
+def ply_truncated(tmp):
+    d = demo_bone()
+    n, m = d.GetNumberOfPoints(), d.GetNumberOfCells()
+    lines = ["ply", "format ascii 1.0", "element vertex %d" % n, "property float x",
+             "property float y", "property float z", "element face %d" % m,
+             "property list uchar int vertex_indices", "end_header"]
+    lines += ["%g %g %g" % d.GetPoint(i) for i in range(n // 2)]   # cut in the vertices
+    p = os.path.join(tmp, "bone.ply")
+    with open(p, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return bone_file_sheet(p)
+
+
+@case("error", r"(PLY|ply|BoneA)")
+def ply_garbage(tmp):
+    p = os.path.join(tmp, "bone.ply")
+    with open(p, "wb") as f:
+        f.write(b"ply\nformat binary_little_endian 1.0\n" + os.urandom(2000))
+    return bone_file_sheet(p)
+
+
+@case("error", r"(XML|vtp|parse|BoneA|premature|read)")
+def vtp_truncated(tmp):
+    p = os.path.join(tmp, "bone.vtp")
+    data = open(DEMO_A, "rb").read()
+    with open(p, "wb") as f:
+        f.write(data[: len(data) // 2])
+    return bone_file_sheet(p)
+
+
+@case("error", r"(XML|vtp|parse|BoneA)")
+def vtp_garbage(tmp):
+    p = os.path.join(tmp, "bone.vtp")
+    with open(p, "wb") as f:
+        f.write(b"<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\">" + os.urandom(1500))
+    return bone_file_sheet(p)
+
+
+@case("error", r"(XML|vtp|parse|BoneA|empty)")
+def vtp_empty_file(tmp):
+    p = os.path.join(tmp, "bone.vtp")
+    open(p, "wb").close()
+    return bone_file_sheet(p)
+
+
+def landmark_file(tmp, name, text):
+    p = os.path.join(tmp, name)
+    with open(p, "wb") as f:
+        f.write(text.encode("utf-8") if isinstance(text, str) else text)
+    return run(simple().LandmarkReader(FileName=p), "LandmarkReader")
+
+
+@case("error", r"lm\.mrk\.json.*(line|column|syntax|JSON)")
+def landmarks_mrk_json_syntax_error(tmp):
+    return landmark_file(tmp, "lm.mrk.json", '{"markups": [{"controlPoints": [{"label": "A", ')
+
+
+@case("error", r"lm\.mrk\.json.*position")
+def landmarks_mrk_json_missing_position(tmp):
+    return landmark_file(tmp, "lm.mrk.json", json.dumps(
+        {"markups": [{"coordinateSystem": "LPS", "controlPoints": [{"label": "A"}]}]}))
+
+
+@case("error", r"lm\.fcsv.*(line 4|number|numeric)")
+def landmarks_fcsv_non_numeric(tmp):
+    return landmark_file(tmp, "lm.fcsv", "# Markups fiducial file version = 4.11\n"
+                         "# CoordinateSystem = LPS\n"
+                         "# columns = id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,"
+                         "associatedNodeID\n1,abc,2,3,0,0,0,1,1,1,0,A,,\n")
+
+
+@case("error", r"lm\.json.*(list|array|entry|id)")
+def landmarks_scalismo_not_a_list(tmp):
+    return landmark_file(tmp, "lm.json", '{"id": "A", "coordinates": [1, 2, 3]}')
+
+
+@case("error", r"lm\.pp.*(XML|line|parse|mismatched|not well-formed)")
+def landmarks_pp_bad_xml(tmp):
+    return landmark_file(tmp, "lm.pp", "<PickedPoints><point x=\"1\" y=\"2\" z=\"3\" "
+                         "name=\"A\"></PickedPoints>")
+
+
+@case("error", r"lm\.csv.*header")
+def landmarks_csv_wrong_header(tmp):
+    return landmark_file(tmp, "lm.csv", "name;x;y;z\nA;1;2;3\n")
+
+
+@case("error", r"lm\.csv.*'A'.*more than once")
+def landmarks_csv_duplicate_label(tmp):
+    return landmark_file(tmp, "lm.csv", "label,x,y,z\nA,1,2,3\nB,4,5,6\nA,7,8,9\n")
+
+
+@case("error", r"lm\.csv.*(NaN|finite|number)")
+def landmarks_csv_nan_coordinate(tmp):
+    return landmark_file(tmp, "lm.csv", "label,x,y,z\nA,nan,2,3\n")
+
+
+@case("error", r"lm\.csv.*(empty|no landmarks)")
+def landmarks_empty_file(tmp):
+    return landmark_file(tmp, "lm.csv", "")
+
+
+@case("error", r"lm\.csv.*(header|no landmarks|empty)")
+def landmarks_csv_header_only(tmp):
+    return landmark_file(tmp, "lm.csv", "label,x,y,z\n")
+
+
+@case("error", r"(not found|No such file|does not exist|missing)")
+def landmarks_missing_file(tmp):
+    return run(simple().LandmarkReader(FileName=os.path.join(tmp, "none.csv")),
+               "LandmarkReader")
+
+
+def model_file(tmp, name, content):
+    p = os.path.join(tmp, name)
+    with open(p, "wb") as f:
+        f.write(content)
+    return run(simple().ShapeModelReader(FileName=p), "ShapeModelReader")
+
+
+def valid_model_bytes(tmp):
+    import numpy as np
+    from ligament_modeling import statismo
+    p = os.path.join(tmp, "valid.h5")
+    pts, tris = lt().cylinder(0.0, 5.0, 60.0, 12, 6)
+    n = len(pts)
+    basis = np.zeros((3 * n, 2))
+    basis[0, 0] = basis[4, 1] = 1.0
+    statismo.save_model(p, pts, tris, basis, np.array([4.0, 1.0]))
+    data = open(p, "rb").read()
+    os.remove(p)
+    return data
+
+
+@case("error", r"model.h5.*(truncated|incomplete|corrupt)")
+def model_h5_truncated(tmp):
+    data = valid_model_bytes(tmp)
+    return model_file(tmp, "model.h5", data[: len(data) * 2 // 3])
+
+
+@case("error", r"model.h5.*(not an HDF5|corrupt|truncated)")
+def model_h5_header_only(tmp):
+    data = valid_model_bytes(tmp)
+    return model_file(tmp, "model.h5", data[:600])
+
+
+@case("error", r"model.h5.*not an HDF5")
+def model_h5_garbage(tmp):
+    return model_file(tmp, "model.h5", os.urandom(4096))
+
+
+@case("error", r"model.h5.*(not an HDF5|empty)")
+def model_h5_empty_file(tmp):
+    return model_file(tmp, "model.h5", b"")
+
+
+@case("error", r"model.h5.*(corrupt|cannot read|truncated|checksum|incomplete)")
+def model_h5_flipped_bytes(tmp):
+    data = bytearray(valid_model_bytes(tmp))
+    # corrupt the second half (the raw data and later object headers), keep the superblock
+    for i in range(len(data) // 2, len(data), 7):
+        data[i] ^= 0x5A
+    return model_file(tmp, "model.h5", bytes(data))
+
+
+# ----------------------------------------------------------------------------------------
+# writers: unwritable folders and zero-size outputs (nothing may be left behind)
+
+def out_dir(tmp):
+    d = os.path.join(tmp, "out")
+    os.makedirs(d, exist_ok=True)
+    return d
+
+
+def no_folder(tmp):
+    """A path whose folder cannot be written: its parent is a regular file (root ignores
+    permission bits, so a read-only folder would not be refused for root)."""
+    f = os.path.join(out_dir(tmp), "not_a_folder")
+    open(f, "w").close()
+    return f
+
+
+def write_with(name, proxy, path, **props):
+    from paraview import servermanager as sm
+    writer = getattr(sm.writers, name)(FileName=path, Input=proxy, **props)
+    try:
+        import ligament_modeling as lm
+        lm.update(writer, name)
+    finally:
+        simple().Delete(writer)
+    return None, []
+
+
+@case("error", r"(folder|directory).*(does not exist|cannot write|create)")
+def febio_writer_unwritable_folder(tmp):
+    no_folder(tmp)
+    return write_with("FEBioWriter", tets_proxy(),
+                      os.path.join(tmp, "out", "not_a_folder", "m.feb"))
+
+
+@case("error", r"(folder|directory).*(does not exist|cannot write|create)")
+def abaqus_writer_unwritable_folder(tmp):
+    no_folder(tmp)
+    return write_with("AbaqusWriter", tets_proxy(),
+                      os.path.join(tmp, "out", "not_a_folder", "m.inp"))
+
+
+@case("error", r"empty")
+def febio_writer_empty_mesh(tmp):
+    from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
+    return write_with("FEBioWriter", lt().producer(vtkUnstructuredGrid()),
+                      os.path.join(out_dir(tmp), "m.feb"))
+
+
+@case("error", r"empty")
+def abaqus_writer_empty_mesh(tmp):
+    from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
+    return write_with("AbaqusWriter", lt().producer(vtkUnstructuredGrid()),
+                      os.path.join(out_dir(tmp), "m.inp"))
+
+
+def model_proxy():
+    import numpy as np
+    from ligament_modeling import statismo
+    pts, tris = lt().cylinder(0.0, 5.0, 60.0, 12, 6)
+    n = len(pts)
+    basis = np.zeros((3 * n, 1))
+    basis[0, 0] = 1.0
+    return lt().producer(statismo.model_polydata(pts, tris, basis, np.array([4.0])))
+
+
+@case("error", r"(folder|directory|cannot (create|write|open)|No such file)")
+def shape_model_writer_unwritable_folder(tmp):
+    no_folder(tmp)
+    return write_with("ShapeModelWriter", model_proxy(),
+                      os.path.join(tmp, "out", "not_a_folder", "m.h5"))
+
+
+@case("error", r"(Mode0|mode|Variance|empty)")
+def shape_model_writer_no_modes(tmp):
+    return write_with("ShapeModelWriter", lt().producer(demo_bone()),
+                      os.path.join(out_dir(tmp), "m.h5"))
+
+
+@case("error", r"(folder|directory|cannot (create|write|open)|No such file)")
+def landmark_writer_unwritable_folder(tmp):
+    no_folder(tmp)
+    return write_with("LandmarkWriter", lt().producer(demo_landmarks()),
+                      os.path.join(tmp, "out", "not_a_folder", "lm.csv"))
+
+
+@case("error", r"(no landmarks|empty|at least one)")
+def landmark_writer_no_points(tmp):
+    from vtkmodules.vtkCommonDataModel import vtkPolyData
+    from vtkmodules.vtkCommonCore import vtkStringArray
+    d = vtkPolyData()
+    a = vtkStringArray()
+    a.SetName("Label")
+    d.GetPointData().AddArray(a)
+    return write_with("LandmarkWriter", lt().producer(d), os.path.join(out_dir(tmp), "lm.csv"))
+
+
+# ----------------------------------------------------------------------------------------
+# the command line: pvbatch Python/ligament_demo.py (exit status, message, no output files)
+
+def cli_case(pattern, status=2):
+    def register(fn):
+        CASES.append((fn.__name__, "cli", fn, ("exit", status), pattern))
+        return fn
+    return register
+
+
+def write_vtp(data, path):
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+    w = vtkXMLPolyDataWriter()
+    w.SetInputData(data)
+    w.SetFileName(path)
+    w.SetDataModeToBinary()
+    w.Write()
+
+
+def cli_bone(tmp, fn):
+    """A modified demo BoneA written to tmp/bone.vtp (needs VTK: made in the parent, which
+    runs under pvpython)."""
+    p = os.path.join(tmp, "bone.vtp")
+    write_vtp(with_points(demo_bone(), fn), p)
+    return ["--bone-a", p, "--ligaments", "CB"]
+
+
+@cli_case(r"BoneA.*not found")
+def cli_bone_missing_file(tmp):
+    return ["--bone-a", os.path.join(tmp, "none.vtp")]
+
+
+@cli_case(r"reading BoneA.*(XML|parse|read|error)")
+def cli_bone_garbage_vtp(tmp):
+    p = os.path.join(tmp, "bone.vtp")
+    with open(p, "wb") as f:
+        f.write(b"<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\">" + os.urandom(800))
+    return ["--bone-a", p]
+
+
+@cli_case(r"BoneA.*(NaN|finite)")
+def cli_bone_nan(tmp):
+    def f(p):
+        p[10] = float("nan")
+        return p
+    return cli_bone(tmp, f)
+
+
+@cli_case(r"BoneA.*(metre|centimetre).*scale")
+def cli_bone_metre_scaled(tmp):
+    return cli_bone(tmp, lambda p: p / 1000.0)
+
+
+@cli_case(r"lm\.mrk\.json.*(line|column|syntax)")
+def cli_landmarks_bad_json(tmp):
+    p = os.path.join(tmp, "lm.mrk.json")
+    with open(p, "w") as f:
+        f.write('{"markups": [')
+    return ["--landmarks", p]
+
+
+@cli_case(r"lacks the landmarks.*CBP_R")
+def cli_landmarks_missing_label(tmp):
+    p = os.path.join(tmp, "lm.csv")
+    lines = [l for l in open(DEMO_CSV).read().splitlines() if not l.startswith("CBP_R,")]
+    with open(p, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return ["--landmarks", p]
+
+
+@cli_case(r"definition.*(line|column|JSON)")
+def cli_definition_bad_json(tmp):
+    p = os.path.join(tmp, "def.json")
+    with open(p, "w") as f:
+        f.write('{"ligaments": [}')
+    return ["--definition", p]
+
+
+@cli_case(r"--ligaments: unknown XYZ")
+def cli_unknown_ligament(tmp):
+    return ["--ligaments", "XYZ"]
+
+
+@cli_case(r"(invalid float|labelling-error)")
+def cli_bad_argument(tmp):
+    return ["--labelling-error", "abc"]
+
+
+@cli_case(r"(cannot create the output folder|not a directory|exists)")
+def cli_output_under_a_file(tmp):
+    f = os.path.join(tmp, "out", "file")
+    os.makedirs(os.path.dirname(f), exist_ok=True)
+    open(f, "w").close()
+    return {"output": os.path.join(f, "sub")}
+
+
+# ----------------------------------------------------------------------------------------
+# harness
+
+def leftover_files(folder, keep=()):
+    """Files under folder (recursively), except `keep` (the inputs the case made itself)."""
+    out = []
+    for dirpath, _, files in os.walk(folder):
+        for name in files:
+            p = os.path.join(dirpath, name)
+            if p not in keep:
+                out.append(os.path.relpath(p, folder))
+    return out
+
+
+def judge(expected, pattern, outcome, message, warnings):
+    """'' when the outcome is what the case expects, else why not."""
+    if expected == "error":
+        if outcome != "error":
+            return "expected an error, the step succeeded"
+        if not re.search(pattern, message, re.I | re.S):
+            return "error message does not match /%s/: %s" % (pattern, message)
+        return ""
+    if outcome != "ok":
+        return "expected success with a warning, got the error: %s" % message
+    text = " | ".join(warnings)
+    if not re.search(pattern, text, re.I | re.S):
+        return "expected a warning matching /%s/, got: %s" % (pattern, text or "no warning")
+    return ""
+
+
+def worker(names):
+    """Runs filter cases in this process; one line per case on stdout."""
+    sys.path.insert(0, HERE)
+    import ligament_testing
+    ligament_testing.setup()
+    import ligament_modeling as lm
+    table = {c[0]: c for c in CASES}
+    for name in names:
+        _, _, fn, expected, pattern = table[name]
+        tmp = tempfile.mkdtemp(prefix="catalogue_%s_" % name)
+        before = set(os.path.join(dp, f) for dp, _, fs in os.walk(tmp) for f in fs)
+        print("@@START %s" % name, flush=True)
+        warnings, outcome, message = [], "ok", ""
+        try:
+            _, warnings = fn(tmp)
+        except lm.LigamentError as e:
+            outcome, message = "error", str(e)
+        except Exception as e:  # noqa: BLE001 - a Python exception is a finding too
+            import traceback
+            outcome, message = "exception", "%s: %s\n%s" % (type(e).__name__, e,
+                                                           traceback.format_exc())
+        out = os.path.join(tmp, "out")
+        left = leftover_files(out, keep=before) if os.path.isdir(out) else []
+        left = [f for f in left if f != "not_a_folder"]
+        why = judge(expected, pattern, outcome, message, warnings)
+        if outcome == "exception":
+            why = "raised a Python exception instead of a LigamentError: " + message
+        if not why and left:
+            why = "partial output left behind: %s" % ", ".join(left)
+        shutil.rmtree(tmp, ignore_errors=True)
+        print("@@RESULT %s" % json.dumps({"name": name, "failure": why,
+                                          "message": message or " | ".join(warnings)}),
+              flush=True)
+
+
+def run_workers(names, pvpython):
+    """Run the filter cases in worker processes; restart after a crash or hang."""
+    results = {}
+    pending = list(names)
+    while pending:
+        env = dict(os.environ)
+        proc = subprocess.Popen([pvpython, "--force-offscreen-rendering", os.path.abspath(__file__),
+                                 "--worker"] + pending, stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, env=env, text=True, bufsize=1)
+        current, deadline, tail = None, time.time() + CASE_TIMEOUT, []
+        while True:
+            ready, _, _ = select.select([proc.stdout], [], [], 1.0)
+            if ready:
+                line = proc.stdout.readline()
+                if not line:
+                    break
+                if line.startswith("@@START "):
+                    current, deadline, tail = line.split()[1], time.time() + CASE_TIMEOUT, []
+                elif line.startswith("@@RESULT "):
+                    r = json.loads(line[len("@@RESULT "):])
+                    results[r["name"]] = (r["failure"], r["message"])
+                    pending.remove(r["name"])
+                    current = None
+                else:
+                    tail = (tail + [line.rstrip()])[-15:]
+            if time.time() > deadline:
+                proc.kill()
+                results[current or pending[0]] = (
+                    "hang: no result within %.0f s" % CASE_TIMEOUT, "\n".join(tail))
+                pending.remove(current or pending[0])
+                break
+        rc = proc.wait()
+        if current is not None and current in pending:   # the worker died inside a case
+            results[current] = ("crash: the worker process died (exit status %d) in this case"
+                                % rc, "\n".join(tail))
+            pending.remove(current)
+        elif rc != 0 and pending and current is None and not ready:
+            results[pending[0]] = ("crash: the worker died before the case (exit %d)" % rc,
+                                   "\n".join(tail))
+            pending.pop(0)
+    return results
+
+
+def run_cli(name, fn, status, pattern, pvbatch):
+    tmp = tempfile.mkdtemp(prefix="catalogue_%s_" % name)
+    try:
+        args = fn(tmp)
+        output = os.path.join(tmp, "out")
+        if isinstance(args, dict):
+            output, args = args["output"], []
+        inputs = set(os.path.join(dp, f) for dp, _, fs in os.walk(tmp) for f in fs)
+        cmd = [pvbatch, os.path.join(ROOT, "Python", "ligament_demo.py"), "--output", output,
+               "--labelling-error", "0"] + args
+        try:
+            p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               timeout=CASE_TIMEOUT)
+        except subprocess.TimeoutExpired:
+            return "hang: no exit within %.0f s" % CASE_TIMEOUT, ""
+        message = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else ""
+        if p.returncode < 0:
+            return "crash: killed by signal %d" % -p.returncode, p.stderr[-2000:]
+        if p.returncode != status:
+            return ("exit status %d, expected %d" % (p.returncode, status),
+                    (p.stdout + p.stderr)[-2000:])
+        if not re.search(pattern, p.stderr, re.I | re.S):
+            return "stderr does not match /%s/" % pattern, p.stderr[-2000:]
+        left = [f for f in leftover_files(tmp, keep=inputs)]
+        if left:
+            return "partial output left behind: %s" % ", ".join(left), message
+        return "", message
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def main():
+    if "--worker" in sys.argv:
+        worker(sys.argv[sys.argv.index("--worker") + 1:])
+        return
+    only = sys.argv[sys.argv.index("--case") + 1] if "--case" in sys.argv else None
+    sys.path.insert(0, HERE)   # the parent makes the command-line cases' inputs with VTK
+    pvpython = shutil.which("pvpython") or "pvpython"
+    pvbatch = shutil.which("pvbatch") or "pvbatch"
+    cases = [c for c in CASES if only is None or c[0] == only]
+    names = [c[0] for c in cases]
+    if len(set(names)) != len(names):
+        raise SystemExit("duplicate case names")
+    t0 = time.time()
+    results = run_workers([c[0] for c in cases if c[1] == "filter"], pvpython)
+    for name, kind, fn, expected, pattern in cases:
+        if kind == "cli":
+            results[name] = run_cli(name, fn, expected[1], pattern, pvbatch)
+    failed = 0
+    for name, kind, _, expected, _ in cases:
+        why, message = results.get(name, ("not run", ""))
+        first = (message or "").strip().splitlines()
+        first = first[0] if first else ""
+        if why:
+            failed += 1
+            print("FAIL %-44s %s\n     %s" % (name, why, (message or "")[-1500:].replace("\n",
+                                                                                         "\n     ")))
+        else:
+            print("ok   %-44s %s" % (name, first[:150]))
+    print("bad-input catalogue: %d cases, %d passed (%.0f s)" % (len(cases), len(cases) - failed,
+                                                                 time.time() - t0))
+    if failed:
+        print("FAILED: %d catalogue cases" % failed)
+        sys.exit(1)
+    print("PASSED")
+
+
+if __name__ == "__main__":
+    main()
