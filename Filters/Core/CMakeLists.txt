@@ -19,9 +19,12 @@ target_link_libraries(LigamentCore
 target_compile_definitions(LigamentCore PRIVATE CGAL_NDEBUG)
 # AddressSanitizer + UndefinedBehaviorSanitizer (docs/Robustness.md): on LigamentCore and,
 # through PUBLIC, on everything linking it (LigamentCoreTests, the fuzz targets). Any UBSan
-# report is fatal (-fno-sanitize-recover), as ASan's are; line tables for readable reports.
+# report is fatal (-fno-sanitize-recover), as ASan's are; line tables for readable reports;
+# -O1 (after the build type's -O3, so it wins), as the sanitizers' documentation advises: it
+# keeps the reports exact and the instrumented CGAL/Eigen/Spectra code several times faster
+# to compile than -O3.
 if(LIGAMENT_ENABLE_SANITIZERS)
-  target_compile_options(LigamentCore PUBLIC -fsanitize=address,undefined
+  target_compile_options(LigamentCore PUBLIC -O1 -fsanitize=address,undefined
     -fno-sanitize-recover=all -fno-omit-frame-pointer
     $<IF:$<CXX_COMPILER_ID:Clang>,-gline-tables-only,-g1>)
   target_link_options(LigamentCore PUBLIC -fsanitize=address,undefined)

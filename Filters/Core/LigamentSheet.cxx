@@ -187,6 +187,20 @@ LigamentSheetResult buildLigamentSheet(
       opt.cornerLabels[0] + "/" + opt.cornerLabels[1] + " or " + opt.cornerLabels[2] + "/" +
       opt.cornerLabels[3] + "); the ligament needs a width");
   }
+  // A1 and B1 are the same end of the ligament. Given the other way round, the quadrilateral
+  // A1-A2-B2-B1 is a bow tie: its "sides" A1-B1 and A2-B2 are then the crossing diagonals,
+  // longer together than the true sides A1-B2 and A2-B1 (triangle inequality), and the
+  // sheet would cross itself.
+  if ((c.b1 - c.a1).norm() + (c.b2 - c.a2).norm() >
+    (c.b2 - c.a1).norm() + (c.b1 - c.a2).norm())
+  {
+    throw InputError("LigamentSheet: the landmarks of " + opt.name + " cross: " +
+      opt.cornerLabels[0] + "-" + opt.cornerLabels[2] + " and " + opt.cornerLabels[1] + "-" +
+      opt.cornerLabels[3] + " would be the crossing diagonals of the sheet, which would twist "
+      "through itself. The first landmark on each bone must be the same end of the ligament "
+      "(for example both proximal): swap " + opt.cornerLabels[2] + " and " +
+      opt.cornerLabels[3] + " (BoneBLandmark1 and BoneBLandmark2)");
+  }
 
   LigamentSheetResult res;
   res.warnings = boneA.warnings();
