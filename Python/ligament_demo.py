@@ -179,7 +179,11 @@ def read_polydata(simple, path, what):
     except lm.LigamentError as e:
         raise InputError("%s; is it a complete VTK XML PolyData file?" % e)
     if data.GetNumberOfPoints() == 0:
-        raise InputError("%s has no points: %s" % (what, path))
+        # the XML reader reports parse errors while the proxy is created, before lm.fetch
+        # observes it: they are printed above, this says which input
+        raise InputError("%s has no points: %s is empty, truncated or not a VTK XML PolyData "
+                         "file (see the reader's errors above); give a complete .vtp file"
+                         % (what, path))
     return reader, data
 
 

@@ -74,12 +74,8 @@ def update(proxy, what=None):
             continue
         seen.add(id(p))
         obj = p.GetClientSideObject()
-        if obj is not None:
-            observed.append((obj, obj.AddObserver("ErrorEvent", on_error)))
-        # A writer wrapped in vtkParallelSerialWriter reports errors on its inner writer.
-        inner = obj.GetWriter() if obj is not None and hasattr(obj, "GetWriter") else None
-        if inner is not None:
-            observed.append((inner, inner.AddObserver("ErrorEvent", on_error)))
+        for o in _error_sources(obj):
+            observed.append((o, o.AddObserver("ErrorEvent", on_error)))
         for name in p.ListProperties():
             prop = p.GetProperty(name)
             if isinstance(prop, servermanager.InputProperty):
@@ -92,8 +88,30 @@ def update(proxy, what=None):
             obj.RemoveObserver(tag)
     if messages:
         label = what or proxy.GetXMLLabel()
-        raise LigamentError("%s failed: %s" % (label, _strip_vtk_prefix(messages[0])))
+        # the executive's "Algorithm ... returned failure for request" only says that some
+        # algorithm failed: report the algorithm's own message when there is one
+        specific = [m for m in messages if "returned failure for request" not in m]
+        raise LigamentError("%s failed: %s" % (label, _strip_vtk_prefix((specific or
+                                                                          messages)[0])))
     return proxy
+
+
+def _error_sources(obj):
+    """The VTK objects whose ErrorEvents belong to a proxy's algorithm `obj`: the algorithm,
+    its executive (the pipeline's own errors: a required input port left unconnected, an
+    input of the wrong data type), and the inner reader or writer of ParaView's wrappers
+    (vtkFileSeriesReader, vtkParallelSerialWriter), which report errors on themselves."""
+    out = []
+    if obj is None:
+        return out
+    out.append(obj)
+    if hasattr(obj, "GetExecutive") and obj.GetExecutive() is not None:
+        out.append(obj.GetExecutive())
+    for getter in ("GetWriter", "GetReader"):
+        inner = getattr(obj, getter)() if hasattr(obj, getter) else None
+        if inner is not None and hasattr(inner, "AddObserver"):
+            out.append(inner)
+    return out
 
 
 def _strip_vtk_prefix(message):
