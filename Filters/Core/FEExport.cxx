@@ -209,6 +209,11 @@ std::vector<BoundaryFace> boundaryFaces(const TetMesh& mesh)
     std::size_t j = i + 1;
     while (j < all.size() && all[j].key == all[i].key)
       ++j;
+    if (j > i + 2)
+      throw InputError("FE export: the face of nodes " + std::to_string(all[i].key[0]) + ", " +
+        std::to_string(all[i].key[1]) + ", " + std::to_string(all[i].key[2]) + " belongs to " +
+        std::to_string(j - i) + " tetrahedra (at most 2 in a valid mesh): the mesh has "
+        "duplicate or overlapping elements; re-mesh with Tetrahedralize Ligament");
     if (j == i + 1)
     {
       const auto& tet = mesh.tets[static_cast<std::size_t>(all[i].tet)];

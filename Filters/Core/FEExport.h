@@ -36,7 +36,8 @@ struct FEExportOptions
 };
 
 /// Faces of the tetrahedra that belong to one tetrahedron only, sorted by (tet, face).
-/// Throws InputError when a tetrahedron references a node outside the mesh.
+/// Throws InputError when a tetrahedron references a node outside the mesh or a face belongs
+/// to more than two tetrahedra (duplicate or overlapping elements).
 std::vector<BoundaryFace> boundaryFaces(const TetMesh& mesh);
 
 /// One node set per label value 1..names.size(): nodes whose label is k go into the set named

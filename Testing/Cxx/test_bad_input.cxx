@@ -105,6 +105,9 @@ TEST(BadInput, BoundaryFacesRefusesNodesOutsideTheMesh)
   EXPECT_THROW(boundaryFaces(m), InputError);
   m.tets = { { 0, 1, 2, 3 } };
   EXPECT_EQ(boundaryFaces(m).size(), 4u);
+  // the same tetrahedron three times: every face in 3 elements (found by fuzz_fe_export)
+  m.tets = { { 0, 1, 2, 3 }, { 0, 1, 2, 3 }, { 1, 0, 2, 3 } };
+  EXPECT_TRUE(contains(messageOf([&] { boundaryFaces(m); }), "belongs to 3 tetrahedra"));
 }
 
 TEST(BadInput, CrossedLandmarksAreRefusedWithTheSwapToMake)
