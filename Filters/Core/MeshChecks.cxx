@@ -208,8 +208,10 @@ void requireMillimetreExtent(double extent, const std::string& what)
 SurfaceReport requireBoneSurface(
   const TriMesh& bone, const std::string& what, std::vector<std::string>* warnings)
 {
-  requireValidSurface(bone, what);
+  // coordinates first: far from the origin, float32 coordinates round to the same values and
+  // every triangle looks degenerate, which would hide the real problem
   requireMillimetreCoordinates(bone.points, what);
+  requireValidSurface(bone, what);
   SurfaceReport r = analyseSurface(bone);
   requireMillimetreExtent(r.maxExtent(), what);
   if (warnings)
