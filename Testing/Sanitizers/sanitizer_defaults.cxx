@@ -20,18 +20,8 @@ const char* __ubsan_default_options()
   return "halt_on_error=1:print_stacktrace=1:report_error_type=1";
 }
 
-// Suppressions of leaks in third-party libraries only (never in project code). Each line
-// says why.
-const char* __lsan_default_suppressions()
-{
-  return
-    // HDF5 (Debian's openmpi build, libhdf5_openmpi.so.103) loads Open MPI's libraries, whose
-    // one-time initialisation allocations (hwloc topology, opal/PMIx) are never freed; they are
-    // not reachable from project code.
-    "leak:libopen-pal.so\n"
-    "leak:libopen-rte.so\n"
-    "leak:libmpi.so\n"
-    "leak:libhwloc.so\n";
-}
+// No suppressions: no sanitizer report comes from a third-party library in these runs
+// (HDF5 of Debian's openmpi build was checked for leaks at exit: none). Should one appear,
+// add it here as __lsan_default_suppressions / a UBSan suppression file, with the reason.
 
 } // extern "C"
