@@ -306,7 +306,7 @@ def landmarks_wrong_side(tmp):
                      BoneBLandmark1="CBP_R", BoneBLandmark2="CBD_R"), "LigamentSheet")
 
 
-@case("error", r"landmarks of CB cross.*swap CBP_U and CBD_U")
+@case("error", r"landmarks of CB cross.*swap CBD_U and CBP_U")
 def landmarks_crossed_sheet(tmp):
     # B1 and B2 swapped: the quadrilateral A1-A2-B2-B1 is a bow tie, the sheet crosses itself
     return run(sheet(BoneBLandmark1="CBD_U", BoneBLandmark2="CBP_U"), "LigamentSheet")
