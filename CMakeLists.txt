@@ -50,21 +50,21 @@ add_subdirectory(Filters/Core)
 # The ParaView plugin (VTK module in Filters/, proxies in ServerManager/): a shared
 # library that LoadPlugin takes in the GUI, pvpython and pvbatch.
 if(NOT LIGAMENT_CORE_ONLY)
-set(BUILD_SHARED_LIBS ON)
-paraview_plugin_scan(
-  PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
-  PROVIDES_PLUGINS ligament_plugins
-  ENABLE_BY_DEFAULT ON)
-paraview_plugin_build(
-  RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
-  LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
-  LIBRARY_SUBDIRECTORY "paraview-5.11/plugins"
-  PLUGINS ${ligament_plugins}
-  AUTOLOAD ${ligament_plugins})
+  set(BUILD_SHARED_LIBS ON)
+  paraview_plugin_scan(
+    PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
+    PROVIDES_PLUGINS ligament_plugins
+    ENABLE_BY_DEFAULT ON)
+  paraview_plugin_build(
+    RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
+    LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+    LIBRARY_SUBDIRECTORY "paraview-5.11/plugins"
+    PLUGINS ${ligament_plugins}
+    AUTOLOAD ${ligament_plugins})
 
-# Where the built plugin library lives, for tests and the command-line tools.
-set(LIGAMENT_PLUGIN_PATH
-  "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-5.11/plugins/LigamentModeling/LigamentModeling.so")
+  # Where the built plugin library lives, for tests and the command-line tools.
+  set(LIGAMENT_PLUGIN_PATH
+    "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-5.11/plugins/LigamentModeling/LigamentModeling.so")
 endif()
 
 if(BUILD_TESTING)
