@@ -19,7 +19,7 @@ function(ligament_add_fuzzer name source)
   endif()
   add_test(NAME fuzz.${name}
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh" "$<TARGET_FILE:${name}>"
-      "${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}" "${CMAKE_CURRENT_BINARY_DIR}/${name}"
+      "${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}" "${CMAKE_CURRENT_BINARY_DIR}/runs/${name}"
       "${LIGAMENT_FUZZ_SECONDS}")
   set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz
     TIMEOUT 300 PASS_REGULAR_EXPRESSION "fuzz ${name}: [0-9]+ executions")
