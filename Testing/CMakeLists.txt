@@ -19,7 +19,8 @@ if(LIGAMENT_ENABLE_SANITIZERS)
   # suppressions of third-party reports, compiled in so that every run (CTest, test discovery,
   # by hand) uses them: Testing/Sanitizers/sanitizer_defaults.cxx.
   target_sources(LigamentCoreTests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Sanitizers/sanitizer_defaults.cxx")
-  set(ligament_cxx_labels "cxx;sanitizers")
+  # one label: gtest_discover_tests passes PROPERTIES unquoted, a list would split
+  set(ligament_cxx_labels "sanitizers")
 else()
   set(ligament_cxx_labels "cxx")
 endif()
