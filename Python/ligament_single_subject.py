@@ -46,6 +46,7 @@ from ligament_modeling.files import make_output_folder, write_text, save_data, w
 from ligament_modeling.ligaments import (InputError, LigamentBuilder, fetch_with_warnings,  # noqa: E402,F401
                                          field, fmt, landmark_polydata, producer,
                                          read_landmarks, read_polydata, select_ligaments,
+                                         check_bone,
                                          write_metrics, METRIC_COLUMNS)
 
 ROOT = lm.project_root()
@@ -189,6 +190,7 @@ class Job:
         for role in ("BoneA", "BoneB"):
             proxy, data = read_polydata(simple, self.paths[role],
                                         "%s (%s)" % (role, bones[role]))
+            check_bone(data, "%s (%s)" % (role, bones[role]), self.paths[role])
             self.bone_proxies[role], self.bone_data[role] = proxy, data
             log("%s = %s: %s (%d vertices, %d cells)" % (role, bones[role], self.paths[role],
                                                           data.GetNumberOfPoints(),

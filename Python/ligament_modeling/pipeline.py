@@ -46,7 +46,7 @@ from . import landmarks as lmio
 from .definition import DefinitionError, load_definition
 from .files import write_text
 from .ligaments import (InputError, Interrupted, LigamentBuilder, MESH_EXTENSIONS,
-                        landmark_polydata, producer, read_landmarks, read_polydata,
+                        check_bone, landmark_polydata, producer, read_landmarks, read_polydata,
                         select_ligaments, write_metrics, fmt)
 
 __all__ = ["ATLAS_FORMAT_VERSION", "DEFAULT_MODEL_OPTIONS", "DEFAULT_FIT_OPTIONS", "Atlas",
@@ -62,8 +62,6 @@ DEFAULT_MODEL_OPTIONS = {"Rank": 40, "IterationCounts": [10, 15, 20, 30]}
 # (20 30 40 50; 10): on the synthetic test the fit RMS and the landmarks are the same, in a third
 # of the time.
 DEFAULT_FIT_OPTIONS = {"IterationCounts": [10, 15, 20, 30], "MaximumPoseRefinements": 3}
-# Plausible bone extents in mm (largest bounding-box side). Below: metre/centimetre-scaled.
-MIN_EXTENT_MM, MAX_EXTENT_MM = 10.0, 1500.0
 # The side check: the declared side is refused when the models fit the two bones this much
 # better mirrored the other way (ratio of the sums of the model-fit RMS distances) ...
 SIDE_RATIO = 0.85
@@ -100,25 +98,9 @@ def _definition(definition):
     return definition
 
 
-def _extent(data):
-    b = data.GetBounds()
-    return max(b[1] - b[0], b[3] - b[2], b[5] - b[4])
-
-
 def check_units(data, path, what):
-    """Refuse bones whose largest extent is outside MIN..MAX_EXTENT_MM (mm expected)."""
-    e = _extent(data)
-    if e < MIN_EXTENT_MM:
-        factor = "x1000 (metres)" if e < 1.0 else "x10 (centimetres) or x1000 (metres)"
-        raise InputError("%s %s is only %.4g units long in its largest extent: LigamentModeling "
-                         "works in millimetres and this looks metre- or centimetre-scaled; "
-                         "scale the mesh %s (e.g. ParaView's Transform filter) and try again"
-                         % (what, path, e, factor))
-    if e > MAX_EXTENT_MM:
-        raise InputError("%s %s is %.4g units long in its largest extent: more than %g mm, not a "
-                         "bone in millimetres (micrometres? scale it to mm)"
-                         % (what, path, e, MAX_EXTENT_MM))
-    return e
+    """The bone checks of ligaments.check_bone (triangles, finite, millimetres)."""
+    return check_bone(data, what, path)
 
 
 # ----------------------------------------------------------------------------------------
