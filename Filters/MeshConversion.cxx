@@ -186,6 +186,22 @@ void addField(vtkFieldData* fd, const char* name, const Vec3& value)
   fd->AddArray(a);
 }
 
+bool readField(vtkFieldData* fd, const char* name, Vec3& value)
+{
+  vtkDataArray* a = fd ? fd->GetArray(name) : nullptr;
+  if (!a || a->GetNumberOfComponents() != 3 || a->GetNumberOfTuples() != 1)
+  {
+    return false;
+  }
+  const Vec3 v(a->GetComponent(0, 0), a->GetComponent(0, 1), a->GetComponent(0, 2));
+  if (!v.allFinite())
+  {
+    return false;
+  }
+  value = v;
+  return true;
+}
+
 ProgressFn progressOf(vtkAlgorithm* self, double from, double to)
 {
   return [self, from, to](double f) { self->UpdateProgress(from + (to - from) * f); };

@@ -40,6 +40,10 @@ void addField(vtkFieldData* fd, const char* name, double value);
 void addField(vtkFieldData* fd, const char* name, const std::string& value);
 /// A one-tuple, three-component field-data array (a point or a direction).
 void addField(vtkFieldData* fd, const char* name, const Vec3& value);
+/// Reads a one-tuple, three-component numeric field-data array (as addField writes it, for
+/// example PrepareBone's LengthAxis and DistalEnd). False when absent, of another shape or
+/// not finite.
+bool readField(vtkFieldData* fd, const char* name, Vec3& value);
 
 /// Runs `body`, turning InputError / AlgorithmError / any std::exception into a VTK error on
 /// `self` (shown in ParaView's Output Messages, raised in pvpython) and a 0 return, so that a

@@ -149,6 +149,12 @@ int vtkLigamentSheet::RequestData(
 
     ligament::SheetCorners corners;
     ligament::Vec3 axisA = boneA.mainAxis(), axisB = boneB.mainAxis();
+    // A bone prepared by PrepareBone carries its length axis (for a partial shaft the cut's
+    // normal, which its principal axis need not follow): use it when present.
+    ligament::vtk::readField(
+      vtkPolyData::GetData(inputVector[0], 0)->GetFieldData(), "LengthAxis", axisA);
+    ligament::vtk::readField(
+      vtkPolyData::GetData(inputVector[1], 0)->GetFieldData(), "LengthAxis", axisB);
     if (this->EndPointMode == FOUR_LANDMARKS)
     {
       corners.a1 = landmark(all, this->BoneALandmark1, "BoneALandmark1");

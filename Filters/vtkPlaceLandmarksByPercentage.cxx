@@ -87,9 +87,6 @@ int vtkPlaceLandmarksByPercentage::RequestUpdateExtent(
   return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
 }
 
-namespace
-{} // namespace
-
 int vtkPlaceLandmarksByPercentage::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -113,6 +110,17 @@ int vtkPlaceLandmarksByPercentage::RequestData(
     opt.distalEnd = static_cast<ligament::DistalEndMode>(this->DistalEnd);
     opt.distalHint = ligament::Vec3(this->DistalHint);
     opt.maxBoneGap = this->MaxBoneGap;
+    // A bone prepared by PrepareBone carries its length axis and, when known, its distal end.
+    vtkFieldData* boneFields = vtkPolyData::GetData(inputVector[0], 0)->GetFieldData();
+    ligament::vtk::readField(boneFields, "LengthAxis", opt.lengthAxis);
+    ligament::Vec3 distal;
+    if (opt.distalEnd == ligament::DistalEndMode::Automatic &&
+      ligament::vtk::readField(boneFields, "DistalEnd", distal))
+    {
+      opt.distalEnd = ligament::DistalEndMode::NearerHint;
+      opt.distalHint = distal;
+      opt.distalHintSource = "the Bone's field data DistalEnd (PrepareBone)";
+    }
     const ligament::PlacementResult r = ligament::placeLandmarksByPercentage(bone, other, opt);
     for (const auto& w : r.warnings)
     {

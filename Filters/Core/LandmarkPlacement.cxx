@@ -199,7 +199,17 @@ PlacementResult placeLandmarksByPercentage(
   }
 
   // Frame: oriented principal axis, then the distal end.
-  const Vec3 axis = orientedBoneAxis(bone);
+  Vec3 axis = orientedBoneAxis(bone);
+  if (opt.lengthAxis.allFinite() && opt.lengthAxis.norm() > 0)
+  {
+    axis = opt.lengthAxis.normalized();
+    int k = 0;
+    axis.cwiseAbs().maxCoeff(&k);
+    if (axis[k] < 0)
+    {
+      axis = -axis;
+    }
+  }
   std::vector<double> s(bone.points.size());
   int iMin = 0, iMax = 0;
   for (std::size_t i = 0; i < bone.points.size(); ++i)
@@ -262,7 +272,9 @@ PlacementResult placeLandmarksByPercentage(
       }
       r.distal.plus = dh < dl;
       r.distal.method = "hint";
-      r.distal.reason = std::string("given: the end nearer DistalHint, ") + (r.distal.plus ? "+axis" : "-axis");
+      r.distal.reason = "given: the end nearer " +
+        (opt.distalHintSource.empty() ? std::string("DistalHint") : opt.distalHintSource) + ", " +
+        (r.distal.plus ? "+axis" : "-axis");
       break;
     }
     case DistalEndMode::Automatic:

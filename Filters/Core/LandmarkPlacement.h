@@ -27,6 +27,11 @@ struct PlacementOptions
   DistalEndMode distalEnd = DistalEndMode::Automatic;
   Vec3 distalHint = Vec3::Zero();
   double maxBoneGap = 30.0; ///< mm: a farther OtherBone is taken to be in another frame
+  /// Length axis to use instead of the principal axis (zero: the principal axis), e.g.
+  /// PrepareBone's LengthAxis. Signed as orientedBoneAxis for -axis / +axis.
+  Vec3 lengthAxis = Vec3::Zero();
+  /// Where distalHint comes from, for DistalDecision::reason ("DistalHint" when empty).
+  std::string distalHintSource;
 };
 
 struct PlacedLandmark

@@ -1,0 +1,209 @@
+#include "vtkPrepareBone.h"
+
+#include "BonePreparation.h"
+#include "MeshConversion.h"
+
+#include <vtkAbstractArray.h>
+#include <vtkFieldData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkObjectFactory.h>
+#include <vtkOutputWindow.h>
+#include <vtkPointData.h>
+#include <vtkPointSet.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+
+vtkStandardNewMacro(vtkPrepareBone);
+
+vtkPrepareBone::vtkPrepareBone()
+{
+  this->SetNumberOfInputPorts(2);
+}
+
+vtkPrepareBone::~vtkPrepareBone() = default;
+
+void vtkPrepareBone::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "BoneType: " << this->BoneType << "\n"
+     << indent << "ExpectedLengthRange: " << this->ExpectedLengthRange[0] << " "
+     << this->ExpectedLengthRange[1] << "\n"
+     << indent << "Units: " << this->Units << "\n"
+     << indent << "ScaleFactor: " << this->ScaleFactor << "\n"
+     << indent << "FillHoles: " << this->FillHoles << "\n"
+     << indent << "RemoveSmallComponents: " << this->RemoveSmallComponents << "\n"
+     << indent << "RemoveSpikes: " << this->RemoveSpikes << "\n"
+     << indent << "SpikeFactor: " << this->SpikeFactor << "\n"
+     << indent << "ResolutionMethod: " << this->ResolutionMethod << "\n"
+     << indent << "TargetVertices: " << this->TargetVertices << "\n"
+     << indent << "TargetEdgeLength: " << this->TargetEdgeLength << "\n"
+     << indent << "RemeshingIterations: " << this->RemeshingIterations << "\n"
+     << indent << "Tolerance: " << this->Tolerance << "\n"
+     << indent << "DistalEnd: " << this->DistalEnd << "\n"
+     << indent << "DistalHint: " << this->DistalHint[0] << " " << this->DistalHint[1] << " "
+     << this->DistalHint[2] << "\n"
+     << indent << "DistalLandmark: " << this->DistalLandmark << "\n"
+     << indent << "Side: " << this->Side << "\n";
+}
+
+int vtkPrepareBone::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (port == 0)
+  {
+    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+    return 1;
+  }
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
+  info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return 1;
+}
+
+int vtkPrepareBone::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
+}
+
+namespace
+{
+/// The point labelled `label` in a landmark set (string point array `Label`).
+ligament::Vec3 labelledPoint(vtkPointSet* landmarks, const std::string& label)
+{
+  if (label.empty())
+  {
+    throw ligament::InputError("PrepareBone: DistalEnd is 'Nearer to a landmark' but "
+      "DistalLandmark is empty; give the label of a landmark near the distal end");
+  }
+  if (!landmarks)
+  {
+    throw ligament::InputError("PrepareBone: DistalEnd is 'Nearer to a landmark' but no "
+      "Landmarks input is connected");
+  }
+  auto* labels = vtkStringArray::SafeDownCast(landmarks->GetPointData()->GetAbstractArray("Label"));
+  if (!labels)
+  {
+    throw ligament::InputError("PrepareBone: the Landmarks input has no string point array 'Label'");
+  }
+  std::string present;
+  for (vtkIdType i = 0; i < labels->GetNumberOfValues() && i < landmarks->GetNumberOfPoints(); ++i)
+  {
+    if (labels->GetValue(i) == label)
+    {
+      double p[3];
+      landmarks->GetPoint(i, p);
+      return ligament::Vec3(p);
+    }
+    present += (present.empty() ? "" : ", ") + labels->GetValue(i);
+  }
+  throw ligament::InputError("PrepareBone: no landmark labelled '" + label +
+    "' in Landmarks (labels present: " + (present.empty() ? "none" : present) + ")");
+}
+} // namespace
+
+int vtkPrepareBone::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  return ligament::vtk::guarded(this, [&]() {
+    if (ligament::vtk::isSecondaryPiece(outputVector))
+    {
+      return 1; // not data parallel: piece 0 computes the whole result
+    }
+    vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+    this->UpdateProgress(0.0);
+    const ligament::TriMesh bone =
+      ligament::vtk::toTriMesh(vtkPolyData::GetData(inputVector[0], 0), "Bone");
+
+    ligament::PreparationOptions opt;
+    opt.units.type = static_cast<ligament::BoneType>(this->BoneType);
+    opt.units.genericRange = { this->ExpectedLengthRange[0], this->ExpectedLengthRange[1] };
+    opt.units.mode = static_cast<ligament::UnitMode>(this->Units);
+    opt.units.scale = this->ScaleFactor;
+    opt.repair.fillHoles = static_cast<ligament::HoleFilling>(this->FillHoles);
+    opt.repair.removeSmallComponents = this->RemoveSmallComponents;
+    opt.repair.removeSpikes = this->RemoveSpikes;
+    opt.repair.spikeFactor = this->SpikeFactor;
+    opt.resolution.method = static_cast<ligament::ResolutionMethod>(this->ResolutionMethod);
+    opt.resolution.targetVertices = this->TargetVertices;
+    opt.resolution.targetEdgeLength = this->TargetEdgeLength;
+    opt.resolution.iterations = this->RemeshingIterations;
+    opt.resolution.tolerance = this->Tolerance;
+    opt.anatomy.side = static_cast<ligament::BoneSide>(this->Side);
+    if (this->DistalEnd == NEARER_LANDMARK)
+    {
+      opt.anatomy.distal = ligament::DistalEndChoice::NearerHint;
+      opt.anatomy.distalHint =
+        labelledPoint(vtkPointSet::GetData(inputVector[1], 0), this->DistalLandmark);
+    }
+    else
+    {
+      opt.anatomy.distal = static_cast<ligament::DistalEndChoice>(this->DistalEnd);
+      opt.anatomy.distalHint = ligament::Vec3(this->DistalHint);
+    }
+    if (!(this->SpikeFactor > 1))
+    {
+      throw ligament::InputError("PrepareBone: SpikeFactor must be above 1, got " +
+        std::to_string(this->SpikeFactor));
+    }
+
+    ligament::PreparationReport r;
+    const ligament::TriMesh prepared =
+      ligament::prepareBone(bone, opt, r, ligament::vtk::progressOf(this, 0.05, 0.95));
+    for (const auto& w : r.warnings)
+    {
+      vtkWarningMacro(<< w);
+    }
+    vtkOutputWindowDisplayText(("PrepareBone:\n" + r.summary()).c_str());
+
+    output->ShallowCopy(ligament::vtk::toPolyData(prepared));
+    vtkFieldData* fd = output->GetFieldData();
+    using ligament::vtk::addField;
+    addField(fd, "BoneType", std::string(ligament::boneTypeName(opt.units.type)));
+    addField(fd, "Units", r.units.unit);
+    addField(fd, "UnitScale", r.units.scale);
+    addField(fd, "UnitReason", r.units.reason);
+    addField(fd, "InputPoints", static_cast<double>(r.inputPoints));
+    addField(fd, "InputTriangles", static_cast<double>(r.inputTriangles));
+    addField(fd, "MergedPoints", static_cast<double>(r.repair.mergedPoints));
+    addField(fd, "DegenerateFaces", static_cast<double>(r.repair.degenerateFaces));
+    addField(fd, "DuplicateFaces", static_cast<double>(r.repair.duplicateFaces));
+    addField(fd, "NonManifoldSplits", static_cast<double>(r.repair.nonManifoldSplits));
+    addField(fd, "StitchedEdges", static_cast<double>(r.repair.stitchedEdges));
+    addField(fd, "RemovedComponents", static_cast<double>(r.repair.removedComponents));
+    addField(fd, "Spikes", static_cast<double>(r.repair.spikes));
+    addField(fd, "ReorientedComponents", static_cast<double>(r.repair.reorientedComponents));
+    addField(fd, "HolesFilled", static_cast<double>(r.repair.holesFilled));
+    addField(fd, "HolesLeft", static_cast<double>(r.repair.holesLeft));
+    addField(fd, "Cuts", static_cast<double>(r.repair.cuts));
+    addField(fd, "CutsFilled", static_cast<double>(r.repair.cutsFilled));
+    addField(fd, "SelfIntersections", static_cast<double>(r.repair.selfIntersections));
+    addField(fd, "ResolutionMethod", r.resolution.method);
+    addField(fd, "TargetEdgeLength", r.resolution.edgeLength);
+    addField(fd, "HausdorffDistance", r.resolution.hausdorff);
+    addField(fd, "MeanDistance", r.resolution.meanDistance);
+    addField(fd, "BoneLength", r.anatomy.length);
+    addField(fd, "LengthAxis", r.anatomy.axis);
+    addField(fd, "LengthAxisMethod", r.anatomy.axisMethod);
+    addField(fd, "PartialBone", r.anatomy.partial ? 1.0 : 0.0);
+    addField(fd, "DistalEndMethod", r.anatomy.distalMethod);
+    addField(fd, "DistalEndReason", r.anatomy.distalReason);
+    if (r.anatomy.distalKnown)
+    {
+      addField(fd, "DistalEnd", r.anatomy.distalEnd);
+      addField(fd, "ProximalEnd", r.anatomy.proximalEnd);
+    }
+    addField(fd, "Side", std::string(r.anatomy.side == ligament::BoneSide::Left ? "left"
+        : r.anatomy.side == ligament::BoneSide::Right                         ? "right"
+                                                                              : "unknown"));
+    addField(fd, "BoundaryEdges", static_cast<double>(r.boundaryEdges));
+    addField(fd, "Closed", r.closed ? 1.0 : 0.0);
+    addField(fd, "Area", r.area);
+    if (r.closed)
+    {
+      addField(fd, "Volume", r.volume);
+    }
+    addField(fd, "PreparationSummary", r.summary());
+    this->UpdateProgress(1.0);
+    return 1;
+  });
+}
