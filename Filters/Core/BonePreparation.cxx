@@ -6,6 +6,7 @@
 #include "Similarity.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/detect_features.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
@@ -524,6 +525,18 @@ UnitDecision convertUnits(TriMesh& mesh, const UnitOptions& o,
 {
   const LengthFrame f = lengthFrame(mesh, filledCuts);
   UnitDecision d;
+  // A partial bone's length along its cut normal can be small (a shallow distal cap); its
+  // largest extent is the safer size to judge the unit by.
+  double size = f.length;
+  if (f.partial)
+  {
+    const PrincipalAxes pa = principalAxes(mesh, "bone");
+    for (int k = 0; k < 3; ++k)
+    {
+      const auto e = extentAlong(mesh.points, pa.axes.col(k).normalized());
+      size = std::max(size, e.second - e.first);
+    }
+  }
   d.inputLength = f.length;
   d.partial = f.partial;
   const LengthRange full = expectedLength(o.type, o.genericRange);
@@ -535,7 +548,10 @@ UnitDecision convertUnits(TriMesh& mesh, const UnitOptions& o,
   // A partial bone (cut end) can be much shorter than the full one.
   const LengthRange range{ f.partial ? 0.05 * full.min : full.min, full.max };
   const std::string what = std::string(boneTypeName(o.type)) + (f.partial ? " (partial: cut end)" : "");
-  const std::string measured = "length " + fmt(f.length) + " units along its " + f.method;
+  const std::string measured = f.partial
+    ? "largest extent " + fmt(size) + " units (partial bone; length " + fmt(f.length) +
+      " along its cut normal)"
+    : "length " + fmt(f.length) + " units along its " + f.method;
   const std::string rangeText = fmt(range.min) + " to " + fmt(range.max) + " mm";
   switch (o.mode)
   {
@@ -566,12 +582,12 @@ UnitDecision convertUnits(TriMesh& mesh, const UnitOptions& o,
       break;
     case UnitMode::Normalise:
     {
-      if (!(f.length > 0))
+      if (!(size > 0))
       {
         throw InputError("PrepareBone: the bone has zero length; nothing to normalise");
       }
       const double target = 0.5 * (full.min + full.max);
-      d.scale = target / f.length;
+      d.scale = target / size;
       d.unit = "normalised";
       d.reason = "normalised: " + measured + " scaled to " + fmt(target) +
         " mm, the middle of the expected " + boneTypeName(o.type) + " length (arbitrary units)";
@@ -592,7 +608,7 @@ UnitDecision convertUnits(TriMesh& mesh, const UnitOptions& o,
       bool found = false;
       for (const auto& c : candidates)
       {
-        const double l = c.scale * f.length;
+        const double l = c.scale * size;
         if (l >= range.min && l <= range.max)
         {
           d.scale = c.scale;
@@ -606,8 +622,8 @@ UnitDecision convertUnits(TriMesh& mesh, const UnitOptions& o,
       if (!found)
       {
         throw InputError("PrepareBone: cannot tell the units of the bone: its " + measured +
-          " gives " + fmt(f.length) + " mm, " + fmt(10 * f.length) + " mm (cm), " +
-          fmt(1000 * f.length) + " mm (m) or " + fmt(0.001 * f.length) + " mm (um), none "
+          " gives " + fmt(size) + " mm, " + fmt(10 * size) + " mm (cm), " +
+          fmt(1000 * size) + " mm (m) or " + fmt(0.001 * size) + " mm (um), none "
           "inside the expected " + what + " length " + rangeText + ". Check BoneType, or set "
           "Units to a given unit, to Explicit with a ScaleFactor, or to Normalise (arbitrary "
           "units: scaled to the typical length)");
@@ -622,7 +638,7 @@ UnitDecision convertUnits(TriMesh& mesh, const UnitOptions& o,
       p *= d.scale;
     }
   }
-  const double l = d.scale * f.length;
+  const double l = d.scale * size;
   if (o.mode != UnitMode::Automatic && (l < range.min || l > range.max))
   {
     d.reason += "; note: the length " + fmt(l) + " mm is outside the expected " + what +
@@ -793,8 +809,13 @@ ResolutionReport changeResolution(TriMesh& mesh, const ResolutionOptions& o, con
       sm.collect_garbage();
     }
     reportProgress(progress, 0.3);
+    // Sharp edges (dihedral angle over o.featureAngle) are kept as constrained polylines, so
+    // that the crests and corners of coarse model bones are not cut off.
+    auto sharp = sm.add_property_map<SurfaceMesh::Edge_index, bool>("e:sharp", false).first;
+    PMP::detect_sharp_edges(sm, o.featureAngle, sharp);
     PMP::isotropic_remeshing(faces(sm), target, sm,
-      CGAL::parameters::number_of_iterations(static_cast<unsigned int>(o.iterations)));
+      CGAL::parameters::number_of_iterations(static_cast<unsigned int>(o.iterations))
+        .edge_is_constrained_map(sharp));
     // CGAL keeps edges within [4/5, 4/3] of the target, so the vertex count only roughly
     // follows the area estimate: correct the edge length from the count reached (at most
     // twice) when a vertex count was asked for.
@@ -807,7 +828,8 @@ ResolutionReport changeResolution(TriMesh& mesh, const ResolutionOptions& o, con
       }
       r.edgeLength *= std::sqrt(ratio);
       PMP::isotropic_remeshing(faces(sm), r.edgeLength, sm,
-        CGAL::parameters::number_of_iterations(static_cast<unsigned int>(o.iterations)));
+        CGAL::parameters::number_of_iterations(static_cast<unsigned int>(o.iterations))
+          .edge_is_constrained_map(sharp));
     }
   }
   else
@@ -824,6 +846,13 @@ ResolutionReport changeResolution(TriMesh& mesh, const ResolutionOptions& o, con
     }
   }
   reportProgress(progress, 0.8);
+  {
+    auto pm = sm.property_map<SurfaceMesh::Edge_index, bool>("e:sharp");
+    if (pm.second)
+    {
+      sm.remove_property_map(pm.first);
+    }
+  }
   PMP::duplicate_non_manifold_vertices(sm);
   mesh = toTriMesh(sm);
   r.pointsAfter = mesh.points.size();

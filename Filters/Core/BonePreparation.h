@@ -31,7 +31,7 @@ const char* boneTypeName(BoneType type);
 
 enum class UnitMode
 {
-  Automatic = 0,   ///< mm, cm, m or um, whichever puts the length in the expected range
+  Automatic = 0,   ///< mm, m, cm or um, whichever first puts the length (partial bones: the largest extent) in the expected range
   Millimetres = 1, ///< already mm (factor 1)
   Centimetres = 2, ///< factor 10
   Metres = 3,      ///< factor 1000
@@ -135,6 +135,7 @@ struct ResolutionOptions
   int targetVertices = 3000;     ///< used when targetEdgeLength <= 0
   double targetEdgeLength = 0;   ///< mm; > 0 overrides targetVertices
   int iterations = 3;            ///< isotropic remeshing iterations
+  double featureAngle = 60.0;    ///< degrees: sharper edges are kept as features by the remesher
   double tolerance = 1.0;        ///< mm; a larger Hausdorff distance gives a warning
 };
 
