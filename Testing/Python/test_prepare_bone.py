@@ -40,26 +40,25 @@ def has_field(data, name):
     return data.GetFieldData().GetAbstractArray(name) is not None
 
 
-def boundary_edges(pd):
+def feature_edges(pd, non_manifold):
+    """vtkFeatureEdges: the boundary edges, and the non-manifold ones too if asked."""
     fe = vtkFeatureEdges()
     fe.SetInputData(pd)
     fe.BoundaryEdgesOn()
-    fe.NonManifoldEdgesOn()
+    fe.SetNonManifoldEdges(non_manifold)
     fe.FeatureEdgesOff()
     fe.ManifoldEdgesOff()
     fe.Update()
-    return fe.GetOutput().GetNumberOfCells()
+    return fe.GetOutput()
+
+
+def boundary_edges(pd):
+    """Boundary plus non-manifold edges (0 for a closed manifold surface)."""
+    return feature_edges(pd, True).GetNumberOfCells()
 
 
 def boundary_points(pd):
-    fe = vtkFeatureEdges()
-    fe.SetInputData(pd)
-    fe.BoundaryEdgesOn()
-    fe.NonManifoldEdgesOff()
-    fe.FeatureEdgesOff()
-    fe.ManifoldEdgesOff()
-    fe.Update()
-    return points_of(fe.GetOutput())
+    return points_of(feature_edges(pd, False))
 
 
 def check_topology(name, pd):
@@ -154,18 +153,27 @@ def check_bone(simple, path):
     return proxy, out
 
 
-def check_pair(simple, name, radius, ulna, partial):
-    """PlaceLandmarksByPercentage on both prepared bones, then LigamentSheet and ExtrudeLigament."""
+def check_pair(simple, name, radius, ulna, partial, head_to_toe=False):
+    """PlaceLandmarksByPercentage on both prepared bones, then LigamentSheet and ExtrudeLigament.
+    head_to_toe: the bones are not articulated but lie with their distal ends at opposite
+    sides (the openforge pair: radius distal at +x, ulna at -x, as test_place_landmarks also
+    finds); the ulna's percentages are then measured from the radius's distal side, so that
+    the sheet is not twisted."""
     # Full bones: the central band's percentages (Noda et al. 2009, Data/iom_definition.json:
     # CBP_R 64, CBD_R 53, CBP_U 44, CBD_U 29); the distal segments: their proximal part,
     # away from the distal radioulnar joint where the bones touch.
     pr, pu = ([92.0, 80.0], [92.0, 80.0]) if partial else ([64.0, 53.0], [44.0, 29.0])
     lr = simple.PlaceLandmarksByPercentage(Bone=radius, OtherBone=ulna, Labels=["P_R", "D_R"],
                                            Percentages=pr)
+    extra = {}
+    if head_to_toe:
+        extra = dict(DistalEnd=3, DistalHint=list(field(lm.fetch(radius), "DistalEnd")))
     lu = simple.PlaceLandmarksByPercentage(Bone=ulna, OtherBone=radius, Labels=["P_U", "D_U"],
-                                           Percentages=pu)
+                                           Percentages=pu, **extra)
     for p, what in ((lr, "radius"), (lu, "ulna")):
         d = lm.fetch(p, "PlaceLandmarks %s %s" % (name, what))
+        if head_to_toe and what == "ulna":
+            continue
         check(field(d, "DistalEndMethod") == "hint" and "PrepareBone" in field(d, "DistalEndReason"),
               "%s %s: distal end not taken from PrepareBone (%s)" % (name, what,
                                                                      field(d, "DistalEndReason")))
@@ -187,6 +195,9 @@ def check_pair(simple, name, radius, ulna, partial):
             if samples == 4 or "lower IntraBoneSamples" not in str(e):
                 raise
     check(s.GetNumberOfCells() > 0, "%s: empty sheet" % name)
+    for axis_name, bone in (("BoneAAxis", radius), ("BoneBAxis", ulna)):
+        check(abs(field(s, axis_name) @ field(lm.fetch(bone), "LengthAxis")) > 1 - 1e-9,
+              "%s: LigamentSheet %s is not the prepared LengthAxis" % (name, axis_name))
     solid = lm.fetch(simple.ExtrudeLigament(Input=sheet, Thickness=0.3 if partial else 1.3),
                      "ExtrudeLigament on prepared %s" % name)
     check(boundary_edges(solid) == 0, "%s: solid not closed" % name)
@@ -233,7 +244,7 @@ def main():
     for ra, ul in pairs:
         try:
             check_pair(simple, ra.split("/")[0] + ":" + os.path.basename(ra), prepared[ra],
-                       prepared[ul], "manske" in ra)
+                       prepared[ul], "manske" in ra, head_to_toe="openforge" in ra)
         except (AssertionError, lm.LigamentError) as e:
             print("%s pair %s: %s" % ("not modelled (known)" if ra in known else "FAILED", ra, e))
             if ra not in known:
