@@ -20,7 +20,9 @@ ligament_add_benchmark(shape_model
   "RegisterShapeModel (rank 100, 3k-vertex radius) and BuildShapeModel (18 bones of 3k)")
 ligament_add_benchmark(rigid_align
   "RigidAlign vs vtkIterativeClosestPointTransform (rigid, 100 iterations)")
-<<<<<<< HEAD
+ligament_add_benchmark(prepare_bone
+  "PrepareBone: a 36k-vertex CT radius (manske) to 3k vertices, isotropic remeshing and decimation")
+
 ligament_add_benchmark(patient_pipeline
   "ligament_model_patient.py: one patient (2 bones, 5 ligaments, tets) and a 4-patient cohort on 1 and 2 MPI ranks")
 
@@ -55,7 +57,3 @@ add_test(NAME bench.smoke
 set_tests_properties(bench.smoke PROPERTIES
   ENVIRONMENT "${ligament_bench_env}" LABELS "bench" TIMEOUT 300
   FAIL_REGULAR_EXPRESSION "Traceback")
-=======
-ligament_add_benchmark(prepare_bone
-  "PrepareBone: a 36k-vertex CT radius (manske) to 3k vertices, isotropic remeshing and decimation")
->>>>>>> feature/prepare
