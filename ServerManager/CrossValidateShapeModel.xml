@@ -43,7 +43,7 @@
       <IntVectorProperty name="AlignRigidly" command="SetAlignRigidly" number_of_elements="1"
         default_values="1">
         <BooleanDomain name="bool" />
-        <Documentation>Rigidly align every shape to the reference first (landmark Kabsch start when landmarks are given, else principal axes; then ICP).</Documentation>
+        <Documentation>Rigidly align every shape to the reference first (with 3 or more landmarks: their least-squares Kabsch fit, no ICP, since surface ICP slides bones of different lengths along the shaft; without landmarks: principal axes, then ICP).</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="NoiseVariance" command="SetNoiseVariance" number_of_elements="1"
         default_values="0.0" panel_visibility="advanced">

@@ -202,8 +202,14 @@ ModelBuildingResult buildShapeModel(const std::vector<TriMesh>& shapes,
     RigidMotion m;
     if (s != ref && o.alignRigidly)
     {
-      RigidMotion start;
-      const RigidMotion* startPtr = nullptr;
+      // With >= 3 labelled landmarks the alignment is their least-squares (Kabsch) fit and is
+      // not refined by surface ICP: between bones of different lengths the closest-point ICP
+      // objective is nearly flat along the shaft, and ICP slides the shape along it and tilts
+      // it (on the synthetic demo cohort by up to 21 mm and 13 degrees away from the landmark
+      // fit, not converged after 100 iterations). That arbitrary pose then becomes PCA modes,
+      // which a landmark-free fit (cross-validation, TransferLandmarks) uses to slide the model
+      // along the bone. Without landmarks (or collinear ones): principal axes + ICP.
+      bool done = false;
       if (useLandmarks && refLandmarks.size() >= 3)
       {
         std::vector<Vec3> mv, fx;
@@ -214,15 +220,16 @@ ModelBuildingResult buildShapeModel(const std::vector<TriMesh>& shapes,
         }
         try
         {
-          start = alignPoints(mv, fx);
-          startPtr = &start;
+          m = alignPoints(mv, fx);
+          done = true;
         }
         catch (const InputError&)
         {
-          // collinear landmarks: principal axes only
+          // collinear landmarks: principal axes + ICP
         }
       }
-      m = alignRigidly(shapes[us], reference, startPtr, o.threads).motion;
+      if (!done)
+        m = alignRigidly(shapes[us], reference, nullptr, o.threads).motion;
     }
     out.motions[us] = m;
     out.aligned[us] = transformed(shapes[us], m);
