@@ -14,9 +14,14 @@ Bounds (the data are synthetic, so they are the construction's own limits, not t
   generated mesh has few vertices: up to half a sheet cell, <= 2.5 mm here, plus 0.65) < 4 mm;
 * transferred landmarks on the held-out subjects: mean below 2 mm (the issue's bound for
   transferred landmarks on real bones);
-* leave-one-out: the median below 2 mm (one bone-vertex spacing) and at least half of the
-  landmarks within the paper's 3 mm mean; the mean is reported, not bounded: with 6 shapes
-  per model, folds whose subject lies outside the others' range are not predicted well.
+* leave-one-out: a fold whose model is in correspondence puts each landmark vertex within
+  half the 2 mm bone-vertex spacing of the labelled landmark, so the median is below 1 mm and
+  at least 20 of the 24 left-out bones have a mean error below 1 mm (allowing a few folds
+  whose bone lies outside the other five's range: synth002's left radius is 21 mm longer than
+  the other left radii, about 4 SD along the length mode, and the landmark-free fit does not
+  reach it); the mean is below the paper's 3 mm. Before the builder kept the landmark
+  alignment (surface ICP slid bones of different lengths along the shaft) 8 bones failed,
+  mean 5.26 mm: these bounds catch that.
 """
 
 import csv
@@ -107,8 +112,14 @@ def main():
         check(len(loo) == 12 * 12, "%d leave-one-out rows" % len(loo))
         check({r["subject"] for r in loo} == set(manifest["training"]), "LOO subjects")
         err = np.array([float(r["error_mm"]) for r in loo])
-        check(np.median(err) < 2.0, "LOO median %.2f mm" % np.median(err))
-        check((err < 3.0).mean() >= 0.5, "LOO: only %.0f%% within 3 mm" % (100 * (err < 3).mean()))
+        check(np.median(err) < 1.0, "LOO median %.2f mm" % np.median(err))
+        check(err.mean() < 3.0, "LOO mean %.2f mm" % err.mean())
+        per_bone = {}
+        for r in loo:
+            per_bone.setdefault((r["subject"], r["bone"]), []).append(float(r["error_mm"]))
+        good = sum(1 for v in per_bone.values() if np.mean(v) < 1.0)
+        check(len(per_bone) == 24 and good >= 20,
+              "LOO: only %d of %d left-out bones within 1 mm" % (good, len(per_bone)))
 
         # 5. evaluation: 3 subjects x 5 ligaments x 2 conditions
         sim = rows(os.path.join(out, "evaluation", "similarity.csv"))
