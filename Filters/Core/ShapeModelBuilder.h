@@ -74,8 +74,8 @@ struct ModelBuildingResult
 };
 
 /// The pipeline: reference = shapes[referenceIndex]; rigid alignment of every shape to it
-/// (the landmarks' Kabsch fit when >= 3 are given, else principal axes + ICP); the multi-scale GP on the reference,
-/// low-rank approximated; fitting it to every shape (landmark terms when landmarks are
+/// (the landmarks' Kabsch fit when >= 3 are given, else principal axes + ICP); the
+/// multi-scale GP on the reference, low-rank approximated; fitting it to every shape (landmark terms when landmarks are
 /// given); PCA of the registered meshes. `landmarks` is empty or has one set per shape, each
 /// with every label of the reference set. Throws InputError for < 2 shapes, bad kernel
 /// parameters, impossible ranks, landmark sets missing or missing labels.
