@@ -433,40 +433,38 @@ TEST(ShapeModelBuilder, PipelineAndLeaveOneOut)
 
 TEST(ShapeModelBuilder, LandmarksAloneAlignBonesOfDifferentLengths)
 {
-  // A longer copy of the bone (stretched by 25% along its length axis z) moved rigidly, with
-  // landmarks at the same vertices. The true pose differs from the reference by the applied
-  // motion only (the stretch keeps the axis); the landmarks' Kabsch fit recovers its rotation,
-  // whereas surface ICP between bones of different lengths is free to slide and tilt the
-  // shape along the shaft. The builder must keep the landmark fit (no ICP refinement).
+  // A longer copy of the bone (stretched by 25% along its length axis z) moved rigidly by m,
+  // with landmarks at corresponding (stretched, moved) positions. The landmarks are placed
+  // symmetrically (diagonal covariance), so their Kabsch fit undoes m's rotation exactly
+  // despite the stretch; surface ICP between bones of different lengths is free to slide and
+  // tilt the shape along the shaft. The builder must keep the landmark fit (no ICP).
   const TriMesh ref = boneLike(3);
   TriMesh longer = ref;
   for (auto& p : longer.points)
     p.z() *= 1.25;
   const RigidMotion m = smallMotion(Vec3(0.3, 1, 0.2), 0.2, Vec3(4, -3, 10));
-  const int lmIds[] = { 0, 100, 250, 400, 600 };
+  const Vec3 at[] = { { 10, 0, 20 }, { -10, 0, 20 }, { 10, 0, -20 }, { -10, 0, -20 }, { 0, 8, 0 },
+    { 0, -8, 0 } };
   std::vector<LandmarkSet> lms(2);
-  for (int j = 0; j < 5; ++j)
+  std::vector<Vec3> mv, fx;
+  for (int j = 0; j < 6; ++j)
   {
-    const auto id = static_cast<std::size_t>(lmIds[j]);
-    lms[0].emplace_back(std::string(1, static_cast<char>('A' + j)), ref.points[id]);
-    lms[1].emplace_back(std::string(1, static_cast<char>('A' + j)), m.apply(longer.points[id]));
+    const std::string label(1, static_cast<char>('A' + j));
+    const Vec3 q = at[j];
+    lms[0].emplace_back(label, q);
+    lms[1].emplace_back(label, m.apply(Vec3(q.x(), q.y(), 1.25 * q.z())));
+    mv.push_back(lms[1].back().second);
+    fx.push_back(q);
   }
   ModelBuildingOptions bo;
   bo.lowRank.rank = 30;
   bo.fitting.iterations = { 5, 5, 5, 5 };
   const ModelBuildingResult r = buildShapeModel({ ref, transformed(longer, m) }, lms, bo);
-  std::vector<Vec3> mv, fx;
-  for (int j = 0; j < 5; ++j)
-  {
-    mv.push_back(lms[1][static_cast<std::size_t>(j)].second);
-    fx.push_back(lms[0][static_cast<std::size_t>(j)].second);
-  }
   const RigidMotion kabsch = alignPoints(mv, fx);
   EXPECT_LT((r.motions[1].rotation - kabsch.rotation).norm(), 1e-9);
   EXPECT_LT((r.motions[1].translation - kabsch.translation).norm(), 1e-9);
-  // close to the true orientation (the stretch makes the landmark fit inexact, not tilted far)
-  const Eigen::Matrix3d back = r.motions[1].rotation * m.rotation;
-  const double degrees = std::acos(std::min(1.0, (back.trace() - 1) / 2)) * 180 / M_PI;
-  std::cout << "landmark alignment of the stretched bone: " << degrees << " degrees from the truth\n";
-  EXPECT_LT(degrees, 2.0);
+  // the true orientation and, along the axis, the landmarks' centroid
+  EXPECT_LT((r.motions[1].rotation * m.rotation - Eigen::Matrix3d::Identity()).norm(), 1e-9);
+  const RigidMotion back = r.motions[1].after(m);
+  EXPECT_LT(back.translation.norm(), 1e-9);
 }
