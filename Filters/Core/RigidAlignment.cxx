@@ -204,7 +204,8 @@ Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& 
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-/// Closest points on the fixed surface with the normal of the triangle they lie on.
+/// Closest points on the fixed surface with the normal of the triangle they lie on (with
+/// scaling also used for the Moving surface, in its own coordinates).
 class FixedSurface
 {
 public:
@@ -321,6 +322,9 @@ struct IcpRun
   Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();
   double rms = 0;
   double rmsAll = 0;
+  /// With scaling: sqrt of the mean of the two trimmed mean squared distances (Moving ->
+  /// Fixed and Fixed -> Moving); without it, rms.
+  double symmetricRms = 0;
   int iterations = 0;
   bool converged = false;
 };
@@ -330,17 +334,52 @@ Vec3 apply(const Eigen::Matrix4d& T, const Vec3& p)
   return T.topLeftCorner<3, 3>() * p + T.topRightCorner<3, 1>();
 }
 
-/// Trimmed point-to-plane ICP of `source` (moving coordinates) from T0.
+/// The trimmed reverse (Fixed -> Moving) matches used with scaling: `points` (Fixed
+/// vertices, fixed coordinates) and the Moving surface (in moving coordinates).
+struct ReverseMatches
+{
+  const std::vector<Vec3>* points;
+  const FixedSurface* moving;
+};
+
+/// Keeps the `keep` smallest of `order` first; returns their sum.
+double trimmed(std::vector<std::pair<double, std::size_t>>& order, std::size_t keep)
+{
+  if (keep < order.size())
+  {
+    std::nth_element(order.begin(), order.begin() + static_cast<long>(keep), order.end());
+  }
+  double kept = 0;
+  for (std::size_t k = 0; k < keep; ++k)
+  {
+    kept += order[k].first;
+  }
+  return kept;
+}
+
+std::size_t keptCount(std::size_t n, double fraction)
+{
+  return std::max<std::size_t>(
+    std::min<std::size_t>(n, 3), static_cast<std::size_t>(std::ceil(fraction * n)));
+}
+
+/// Trimmed point-to-plane ICP of `source` (moving coordinates) from T0. With `reverse`
+/// (only with scaling) the objective is symmetric: see alignRigid.
 IcpRun runIcp(const std::vector<Vec3>& source, const Eigen::Matrix4d& T0,
   const FixedSurface& fixed, const RigidAlignmentOptions& opt, int maxIterations, WorkPool& pool,
-  const ProgressFn& progress)
+  const ProgressFn& progress, const ReverseMatches* reverse = nullptr)
 {
   const std::size_t n = source.size();
-  const std::size_t keep = std::max<std::size_t>(
-    std::min<std::size_t>(n, 3), static_cast<std::size_t>(std::ceil(opt.trimFraction * n)));
+  const std::size_t keep = keptCount(n, opt.trimFraction);
   const int unknowns = opt.allowScaling ? 7 : 6;
   std::vector<Vec3> x(n), q(n), nrm(n);
   std::vector<std::pair<double, std::size_t>> order(n);
+  // Reverse matches: Fixed vertex p[j] <-> closest point xr[j] on the transformed Moving
+  // surface, with that surface's normal nrmR[j] there.
+  const std::size_t nr = reverse ? reverse->points->size() : 0;
+  const std::size_t keepR = reverse ? keptCount(nr, opt.trimFraction) : 0;
+  std::vector<Vec3> xr(nr), nrmR(nr);
+  std::vector<std::pair<double, std::size_t>> orderR(nr);
   IcpRun run;
   run.transform = T0;
   double previous = std::numeric_limits<double>::infinity();
@@ -358,26 +397,39 @@ IcpRun runIcp(const std::vector<Vec3>& source, const Eigen::Matrix4d& T0,
     {
       all += o.first;
     }
-    if (keep < n)
-    {
-      std::nth_element(order.begin(), order.begin() + static_cast<long>(keep), order.end());
-    }
-    double kept = 0;
+    const double kept = trimmed(order, keep);
     Vec3 c = Vec3::Zero();
     for (std::size_t k = 0; k < keep; ++k)
     {
-      kept += order[k].first;
       c += x[order[k].second];
     }
     c /= static_cast<double>(keep);
     run.rms = std::sqrt(kept / static_cast<double>(keep));
     run.rmsAll = std::sqrt(all / static_cast<double>(n));
-    if (!std::isfinite(run.rms))
+    run.symmetricRms = run.rms;
+    if (reverse)
+    {
+      // A similarity keeps the closest point: search in moving coordinates, so the Moving
+      // surface index is built once. Normals map with the inverse transpose.
+      const Eigen::Matrix4d inverse = run.transform.inverse();
+      const Eigen::Matrix3d normalMap = inverse.topLeftCorner<3, 3>().transpose();
+      pool.run(nr, [&](std::size_t j) {
+        const Vec3& p = (*reverse->points)[j];
+        const FixedSurface::Match m = reverse->moving->closest(apply(inverse, p));
+        xr[j] = apply(run.transform, m.point);
+        nrmR[j] = (normalMap * m.normal).normalized();
+        orderR[j] = { (p - xr[j]).squaredNorm(), j };
+      });
+      const double keptR = trimmed(orderR, keepR);
+      run.symmetricRms = std::sqrt(
+        0.5 * (kept / static_cast<double>(keep) + keptR / static_cast<double>(keepR)));
+    }
+    if (!std::isfinite(run.symmetricRms))
     {
       throw AlgorithmError("RigidAlign: the ICP distances became non-finite at iteration " +
         std::to_string(it) + "; check the inputs for extreme coordinates");
     }
-    if (it > 0 && std::abs(previous - run.rms) < opt.tolerance)
+    if (it > 0 && std::abs(previous - run.symmetricRms) < opt.tolerance)
     {
       run.converged = true;
       break;
@@ -396,18 +448,28 @@ IcpRun runIcp(const std::vector<Vec3>& source, const Eigen::Matrix4d& T0,
     const double L = std::max(std::sqrt(L2 / static_cast<double>(keep)), 1e-12);
     Eigen::Matrix<double, 7, 7> AtA = Eigen::Matrix<double, 7, 7>::Zero();
     Eigen::Matrix<double, 7, 1> Atb = Eigen::Matrix<double, 7, 1>::Zero();
-    for (std::size_t k = 0; k < keep; ++k)
-    {
-      const std::size_t i = order[k].second;
-      const Vec3 y = (x[i] - c) / L;
-      const Vec3& nn = nrm[i];
+    // One row n.(x' - q) = 0 for a point x moving with the transform, matched with q.
+    auto addRow = [&](const Vec3& xi, const Vec3& qi, const Vec3& nn, double weight) {
+      const Vec3 y = (xi - c) / L;
       Eigen::Matrix<double, 7, 1> a;
       a.head<3>() = y.cross(nn);
       a.segment<3>(3) = nn;
       a[6] = nn.dot(y);
-      const double b = nn.dot(q[i] - x[i]) / L;
-      AtA.selfadjointView<Eigen::Lower>().rankUpdate(a);
-      Atb += b * a;
+      const double b = nn.dot(qi - xi) / L;
+      AtA.selfadjointView<Eigen::Lower>().rankUpdate(a, weight);
+      Atb += (weight * b) * a;
+    };
+    // Symmetric: both directions weigh the same (means), whatever the vertex counts.
+    const double weight = reverse ? 1.0 / static_cast<double>(keep) : 1.0;
+    for (std::size_t k = 0; k < keep; ++k)
+    {
+      const std::size_t i = order[k].second;
+      addRow(x[i], q[i], nrm[i], weight);
+    }
+    for (std::size_t k = 0; k < keepR; ++k)
+    {
+      const std::size_t j = orderR[k].second;
+      addRow(xr[j], (*reverse->points)[j], nrmR[j], 1.0 / static_cast<double>(keepR));
     }
     Eigen::VectorXd u;
     {
@@ -437,7 +499,7 @@ IcpRun runIcp(const std::vector<Vec3>& source, const Eigen::Matrix4d& T0,
     U.topRightCorner<3, 1>() = c + t - (1.0 + sigma) * R * c;
     run.transform = U * run.transform;
     run.iterations = it + 1;
-    previous = run.rms;
+    previous = run.symmetricRms;
     if (progress)
     {
       progress(static_cast<double>(it + 1) / maxIterations);
@@ -515,6 +577,33 @@ double requireAlignableSurface(const TriMesh& m, const char* what)
   const double extent = (hi - lo).maxCoeff();
   requireMillimetreExtent(extent, what);
   return extent;
+}
+
+/// The vertices of `m` that belong to a triangle.
+std::vector<Vec3> surfaceVertices(const TriMesh& m)
+{
+  std::vector<bool> used(m.points.size(), false);
+  for (const auto& t : m.triangles)
+    used[static_cast<std::size_t>(t[0])] = used[static_cast<std::size_t>(t[1])] =
+      used[static_cast<std::size_t>(t[2])] = true;
+  std::vector<Vec3> out;
+  out.reserve(m.points.size());
+  for (std::size_t i = 0; i < m.points.size(); ++i)
+    if (used[i])
+      out.push_back(m.points[i]);
+  return out;
+}
+
+/// At most `count` points of `p`, evenly spread over its order.
+std::vector<Vec3> evenSample(const std::vector<Vec3>& p, int count)
+{
+  const std::size_t n = p.size();
+  const std::size_t m = std::min<std::size_t>(n, static_cast<std::size_t>(count));
+  std::vector<Vec3> out;
+  out.reserve(m);
+  for (std::size_t k = 0; k < m; ++k)
+    out.push_back(p[k * n / m]);
+  return out;
 }
 
 double cbrtAbsDet(const Eigen::Matrix4d& T)
@@ -684,47 +773,51 @@ RigidAlignmentResult alignRigid(
     }
   }
 
-  // The Moving vertices that belong to a triangle (isolated points take no part).
-  std::vector<Vec3> source;
+  // The vertices that belong to a triangle (isolated points take no part).
+  const std::vector<Vec3> source = surfaceVertices(moving);
+
+  // Scaling: ICP on the Moving -> Fixed distances alone is degenerate, because shrinking
+  // Moving towards a point of Fixed's surface makes every one of them vanish (s -> 0 is
+  // always downhill unless the two shapes match exactly; a different bone collapsed to scale
+  // ~0 with RMS ~0). With scaling the objective is therefore symmetric: the mean of the
+  // trimmed squared point-to-plane distances Moving -> Fixed plus the mean of those
+  // Fixed -> Moving (each Fixed vertex matched with its closest point on the transformed
+  // Moving surface). A shrunken Moving leaves most of Fixed far away, so the minimum is the
+  // scale at which each surface covers the other; for exact copies it is still exact.
+  std::unique_ptr<FixedSurface> movingSurface;
+  std::vector<Vec3> fixedVertices;
+  if (opt.allowScaling)
   {
-    std::vector<bool> used(moving.points.size(), false);
-    for (const auto& t : moving.triangles)
-      used[static_cast<std::size_t>(t[0])] = used[static_cast<std::size_t>(t[1])] =
-        used[static_cast<std::size_t>(t[2])] = true;
-    source.reserve(moving.points.size());
-    for (std::size_t i = 0; i < moving.points.size(); ++i)
-      if (used[i])
-        source.push_back(moving.points[i]);
+    movingSurface = std::make_unique<FixedSurface>(moving, opt.exactClosestPoints);
+    fixedVertices = surfaceVertices(fixed);
   }
+  const ReverseMatches reverse{ &fixedVertices, movingSurface.get() };
+  const ReverseMatches* reversePtr = opt.allowScaling ? &reverse : nullptr;
 
   // Rank the candidates by the trimmed RMS after a few ICP iterations on a subsample.
   Eigen::Matrix4d start = candidates.front().T;
   if (candidates.size() > 1)
   {
-    std::vector<Vec3> sample;
-    const std::size_t n = source.size();
-    const std::size_t m = std::min<std::size_t>(n, static_cast<std::size_t>(opt.candidateSamples));
-    sample.reserve(m);
-    for (std::size_t k = 0; k < m; ++k)
-    {
-      sample.push_back(source[k * n / m]);
-    }
+    const std::vector<Vec3> sample = evenSample(source, opt.candidateSamples);
+    const std::vector<Vec3> fixedSample = evenSample(fixedVertices, opt.candidateSamples);
+    const ReverseMatches reverseSample{ &fixedSample, movingSurface.get() };
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t c = 0; c < candidates.size(); ++c)
     {
       IcpRun r;
       try
       {
-        r = runIcp(sample, candidates[c].T, surface, opt, opt.candidateIterations, pool, {});
+        r = runIcp(sample, candidates[c].T, surface, opt, opt.candidateIterations, pool, {},
+          opt.allowScaling ? &reverseSample : nullptr);
       }
       catch (const AlgorithmError&)
       {
-        r.rms = std::numeric_limits<double>::infinity(); // a hopeless candidate
+        r.rms = r.symmetricRms = std::numeric_limits<double>::infinity(); // hopeless
       }
       result.candidateRms.push_back(r.rms);
-      // With scaling, rank by the RMS in Moving units (RMS / scale): otherwise a candidate
-      // that shrinks Moving towards a point on Fixed would win with a tiny RMS.
-      const double score = opt.allowScaling ? r.rms / cbrtAbsDet(r.transform) : r.rms;
+      // With scaling, rank by the symmetric RMS, which a candidate that shrinks Moving onto
+      // part of Fixed cannot make small.
+      const double score = r.symmetricRms;
       if (score < best)
       {
         best = score;
@@ -771,7 +864,7 @@ RigidAlignmentResult alignRigid(
     icpProgress = [&](double f) { opt.progress(0.3 + 0.7 * f); };
   }
   const IcpRun run =
-    runIcp(source, start, surface, opt, opt.maxIterations, pool, icpProgress);
+    runIcp(source, start, surface, opt, opt.maxIterations, pool, icpProgress, reversePtr);
   result.transform = run.transform;
   result.rmsDistance = run.rms;
   result.rmsDistanceAll = run.rmsAll;
@@ -779,7 +872,7 @@ RigidAlignmentResult alignRigid(
   result.converged = run.converged;
   result.scale = cbrtAbsDet(run.transform);
   result.mirrored = run.transform.topLeftCorner<3, 3>().determinant() < 0;
-  if (opt.allowScaling && (result.scale < 0.25 * s0 || result.scale > 4 * s0))
+  if (opt.allowScaling && (result.scale < 0.5 * s0 || result.scale > 2 * s0))
   {
     std::ostringstream os;
     os << "RigidAlign: the scale went from " << s0 << " (ratio of the surfaces' sizes) to "

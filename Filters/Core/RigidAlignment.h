@@ -33,7 +33,9 @@ enum class MirrorMode
 struct RigidAlignmentOptions
 {
   MirrorMode mirror = MirrorMode::Off;
-  /// Also estimate one uniform scale factor (similarity transform).
+  /// Also estimate one uniform scale factor (similarity transform). ICP then minimises a
+  /// symmetric objective (Moving -> Fixed plus Fixed -> Moving point-to-plane distances),
+  /// because the Moving -> Fixed distances alone vanish when Moving shrinks onto a point.
   bool allowScaling = false;
   /// Coarse alignment by principal axes (area weighted), trying the sign/flip candidates
   /// and the input pose (identity). Off: ICP starts from the identity (after the mirror, if
@@ -43,6 +45,8 @@ struct RigidAlignmentOptions
   int maxIterations = 100;
   /// Fraction of the correspondences kept in each iteration (the closest ones), in (0, 1]:
   /// 1 for full overlap, for example 0.9 when only part of one surface overlaps the other.
+  /// With allowScaling the same fraction of the Fixed vertices is kept for the reverse
+  /// (Fixed -> Moving) matches.
   double trimFraction = 1.0;
   /// Convergence: stop when the RMS distance changes by less than this (mm), > 0.
   double tolerance = 1e-6;

@@ -91,6 +91,50 @@ inline TriMesh cylinder(double cx, double r, double h, int nt, int nz, double ph
   return m;
 }
 
+/// A bone-like closed surface along z in [0, length]: `nz` + 1 rings of `nt` vertices plus a
+/// pole at each end, outward. The centreline bows in x (bow * sin(pi z / length)), the
+/// elliptical section (semi-axes 1 : 0.75) widens towards z = 0 (a distal flare of `flare`
+/// times the shaft radius `r`) and carries a ridge of height `ridge` off the -x direction, so
+/// that the three principal axes are distinct and no rotation or reflection other than the
+/// identity maps the shape onto itself.
+inline TriMesh boneLike(double length, double r, double bow, double flare, double ridge,
+  int nt = 32, int nz = 60)
+{
+  TriMesh m;
+  for (int k = 0; k <= nz; ++k)
+  {
+    const double z = length * k / nz;
+    const double u = z / length;
+    const double scale = r * (1.0 + flare * std::exp(-u * u / 0.02) + 0.4 * std::exp(-(1 - u) * (1 - u) / 0.01));
+    const double cx = bow * std::sin(M_PI * u);
+    for (int i = 0; i < nt; ++i)
+    {
+      const double t = 2 * M_PI * i / nt;
+      const double c = std::cos(t - M_PI + 0.6);
+      const double bump = c > 0 ? ridge * std::pow(c, 8) * std::sin(M_PI * u) : 0.0;
+      m.points.emplace_back(
+        cx + (scale + bump) * std::cos(t), 0.75 * (scale + bump) * std::sin(t), z);
+    }
+  }
+  auto id = [&](int i, int k) { return k * nt + (i % nt); };
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nt; ++i)
+    {
+      m.triangles.push_back({ id(i, k), id(i + 1, k), id(i + 1, k + 1) });
+      m.triangles.push_back({ id(i, k), id(i + 1, k + 1), id(i, k + 1) });
+    }
+  const int bottom = static_cast<int>(m.points.size());
+  m.points.emplace_back(0, 0, -0.3 * r);
+  const int top = static_cast<int>(m.points.size());
+  m.points.emplace_back(bow * std::sin(M_PI), 0, length + 0.3 * r);
+  for (int i = 0; i < nt; ++i)
+  {
+    m.triangles.push_back({ bottom, id(i + 1, 0), id(i, 0) });
+    m.triangles.push_back({ top, id(i, nz), id(i + 1, nz) });
+  }
+  return m;
+}
+
 /// The message of the InputError that f() throws, or "<no InputError>".
 template <class F>
 std::string messageOf(F&& f)

@@ -1,7 +1,12 @@
 // Rigid alignment on real bones (openforge left radius and ulna, binary STL, scaled x50 to mm):
 // known rigid transforms (general rotations, 180-degree axis flips, mirror) are recovered to
 // 1e-6, scaling when allowed, partial overlap with trimming; threads; the error cases.
+// Scaling on an analytic bone-like shaft (TestMeshes.h boneLike): similarities with scale
+// 1.1 / 0.9 recovered exactly, partial overlap and a different shape without the collapse to
+// scale 0 that the one-sided objective gave.
 #include "RigidAlignment.h"
+
+#include "BoneAxis.h"
 
 #include "TestMeshes.h"
 
@@ -390,4 +395,114 @@ TEST(RigidAlignment, IsolatedMovingPointsAreIgnored)
   const RigidAlignmentResult r = alignRigid(m, radius());
   EXPECT_LT(maxEntryDifference(r.transform, A.inverse()), 1e-6);
   EXPECT_LT(r.rmsDistanceAll, 1e-6);
+}
+
+namespace
+{
+/// RMS radius of a surface about its centroid (area weighted, as the initial scale).
+double rmsRadius(const TriMesh& m)
+{
+  return std::sqrt(principalAxes(m, "test").variance.sum());
+}
+
+/// Rotation angle (degrees) between the rotation parts of two similarity transforms.
+double rotationErrorDegrees(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b)
+{
+  const Eigen::Matrix3d Ra = a.topLeftCorner<3, 3>() / std::cbrt(a.topLeftCorner<3, 3>().determinant());
+  const Eigen::Matrix3d Rb = b.topLeftCorner<3, 3>() / std::cbrt(b.topLeftCorner<3, 3>().determinant());
+  return Eigen::AngleAxisd(Ra.transpose() * Rb).angle() * 180.0 / M_PI;
+}
+
+/// The triangles of `m` whose vertices all lie below `fraction` of its z range.
+TriMesh cutAlongZ(const TriMesh& m, double fraction)
+{
+  double lo = m.points[0].z(), hi = lo;
+  for (const auto& p : m.points)
+  {
+    lo = std::min(lo, p.z());
+    hi = std::max(hi, p.z());
+  }
+  const double cut = lo + fraction * (hi - lo);
+  TriMesh out;
+  out.points = m.points;
+  for (const auto& t : m.triangles)
+    if (std::max({ m.points[t[0]].z(), m.points[t[1]].z(), m.points[t[2]].z() }) < cut)
+      out.triangles.push_back(t);
+  return out;
+}
+
+// A bone-like analytic surface, 220 mm long.
+const TriMesh& shaft()
+{
+  static const TriMesh m = boneLike(220, 7, 8, 0.8, 2.5);
+  return m;
+}
+} // namespace
+
+TEST(RigidAlignment, ScalingRecoversSimilarityOfBoneLikeMesh)
+{
+  RigidAlignmentOptions opt;
+  opt.allowScaling = true;
+  expectRecovered(shaft(), rigid(rot(40, { 1, -2, 1 }), { 3, -8, 12 }, 1.1), opt, "shaft 1.1");
+  expectRecovered(shaft(), rigid(rot(170, { 0, 1, 0.2 }), { -5, 2, 40 }, 0.9), opt, "shaft 0.9");
+  opt.mirror = MirrorMode::Auto;
+  Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
+  S(0, 0) = -1;
+  expectRecovered(shaft(), rigid(rot(25, { 1, 1, 0 }) * S, { 1, 2, 3 }, 1.1), opt,
+    "shaft mirrored 1.1");
+}
+
+TEST(RigidAlignment, ScalingWithPartialOverlapKeepsTheScale)
+{
+  // Moving = a similarity of the whole shaft, Fixed its lower 80 % (and the other way round):
+  // the one-sided fit used to shrink Moving into Fixed.
+  const TriMesh partial = cutAlongZ(shaft(), 0.8);
+  RigidAlignmentOptions opt;
+  opt.allowScaling = true;
+  opt.trimFraction = 0.7;
+  for (const double s : { 1.1, 0.9 })
+  {
+    const Eigen::Matrix4d A = rigid(rot(15, { 1, 0, 1 }), { 4, -3, 2 }, s);
+    for (bool pca : { false, true })
+    {
+      opt.usePrincipalAxes = pca;
+      const RigidAlignmentResult r = alignRigid(moved(shaft(), A), partial, opt);
+      EXPECT_NEAR(r.scale, 1.0 / s, 0.005 / s) << "whole onto part, s " << s << " pca " << pca;
+      EXPECT_LT(rotationErrorDegrees(r.transform, A.inverse()), 0.01) << r.transform;
+      EXPECT_LT(maxEntryDifference(r.transform, A.inverse()), 1e-3) << r.transform;
+      const RigidAlignmentResult back = alignRigid(moved(partial, A), shaft(), opt);
+      EXPECT_NEAR(back.scale, 1.0 / s, 0.005 / s) << "part onto whole, s " << s << " pca " << pca;
+      EXPECT_LT(maxEntryDifference(back.transform, A.inverse()), 1e-3) << back.transform;
+    }
+  }
+}
+
+TEST(RigidAlignment, ScalingBetweenDifferentShapesDoesNotCollapse)
+{
+  // A similar but different shaft (more bow and flare, a higher ridge), scaled by 0.9: the
+  // recovered scale must stay near 1/0.9; the one-sided fit shrank it towards 0.
+  const TriMesh other = boneLike(220, 7, 11, 0.95, 3.5);
+  const Eigen::Matrix4d A = rigid(rot(30, { 0, 1, 1 }), { 6, 0, -9 }, 0.9);
+  RigidAlignmentOptions opt;
+  opt.allowScaling = true;
+  opt.maxIterations = 300; // the long, smooth shafts slide slowly along their length
+  const TriMesh moving = moved(other, A);
+  const RigidAlignmentResult r = alignRigid(moving, shaft(), opt);
+  const double ratio = rmsRadius(shaft()) / rmsRadius(moving);
+  EXPECT_GT(r.scale, 0.5 * ratio);
+  EXPECT_LT(r.scale, 2.0 * ratio);
+  EXPECT_NEAR(r.scale, 1.0 / 0.9, 0.01 / 0.9);
+  EXPECT_LT(rotationErrorDegrees(r.transform, A.inverse()), 2.0) << r.transform;
+  EXPECT_TRUE(r.converged);
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  // A real bone (openforge radius) aligned to the analytic shaft: a plausible scale, and
+  // the Moving surface still covers Fixed (its vertices do not all sit on one spot).
+  const RigidAlignmentResult real = alignRigid(radius(), shaft(), opt);
+  const double realRatio = rmsRadius(shaft()) / rmsRadius(radius());
+  EXPECT_GT(real.scale, 0.5 * realRatio) << real.scale << " ratio " << realRatio;
+  EXPECT_LT(real.scale, 2.0 * realRatio) << real.scale << " ratio " << realRatio;
+  const double alignedRadius =
+    rmsRadius(moved(radius(), real.transform));
+  EXPECT_GT(alignedRadius, 0.8 * rmsRadius(shaft()));
+  EXPECT_LT(alignedRadius, 1.25 * rmsRadius(shaft()));
 }
