@@ -61,6 +61,29 @@ inline TriMesh cylinderPatch(double R, double a, double h, int nu, int nv)
   return m;
 }
 
+/// Connects the `nz` + 1 rings of `nt` points already in `m` (ring k, point i at k nt + i,
+/// counter-clockwise seen from +z, rings going up) into a closed, outward tube capped by fans
+/// to the poles `bottomPole` and `topPole`, which are appended.
+inline void closeRings(TriMesh& m, int nt, int nz, const Vec3& bottomPole, const Vec3& topPole)
+{
+  auto id = [&](int i, int k) { return k * nt + (i % nt); };
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nt; ++i)
+    {
+      m.triangles.push_back({ id(i, k), id(i + 1, k), id(i + 1, k + 1) });
+      m.triangles.push_back({ id(i, k), id(i + 1, k + 1), id(i, k + 1) });
+    }
+  const int bottom = static_cast<int>(m.points.size());
+  m.points.push_back(bottomPole);
+  const int top = static_cast<int>(m.points.size());
+  m.points.push_back(topPole);
+  for (int i = 0; i < nt; ++i)
+  {
+    m.triangles.push_back({ bottom, id(i + 1, 0), id(i, 0) });
+    m.triangles.push_back({ top, id(i, nz), id(i + 1, nz) });
+  }
+}
+
 /// Closed cylinder around the z axis through (cx, 0), radius r, z in [0, h], with `nt`
 /// vertices around (one column at angle `phase`) and `nz` + 1 rings; capped by fans; outward.
 inline TriMesh cylinder(double cx, double r, double h, int nt, int nz, double phase = 0.0)
@@ -72,22 +95,7 @@ inline TriMesh cylinder(double cx, double r, double h, int nt, int nz, double ph
       const double t = phase + 2 * M_PI * i / nt;
       m.points.emplace_back(cx + r * std::cos(t), r * std::sin(t), h * k / nz);
     }
-  auto id = [&](int i, int k) { return k * nt + (i % nt); };
-  for (int k = 0; k < nz; ++k)
-    for (int i = 0; i < nt; ++i)
-    {
-      m.triangles.push_back({ id(i, k), id(i + 1, k), id(i + 1, k + 1) });
-      m.triangles.push_back({ id(i, k), id(i + 1, k + 1), id(i, k + 1) });
-    }
-  const int bottom = static_cast<int>(m.points.size());
-  m.points.emplace_back(cx, 0, 0);
-  const int top = static_cast<int>(m.points.size());
-  m.points.emplace_back(cx, 0, h);
-  for (int i = 0; i < nt; ++i)
-  {
-    m.triangles.push_back({ bottom, id(i + 1, 0), id(i, 0) });
-    m.triangles.push_back({ top, id(i, nz), id(i + 1, nz) });
-  }
+  closeRings(m, nt, nz, Vec3(cx, 0, 0), Vec3(cx, 0, h));
   return m;
 }
 
@@ -116,22 +124,7 @@ inline TriMesh boneLike(double length, double r, double bow, double flare, doubl
         cx + (scale + bump) * std::cos(t), 0.75 * (scale + bump) * std::sin(t), z);
     }
   }
-  auto id = [&](int i, int k) { return k * nt + (i % nt); };
-  for (int k = 0; k < nz; ++k)
-    for (int i = 0; i < nt; ++i)
-    {
-      m.triangles.push_back({ id(i, k), id(i + 1, k), id(i + 1, k + 1) });
-      m.triangles.push_back({ id(i, k), id(i + 1, k + 1), id(i, k + 1) });
-    }
-  const int bottom = static_cast<int>(m.points.size());
-  m.points.emplace_back(0, 0, -0.3 * r);
-  const int top = static_cast<int>(m.points.size());
-  m.points.emplace_back(bow * std::sin(M_PI), 0, length + 0.3 * r);
-  for (int i = 0; i < nt; ++i)
-  {
-    m.triangles.push_back({ bottom, id(i + 1, 0), id(i, 0) });
-    m.triangles.push_back({ top, id(i, nz), id(i + 1, nz) });
-  }
+  closeRings(m, nt, nz, Vec3(0, 0, -0.3 * r), Vec3(bow * std::sin(M_PI), 0, length + 0.3 * r));
   return m;
 }
 

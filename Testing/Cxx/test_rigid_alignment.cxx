@@ -469,10 +469,10 @@ TEST(RigidAlignment, ScalingWithPartialOverlapKeepsTheScale)
       const RigidAlignmentResult r = alignRigid(moved(shaft(), A), partial, opt);
       EXPECT_NEAR(r.scale, 1.0 / s, 0.005 / s) << "whole onto part, s " << s << " pca " << pca;
       EXPECT_LT(rotationErrorDegrees(r.transform, A.inverse()), 0.01) << r.transform;
-      EXPECT_LT(maxEntryDifference(r.transform, A.inverse()), 1e-3) << r.transform;
+      EXPECT_LT(maxEntryDifference(r.transform, A.inverse()), 1e-6) << r.transform;
       const RigidAlignmentResult back = alignRigid(moved(partial, A), shaft(), opt);
       EXPECT_NEAR(back.scale, 1.0 / s, 0.005 / s) << "part onto whole, s " << s << " pca " << pca;
-      EXPECT_LT(maxEntryDifference(back.transform, A.inverse()), 1e-3) << back.transform;
+      EXPECT_LT(maxEntryDifference(back.transform, A.inverse()), 1e-6) << back.transform;
     }
   }
 }
