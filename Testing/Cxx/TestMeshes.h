@@ -102,9 +102,9 @@ inline TriMesh cylinder(double cx, double r, double h, int nt, int nz, double ph
 /// A bone-like closed surface along z in [0, length]: `nz` + 1 rings of `nt` vertices plus a
 /// pole at each end, outward. The centreline bows in x (bow * sin(pi z / length)), the
 /// elliptical section (semi-axes 1 : 0.75) widens towards z = 0 (a distal flare of `flare`
-/// times the shaft radius `r`) and carries a ridge of height `ridge` off the -x direction, so
-/// that the three principal axes are distinct and no rotation or reflection other than the
-/// identity maps the shape onto itself.
+/// times the shaft radius `r`) and, less, at the top (a head of 0.4 r), and carries a ridge
+/// of height `ridge` off the -x direction, so that the three principal axes are distinct and
+/// no rotation or reflection other than the identity maps the shape onto itself.
 inline TriMesh boneLike(double length, double r, double bow, double flare, double ridge,
   int nt = 32, int nz = 60)
 {
@@ -113,7 +113,8 @@ inline TriMesh boneLike(double length, double r, double bow, double flare, doubl
   {
     const double z = length * k / nz;
     const double u = z / length;
-    const double scale = r * (1.0 + flare * std::exp(-u * u / 0.02) + 0.4 * std::exp(-(1 - u) * (1 - u) / 0.01));
+    const double scale =
+      r * (1.0 + flare * std::exp(-u * u / 0.02) + 0.4 * std::exp(-(1 - u) * (1 - u) / 0.01));
     const double cx = bow * std::sin(M_PI * u);
     for (int i = 0; i < nt; ++i)
     {

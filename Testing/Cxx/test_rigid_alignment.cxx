@@ -408,8 +408,10 @@ double rmsRadius(const TriMesh& m)
 /// Rotation angle (degrees) between the rotation parts of two similarity transforms.
 double rotationErrorDegrees(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b)
 {
-  const Eigen::Matrix3d Ra = a.topLeftCorner<3, 3>() / std::cbrt(a.topLeftCorner<3, 3>().determinant());
-  const Eigen::Matrix3d Rb = b.topLeftCorner<3, 3>() / std::cbrt(b.topLeftCorner<3, 3>().determinant());
+  auto rotation = [](const Eigen::Matrix4d& T) -> Eigen::Matrix3d {
+    return T.topLeftCorner<3, 3>() / std::cbrt(T.topLeftCorner<3, 3>().determinant());
+  };
+  const Eigen::Matrix3d Ra = rotation(a), Rb = rotation(b);
   return Eigen::AngleAxisd(Ra.transpose() * Rb).angle() * 180.0 / M_PI;
 }
 
