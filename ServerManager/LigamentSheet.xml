@@ -75,7 +75,7 @@
           <RequiredProperties><Property name="LandmarkLabels" function="ArrayList" /></RequiredProperties>
         </StringListDomain>
         <Documentation>Label of end vertex A1 on bone A (for the CB: CBP_R).</Documentation>
-        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+        <Hints><NoDefault /><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
           property="EndPointMode" value="0" /></Hints>
       </StringVectorProperty>
       <StringVectorProperty name="BoneALandmark2" command="SetBoneALandmark2"
@@ -84,7 +84,7 @@
           <RequiredProperties><Property name="LandmarkLabels" function="ArrayList" /></RequiredProperties>
         </StringListDomain>
         <Documentation>Label of end vertex A2 on bone A (for the CB: CBD_R).</Documentation>
-        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+        <Hints><NoDefault /><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
           property="EndPointMode" value="0" /></Hints>
       </StringVectorProperty>
       <StringVectorProperty name="BoneBLandmark1" command="SetBoneBLandmark1"
@@ -93,7 +93,7 @@
           <RequiredProperties><Property name="LandmarkLabels" function="ArrayList" /></RequiredProperties>
         </StringListDomain>
         <Documentation>Label of end vertex B1 on bone B, same end as A1 (CB: CBP_U).</Documentation>
-        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+        <Hints><NoDefault /><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
           property="EndPointMode" value="0" /></Hints>
       </StringVectorProperty>
       <StringVectorProperty name="BoneBLandmark2" command="SetBoneBLandmark2"
@@ -102,7 +102,7 @@
           <RequiredProperties><Property name="LandmarkLabels" function="ArrayList" /></RequiredProperties>
         </StringListDomain>
         <Documentation>Label of end vertex B2 on bone B, same end as A2 (CB: CBD_U).</Documentation>
-        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+        <Hints><NoDefault /><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
           property="EndPointMode" value="0" /></Hints>
       </StringVectorProperty>
       <StringVectorProperty name="BoneAMidLandmark" command="SetBoneAMidLandmark"
@@ -111,7 +111,7 @@
           <RequiredProperties><Property name="LandmarkLabels" function="ArrayList" /></RequiredProperties>
         </StringListDomain>
         <Documentation>Label of the attachment mid-point on bone A (for example AB_R).</Documentation>
-        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+        <Hints><NoDefault /><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
           property="EndPointMode" value="1" /></Hints>
       </StringVectorProperty>
       <StringVectorProperty name="BoneBMidLandmark" command="SetBoneBMidLandmark"
@@ -120,7 +120,7 @@
           <RequiredProperties><Property name="LandmarkLabels" function="ArrayList" /></RequiredProperties>
         </StringListDomain>
         <Documentation>Label of the attachment mid-point on bone B (for example AB_U).</Documentation>
-        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+        <Hints><NoDefault /><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
           property="EndPointMode" value="1" /></Hints>
       </StringVectorProperty>
       <DoubleVectorProperty name="BoneAWidth" command="SetBoneAWidth" number_of_elements="1"
