@@ -127,7 +127,13 @@ if(XVFB_RUN_EXECUTABLE)
       "${PVBATCH_EXECUTABLE}" --force-offscreen-rendering
       "${CMAKE_CURRENT_SOURCE_DIR}/Python/report_render.py")
   set_tests_properties(py.report_render PROPERTIES
-    ENVIRONMENT "${ligament_py_env}" LABELS "python;gui" TIMEOUT 300
+    ENVIRONMENT "${ligament_py_env}" LABELS "python;gui" TIMEOUT 300 RESOURCE_LOCK xvfb
     FAIL_REGULAR_EXPRESSION "Traceback"
     PASS_REGULAR_EXPRESSION "report_render: OK")
+endif()
+# xvfb-run -a picks a free display number without a lock: two at once can pick the same one
+# (seen: "bad X server connection"). Every test that starts an Xvfb holds the lock xvfb; the
+# main job's report runs under xvfb-run when there is no display.
+if(TEST py.test_batch_demo)
+  set_tests_properties(py.test_batch_demo PROPERTIES RESOURCE_LOCK xvfb)
 endif()
