@@ -92,13 +92,14 @@ def read_polydata(simple, path, what, extensions=(".vtp",)):
     try:
         data = fetch(reader, "reading %s %s" % (what, path))
     except LigamentError as e:
-        raise InputError("%s; is it a complete, readable mesh file?" % e)
+        raise InputError("%s; give a complete, readable mesh file in place of %s" % (e, path))
     if data.GetNumberOfPoints() == 0:
         # the XML reader reports parse errors while the proxy is created, before fetch()
         # observes it: they are printed above, this says which input
-        raise InputError("%s has no points: %s is empty, truncated or not a mesh file of its "
-                         "type (see the reader's errors above); give a complete file"
-                         % (what, path))
+        kind = "VTK XML PolyData (.vtp)" if low.endswith(".vtp") else os.path.splitext(low)[1]
+        raise InputError("%s has no points: %s is empty, truncated or not a %s file (see the "
+                         "reader's errors above, e.g. XML parse errors); give a complete %s file"
+                         % (what, path, kind, kind))
     return reader, data
 
 

@@ -21,6 +21,7 @@ LIGAMENT_PLUGIN and PYTHONPATH=Python set; one case: ... --case NAME)."""
 
 import json
 import os
+import random
 import re
 import select
 import shutil
@@ -43,6 +44,12 @@ CB = dict(BoneALandmark1="CBP_R", BoneALandmark2="CBD_R",
 
 CASES = []   # (name, kind, function, expected, pattern)
 
+
+
+def garbage(n, seed):
+    """n bytes of fixed pseudo-random garbage: the same in every run, so that a case cannot
+    pass or fail by chance (random bytes once made VTK's STL reader abort)."""
+    return random.Random(seed).randbytes(n)
 
 def case(expected, pattern, kind="filter"):
     """Register a case. expected: 'error' or 'warning'; pattern: regex the message must
@@ -503,7 +510,7 @@ def stl_truncated(tmp):
 def stl_garbage(tmp):
     p = os.path.join(tmp, "bone.stl")
     with open(p, "wb") as f:
-        f.write(os.urandom(3000))
+        f.write(garbage(3000, 1))
     return bone_file_sheet(p)
 
 
@@ -536,7 +543,7 @@ def ply_truncated(tmp):
 def ply_garbage(tmp):
     p = os.path.join(tmp, "bone.ply")
     with open(p, "wb") as f:
-        f.write(b"ply\nformat binary_little_endian 1.0\n" + os.urandom(2000))
+        f.write(b"ply\nformat binary_little_endian 1.0\n" + garbage(2000, 2))
     return bone_file_sheet(p)
 
 
@@ -553,7 +560,7 @@ def vtp_truncated(tmp):
 def vtp_garbage(tmp):
     p = os.path.join(tmp, "bone.vtp")
     with open(p, "wb") as f:
-        f.write(b"<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\">" + os.urandom(1500))
+        f.write(b"<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\">" + garbage(1500, 3))
     return bone_file_sheet(p)
 
 
@@ -667,7 +674,7 @@ def model_h5_header_only(tmp):
 
 @case("error", r"model.h5.*not an HDF5")
 def model_h5_garbage(tmp):
-    return model_file(tmp, "model.h5", os.urandom(4096))
+    return model_file(tmp, "model.h5", garbage(4096, 4))
 
 
 @case("error", r"model.h5.*(not an HDF5|empty)")
@@ -823,7 +830,7 @@ def cli_bone_missing_file(tmp):
 def cli_bone_garbage_vtp(tmp):
     p = os.path.join(tmp, "bone.vtp")
     with open(p, "wb") as f:
-        f.write(b"<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\">" + os.urandom(800))
+        f.write(b"<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\">" + garbage(800, 5))
     return ["--bone-a", p]
 
 
