@@ -20,8 +20,16 @@ const char* __ubsan_default_options()
   return "halt_on_error=1:print_stacktrace=1:report_error_type=1";
 }
 
-// No suppressions: no sanitizer report comes from a third-party library in these runs
-// (HDF5 of Debian's openmpi build was checked for leaks at exit: none). Should one appear,
-// add it here as __lsan_default_suppressions / a UBSan suppression file, with the reason.
+// One leak suppression, deliberate: after a TetGen error code, runTetGen
+// (Filters/Core/Tetrahedralize.cxx) does not delete the tetgenmesh, because TetGen 1.5.0's
+// terminatetetgen() has already freed its memory pools and deleting it would free them again
+// (the crash that function exists to avoid); TetGen's own temporary arrays in the throwing
+// frame (e.g. constrainedfacets) are lost with the exception. Only error paths leak, once per
+// refused input. HDF5 of Debian's openmpi build was checked for leaks at exit: none.
+const char* __lsan_default_suppressions()
+{
+  return "leak:runTetGen\n"
+         "leak:libtet.so\n";
+}
 
 } // extern "C"
