@@ -119,6 +119,7 @@ void vtkTransferLandmarks::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Mirror: " << this->Mirror << "\n";
   os << indent << "ObservationNoise: " << this->ObservationNoise << "\n";
+  os << indent << "PoseEstimation: " << this->PoseEstimation << "\n";
   os << indent << "MaximumPoseRefinements: " << this->MaximumPoseRefinements << "\n";
 }
 
@@ -208,6 +209,7 @@ int vtkTransferLandmarks::RequestData(
     to.observationNoise = this->ObservationNoise;
     to.progress = lvtk::progressOf(this, isModel ? 0.0 : 0.2, 1.0);
     to.alignRigidly = opt.alignRigidly;
+    to.poseEstimation = static_cast<ligament::PoseEstimation>(this->PoseEstimation);
     to.poseRefinements = this->MaximumPoseRefinements;
     const LandmarkTransferResult r = transferLandmarks(model, bone, to);
     for (const auto& w : r.warnings)
@@ -260,6 +262,12 @@ int vtkTransferLandmarks::RequestData(
     lvtk::addField(fd, "Mirrored", r.mirrored ? 1.0 : 0.0);
     lvtk::addField(fd, "NoiseStandardDeviation", r.noiseStandardDeviation);
     lvtk::addField(fd, "PoseRefinements", static_cast<double>(r.poseRefinements));
+    lvtk::addField(fd, "RigidSeconds", r.rigidSeconds);
+    lvtk::addField(fd, "FittingSeconds", r.fittingSeconds);
+    lvtk::addField(fd, "FittingIterations", static_cast<double>(r.fittingIterations));
+    lvtk::addField(fd, "FittingEvaluations", static_cast<double>(r.fittingEvaluations));
+    static const char* const poseNames[] = { "joint", "alternating", "off" };
+    lvtk::addField(fd, "PoseEstimation", std::string(poseNames[this->PoseEstimation]));
     std::vector<double> T;
     for (int a = 0; a < 4; ++a)
       for (int b = 0; b < 4; ++b)

@@ -41,8 +41,14 @@ public:
   /// the RMS fit distance, at least 0.05 mm.
   vtkSetMacro(ObservationNoise, double);
   vtkGetMacro(ObservationNoise, double);
-  /// At most this many rigid re-alignments of the fitted model, each followed by a refit
-  /// (pose and shape estimated together). Default 10; 0 = align the mean only.
+  /// How the pose is estimated after the rigid alignment of the mean: 0 joint (the six rigid
+  /// parameters optimised with the shape coefficients; default), 1 alternating (refits at a
+  /// fixed pose and rigid re-alignments, at most MaximumPoseRefinements), 2 off (the mean's
+  /// rigid pose).
+  vtkSetClampMacro(PoseEstimation, int, 0, 2);
+  vtkGetMacro(PoseEstimation, int);
+  /// Alternating pose estimation only: at most this many rigid re-alignments of the fitted
+  /// model, each followed by a refit. Default 10; 0 = align the mean only.
   vtkSetClampMacro(MaximumPoseRefinements, int, 0, 100);
   vtkGetMacro(MaximumPoseRefinements, int);
 
@@ -55,6 +61,7 @@ protected:
 
   int Mirror = 0;
   double ObservationNoise = 0.0;
+  int PoseEstimation = 0;
   int MaximumPoseRefinements = 10;
 
 private:

@@ -62,10 +62,22 @@
         </EnumerationDomain>
         <Documentation>Mirror the model first (a left-side model on a right bone): Off, On, or Automatic (try both, keep the better rigid fit).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="PoseEstimation" command="SetPoseEstimation" number_of_elements="1"
+        default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Joint" />
+          <Entry value="1" text="Alternating" />
+          <Entry value="2" text="Off" />
+        </EnumerationDomain>
+        <Documentation>How the model's pose is found after the rigid alignment of its mean (the mean alone is biased by the patient's shape). Joint (default): the three rotations and three translations are optimised together with the shape coefficients in every fitting stage (L-BFGS-B). Alternating: fit the shape at a fixed pose, re-align the fitted model rigidly (ICP), refit; at most MaximumPoseRefinements rounds (slower, kept for comparison). Off: keep the pose of the rigid alignment of the mean.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="MaximumPoseRefinements" command="SetMaximumPoseRefinements"
         number_of_elements="1" default_values="10" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" max="100" />
-        <Documentation>At most this many rigid re-alignments of the fitted model to the bone, each followed by a refit from the last coefficients, so that pose and shape are estimated together (stops when the pose changes by less than 0.01 mm). 0: only the mean is aligned.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="PoseEstimation" value="1" />
+        </Hints>
+        <Documentation>Alternating pose estimation only: at most this many rigid re-alignments of the fitted model to the bone, each followed by a refit from the last coefficients (stops when the pose changes by less than 0.01 mm). 0: only the mean is aligned.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="ObservationNoise" command="SetObservationNoise" number_of_elements="1"
         default_values="0.0">
@@ -137,6 +149,7 @@
       <PropertyGroup label="Alignment">
         <Property name="AlignRigidly" />
         <Property name="Mirror" />
+        <Property name="PoseEstimation" />
         <Property name="MaximumPoseRefinements" />
       </PropertyGroup>
       <PropertyGroup label="Gaussian process kernel (plain reference surface only)">

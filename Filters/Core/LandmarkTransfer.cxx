@@ -1,6 +1,7 @@
 #include "LandmarkTransfer.h"
 
 #include "Extrusion.h" // vertexNormals
+#include "FittingTarget.h"
 #include "GaussianProcess.h"
 #include "MeshChecks.h"
 #include "SpatialSearch.h"
@@ -10,6 +11,7 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -95,6 +97,11 @@ LandmarkTransferResult transferLandmarks(
   ro.fixedLandmarks.clear();
   ro.allowScaling = false;
   ro.progress = [&](double f) { progress(0.2 * f); };
+  using Clock = std::chrono::steady_clock;
+  const auto seconds = [](Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  const auto rigidStart = Clock::now();
   if (options.alignRigidly)
   {
     const RigidAlignmentResult rigid = alignRigid(mean, patient, ro);
@@ -105,15 +112,23 @@ LandmarkTransferResult transferLandmarks(
       r.warnings.push_back(w);
   }
 
-  // 2. Fit in the model's frame (the patient moved by the inverse transform), alternating
-  // with rigid refinements of the pose of the fitted instance.
+  r.rigidSeconds = seconds(rigidStart);
+  const auto fittingStart = Clock::now();
+
+  // 2. Fit: the model instance, placed on the patient by the pose, against one closest-point
+  // tree of the patient. Joint: pose and shape in one optimisation; Alternating: fits at a
+  // fixed pose alternating with rigid re-alignments of the fitted instance.
   if (options.poseRefinements < 0)
   {
     throw InputError("TransferLandmarks: the number of pose refinements must be >= 0");
   }
+  const FittingTarget target(patient);
   FittingOptions fo = options.fitting;
   fo.landmarks.clear();
-  const int rounds = options.alignRigidly ? options.poseRefinements + 1 : 1;
+  fo.estimatePose = options.alignRigidly && options.poseEstimation == PoseEstimation::Joint;
+  const int rounds = options.alignRigidly && options.poseEstimation == PoseEstimation::Alternating
+    ? options.poseRefinements + 1
+    : 1;
   bool converged = false;
   Vec3 patientCentre = Vec3::Zero();
   for (const auto& p : patient.points)
@@ -146,13 +161,16 @@ LandmarkTransferResult transferLandmarks(
         angle * extent;
       converged = change < options.poseTolerance; // then this refit is the last
     }
-    TriMesh patientInModel = patient;
-    patientInModel.points = transformPoints(r.transform.inverse(), patient.points);
+    fo.initialPose = r.transform;
     const double from = 0.2 + 0.7 * round / rounds,
                  to = converged ? 0.9 : 0.2 + 0.7 * (round + 1) / rounds;
     fo.progress = [&](double f) { progress(from + (to - from) * f); };
-    fit = fitShapeModel(model, patientInModel, fo);
+    fit = fitShapeModel(model, target, fo);
+    r.transform = fit.pose;
+    r.fittingIterations += fit.iterations;
+    r.fittingEvaluations += fit.evaluations;
   }
+  r.fittingSeconds = seconds(fittingStart);
   r.coefficients = fit.coefficients;
   r.rmsDistance = fit.rmsDistance;
   r.fitted = fit.fitted;

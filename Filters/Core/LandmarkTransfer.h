@@ -28,6 +28,19 @@ namespace ligament
 
 using Mat3d = Eigen::Matrix3d;
 
+/// How the pose of the model is estimated after the rigid alignment of its mean.
+enum class PoseEstimation
+{
+  /// Pose and shape together: the six rigid parameters are optimised with the coefficients
+  /// in every fitting stage (FittingOptions::estimatePose). Default.
+  Joint = 0,
+  /// Alternating: fit the shape at a fixed pose, re-align the fitted instance rigidly (ICP),
+  /// refit from the last coefficients; at most poseRefinements rounds.
+  Alternating = 1,
+  /// The pose of the rigid alignment of the mean, kept fixed.
+  Off = 2
+};
+
 struct LandmarkTransferOptions
 {
   /// Rigid alignment of the model mean (moving) to the patient (fixed). Landmark inputs of
@@ -35,9 +48,11 @@ struct LandmarkTransferOptions
   RigidAlignmentOptions rigid;
   /// false: no rigid step (the model and the bone are already in one frame; no mirror).
   bool alignRigidly = true;
-  /// Non-rigid fitting of the model to the patient (in the model's frame).
+  /// Non-rigid fitting of the model to the patient (its initialPose and estimatePose are set
+  /// here from the rigid alignment and poseEstimation).
   FittingOptions fitting;
-  /// At most this many pose refinements: after each fit, the fitted instance is aligned
+  PoseEstimation poseEstimation = PoseEstimation::Joint;
+  /// Alternating only: at most this many pose refinements: after each fit, the fitted instance is aligned
   /// rigidly to the patient again (ICP from the current pose) and the model refitted from the
   /// last coefficients, so that pose and shape are estimated together (the rigid alignment
   /// of the mean alone is biased by the patient's shape). Stops early when the pose changes
@@ -75,7 +90,11 @@ struct LandmarkTransferResult
   double noiseStandardDeviation = 0; ///< s used in the posterior (mm)
   TriMesh fitted;                  ///< fitted model instance in the patient frame
   Eigen::VectorXd coefficients;
-  int poseRefinements = 0;          ///< refinements done
+  int poseRefinements = 0;          ///< refinements done (Alternating)
+  int fittingIterations = 0;        ///< L-BFGS-B iterations over all fits
+  int fittingEvaluations = 0;       ///< objective evaluations (closest-point passes) over all fits
+  double rigidSeconds = 0;          ///< wall time of the rigid alignment of the mean
+  double fittingSeconds = 0;        ///< wall time of the fitting (and alternating re-alignments)
   std::vector<std::string> warnings;
 };
 

@@ -4,6 +4,7 @@
 #include "MeshChecks.h"
 #include "FittingTarget.h"
 
+#include <Eigen/Geometry>
 #include <LBFGSB.h>
 
 #include <algorithm>
@@ -17,6 +18,37 @@ namespace ligament
 namespace
 {
 
+Eigen::Matrix3d skew(const Vec3& w)
+{
+  Eigen::Matrix3d K;
+  K << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+  return K;
+}
+
+/// Rotation by the axis-angle vector w (Rodrigues) and the right Jacobian Jr(w) of SO(3):
+/// d(R(w) u)/dw = -R(w) [u]x Jr(w).
+void rotationAndJacobian(const Vec3& w, Eigen::Matrix3d& R, Eigen::Matrix3d& Jr)
+{
+  const double t = w.norm();
+  const Eigen::Matrix3d K = skew(w);
+  const Eigen::Matrix3d K2 = K * K;
+  double a, b, c; // R = I + a K + b K^2, Jr = I - b K + c K^2
+  if (t < 1e-6)
+  {
+    a = 1.0 - t * t / 6.0;
+    b = 0.5 - t * t / 24.0;
+    c = 1.0 / 6.0 - t * t / 120.0;
+  }
+  else
+  {
+    a = std::sin(t) / t;
+    b = (1.0 - std::cos(t)) / (t * t);
+    c = (t - std::sin(t)) / (t * t * t);
+  }
+  R = Eigen::Matrix3d::Identity() + a * K + b * K2;
+  Jr = Eigen::Matrix3d::Identity() - b * K + c * K2;
+}
+
 struct Objective
 {
   const Eigen::MatrixXd& Q; // 3N x k = basis * diag(sqrt(variance))
@@ -27,48 +59,110 @@ struct Objective
   double landmarkWeight;
   double eta;
   int threads;
+  int k;                   // shape coefficients; with pose the variables are [alpha, w, tau]
+  bool pose = false;
+  Eigen::Matrix3d A0 = Eigen::Matrix3d::Identity(); // pose at the start of the stage
+  Vec3 t0 = Vec3::Zero();
+  Vec3 g = Vec3::Zero();   // centre of the rotation (target frame)
   int evaluations = 0;
   double bestF = std::numeric_limits<double>::infinity();
   Eigen::VectorXd bestX;
-  Eigen::VectorXd x3;       // current instance
-  Eigen::VectorXd residual; // 3N: x - closest point
+  Eigen::VectorXd x3;       // current instance (model frame)
+  Eigen::VectorXd residual; // 3N: A^T (y - closest point), i.e. the residual in the model frame
+  std::vector<Vec3> moment; // per vertex: u x (R^T r), for the rotation gradient
 
-  double operator()(const Eigen::VectorXd& a, Eigen::VectorXd& grad)
+  /// The pose of the variables v: y = A x + t.
+  void poseOf(const Eigen::VectorXd& v, Eigen::Matrix3d& A, Vec3& t, Eigen::Matrix3d& R,
+    Eigen::Matrix3d& Jr) const
+  {
+    if (!pose)
+    {
+      R = Jr = Eigen::Matrix3d::Identity();
+      A = A0;
+      t = t0;
+      return;
+    }
+    rotationAndJacobian(v.segment<3>(k), R, Jr);
+    A = R * A0;
+    t = R * (t0 - g) + g + v.segment<3>(k + 3);
+  }
+
+  double operator()(const Eigen::VectorXd& v, Eigen::VectorXd& grad)
   {
     ++evaluations;
+    const auto a = v.head(k);
     x3.noalias() = Q * a;
     x3 += mean;
+    Eigen::Matrix3d A, R, Jr;
+    Vec3 t;
+    poseOf(v, A, t, R, Jr);
+    const Eigen::Matrix3d At = A.transpose();
     const auto N = static_cast<std::size_t>(mean.size() / 3);
     residual.resize(mean.size());
+    if (pose)
+      moment.resize(N);
     const bool haveHints = hints.size() == N;
     hints.resize(N);
     detail::parallelChunks(N, threads, 256, [&](std::size_t lo, std::size_t hi) {
       for (std::size_t i = lo; i < hi; ++i)
       {
         const auto ii = static_cast<Eigen::Index>(3 * i);
-        const Vec3 p = x3.segment<3>(ii);
-        hints[i] = haveHints ? target.closest(p, hints[i]) : target.closest(p);
-        residual.segment<3>(ii) = p - hints[i];
+        const Vec3 x = x3.segment<3>(ii);
+        const Vec3 y = A * x + t;
+        hints[i] = haveHints ? target.closest(y, hints[i]) : target.closest(y);
+        const Vec3 s = At * (y - hints[i]); // model frame
+        residual.segment<3>(ii) = s;
+        if (pose)
+        {
+          const Vec3 u = A0 * x + t0 - g, Rr = A0 * s; // R^T r = A0 A^T r
+          moment[i] = u.cross(Rr);
+        }
       }
     });
     const double invN = 1.0 / static_cast<double>(N);
     double f = residual.squaredNorm() * invN + eta * a.squaredNorm();
-    grad.noalias() = (2.0 * invN) * (Q.transpose() * residual);
-    grad += (2.0 * eta) * a;
+    grad.resize(v.size());
+    grad.head(k).noalias() = (2.0 * invN) * (Q.transpose() * residual);
+    grad.head(k) += (2.0 * eta) * a;
+    Vec3 gw = Vec3::Zero(), gt = Vec3::Zero();
+    if (pose)
+    {
+      Vec3 m = Vec3::Zero(), rs = Vec3::Zero();
+      for (std::size_t i = 0; i < N; ++i)
+      {
+        m += moment[i];
+        rs += residual.segment<3>(static_cast<Eigen::Index>(3 * i));
+      }
+      gw = (2.0 * invN) * m;
+      gt = (2.0 * invN) * (A * rs); // sum of r_i = A sum of s_i
+    }
     if (!landmarks.empty() && landmarkWeight > 0)
     {
       const double wl = landmarkWeight / static_cast<double>(landmarks.size());
       for (const auto& l : landmarks)
       {
-        const Vec3 r = x3.segment<3>(3 * l.pointId) - l.position;
+        const Vec3 x = x3.segment<3>(3 * l.pointId);
+        const Vec3 r = A * x + t - l.position;
+        const Vec3 s = At * r;
         f += wl * r.squaredNorm();
-        grad.noalias() += (2.0 * wl) * (Q.middleRows<3>(3 * l.pointId).transpose() * r);
+        grad.head(k).noalias() += (2.0 * wl) * (Q.middleRows<3>(3 * l.pointId).transpose() * s);
+        if (pose)
+        {
+          const Vec3 u = A0 * x + t0 - g, Rr = A0 * s;
+          gw += (2.0 * wl) * u.cross(Rr);
+          gt += (2.0 * wl) * r;
+        }
       }
+    }
+    if (pose)
+    {
+      grad.segment<3>(k) = Jr.transpose() * gw;
+      grad.segment<3>(k + 3) = gt;
     }
     if (f < bestF)
     {
       bestF = f;
-      bestX = a;
+      bestX = v;
     }
     return f;
   }
@@ -142,18 +236,65 @@ FittingResult fitShapeModel(
     }
   }
 
+  {
+    const Eigen::Matrix3d L = o.initialPose.topLeftCorner<3, 3>();
+    const double err = (L.transpose() * L - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    if (!o.initialPose.allFinite() || !(err < 1e-6) ||
+      (o.initialPose.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-12)
+    {
+      throw InputError("shape model fitting: the initial pose must be a rigid transform "
+                       "(orthogonal linear part, possibly a mirror; last row 0 0 0 1); it is off by " +
+        num(err));
+    }
+  }
   const Eigen::MatrixXd Q = model.basis * model.variance.cwiseSqrt().asDiagonal();
+  const int nv = o.estimatePose ? k + 6 : k;
   Eigen::VectorXd a = Eigen::VectorXd::Zero(k);
   if (o.initialCoefficients.size() > 0)
   {
     a.head(std::min<Eigen::Index>(k, o.initialCoefficients.size())) =
       o.initialCoefficients.head(std::min<Eigen::Index>(k, o.initialCoefficients.size()));
   }
-  const Eigen::VectorXd lb = Eigen::VectorXd::Constant(k, -o.coefficientBound);
-  const Eigen::VectorXd ub = Eigen::VectorXd::Constant(k, o.coefficientBound);
-  a = a.cwiseMax(lb).cwiseMin(ub);
+  Eigen::VectorXd lb = Eigen::VectorXd::Constant(nv, -o.coefficientBound);
+  Eigen::VectorXd ub = Eigen::VectorXd::Constant(nv, o.coefficientBound);
+  a = a.cwiseMax(lb.head(k)).cwiseMin(ub.head(k));
 
-  Objective f{ Q, model.mean, target, {}, o.landmarks, o.landmarkWeight, 0.0, o.threads };
+  Objective f{ Q, model.mean, target, {}, o.landmarks, o.landmarkWeight, 0.0, o.threads, k };
+  f.pose = o.estimatePose;
+  f.A0 = o.initialPose.topLeftCorner<3, 3>();
+  f.t0 = o.initialPose.topRightCorner<3, 1>();
+  // Pose variables: the rotation about the centre of the posed mean, and the translation.
+  Eigen::VectorXd poseCurvature = Eigen::VectorXd::Zero(6);
+  if (o.estimatePose)
+  {
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (int i = 0; i < N; ++i)
+    {
+      const Vec3 y = f.A0 * model.mean.segment<3>(3 * i) + f.t0;
+      f.g += y;
+      lo = lo.cwiseMin(y);
+      hi = hi.cwiseMax(y);
+    }
+    f.g /= static_cast<double>(N);
+    Vec3 second = Vec3::Zero(); // mean of u_j^2
+    for (int i = 0; i < N; ++i)
+      second += (f.A0 * model.mean.segment<3>(3 * i) + f.t0 - f.g).cwiseAbs2();
+    second /= static_cast<double>(N);
+    const double extent = (hi - lo).norm();
+    const double pi = std::acos(-1.0);
+    lb.segment<3>(k).setConstant(-pi);
+    ub.segment<3>(k).setConstant(pi);
+    lb.segment<3>(k + 3).setConstant(-(1000.0 + 10.0 * extent));
+    ub.segment<3>(k + 3).setConstant(1000.0 + 10.0 * extent);
+    // Curvature of f along each pose variable, as for alpha below (a third of a displacement
+    // is normal to the surface): rotation about axis j moves u by |e_j x u|.
+    for (int j = 0; j < 3; ++j)
+      poseCurvature(j) = (2.0 / 3.0) * std::max(second.sum() - second(j), 1e-12);
+    poseCurvature.tail(3).setConstant(2.0 / 3.0);
+  }
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(nv);
+  v.head(k) = a;
+
   FittingResult out;
   int totalIterations = 0;
   for (int it : o.iterations)
@@ -163,6 +304,7 @@ FittingResult fitShapeModel(
   {
     f.eta = o.regularisation[s];
     f.bestF = std::numeric_limits<double>::infinity();
+    f.bestX.resize(0);
     LBFGSpp::LBFGSBParam<double> param;
     param.m = 10;
     param.max_iterations = o.iterations[s];
@@ -175,18 +317,21 @@ FittingResult fitShapeModel(
     // Diagonal preconditioning by a change of variables b = d .* alpha, with d_j^2 the
     // approximate curvature of f along alpha_j: 2 variance_j / (3 N) (a third of an isotropic
     // displacement is normal to the surface) + 2 eta. Box bounds stay box bounds.
-    const Eigen::VectorXd d =
+    Eigen::VectorXd d(nv);
+    d.head(k) =
       (2.0 * model.variance / (3.0 * N)).array().max(1e-12).matrix() + Eigen::VectorXd::Constant(k, 2.0 * f.eta);
+    if (o.estimatePose)
+      d.tail(6) = poseCurvature;
     const Eigen::VectorXd scale = d.cwiseSqrt();
     auto scaled = [&](const Eigen::VectorXd& b, Eigen::VectorXd& gb) {
-      const Eigen::VectorXd alpha = b.cwiseQuotient(scale);
-      Eigen::VectorXd ga(k);
-      const double v = f(alpha, ga);
-      gb = ga.cwiseQuotient(scale);
-      return v;
+      const Eigen::VectorXd var = b.cwiseQuotient(scale);
+      Eigen::VectorXd gv(nv);
+      const double value = f(var, gv);
+      gb = gv.cwiseQuotient(scale);
+      return value;
     };
     double fx = 0;
-    Eigen::VectorXd x = a.cwiseProduct(scale);
+    Eigen::VectorXd x = v.cwiseProduct(scale);
     const Eigen::VectorXd lbs = lb.cwiseProduct(scale), ubs = ub.cwiseProduct(scale);
     try
     {
@@ -200,34 +345,50 @@ FittingResult fitShapeModel(
     }
     // Every point the solver accepted was evaluated, so the best evaluated one is at least
     // as good as its final x.
-    a = f.bestX.size() == k ? f.bestX : Eigen::VectorXd(x.cwiseQuotient(scale));
+    v = f.bestX.size() == nv ? f.bestX : Eigen::VectorXd(x.cwiseQuotient(scale));
+    if (o.estimatePose)
+    {
+      // Fold the pose into A0, t0: the next stage starts from w = tau = 0.
+      Eigen::Matrix3d A, R, Jr;
+      Vec3 t;
+      f.poseOf(v, A, t, R, Jr);
+      f.A0 = A;
+      f.t0 = t;
+      v.tail(6).setZero();
+    }
     out.objective = f.bestF;
     done += o.iterations[s];
     if (o.progress)
       o.progress(static_cast<double>(done) / totalIterations);
   }
+  a = v.head(k);
   out.evaluations = f.evaluations;
   out.coefficients = a;
   out.fitted = model.instance(a);
+  out.pose.topLeftCorner<3, 3>() = f.A0;
+  out.pose.topRightCorner<3, 1>() = f.t0;
   out.residual.resize(static_cast<std::size_t>(N));
   detail::parallelChunks(static_cast<std::size_t>(N), o.threads, 256,
     [&](std::size_t lo, std::size_t hi) {
       for (std::size_t i = lo; i < hi; ++i)
-        out.residual[i] = (target.closest(out.fitted.points[i]) - out.fitted.points[i]).norm();
+      {
+        const Vec3 y = f.A0 * out.fitted.points[i] + f.t0;
+        out.residual[i] = (target.closest(y) - y).norm();
+      }
     });
   double sum = 0, sum2 = 0, mx = 0;
-  for (double d : out.residual)
+  for (double dist : out.residual)
   {
-    sum += d;
-    sum2 += d * d;
-    mx = std::max(mx, d);
+    sum += dist;
+    sum2 += dist * dist;
+    mx = std::max(mx, dist);
   }
   out.meanDistance = sum / N;
   out.rmsDistance = std::sqrt(sum2 / N);
   out.maxDistance = mx;
   for (const auto& l : o.landmarks)
     out.landmarkDistance.push_back(
-      (out.fitted.points[static_cast<std::size_t>(l.pointId)] - l.position).norm());
+      (f.A0 * out.fitted.points[static_cast<std::size_t>(l.pointId)] + f.t0 - l.position).norm());
   return out;
 }
 

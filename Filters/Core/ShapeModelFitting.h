@@ -38,6 +38,11 @@ struct FittingOptions
   double landmarkWeight = 1.0;
   /// Starting coefficients (empty = zero = the model mean).
   Eigen::VectorXd initialCoefficients;
+  /// Model frame -> target frame (4x4; linear part orthogonal, det +-1). The model and the
+  /// landmark positions above are compared in the target's frame.
+  Eigen::Matrix4d initialPose = Eigen::Matrix4d::Identity();
+  /// Optimise the rigid pose (3 rotations, 3 translations) together with the coefficients.
+  bool estimatePose = false;
   int threads = 0;     ///< closest-point threads; 0 = all hardware threads
   ProgressFn progress; ///< called from the calling thread only
 };
@@ -45,8 +50,9 @@ struct FittingOptions
 struct FittingResult
 {
   Eigen::VectorXd coefficients; ///< rank() values (standard deviations)
-  TriMesh fitted;               ///< the model instance: reference triangles and vertex order
-  std::vector<double> residual; ///< per fitted vertex: distance to the target surface (mm)
+  TriMesh fitted;               ///< the model instance (model frame): reference triangles and vertex order
+  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity(); ///< model -> target at the end
+  std::vector<double> residual; ///< per fitted vertex: distance of pose * fitted to the target surface (mm)
   double meanDistance = 0;
   double rmsDistance = 0;
   double maxDistance = 0;
@@ -58,7 +64,7 @@ struct FittingResult
 
 /// Throws InputError for an invalid model or target, stage lists of different lengths or
 /// empty, non-positive iteration counts, negative regularisation, a bound <= 0, landmark ids
-/// outside the model or non-finite landmark positions.
+/// outside the model or non-finite landmark positions, an initial pose that is not rigid.
 FittingResult fitShapeModel(
   const ShapeModel& model, const TriMesh& target, const FittingOptions& options = {});
 

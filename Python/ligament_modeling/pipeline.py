@@ -58,10 +58,10 @@ SIDES = ("left", "right")
 LANDMARK_SUFFIXES = (".mrk.json", ".fcsv", ".json", ".pp", ".csv", ".vtp")
 # Fast defaults for BuildShapeModel (the filter's own: Rank 100, IterationCounts 20 30 40 50).
 DEFAULT_MODEL_OPTIONS = {"Rank": 40, "IterationCounts": [10, 15, 20, 30]}
-# TransferLandmarks options: fewer iterations and pose refinements than the filter's defaults
-# (20 30 40 50; 10): on the synthetic test the fit RMS and the landmarks are the same, in a third
-# of the time.
-DEFAULT_FIT_OPTIONS = {"IterationCounts": [10, 15, 20, 30], "MaximumPoseRefinements": 3}
+# TransferLandmarks options: fewer iterations than the filter's defaults (20 30 40 50), pose and
+# shape fitted jointly (the filter's default): on the synthetic test the fit RMS and the
+# landmarks are the same, in half the time.
+DEFAULT_FIT_OPTIONS = {"IterationCounts": [10, 15, 20, 30]}
 # The side check: the declared side is refused when the models fit the two bones this much
 # better mirrored the other way (ratio of the sums of the model-fit RMS distances) ...
 SIDE_RATIO = 0.85
@@ -554,8 +554,7 @@ def _test_hook_interrupt():
         time.sleep(1.0)  # the handler raises Interrupted
 
 
-SIDE_CHECK_FIT = {"IterationCounts": [10, 20], "RegularisationWeights": [0.1, 0.01],
-                  "MaximumPoseRefinements": 1}
+SIDE_CHECK_FIT = {"IterationCounts": [10, 20], "RegularisationWeights": [0.1, 0.01]}
 
 
 def _side_fit(simple, name, side, reader, bone, mirror, fit, fit_props, log):

@@ -123,6 +123,48 @@ TEST(LandmarkTransfer, TransfersToAMovedAndMirroredModelInstance)
   }
 }
 
+TEST(LandmarkTransfer, JointPoseEstimationRecoversTheTransformBetterThanAlternating)
+{
+  const ShapeModel model = syntheticPcaModel();
+  const Eigen::VectorXd truth = randomCoefficients(model.rank(), 7, 1.5);
+  const TriMesh instance = model.instance(truth);
+  for (bool mirror : { false, true })
+  {
+    const Eigen::Matrix4d T = knownTransform(mirror);
+    const TriMesh patient = moved(instance, T, mirror);
+    LandmarkTransferOptions opt;
+    opt.rigid.mirror = mirror ? MirrorMode::On : MirrorMode::Off;
+    ASSERT_EQ(opt.poseEstimation, PoseEstimation::Joint); // the default
+    const LandmarkTransferResult joint = transferLandmarks(model, patient, opt);
+    opt.poseEstimation = PoseEstimation::Alternating;
+    const LandmarkTransferResult alt = transferLandmarks(model, patient, opt);
+    opt.poseEstimation = PoseEstimation::Off;
+    const LandmarkTransferResult off = transferLandmarks(model, patient, opt);
+    const Eigen::Matrix3d dR = joint.transform.topLeftCorner<3, 3>() * T.topLeftCorner<3, 3>().transpose();
+    const double angle = std::acos(std::min(1.0, (dR.trace() - 1.0) / 2.0)) * 180.0 / M_PI;
+    const double shift = (joint.transform.topRightCorner<3, 1>() - T.topRightCorner<3, 1>()).norm();
+    std::cout << (mirror ? "mirrored" : "rigid") << ": RMS joint " << joint.rmsDistance << " mm ("
+              << joint.fittingEvaluations << " evaluations), alternating " << alt.rmsDistance << " mm ("
+              << alt.fittingEvaluations << ", " << alt.poseRefinements << " refinements), off "
+              << off.rmsDistance << " mm; joint pose error " << angle << " deg, " << shift << " mm\n";
+    EXPECT_EQ(joint.mirrored, mirror);
+    EXPECT_EQ(joint.poseRefinements, 0);
+    EXPECT_LT(joint.rmsDistance, 0.02);
+    EXPECT_LT(angle, 0.2);
+    EXPECT_LT(shift, 0.2);
+    EXPECT_LE(joint.rmsDistance, alt.rmsDistance);
+    EXPECT_LE(alt.rmsDistance, off.rmsDistance + 1e-9);
+    EXPECT_LT(joint.fittingEvaluations, alt.fittingEvaluations);
+    // The fitted instance in the patient frame lies on the patient vertex for vertex.
+    double corr = 0;
+    for (std::size_t i = 0; i < patient.points.size(); ++i)
+      corr += (joint.fitted.points[i] - patient.points[i]).norm();
+    EXPECT_LT(corr / static_cast<double>(patient.points.size()), 0.2);
+    for (std::size_t l = 0; l < joint.landmarks.size(); ++l)
+      EXPECT_EQ(joint.landmarks[l].boneVertexId, kLandmarkIds[l]) << joint.landmarks[l].label;
+  }
+}
+
 TEST(LandmarkTransfer, PosteriorMatchesMonteCarlo)
 {
   // Small linear-Gaussian case: alpha ~ N(0, I), y_i = n_i^T (Q_i alpha) + e_i, e ~ N(0, s2).

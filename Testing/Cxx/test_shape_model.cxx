@@ -4,6 +4,7 @@
 #include "GaussianProcess.h"
 #include "ShapeAlignment.h"
 #include "ShapeModelBuilder.h"
+#include "RigidAlignment.h" // transformPoints
 #include "ShapeModelFitting.h"
 #include "SpatialSearch.h"
 
@@ -12,6 +13,8 @@
 #include "TestMeshes.h"
 
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -211,6 +214,79 @@ TEST(ShapeModelFitting, RegistersAGpDeformedBoneBack)
   EXPECT_LT(fit2.meanDistance, 0.1);
 }
 
+TEST(ShapeModelFitting, JointPoseAndShapeRecoverAKnownRigidMotion)
+{
+  // A PCA model (7 modes) of GP-deformed copies of an asymmetric bone, aligned to it so that
+  // the modes carry shape, not pose (a GP model itself contains near-rigid deformations, so
+  // there pose and shape are not separable). The target is an instance moved by a known
+  // rigid transform (and, second, mirrored); the fit starts from a pose 8 degrees and 4 mm off.
+  TriMesh ref = boneLike(3);
+  for (auto& p : ref.points)
+    p.x() *= 1.0 + 0.3 * std::exp(-(p - Vec3(9, 6, 20)).squaredNorm() / 100.0);
+  LowRankOptions o;
+  o.rank = 20;
+  const ShapeModel gp = lowRankApproximation(ref, *makeMultiScaleKernel({}), o);
+  std::vector<TriMesh> shapes;
+  for (unsigned s = 0; s < 8; ++s)
+  {
+    const TriMesh m = gp.instance(randomCoefficients(gp.rank(), 50 + s, 2.0));
+    shapes.push_back(transformed(m, alignPoints(m.points, ref.points)));
+  }
+  const ShapeModel model = buildPcaModel(shapes, PcaOptions{});
+  const Eigen::VectorXd truth = randomCoefficients(model.rank(), 3, 1.0);
+  const TriMesh instance = model.instance(truth);
+  for (bool mirror : { false, true })
+  {
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    T.topLeftCorner<3, 3>() = Eigen::AngleAxisd(0.7, Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
+    if (mirror)
+      T.topLeftCorner<3, 3>() = T.topLeftCorner<3, 3>() * Eigen::Vector3d(-1, 1, 1).asDiagonal();
+    T.topRightCorner<3, 1>() = Vec3(25, -10, 40);
+    TriMesh target = instance;
+    target.points = transformPoints(T, instance.points);
+    Eigen::Matrix4d off = Eigen::Matrix4d::Identity();
+    off.topLeftCorner<3, 3>() = Eigen::AngleAxisd(8.0 * M_PI / 180.0, Vec3(0.3, 1, 0.2).normalized()).toRotationMatrix();
+    off.topRightCorner<3, 1>() = Vec3(2, -3, 1.5);
+    FittingOptions fo;
+    fo.initialPose = off * T;
+    fo.estimatePose = true;
+    const FittingResult fit = fitShapeModel(model, target, fo);
+    const Eigen::Matrix3d dR = fit.pose.topLeftCorner<3, 3>() * T.topLeftCorner<3, 3>().transpose();
+    const double angle = std::acos(std::min(1.0, (dR.trace() - 1.0) / 2.0)) * 180.0 / M_PI;
+    double corr = 0;
+    for (std::size_t i = 0; i < instance.points.size(); ++i)
+      corr += (fit.pose.topLeftCorner<3, 3>() * fit.fitted.points[i] + fit.pose.topRightCorner<3, 1>() -
+        target.points[i]).norm();
+    corr /= static_cast<double>(instance.points.size());
+    std::cout << (mirror ? "mirrored" : "rigid") << " joint fit: RMS " << fit.rmsDistance
+              << " mm, rotation error " << angle << " deg, translation error "
+              << (fit.pose.topRightCorner<3, 1>() - T.topRightCorner<3, 1>()).norm()
+              << " mm, mean correspondence error " << corr << " mm, " << fit.evaluations << " evaluations\n";
+    const double det = fit.pose.topLeftCorner<3, 3>().determinant();
+    EXPECT_NEAR(det, mirror ? -1.0 : 1.0, 1e-9);
+    EXPECT_LT(fit.rmsDistance, 1e-3);
+    EXPECT_LT(angle, 0.01);
+    EXPECT_LT(corr, 0.01);
+    // The same start with the pose held fixed cannot undo the 8 degrees.
+    fo.estimatePose = false;
+    const FittingResult fixed = fitShapeModel(model, target, fo);
+    EXPECT_GT(fixed.rmsDistance, 5 * fit.rmsDistance);
+    EXPECT_TRUE(fixed.pose.isApprox(fo.initialPose));
+  }
+  // A pose held fixed at the exact transform gives the fit of the unmoved instance.
+  FittingOptions at;
+  at.initialPose = Eigen::Matrix4d::Identity();
+  at.initialPose.topRightCorner<3, 1>() = Vec3(5, 6, 7);
+  TriMesh shifted = instance;
+  for (auto& p : shifted.points)
+    p += Vec3(5, 6, 7);
+  const FittingResult a = fitShapeModel(model, shifted, at);
+  const FittingResult b = fitShapeModel(model, instance, FittingOptions{});
+  EXPECT_NEAR(a.rmsDistance, b.rmsDistance, 1e-6);
+  EXPECT_LT((a.coefficients - b.coefficients).norm(), 1e-3 * (1.0 + b.coefficients.norm()));
+  EXPECT_LT((b.coefficients - truth).norm(), 0.05 * (1.0 + truth.norm()));
+}
+
 TEST(ShapeModelFitting, Errors)
 {
   const TriMesh ref = boneLike(2);
@@ -227,6 +303,9 @@ TEST(ShapeModelFitting, Errors)
   fo.landmarks = { { 5000, Vec3::Zero() } };
   EXPECT_TRUE(contains(messageOf([&] { fitShapeModel(model, ref, fo); }), "outside"));
   EXPECT_TRUE(contains(messageOf([&] { fitShapeModel(model, TriMesh{}, FittingOptions{}); }), "empty"));
+  fo = {};
+  fo.initialPose(0, 0) = 2.0; // a scale, not a rigid transform
+  EXPECT_TRUE(contains(messageOf([&] { fitShapeModel(model, ref, fo); }), "rigid transform"));
 }
 
 TEST(ShapeModelBuilder, PcaRecoversKnownModesAndVariances)

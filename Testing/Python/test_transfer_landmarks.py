@@ -80,6 +80,12 @@ def field(data, name):
     return vtk_to_numpy(a).astype(float)
 
 
+def text_field(data, name):
+    a = data.GetFieldData().GetAbstractArray(name)
+    check(a is not None, "field data %s missing" % name)
+    return a.GetValue(0)
+
+
 def labels_of(data):
     a = data.GetPointData().GetAbstractArray("Label")
     return [a.GetValue(i) for i in range(a.GetNumberOfValues())]
@@ -128,9 +134,9 @@ def main():
     Tm = field(out, "Transform").reshape(4, 4)
     check(np.linalg.det(Tm[:3, :3]) < 0, "the transform mirrors (det %.3f)" % np.linalg.det(Tm[:3, :3]))
     check(field(out, "RMSDistance")[0] < 1.0, "fit RMS %.3f mm" % field(out, "RMSDistance")[0])
-    check(field(out, "PoseRefinements")[0] >= 1, "the pose was refined")
-    print("fit RMS %.4f mm, pose refinements %d, fitted landmark to vertex (mm): %s" % (
-        field(out, "RMSDistance")[0], field(out, "PoseRefinements")[0],
+    check(text_field(out, "PoseEstimation") == "joint", "pose and shape fitted jointly by default")
+    print("fit RMS %.4f mm, %d fitting evaluations, fitted landmark to vertex (mm): %s" % (
+        field(out, "RMSDistance")[0], field(out, "FittingEvaluations")[0],
         np.round(array(out, "DistanceToFit"), 3)))
     bone_ids = array(out, "BoneVertexId").astype(int)
     check(np.allclose(points_of(out), truth[bone_ids]), "each landmark is its bone vertex")
@@ -151,12 +157,22 @@ def main():
     sd2, sd3 = array(lm.fetch(t2), "StandardDeviation"), array(lm.fetch(t3), "StandardDeviation")
     check(np.all(sd3 < sd2), "s.d. shrinks with less noise: %s vs %s" % (sd3, sd2))
 
-    # Without pose refinement the fit is worse (the mean's rigid alignment is biased).
-    plain = lm.fetch(simple.TransferLandmarks(Model=build, Bone=patient, Mirror=1, MaximumPoseRefinements=0))
-    print("without pose refinement: fit RMS %.4f mm, landmark errors %s" % (
-        field(plain, "RMSDistance")[0], {k: round(v, 3) for k, v in errors(plain, truth).items()}))
-    check(field(plain, "PoseRefinements")[0] == 0, "MaximumPoseRefinements=0: none run")
-    check(field(plain, "RMSDistance")[0] >= field(out, "RMSDistance")[0], "refinement does not worsen the fit")
+    # With the pose of the mean's rigid alignment kept (biased by the patient's shape) the fit
+    # is worse; alternating re-alignments (the older method) are in between, and slower.
+    plain = lm.fetch(simple.TransferLandmarks(Model=build, Bone=patient, Mirror=1, PoseEstimation=2))
+    alt = lm.fetch(simple.TransferLandmarks(Model=build, Bone=patient, Mirror=1, PoseEstimation=1,
+                                            MaximumPoseRefinements=4))
+    for name, res in (("off", plain), ("alternating", alt)):
+        print("pose %s: fit RMS %.4f mm, %d evaluations, %d refinements, landmark errors %s" % (
+            name, field(res, "RMSDistance")[0], field(res, "FittingEvaluations")[0],
+            field(res, "PoseRefinements")[0], {k: round(v, 3) for k, v in errors(res, truth).items()}))
+    check(field(plain, "PoseRefinements")[0] == 0 and text_field(plain, "PoseEstimation") == "off",
+          "PoseEstimation Off: no refinement")
+    check(1 <= field(alt, "PoseRefinements")[0] <= 4, "Alternating: at most MaximumPoseRefinements")
+    check(field(plain, "RMSDistance")[0] >= field(alt, "RMSDistance")[0] - 1e-9,
+          "alternating refinement does not worsen the fit")
+    check(field(alt, "RMSDistance")[0] >= field(out, "RMSDistance")[0] - 1e-9,
+          "the joint fit is at least as close as the alternating one")
 
     # Automatic mirroring finds it too.
     auto = lm.fetch(simple.TransferLandmarks(Model=build, Bone=patient, Mirror=2))
