@@ -18,7 +18,7 @@ left, with true landmarks and truth ligaments; ligament_modeling.cohort; no ../s
  5. evaluation of both ligament sets against the truth ligaments and of the transferred
     landmarks against the true ones (MeshSimilarity: Hausdorff, mean Euclidean, average
     symmetric, RMS; mid-point errors; widths) -> DIR/evaluation/;
- 6. report (renders, plots, report.md/html; Python/ligament_report.py, under xvfb-run when
+ 6. report (renders, plots, report.md/html; Python/ligament_report.py, under a private Xvfb when
     there is no display) -> DIR/report/; summary.md and run.json in DIR.
 
 Every file is written atomically. Progress lines start with [demo]. Exit status: 0 done;

@@ -75,11 +75,12 @@ def parse_args(argv):
     ap.add_argument("--force", action="store_true",
                     help="cohort: rebuild subjects whose folder is already complete")
     ap.add_argument("--isolate", action="store_true",
-                    help="cohort: each subject in a child process of its own (default: one "
-                         "child process per MPI rank, in-process on one rank)")
+                    help="cohort: each subject in a child process of its own (a crash then "
+                         "loses only that subject; default: every rank runs its subjects "
+                         "in its own process)")
     ap.add_argument("--options-json", default=None, help=argparse.SUPPRESS)
-    ap.add_argument("--only", default=None, help=argparse.SUPPRESS)       # per-rank child
-    ap.add_argument("--rows-file", default=None, help=argparse.SUPPRESS)  # per-rank child
+    ap.add_argument("--only", default=None, metavar="S1,S2",
+                    help="cohort: run only these subjects (comma-separated names)")
     return ap.parse_args(argv)
 
 
@@ -130,8 +131,7 @@ def main(argv=None):
                 raise InputError("give either --bone (one patient) or --patients (a cohort)")
             summary = pipeline.model_cohort(args.atlas, args.patients, args.output,
                                             side=args.side, force=args.force,
-                                            isolate=True if args.isolate else None,
-                                            only=args.only, rows_file=args.rows_file,
+                                            isolate=args.isolate, only=args.only,
                                             **common, **opts)
             state["failed"] = summary["failed"]
             return
@@ -154,7 +154,7 @@ def main(argv=None):
         print("[patient] finished", flush=True)
 
     status = cli.run_tool("patient", run)
-    if status == 0 and state.get("failed") and not args.rows_file:
+    if status == 0 and state.get("failed"):
         print("[patient] error: %d subject(s) failed (see %s)"
               % (state["failed"], os.path.join(args.output, "cohort.md")),
               file=sys.stderr, flush=True)

@@ -7,8 +7,8 @@ into REPORT (atomically): <subject>[_<condition>]_render.png (bones, landmarks, 
 coloured by their distance to the truth, with a colour bar), distances_boxplot.png,
 landmark_errors.png, report.md and report.html (the tables beside the paper's values).
 
-Rendering needs an X display; without DISPLAY the tool runs itself again under
-`xvfb-run -a` (package xvfb) with pvbatch --force-offscreen-rendering. --no-render writes
+Rendering needs an X display; without DISPLAY the tool runs itself again under pvbatch
+--force-offscreen-rendering with a private Xvfb display (ligament_modeling.xvfb, package xvfb). --no-render writes
 only the plots and the text.
 
 Exit status: 0 done; 1 rendering or plotting failed; 2 bad arguments or missing inputs.
@@ -17,7 +17,6 @@ Exit status: 0 done; 1 rendering or plotting failed; 2 bad arguments or missing 
 import argparse
 import os
 import shutil
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -56,27 +55,21 @@ def needs_display(args):
 
 
 def rerun_under_xvfb(argv):
-    """Run this tool again under xvfb-run; returns its exit status."""
-    xvfb = shutil.which("xvfb-run")
+    """Run this tool again under pvbatch with a private Xvfb display
+    (ligament_modeling.xvfb); returns its exit status."""
+    from ligament_modeling import xvfb
     pvbatch = shutil.which("pvbatch")
-    if not xvfb or not pvbatch:
-        raise report.ReportError("rendering needs an X display: DISPLAY is not set and "
-                                 "xvfb-run or pvbatch is missing (install xvfb, or use "
-                                 "--no-render)")
+    if not pvbatch:
+        raise report.ReportError("rendering needs an X display: DISPLAY is not set and pvbatch "
+                                 "is missing (install paraview, or use --no-render)")
     env = dict(os.environ, **{WRAPPED: "1"})
-    cmd = [xvfb, "-a", "-s", "-screen 0 1600x1200x24", pvbatch, "--force-offscreen-rendering",
-           os.path.abspath(__file__)] + list(argv)
-    status = None
-    for attempt in (1, 2, 3):
-        log("no DISPLAY: running under %s%s" % (" ".join(cmd[:4]),
-                                                 " (attempt %d)" % attempt if attempt > 1 else ""))
-        status = subprocess.call(cmd, env=env)
-        # 0/1/2 are the tool's own answers; anything else (SIGABRT 134 when the X server was
-        # not reachable, e.g. two xvfb-run -a picking the same display at once) is retried
-        if status in (0, 1, 2):
-            return status
-        log("the renderer under xvfb-run ended with status %d" % status)
-    return status
+    cmd = [pvbatch, "--force-offscreen-rendering", os.path.abspath(__file__)] + list(argv)
+    log("no DISPLAY: rendering under pvbatch with a private Xvfb display")
+    try:
+        return xvfb.run(cmd, env=env)
+    except xvfb.XvfbError as e:
+        raise report.ReportError("rendering needs an X display: DISPLAY is not set and %s "
+                                 "(or use --no-render)" % e)
 
 
 def main(argv=None):

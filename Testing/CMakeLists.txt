@@ -99,9 +99,13 @@ endif()
 
 # The plugin in the real ParaView GUI, under Xvfb: each gui_*.py runs inside `paraview
 # --script` (Qt access through PyQt5) and prints "<name> PASSED" at the end.
-find_program(XVFB_RUN_EXECUTABLE xvfb-run)
+# Every test that needs an X display gets a private Xvfb from ligament_modeling.xvfb (the X
+# server picks a free display itself: tests can run at once, also several ctest runs).
+find_program(XVFB_EXECUTABLE Xvfb)
+find_program(LIGAMENT_PYTHON3 python3)
 find_program(PARAVIEW_EXECUTABLE paraview)
-if(XVFB_RUN_EXECUTABLE AND PARAVIEW_EXECUTABLE)
+set(ligament_xvfb "${LIGAMENT_PYTHON3}" -m ligament_modeling.xvfb)
+if(XVFB_EXECUTABLE AND LIGAMENT_PYTHON3 AND PARAVIEW_EXECUTABLE)
   foreach(gui IN ITEMS "smoke|gui_smoke.py|GUI smoke test PASSED"
                        "iom|gui_iom.py|GUI IOM test PASSED"
                        "screenshots|gui_screenshots.py|GUI screenshots PASSED")
@@ -110,24 +114,91 @@ if(XVFB_RUN_EXECUTABLE AND PARAVIEW_EXECUTABLE)
     list(GET gui 1 script)
     list(GET gui 2 pass)
     add_test(NAME gui.${name}
-      COMMAND "${XVFB_RUN_EXECUTABLE}" -a -s "-screen 0 1280x1024x24"
+      COMMAND ${ligament_xvfb} --screen 1280x1024x24 --
         "${PARAVIEW_EXECUTABLE}" "--script=${CMAKE_CURRENT_SOURCE_DIR}/Python/${script}" --exit)
     set_tests_properties(gui.${name} PROPERTIES
       ENVIRONMENT "${ligament_py_env};LIGAMENT_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}"
-      LABELS "gui" TIMEOUT 300 RESOURCE_LOCK xvfb
+      LABELS "gui" TIMEOUT 300
       PASS_REGULAR_EXPRESSION "${pass}"
       FAIL_REGULAR_EXPRESSION "FAILED")
   endforeach()
 endif()
 
 # The report's ParaView renders need an X display: pvbatch under Xvfb.
-if(XVFB_RUN_EXECUTABLE)
+if(XVFB_EXECUTABLE AND LIGAMENT_PYTHON3)
   add_test(NAME py.report_render
-    COMMAND "${XVFB_RUN_EXECUTABLE}" -a -s "-screen 0 1600x1200x24"
+    COMMAND ${ligament_xvfb} --screen 1600x1200x24 --
       "${PVBATCH_EXECUTABLE}" --force-offscreen-rendering
       "${CMAKE_CURRENT_SOURCE_DIR}/Python/report_render.py")
   set_tests_properties(py.report_render PROPERTIES
-    ENVIRONMENT "${ligament_py_env}" LABELS "python;gui" TIMEOUT 300 RESOURCE_LOCK xvfb
+    ENVIRONMENT "${ligament_py_env}" LABELS "python;gui" TIMEOUT 300
+    FAIL_REGULAR_EXPRESSION "Traceback"
+    PASS_REGULAR_EXPRESSION "report_render: OK")
+endif()
+
+add_subdirectory(Benchmarks)
+
+# The filters inside ParaView's parallel engine: mpirun -np 2 pvbatch --symmetric.
+find_program(MPIEXEC_EXECUTABLE NAMES mpirun mpiexec)
+if(MPIEXEC_EXECUTABLE)
+  add_test(NAME py.mpi_pipeline
+    COMMAND "${MPIEXEC_EXECUTABLE}" --allow-run-as-root --oversubscribe -np 2
+      "${PVBATCH_EXECUTABLE}" --symmetric "${CMAKE_CURRENT_SOURCE_DIR}/Python/mpi_pipeline.py")
+  set_tests_properties(py.mpi_pipeline PROPERTIES
+    ENVIRONMENT "${ligament_py_env};LIGAMENT_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}"
+    LABELS "python;mpi" TIMEOUT 300
+    FAIL_REGULAR_EXPRESSION "Traceback")
+  add_test(NAME py.mpi_shape_model
+    COMMAND "${MPIEXEC_EXECUTABLE}" --allow-run-as-root --oversubscribe -np 2
+      "${PVBATCH_EXECUTABLE}" --symmetric "${CMAKE_CURRENT_SOURCE_DIR}/Python/mpi_shape_model.py")
+  set_tests_properties(py.mpi_shape_model PROPERTIES
+    ENVIRONMENT "${ligament_py_env}" LABELS "python;mpi" TIMEOUT 300
+    FAIL_REGULAR_EXPRESSION "Traceback")
+  # The MPI cohort runner of ligament_model_patient.py: a serial driver (pvpython) that runs
+  # mpirun -np 2 pvbatch --symmetric itself and checks the results.
+  add_test(NAME py.mpi_cohort
+    COMMAND "${PVPYTHON_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/mpi_cohort.py")
+  set_tests_properties(py.mpi_cohort PROPERTIES
+    ENVIRONMENT "${ligament_py_env};LIGAMENT_MPIEXEC=${MPIEXEC_EXECUTABLE};LIGAMENT_PVBATCH=${PVBATCH_EXECUTABLE};LIGAMENT_PVPYTHON=${PVPYTHON_EXECUTABLE}"
+    LABELS "python;mpi" TIMEOUT 600
+    FAIL_REGULAR_EXPRESSION "Traceback")
+endif()
+
+# The plugin in the real ParaView GUI, under Xvfb: each gui_*.py runs inside `paraview
+# --script` (Qt access through PyQt5) and prints "<name> PASSED" at the end.
+# Every test that needs an X display gets a private Xvfb from ligament_modeling.xvfb (the X
+# server picks a free display itself: tests can run at once, also several ctest runs).
+find_program(XVFB_EXECUTABLE Xvfb)
+find_program(LIGAMENT_PYTHON3 python3)
+find_program(PARAVIEW_EXECUTABLE paraview)
+set(ligament_xvfb "${LIGAMENT_PYTHON3}" -m ligament_modeling.xvfb)
+if(XVFB_EXECUTABLE AND LIGAMENT_PYTHON3 AND PARAVIEW_EXECUTABLE)
+  foreach(gui IN ITEMS "smoke|gui_smoke.py|GUI smoke test PASSED"
+                       "iom|gui_iom.py|GUI IOM test PASSED"
+                       "screenshots|gui_screenshots.py|GUI screenshots PASSED")
+    string(REPLACE "|" ";" gui "${gui}")
+    list(GET gui 0 name)
+    list(GET gui 1 script)
+    list(GET gui 2 pass)
+    add_test(NAME gui.${name}
+      COMMAND ${ligament_xvfb} --screen 1280x1024x24 --
+        "${PARAVIEW_EXECUTABLE}" "--script=${CMAKE_CURRENT_SOURCE_DIR}/Python/${script}" --exit)
+    set_tests_properties(gui.${name} PROPERTIES
+      ENVIRONMENT "${ligament_py_env};LIGAMENT_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}"
+      LABELS "gui" TIMEOUT 300
+      PASS_REGULAR_EXPRESSION "${pass}"
+      FAIL_REGULAR_EXPRESSION "FAILED")
+  endforeach()
+endif()
+
+# The report's ParaView renders need an X display: pvbatch under Xvfb.
+if(XVFB_EXECUTABLE AND LIGAMENT_PYTHON3)
+  add_test(NAME py.report_render
+    COMMAND ${ligament_xvfb} --screen 1600x1200x24 --
+      "${PVBATCH_EXECUTABLE}" --force-offscreen-rendering
+      "${CMAKE_CURRENT_SOURCE_DIR}/Python/report_render.py")
+  set_tests_properties(py.report_render PROPERTIES
+    ENVIRONMENT "${ligament_py_env}" LABELS "python;gui" TIMEOUT 300
     FAIL_REGULAR_EXPRESSION "Traceback"
     PASS_REGULAR_EXPRESSION "report_render: OK")
 endif()

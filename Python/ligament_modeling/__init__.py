@@ -7,10 +7,31 @@ Units are millimetres throughout. Use from pvpython or pvbatch::
     from paraview.simple import LigamentSheet, ExtrudeLigament, ...
 """
 
+import contextlib
 import os
 
 __all__ = ["plugin_path", "load_plugin", "project_root", "LigamentError", "update",
-           "fetch"]
+           "fetch", "local_pipelines"]
+
+# True inside local_pipelines(): update() and fetch() run the VTK pipeline of this process
+# alone (piece 0 of 1), not ParaView's parallel update (piece = rank, data information
+# gathered over all ranks).
+_LOCAL = [False]
+
+
+@contextlib.contextmanager
+def local_pipelines():
+    """Within this block, update() and fetch() compute the whole data set on this process,
+    independently of the other MPI ranks of `pvbatch --symmetric`: ParaView's own update
+    would ask each rank for its piece (our filters compute on piece 0 only) and gather data
+    information collectively (a rank working alone would wait forever). Used by the cohort
+    runner, which gives every rank its own subjects. Without MPI it changes nothing."""
+    old = _LOCAL[0]
+    _LOCAL[0] = True
+    try:
+        yield
+    finally:
+        _LOCAL[0] = old
 
 
 class LigamentError(RuntimeError):
@@ -82,7 +103,10 @@ def update(proxy, what=None):
                 for i in range(len(prop)):
                     stack.append(prop[i])
     try:
-        proxy.UpdatePipeline()
+        if _LOCAL[0]:
+            proxy.GetClientSideObject().UpdatePiece(0, 1, 0)
+        else:
+            proxy.UpdatePipeline()
     finally:
         for obj, tag in observed:
             obj.RemoveObserver(tag)
@@ -125,4 +149,9 @@ def fetch(proxy, what=None):
     """update() then return the output data object (builtin session)."""
     from paraview import servermanager
     update(proxy, what)
+    if _LOCAL[0]:
+        out = proxy.GetClientSideObject().GetOutputDataObject(0)
+        copy = out.NewInstance()
+        copy.ShallowCopy(out)
+        return copy
     return servermanager.Fetch(proxy)

@@ -12,7 +12,7 @@ interrupted run leaves no file under the final name::
 import os
 import re
 
-from . import LigamentError, update
+from . import LigamentError, _LOCAL, fetch, update
 
 __all__ = ["tmp_name", "make_output_folder", "write_text", "save_data", "writer_for"]
 
@@ -50,11 +50,83 @@ def write_text(path, text):
     return path
 
 
+# Writers used inside local_pipelines() (see _save_local): extension -> writer proxy name.
+LOCAL_WRITERS = {"feb": "FEBioWriter", "inp": "AbaqusWriter"}
+LOCAL_XML = ("vtp", "vtu")
+
+
+def _extension(path):
+    return os.path.splitext(path)[1].lstrip(".").lower()
+
+
+def _save_local(path, tmp, proxy, props):
+    """Inside local_pipelines(): write this process's whole output with a plain VTK writer
+    (VTK XML in inline binary mode, or the plugin's FE writer), not ParaView's writer factory,
+    which would choose a parallel writer (one piece per MPI rank) from gathered data
+    information."""
+    data = fetch(proxy, "writing %s" % os.path.basename(path))
+    ext = _extension(path)
+    messages = []
+
+    def on_error(obj, event, text=None):
+        messages.append(str(text))
+    from vtkmodules.util.vtkConstants import VTK_STRING
+    on_error.CallDataType = VTK_STRING
+    if ext in LOCAL_XML:
+        from vtkmodules.vtkIOXML import vtkXMLDataSetWriter
+        writer, wproxy = vtkXMLDataSetWriter(), None
+        writer.SetDataModeToBinary()
+    elif ext in LOCAL_WRITERS:
+        from paraview import servermanager
+        sm = servermanager.vtkSMProxyManager.GetProxyManager().GetActiveSessionProxyManager() \
+            .NewProxy("writers", LOCAL_WRITERS[ext])
+        if sm is None:
+            raise LigamentError("no %s for %s: load the LigamentModeling plugin"
+                                % (LOCAL_WRITERS[ext], path))
+        wproxy = servermanager._getPyProxy(sm)
+        sm.UnRegister(None)
+        names = wproxy.ListProperties()
+        for key, value in props.items():
+            if key in names:
+                wproxy.SetPropertyWithName(key, value)
+        wproxy.SetPropertyWithName("FileName", tmp)  # the plugin's classes have no Python
+        wproxy.UpdateVTKObjects()                    # wrapping: set through the proxy
+        writer = wproxy.GetClientSideObject()
+    else:
+        raise LigamentError("no writer for %s inside local pipelines (have: %s)"
+                            % (path, ", ".join(LOCAL_XML + tuple(LOCAL_WRITERS))))
+    tag = writer.AddObserver("ErrorEvent", on_error)
+    try:
+        writer.SetInputData(data)
+        if wproxy is None:
+            writer.SetFileName(tmp)
+        ok = writer.Write()
+    finally:
+        writer.RemoveObserver(tag)
+        if wproxy is not None:
+            from paraview import simple
+            simple.Delete(wproxy)
+    if messages or not ok:
+        from . import _strip_vtk_prefix
+        raise LigamentError("writing %s failed: %s" % (
+            os.path.basename(path), _strip_vtk_prefix(messages[0]) if messages else "the writer failed"))
+
+
 def save_data(simple, path, proxy, xml=True, **props):
     """Write proxy's output into a temporary name in the same folder, then os.replace.
     XML files in inline binary mode; props are set on the writer where it has them."""
     tmp = tmp_name(path)
     writer = None
+    if _LOCAL[0]:
+        try:
+            _save_local(path, tmp, proxy, props)
+            if not os.path.exists(tmp) or os.path.getsize(tmp) == 0:
+                raise LigamentError("writing %s failed (no output written)" % path)
+            os.replace(tmp, path)
+        finally:
+            if os.path.exists(tmp):
+                os.remove(tmp)
+        return path
     try:
         writer = simple.CreateWriter(tmp, proxy)
         if writer is None:
@@ -79,6 +151,8 @@ def save_data(simple, path, proxy, xml=True, **props):
 
 def writer_for(proxy, path):
     """Does ParaView have a writer for this proxy's data and the extension of path?"""
+    if _LOCAL[0]:
+        return _extension(path) in LOCAL_XML + tuple(LOCAL_WRITERS)
     from paraview import servermanager
     factory = servermanager.vtkSMProxyManager.GetProxyManager().GetWriterFactory()
     factory.UpdateAvailableWriters()

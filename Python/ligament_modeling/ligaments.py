@@ -164,7 +164,8 @@ def producer(simple, data):
     """A TrivialProducer proxy serving an in-memory data object."""
     p = simple.TrivialProducer()
     p.GetClientSideObject().SetOutput(data)
-    p.UpdatePipeline()
+    from . import update
+    update(p, "TrivialProducer")
     return p
 
 

@@ -41,7 +41,7 @@ import shutil
 import signal
 import time
 
-from . import LigamentError, fetch, load_plugin, plugin_path, project_root
+from . import LigamentError, fetch, load_plugin, local_pipelines, plugin_path, project_root
 from . import landmarks as lmio
 from .definition import DefinitionError, load_definition
 from .files import write_text
@@ -1040,47 +1040,18 @@ def _pvpython():
     return os.environ.get("LIGAMENT_PVPYTHON") or shutil.which("pvpython") or "pvpython"
 
 
-def _rank_child(mine, atlas, patients_dir, out, side, rank, prefix, log, force, common):
-    """Run this rank's subjects in one serial child process (the cohort tool with --only);
-    returns their rows (written by the child into a hidden file)."""
-    rows_file = os.path.join(out, ".cohort-rank-%d.child.json" % rank)
-    if os.path.exists(rows_file):
-        os.remove(rows_file)
-    cmd = [_pvpython(), _tool_path(), "--atlas", atlas.folder, "--patients", patients_dir,
-           "--output", out, "--only", ",".join(s["subject"] for s in mine),
-           "--rows-file", rows_file] + (["--side", side] if side else []) + \
-        (["--force"] if force else []) + common
-    log("%s%d subjects in one child process (%s)" % (prefix, len(mine),
-                                                     os.path.basename(cmd[0])))
-    rc, message = _run_child(cmd, log, prefix)
-    if rc in (130, 143, -signal.SIGTERM, -signal.SIGINT):
-        raise Interrupted("rank %d: interrupted (child exit status %d)" % (rank, rc))
-    try:
-        with open(rows_file, "r", encoding="utf-8") as f:
-            rows = json.load(f)
-        os.remove(rows_file)
-        return rows
-    except (OSError, ValueError):
-        return [{"subject": s["subject"], "side": s["side"], "status": "failed",
-                 "output": os.path.join(out, s["subject"]), "seconds": None,
-                 "message": "the child process of rank %d ended with exit status %d%s"
-                            % (rank, rc, (": " + message) if message else "")} for s in mine]
-
-
 def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, ligaments=None,
                  tetrahedralize=True, fe_formats=("feb", "inp"), progress=None, force=False,
-                 isolate=None, only=None, rows_file=None, **options):
+                 isolate=False, only=None, **options):
     """model_patient for every subject of patients_dir (see scan_patients) into
     output_dir/<subject>/, then cohort.csv and cohort.md (status and message per subject).
 
     Under `mpirun -np N pvbatch --symmetric`, subject i (sorted by name) runs on rank i % N;
-    each rank runs its subjects one after the other in one serial child process (pvpython
-    running Python/ligament_model_patient.py --only ...: ParaView's parallel pipeline would
-    split every filter over the ranks, and the filters compute on piece 0 only).
+    each rank runs its subjects one after the other in its own process, with its pipelines
+    local to the rank (local_pipelines(): piece 0 of 1, no collective data-information
+    gathers, so ranks never wait for each other until the tables at the end).
     isolate=True runs every subject in a child process of its own (on one rank too; a crash
-    then only loses that subject). only: subject names to run (the others are left out);
-    rows_file: write this process's rows there (JSON) instead of the tables (used by the
-    per-rank child).
+    then only loses that subject). only: subject names to run (the others are left out).
     A failed subject does not stop the others. Subjects whose folder is complete (run.json with
     status ok) are skipped unless force. Returns {"subjects": [rows], "failed": n, ...} on
     every rank (rank 0 writes the tables)."""
@@ -1091,7 +1062,6 @@ def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, li
     if side:
         side = normalise_side(side, "--side")
     controller, rank, size = _mpi()
-    per_rank_child = isolate is None and size > 1
     isolate = bool(isolate)
     bone_names = [definition_obj.bones["BoneA"].lower(), definition_obj.bones["BoneB"].lower()]
     subjects = scan_patients(patients_dir, bone_names, side)
@@ -1113,26 +1083,15 @@ def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, li
     log("%s%d subjects in %s, %d on this rank%s" % (prefix, len(subjects), patients_dir,
                                                     len(mine), " of %d" % size if size > 1 else ""))
     rows = []
-    old_handlers = _install_signal_handlers()   # SIGTERM: stop the child, remove partials
+    old_handlers = _install_signal_handlers()   # SIGTERM: remove partials, stop
     try:
-        if per_rank_child:
-            if mine:
-                rows = _rank_child(mine, atlas, patients_dir, out, side, rank, prefix, log, force,
-                                   _child_common_args(definition, definition_obj, ligaments,
-                                                      tetrahedralize, fe_formats, options))
-        else:
+        with local_pipelines():
             for s in mine:
                 rows.append(_cohort_subject(s, atlas, out, prefix, log, force, isolate,
                                             bone_names, definition, definition_obj, ligaments,
                                             tetrahedralize, fe_formats, options))
     finally:
         _restore_signal_handlers(old_handlers)
-    if rows_file:
-        write_text(rows_file, json.dumps(rows))
-        nfail = sum(1 for r in rows if r["status"] in ("failed", "bad input"))
-        return {"subjects": rows, "failed": nfail, "output": out,
-                "ok": sum(1 for r in rows if r["status"] == "ok"),
-                "skipped": sum(1 for r in rows if r["status"] == "skipped")}
 
     if controller is not None:
         write_text(os.path.join(out, ".cohort-rank-%d.json" % rank), json.dumps(rows))

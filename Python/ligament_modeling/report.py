@@ -10,7 +10,7 @@ Input: an evaluation folder written by ligament_evaluate.py / evaluation.write_t
   (red spheres, labelled) and the truth landmarks (green), and the generated ligaments
   coloured by their distance to the truth (MeshSimilarity's per-vertex Distance; one colour
   range over the whole report, [0, the largest distance], shown by a colour bar). Rendered with
-  ParaView (pvbatch; an X display is needed: ligament_report.py runs itself under xvfb-run
+  ParaView (pvbatch; an X display is needed: ligament_report.py runs itself under a private Xvfb, ligament_modeling.xvfb
   when DISPLAY is not set).
 * `distances_boxplot.png`: per ligament and condition, box plots of the per-vertex distances
   of the generated meshes to the truth; `landmark_errors.png`: histogram of the landmark

@@ -6,7 +6,7 @@
    tetrahedra and .feb/.inp), on a SYNTHETIC held-out subject (ligament_modeling.demo_bones,
    ~3k vertices a bone), atlas of 5 SYNTHETIC subjects built first (timed too). Goal: < 10 s.
    Also the time of the same run from its run.json (without the process start-up).
-2. The cohort runner on 4 SYNTHETIC patients: `pvbatch ligament_model_patient.py --patients`
+2. The cohort runner on 8 SYNTHETIC patients: `pvbatch ligament_model_patient.py --patients`
    (1 rank) and `mpirun -np 2 pvbatch --symmetric ...` (2 ranks), wall time each.
 
     pvpython Testing/Benchmarks/bench_patient_pipeline.py [repeats]     (or the build target
@@ -58,7 +58,7 @@ def main():
     lm.load_plugin()
     print("machine: %s" % machine())
     tmp = tempfile.mkdtemp(prefix="bench_pipeline_")
-    cohort = demo_bones.make_cohort(10, seed=21)
+    cohort = demo_bones.make_cohort(14, seed=21)
     training = write_training(os.path.join(tmp, "training"), cohort[:5], left_bones=())
     atlas = os.path.join(tmp, "atlas")
     pvpython, pvbatch = executable("pvpython"), executable("pvbatch")
@@ -87,7 +87,7 @@ def main():
     t = inner[best]
 
     patients = os.path.join(tmp, "patients")
-    for i, fa in enumerate(cohort[6:10]):
+    for i, fa in enumerate(cohort[6:14]):
         write_patient(patients, fa, "c%d" % (i + 1), side="right")
     cohort_args = [os.path.join(TOOLS, "ligament_model_patient.py"), "--atlas", atlas,
                    "--patients", patients]
@@ -98,7 +98,7 @@ def main():
     t2, _ = timed([mpirun, "--allow-run-as-root", "--oversubscribe", "-np", "2", pvbatch,
                    "--symmetric"] + cohort_args + ["--output", os.path.join(tmp, "cohort2")],
                   env={"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"})
-    print("cohort of 4: 1 rank %.1f s (child process per subject: %.1f s), 2 ranks %.1f s, "
+    print("cohort of 8: 1 rank %.1f s (child process per subject: %.1f s), 2 ranks %.1f s, "
           "speed-up %.2fx (%.2fx)" % (t1, t1i, t2, t1 / t2, t1i / t2))
 
     print("\n| measurement | wall seconds | CPU seconds (user + system) |\n|---|---|---|")
@@ -114,10 +114,10 @@ def main():
         sum(t["ligaments"].values()), ", ".join("%s %.2f" % kv for kv in t["ligaments"].items())))
     print("| inside it: total (model_patient, plugin load included) | %.2f | |" % t["total"])
     c1, c1i, c2 = CPU[-3:]
-    print("| cohort of 4, 1 rank (pvbatch, subjects in-process) | %.1f | %.1f |" % (t1, c1))
-    print("| cohort of 4, 1 rank (pvbatch --isolate: a child process per subject) | %.1f | %.1f |"
+    print("| cohort of 8, 1 rank (pvbatch, subjects in-process) | %.1f | %.1f |" % (t1, c1))
+    print("| cohort of 8, 1 rank (pvbatch --isolate: a child process per subject) | %.1f | %.1f |"
           % (t1i, c1i))
-    print("| cohort of 4, 2 ranks (mpirun -np 2 pvbatch --symmetric; one child process per rank) | %.1f "
+    print("| cohort of 8, 2 ranks (mpirun -np 2 pvbatch --symmetric; each rank its subjects in-process) | %.1f "
           "(speed-up %.2fx over in-process, %.2fx over --isolate) | %.1f |"
           % (t2, t1 / t2, t1i / t2, c2))
     print("load average after: %s" % " ".join("%.2f" % x for x in os.getloadavg()))

@@ -20,6 +20,14 @@ from pipeline_testing import (FAST_ATLAS, executable, leftovers, run_tool, write
                               write_training)
 
 
+def read_vtu(path):
+    from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+    r = vtkXMLUnstructuredGridReader()
+    r.SetFileName(path)
+    r.Update()
+    return r.GetOutput()
+
+
 def cohort_rows(out):
     with open(os.path.join(out, "cohort.csv")) as f:
         return {r["subject"]: r for r in csv.DictReader(f)}
@@ -67,6 +75,16 @@ def main():
         for f in ("CB_sheet.vtp", "CB_solid.vtp", "CB_tets.vtu", "CB.feb", "CB.inp",
                   "landmarks.csv", "landmarks.mrk.json", "metrics.csv", "metrics.md"):
             check(f in names, "%s: %s missing" % (s, f))
+        # Written by the rank's own process with plain VTK / the plugin's writers: whole
+        # meshes, and the FE file has the tetrahedral mesh's nodes and elements.
+        tets = read_vtu(os.path.join(out, s, "CB_tets.vtu"))
+        feb = open(os.path.join(out, s, "CB.feb")).read()
+        check(tets.GetNumberOfCells() > 100 and
+              feb.count("<node id=") == tets.GetNumberOfPoints() and
+              feb.count("<elem id=") == tets.GetNumberOfCells(),
+              "%s: CB.feb %d nodes / %d elements, CB_tets.vtu %d points / %d cells" % (
+                  s, feb.count("<node id="), feb.count("<elem id="), tets.GetNumberOfPoints(),
+                  tets.GetNumberOfCells()))
     check(rows["p4"]["status"] == "bad input" and "x1000" in rows["p4"]["message"],
           "p4: %s" % rows["p4"])
     check(not os.path.exists(os.path.join(out, "p4")), "no folder for the broken subject")
