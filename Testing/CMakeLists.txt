@@ -102,7 +102,7 @@ endif()
 # Every test that needs an X display gets a private Xvfb from ligament_modeling.xvfb (the X
 # server picks a free display itself: tests can run at once, also several ctest runs).
 find_program(XVFB_EXECUTABLE Xvfb)
-find_program(LIGAMENT_PYTHON3 python3)
+find_program(LIGAMENT_PYTHON3 NAMES python3 HINTS /usr/bin)  # the system Python (stdlib only)
 find_program(PARAVIEW_EXECUTABLE paraview)
 set(ligament_xvfb "${LIGAMENT_PYTHON3}" -m ligament_modeling.xvfb)
 if(XVFB_EXECUTABLE AND LIGAMENT_PYTHON3 AND PARAVIEW_EXECUTABLE)
