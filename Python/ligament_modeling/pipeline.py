@@ -636,7 +636,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     TransferLandmarks Mirror and skip the side check), check_side (True: the side check, two
     quick extra fits; False skips it), check_bones (True: refuse swapped bones), subject (name for the tables), snap (True), max_radius_edge_ratio, and
     TransferLandmarks properties (iteration_counts, observation_noise, number_of_threads,
-    maximum_pose_refinements, ...). Returns the run.json content (a dict, plus "output").
+    pose_estimation, ...). Returns the run.json content (a dict, plus "output").
     Raises InputError (bad input, nothing written) or LigamentError (a step failed; if some
     ligaments failed, the folder is still written, run.json says which, and the error has
     .result)."""
@@ -1079,6 +1079,11 @@ def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, li
     if controller is not None:
         controller.Barrier()
     mine = [s for i, s in enumerate(subjects) if i % size == rank]
+    if size > 1 and not any(k.replace("_", "").lower() == "numberofthreads" for k in options):
+        # The ranks of one node share its cores: each rank's filters use its share.
+        local = int(os.environ.get("OMPI_COMM_WORLD_LOCAL_SIZE") or
+                    os.environ.get("MPI_LOCALNRANKS") or size)
+        options = dict(options, NumberOfThreads=max(1, (os.cpu_count() or 1) // max(1, local)))
     prefix = "rank %d: " % rank if size > 1 else ""
     log("%s%d subjects in %s, %d on this rank%s" % (prefix, len(subjects), patients_dir,
                                                     len(mine), " of %d" % size if size > 1 else ""))
