@@ -12,8 +12,8 @@ endforeach()
 vtk_module_add_module(LigamentModeling::Filters
   FORCE_STATIC
   CLASSES ${ligament_classes}
-  SOURCES MeshConversion.cxx
-  PRIVATE_HEADERS MeshConversion.h)
+  SOURCES MeshConversion.cxx ControllerProcessGroup.cxx
+  PRIVATE_HEADERS MeshConversion.h ControllerProcessGroup.h)
 vtk_module_link(LigamentModeling::Filters PRIVATE LigamentCore)
 # vtkIOMLigaments finds the shipped definition in the source tree (or installed beside the plugin).
 vtk_module_definitions(LigamentModeling::Filters PRIVATE

@@ -1,5 +1,6 @@
 #include "vtkBuildShapeModel.h"
 
+#include "ControllerProcessGroup.h"
 #include "MeshChecks.h"
 #include "ShapeModelVtkUtilities.h"
 
@@ -24,6 +25,14 @@ vtkBuildShapeModel::vtkBuildShapeModel()
 void vtkBuildShapeModel::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
+  os << indent << "DistributeRegistrations: " << this->DistributeRegistrations << "\n";
+}
+
+int vtkBuildShapeModel::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  // Every rank that takes part needs every training shape.
+  return lvtk::requestWholeInputsOnEveryRank(inputVector, this->GetNumberOfInputPorts());
 }
 
 int vtkBuildShapeModel::FillOutputPortInformation(int, vtkInformation* info)
@@ -41,9 +50,14 @@ int vtkBuildShapeModel::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   return ligament::vtk::guarded(this, [&]() {
-    if (ligament::vtk::isSecondaryPiece(outputVector))
+    // Not data parallel: piece 0 holds the whole model. Under MPI the ranks share the
+    // registrations (every rank runs buildShapeModel with the same inputs), else the other
+    // pieces stay empty.
+    const auto ranks =
+      this->DistributeRegistrations ? lvtk::cooperatingRanks(outputVector) : nullptr;
+    if (!ranks && ligament::vtk::isSecondaryPiece(outputVector))
     {
-      return 1; // not data parallel: piece 0 computes the whole result
+      return 1;
     }
     using namespace ligament;
     const lvtk::TrainingSet training = lvtk::trainingSetOf(inputVector, "BuildShapeModel");
@@ -51,7 +65,13 @@ int vtkBuildShapeModel::RequestData(
     const std::vector<LandmarkSet>& landmarks = training.landmarks;
     ModelBuildingOptions opt = lvtk::buildingOptions(this);
     opt.progress = lvtk::progressOf(this, 0.02, 0.98);
+    opt.processes = ranks.get();
     const ModelBuildingResult r = buildShapeModel(shapes, landmarks, opt);
+    if (ranks && ranks->rank() > 0)
+    {
+      this->UpdateProgress(1.0);
+      return 1; // rank 0 outputs the model
+    }
     vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
     output->ShallowCopy(lvtk::modelToPolyData(r.model));
     vtkFieldData* fd = output->GetFieldData();
@@ -60,6 +80,8 @@ int vtkBuildShapeModel::RequestData(
     lvtk::addField(fd, "GaussianProcessRank", static_cast<double>(r.gpModel.rank()));
     lvtk::addArray(fd, "RegistrationMeanDistance", r.registrationMeanDistance);
     lvtk::addArray(fd, "RegistrationRMSDistance", r.registrationRmsDistance);
+    lvtk::addArray(fd, "RegisteredByRank",
+      std::vector<double>(r.registeredBy.begin(), r.registeredBy.end()));
     this->UpdateProgress(1.0);
     return 1;
   });

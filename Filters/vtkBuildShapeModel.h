@@ -31,12 +31,23 @@ public:
 
   // Kernel, low-rank, fitting and model-building parameters: see vtkShapeModelAlgorithm.
 
+  /// Under MPI (every rank executing the filter for its piece: pvbatch --symmetric, a
+  /// parallel pvserver), share the work: rank 0 computes the low-rank GP, shape s is
+  /// registered by rank s % ranks, rank 0 builds the model from all registrations (the same
+  /// model as one process). Off: rank 0 does everything. Default on.
+  vtkSetMacro(DistributeRegistrations, int);
+  vtkGetMacro(DistributeRegistrations, int);
+  vtkBooleanMacro(DistributeRegistrations, int);
+
 protected:
   vtkBuildShapeModel();
   ~vtkBuildShapeModel() override = default;
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int DistributeRegistrations = 1;
 
 private:
   vtkBuildShapeModel(const vtkBuildShapeModel&) = delete;

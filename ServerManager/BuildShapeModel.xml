@@ -13,7 +13,9 @@
         Mode0, Mode1, ... (3 components: mode vector x sqrt(variance), mm; mean + t ModeK is
         the shape t standard deviations along mode K) and field data Variance (mm^2 per mode),
         NoiseVariance, Rank, NumberOfShapes, ReferenceIndex, GaussianProcessRank,
-        RegistrationMeanDistance and RegistrationRMSDistance (per shape, mm) and, with
+        RegistrationMeanDistance and RegistrationRMSDistance (per shape, mm), RegisteredByRank
+        (the MPI rank that registered each shape: under MPI the ranks share the registrations,
+        DistributeRegistrations) and, with
         landmarks, LandmarkLabels and LandmarkPointIds (the model's landmark vertices).
         Refused: fewer than 2 shapes, non-surface blocks, bad kernel parameters, impossible
         ranks, a landmark collection of another length, labels of the reference missing from
@@ -53,6 +55,11 @@
         default_values="1">
         <BooleanDomain name="bool" />
         <Documentation>Rigidly align every shape to the reference first (with 3 or more landmarks: their least-squares Kabsch fit, no ICP, since surface ICP slides bones of different lengths along the shaft; without landmarks: principal axes, then ICP).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="DistributeRegistrations" command="SetDistributeRegistrations"
+        number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>Under MPI (pvbatch --symmetric, a parallel pvserver): rank 0 computes the Gaussian process, shape s is registered by rank s % ranks, and rank 0 builds the model from all registrations, the same model one process builds. Field data RegisteredByRank says which rank registered each shape. Off: rank 0 does all the work.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="NoiseVariance" command="SetNoiseVariance" number_of_elements="1"
         default_values="0.0" panel_visibility="advanced">
@@ -129,6 +136,7 @@
         <Property name="AlignRigidly" />
         <Property name="NoiseVariance" />
         <Property name="NumberOfModes" />
+        <Property name="DistributeRegistrations" />
       </PropertyGroup>
       <PropertyGroup label="Gaussian process kernel">
         <Property name="LandmarkScale" />

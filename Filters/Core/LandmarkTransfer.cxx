@@ -102,6 +102,12 @@ LandmarkTransferResult transferLandmarks(
     return std::chrono::duration<double>(Clock::now() - t0).count();
   };
   const auto rigidStart = Clock::now();
+  const bool joint = options.alignRigidly && options.poseEstimation == PoseEstimation::Joint;
+  if (joint)
+  {
+    // The joint fit refines the pose: ICP only has to bring the mean near it.
+    ro.maxIterations = std::min(ro.maxIterations, 30);
+  }
   if (options.alignRigidly)
   {
     const RigidAlignmentResult rigid = alignRigid(mean, patient, ro);
@@ -109,7 +115,8 @@ LandmarkTransferResult transferLandmarks(
     r.mirrored = rigid.mirrored;
     r.rigidRmsDistance = rigid.rmsDistance;
     for (const auto& w : rigid.warnings)
-      r.warnings.push_back(w);
+      if (!(joint && !rigid.converged && w.rfind("RigidAlign: ICP did not converge", 0) == 0))
+        r.warnings.push_back(w);
   }
 
   r.rigidSeconds = seconds(rigidStart);
@@ -125,7 +132,7 @@ LandmarkTransferResult transferLandmarks(
   const FittingTarget target(patient);
   FittingOptions fo = options.fitting;
   fo.landmarks.clear();
-  fo.estimatePose = options.alignRigidly && options.poseEstimation == PoseEstimation::Joint;
+  fo.estimatePose = joint;
   const int rounds = options.alignRigidly && options.poseEstimation == PoseEstimation::Alternating
     ? options.poseRefinements + 1
     : 1;

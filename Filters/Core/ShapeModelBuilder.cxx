@@ -140,6 +140,99 @@ ShapeModel buildPcaModel(const std::vector<TriMesh>& meshes, const PcaOptions& o
   return model;
 }
 
+namespace
+{
+
+/// The low-rank GP of process 0, sent to every process of the group.
+ShapeModel sharedLowRankApproximation(
+  ProcessGroup& group, const TriMesh& reference, const MatrixValuedKernel& kernel, const LowRankOptions& lr)
+{
+  ShapeModel gp;
+  std::string error;
+  std::vector<double> buf;
+  if (group.rank() == 0)
+  {
+    try
+    {
+      gp = lowRankApproximation(reference, kernel, lr);
+      buf.reserve(static_cast<std::size_t>(1 + gp.variance.size() + gp.mean.size() + gp.basis.size()));
+      buf.push_back(static_cast<double>(gp.rank()));
+      buf.insert(buf.end(), gp.variance.data(), gp.variance.data() + gp.variance.size());
+      buf.insert(buf.end(), gp.mean.data(), gp.mean.data() + gp.mean.size());
+      buf.insert(buf.end(), gp.basis.data(), gp.basis.data() + gp.basis.size());
+    }
+    catch (const std::exception& e)
+    {
+      error = e.what();
+    }
+  }
+  group.broadcast(error, 0);
+  if (!error.empty())
+    throw InputError(error);
+  group.broadcast(buf, 0);
+  if (group.rank() != 0)
+  {
+    const auto k = static_cast<Eigen::Index>(buf.at(0));
+    const auto n3 = static_cast<Eigen::Index>(3 * reference.points.size());
+    if (static_cast<Eigen::Index>(buf.size()) != 1 + k + n3 + n3 * k)
+      throw AlgorithmError("shape model: the Gaussian process received from process 0 has the "
+                           "wrong size (do all processes have the same training shapes?)");
+    gp.reference = reference;
+    gp.variance = Eigen::Map<const Eigen::VectorXd>(buf.data() + 1, k);
+    gp.mean = Eigen::Map<const Eigen::VectorXd>(buf.data() + 1 + k, n3);
+    gp.basis = Eigen::Map<const Eigen::MatrixXd>(buf.data() + 1 + k + n3, n3, k);
+    gp.noiseVariance = 0.0;
+    gp.builderName = "LigamentModeling GaussianProcess lowRankApproximation (from process 0)";
+  }
+  return gp;
+}
+
+/// Every registration (or its error) from the process that made it to every process; throws
+/// the first error everywhere.
+void shareRegistrations(ProcessGroup& group, const TriMesh& reference, int ref,
+  ModelBuildingResult& out, std::vector<std::string>& failures)
+{
+  const int n = static_cast<int>(out.registered.size());
+  for (int s = 0; s < n; ++s)
+  {
+    if (s == ref)
+      continue;
+    const auto us = static_cast<std::size_t>(s);
+    const int owner = out.registeredBy[us];
+    group.broadcast(failures[us], owner);
+    if (!failures[us].empty())
+      continue;
+    std::vector<double> buf;
+    if (group.rank() == owner)
+    {
+      buf = { out.registrationMeanDistance[us], out.registrationRmsDistance[us] };
+      for (const auto& p : out.registered[us].points)
+        buf.insert(buf.end(), { p.x(), p.y(), p.z() });
+    }
+    group.broadcast(buf, owner);
+    if (group.rank() != owner)
+    {
+      if (buf.size() != 2 + 3 * reference.points.size())
+        throw AlgorithmError("shape model: a registration received from process " +
+          std::to_string(owner) + " has the wrong size");
+      out.registrationMeanDistance[us] = buf[0];
+      out.registrationRmsDistance[us] = buf[1];
+      TriMesh m;
+      m.triangles = reference.triangles;
+      for (std::size_t i = 0; i < reference.points.size(); ++i)
+        m.points.emplace_back(buf[2 + 3 * i], buf[3 + 3 * i], buf[4 + 3 * i]);
+      out.registered[us] = std::move(m);
+    }
+  }
+  for (int s = 0; s < n; ++s)
+    if (!failures[static_cast<std::size_t>(s)].empty())
+      throw AlgorithmError("shape model: registration of training shape " + std::to_string(s) +
+        " (on process " + std::to_string(out.registeredBy[static_cast<std::size_t>(s)]) +
+        ") failed: " + failures[static_cast<std::size_t>(s)]);
+}
+
+} // namespace
+
 ModelBuildingResult buildShapeModel(const std::vector<TriMesh>& shapes,
   const std::vector<LandmarkSet>& landmarks, const ModelBuildingOptions& o)
 {
@@ -181,11 +274,15 @@ ModelBuildingResult buildShapeModel(const std::vector<TriMesh>& shapes,
 
   ModelBuildingResult out;
   out.referenceIndex = ref;
-  // 1. the GP model on the reference
+  // 1. the GP model on the reference (with processes: computed by process 0, sent to all)
+  ProcessGroup* group = o.processes && o.processes->size() > 1 ? o.processes : nullptr;
   LowRankOptions lr = o.lowRank;
   lr.threads = o.threads;
   lr.progress = [&](double f) { progress(0.2 * f); };
-  out.gpModel = lowRankApproximation(reference, *kernel, lr);
+  if (!group)
+    out.gpModel = lowRankApproximation(reference, *kernel, lr);
+  else
+    out.gpModel = sharedLowRankApproximation(*group, reference, *kernel, lr);
   out.gpModel.landmarks = toModelLandmarks(reference, refLandmarks);
   out.gpModel.builderParameters.emplace_back("landmarkScale", num(o.kernel.landmarkScale));
   out.gpModel.builderParameters.emplace_back("landmarkSigma", num(o.kernel.landmarkSigma));
@@ -241,18 +338,25 @@ ModelBuildingResult buildShapeModel(const std::vector<TriMesh>& shapes,
     progress(0.2 + 0.1 * (s + 1) / n);
   }
 
-  // 3. registration of the GP model to every shape
+  // 3. registration of the GP model to every shape (with processes: shape s by process
+  // s % size, then every registration to every process)
   out.registered.resize(static_cast<std::size_t>(n));
   out.registrationMeanDistance.assign(static_cast<std::size_t>(n), 0.0);
   out.registrationRmsDistance.assign(static_cast<std::size_t>(n), 0.0);
+  out.registeredBy.assign(static_cast<std::size_t>(n), 0);
+  const int me = group ? group->rank() : 0, procs = group ? group->size() : 1;
+  std::vector<std::string> failures(static_cast<std::size_t>(n));
   for (int s = 0; s < n; ++s)
   {
     const auto us = static_cast<std::size_t>(s);
+    out.registeredBy[us] = s % procs;
     if (s == ref)
     {
       out.registered[us] = reference;
       continue;
     }
+    if (s % procs != me)
+      continue;
     FittingOptions fo = o.fitting;
     fo.threads = o.threads;
     fo.landmarks.clear();
@@ -267,12 +371,22 @@ ModelBuildingResult buildShapeModel(const std::vector<TriMesh>& shapes,
     }
     const double from = 0.3 + 0.65 * s / n, to = 0.3 + 0.65 * (s + 1) / n;
     fo.progress = [&, from, to](double f) { progress(from + (to - from) * f); };
-    const FittingResult fit = fitShapeModel(out.gpModel, out.aligned[us], fo);
-    out.registered[us] = fit.fitted;
-    out.registrationMeanDistance[us] = fit.meanDistance;
-    out.registrationRmsDistance[us] = fit.rmsDistance;
+    try
+    {
+      const FittingResult fit = fitShapeModel(out.gpModel, out.aligned[us], fo);
+      out.registered[us] = fit.fitted;
+      out.registrationMeanDistance[us] = fit.meanDistance;
+      out.registrationRmsDistance[us] = fit.rmsDistance;
+    }
+    catch (const std::exception& e)
+    {
+      if (!group)
+        throw;
+      failures[us] = e.what(); // sent to the others below, then thrown everywhere
+    }
   }
-
+  if (group)
+    shareRegistrations(*group, reference, ref, out, failures);
   // 4. PCA
   PcaOptions po;
   po.noiseVariance = o.noiseVariance;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "GaussianProcess.h"
+#include "ProcessGroup.h"
 #include "ShapeAlignment.h"
 #include "ShapeModel.h"
 #include "ShapeModelFitting.h"
@@ -58,6 +59,11 @@ struct ModelBuildingOptions
   int maxModes = 0;
   int threads = 0;
   ProgressFn progress;
+  /// Optional cooperating processes (MPI ranks; every one calls buildShapeModel with the same
+  /// shapes and options): process 0 computes the low-rank GP and sends it to the others,
+  /// shape s is registered by process s % size, and every process receives all registrations,
+  /// so that each ends with the same model as one process alone would. Null: all here.
+  ProcessGroup* processes = nullptr;
 };
 
 struct ModelBuildingResult
@@ -71,6 +77,7 @@ struct ModelBuildingResult
   std::vector<TriMesh> registered;        ///< the reference registered to shape i (correspondence)
   std::vector<double> registrationMeanDistance; ///< mean distance to shape i's surface (mm)
   std::vector<double> registrationRmsDistance;
+  std::vector<int> registeredBy; ///< process that registered shape i (0 without processes)
 };
 
 /// The pipeline: reference = shapes[referenceIndex]; rigid alignment of every shape to it

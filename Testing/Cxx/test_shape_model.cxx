@@ -20,6 +20,10 @@
 #include <Eigen/QR>
 
 #include <cmath>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
 #include <random>
 #include <string>
 
@@ -546,4 +550,162 @@ TEST(ShapeModelBuilder, LandmarksAloneAlignBonesOfDifferentLengths)
   EXPECT_LT((r.motions[1].rotation * m.rotation - Eigen::Matrix3d::Identity()).norm(), 1e-9);
   const RigidMotion back = r.motions[1].after(m);
   EXPECT_LT(back.translation.norm(), 1e-9);
+}
+
+namespace
+{
+/// A ProcessGroup of threads (one per "rank") for testing the shared model building without
+/// MPI: broadcast = every member waits until the root has published, copies, and waits again.
+class ThreadGroup
+{
+public:
+  explicit ThreadGroup(int size) : size_(size) {}
+
+  class Member : public ProcessGroup
+  {
+  public:
+    Member(ThreadGroup& g, int r) : g_(g), r_(r) {}
+    int rank() const override { return r_; }
+    int size() const override { return g_.size_; }
+    void broadcast(std::vector<double>& data, int root) override
+    {
+      if (r_ == root)
+        g_.publish([&] { g_.doubles_ = data; });
+      else
+        g_.publish(nullptr);
+      if (r_ != root)
+        data = g_.doubles_;
+      g_.arrive();
+    }
+    void broadcast(std::string& text, int root) override
+    {
+      if (r_ == root)
+        g_.publish([&] { g_.text_ = text; });
+      else
+        g_.publish(nullptr);
+      if (r_ != root)
+        text = g_.text_;
+      g_.arrive();
+    }
+
+  private:
+    ThreadGroup& g_;
+    int r_;
+  };
+
+private:
+  // Two barriers per broadcast: after the root wrote (publish), after everyone read (arrive).
+  void publish(const std::function<void()>& write)
+  {
+    if (write)
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      write();
+    }
+    arrive();
+  }
+  void arrive()
+  {
+    std::unique_lock<std::mutex> lock(m_);
+    const long generation = generation_;
+    if (++waiting_ == size_)
+    {
+      waiting_ = 0;
+      ++generation_;
+      cv_.notify_all();
+    }
+    else
+      cv_.wait(lock, [&] { return generation_ != generation; });
+  }
+  int size_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  int waiting_ = 0;
+  long generation_ = 0;
+  std::vector<double> doubles_;
+  std::string text_;
+};
+} // namespace
+
+TEST(ShapeModelBuilder, RanksShareTheRegistrationsAndBuildTheSameModel)
+{
+  const TriMesh ref = boneLike(3);
+  LowRankOptions o;
+  o.rank = 40;
+  const ShapeModel gen = lowRankApproximation(ref, *makeMultiScaleKernel({}), o);
+  std::vector<TriMesh> shapes;
+  for (int s = 0; s < 5; ++s)
+    shapes.push_back(s == 0 ? ref : gen.instance(randomCoefficients(gen.rank(), 300 + s, 1.5)));
+  ModelBuildingOptions bo;
+  bo.lowRank.rank = 40;
+  bo.alignRigidly = false;
+  bo.threads = 1;
+  const ModelBuildingResult serial = buildShapeModel(shapes, {}, bo);
+  for (int size : { 2, 3 })
+  {
+    ThreadGroup group(size);
+    std::vector<ModelBuildingResult> results(static_cast<std::size_t>(size));
+    std::vector<std::string> errors(static_cast<std::size_t>(size));
+    std::vector<std::thread> ranks;
+    for (int r = 0; r < size; ++r)
+      ranks.emplace_back([&, r] {
+        ThreadGroup::Member me(group, r);
+        ModelBuildingOptions ro = bo;
+        ro.processes = &me;
+        try
+        {
+          results[static_cast<std::size_t>(r)] = buildShapeModel(shapes, {}, ro);
+        }
+        catch (const std::exception& e)
+        {
+          errors[static_cast<std::size_t>(r)] = e.what();
+        }
+      });
+    for (auto& t : ranks)
+      t.join();
+    for (int r = 0; r < size; ++r)
+    {
+      const auto& m = results[static_cast<std::size_t>(r)];
+      ASSERT_TRUE(errors[static_cast<std::size_t>(r)].empty()) << errors[static_cast<std::size_t>(r)];
+      // Every rank ends with the serial model (same registrations, same PCA).
+      ASSERT_EQ(m.model.rank(), serial.model.rank());
+      EXPECT_LT((m.model.mean - serial.model.mean).cwiseAbs().maxCoeff(), 1e-9) << "rank " << r;
+      EXPECT_LT((m.model.variance - serial.model.variance).cwiseAbs().maxCoeff(),
+        1e-9 * serial.model.variance(0)) << "rank " << r;
+      for (int s = 0; s < 5; ++s)
+      {
+        EXPECT_EQ(m.registeredBy[static_cast<std::size_t>(s)], s % size);
+        EXPECT_NEAR(m.registrationRmsDistance[static_cast<std::size_t>(s)],
+          serial.registrationRmsDistance[static_cast<std::size_t>(s)], 1e-12);
+      }
+    }
+  }
+  // A registration that fails on one rank is reported by every rank (no rank waits forever).
+  ThreadGroup group(2);
+  std::vector<std::string> errors(2);
+  std::vector<std::thread> ranks;
+  for (int r = 0; r < 2; ++r)
+    ranks.emplace_back([&, r] {
+      ThreadGroup::Member me(group, r);
+      ModelBuildingOptions ro = bo;
+      ro.processes = &me;
+      ro.fitting.iterations = { 10 };
+      ro.fitting.regularisation = { r == 1 ? -1.0 : 0.1 }; // rank 1's fits refuse it
+      try
+      {
+        buildShapeModel(shapes, {}, ro);
+      }
+      catch (const std::exception& e)
+      {
+        errors[static_cast<std::size_t>(r)] = e.what();
+      }
+    });
+  for (auto& t : ranks)
+    t.join();
+  for (int r = 0; r < 2; ++r)
+  {
+    EXPECT_TRUE(contains(errors[static_cast<std::size_t>(r)], "registration of training shape 1 (on process 1) failed"))
+      << "rank " << r << ": " << errors[static_cast<std::size_t>(r)];
+    EXPECT_TRUE(contains(errors[static_cast<std::size_t>(r)], "regularisation")) << errors[static_cast<std::size_t>(r)];
+  }
 }

@@ -1,6 +1,7 @@
 """Run by CTest under `mpirun -np 2 pvbatch --symmetric`: shape-model files in ParaView's
 parallel engine. The writer gathers to rank 0 (vtkParallelSerialWriter) and writes one file;
-the reader's piece 0 holds the whole instance, other ranks' pieces are empty."""
+the reader's piece 0 holds the whole instance, other ranks' pieces are empty. BuildShapeModel
+shares its registrations over the ranks and builds the model one process alone builds."""
 
 import os
 
@@ -71,7 +72,51 @@ def main():
               % sorted(os.listdir(folder)))
         import shutil
         shutil.rmtree(folder)
+    controller.Barrier()
+    shared_building(simple, controller, rank)
     print("rank %d ok" % rank)
+
+
+def shared_building(simple, controller, rank):
+    """BuildShapeModel over both ranks (rank 0: the GP, shape s registered by rank s % 2) gives
+    the model that one process alone builds (rank 0 inside local_pipelines())."""
+    from ligament_testing import multiblock, polydata
+    pts, tris = cylinder(0.0, 10.0, 40.0, 24, 12)
+    shapes = []
+    for s in range(5):
+        p = pts.copy()
+        p[:, :2] *= 1.0 + 0.04 * s                          # thicker
+        p[:, 2] *= 1.0 + 0.03 * ((s * 7) % 5 - 2)            # longer or shorter
+        bump = np.exp(-np.sum((p - [10.0, 0.0, 15.0 + 3 * s]) ** 2, axis=1) / 40.0)
+        p[:, 0] += (0.8 + 0.2 * s) * bump
+        shapes.append(polydata(p, tris))
+    props = dict(Rank=30, AlignRigidly=0, RegularisationWeights=[0.1, 0.01],
+                 IterationCounts=[15, 20], NumberOfThreads=1)
+    shared = simple.BuildShapeModel(Shapes=producer(multiblock(shapes)), **props)
+    lm.update(shared, "BuildShapeModel on 2 ranks")
+    out = shared.GetClientSideObject().GetOutputDataObject(0)
+    if rank == 0:
+        with lm.local_pipelines():   # one process alone, piece 0 of 1: no sharing
+            alone = lm.fetch(simple.BuildShapeModel(Shapes=producer(multiblock(shapes)),
+                                                    **props), "BuildShapeModel alone")
+        fd, fa = out.GetFieldData(), alone.GetFieldData()
+        by = [fd.GetArray("RegisteredByRank").GetValue(i) for i in range(5)]
+        by_alone = [fa.GetArray("RegisteredByRank").GetValue(i) for i in range(5)]
+        check(by == [0, 1, 0, 1, 0] and by_alone == [0] * 5,
+              "shapes registered by ranks %s (alone %s)" % (by, by_alone))
+        va = np.array([fd.GetArray("Variance").GetValue(i)
+                       for i in range(fd.GetArray("Variance").GetNumberOfTuples())])
+        vb = np.array([fa.GetArray("Variance").GetValue(i)
+                       for i in range(fa.GetArray("Variance").GetNumberOfTuples())])
+        pa = np.array([out.GetPoint(i) for i in range(out.GetNumberOfPoints())])
+        pb = np.array([alone.GetPoint(i) for i in range(alone.GetNumberOfPoints())])
+        print("shared build: variances %s, alone %s" % (np.round(va, 4), np.round(vb, 4)))
+        check(len(va) == 4 and va.shape == vb.shape and np.allclose(va, vb, rtol=1e-9, atol=0),
+              "the same variances on 2 ranks as alone")
+        check(pa.shape == pb.shape and np.max(np.abs(pa - pb)) < 1e-9, "the same mean shape")
+    else:
+        check(out.GetNumberOfPoints() == 0, "rank %d's piece of the model is empty" % rank)
+    controller.Barrier()
 
 
 run_main(main)
