@@ -181,11 +181,18 @@ LigamentSheetResult buildLigamentSheet(
   requireNearBone(boneA, c.a2, opt.cornerLabels[1], limit);
   requireNearBone(boneB, c.b1, opt.cornerLabels[2], limit);
   requireNearBone(boneB, c.b2, opt.cornerLabels[3], limit);
-  if ((c.a2 - c.a1).norm() < 1e-6 || (c.b2 - c.b1).norm() < 1e-6)
+  for (const bool onA : { true, false })
   {
-    throw InputError("LigamentSheet: the two end vertices on a bone coincide (" +
-      opt.cornerLabels[0] + "/" + opt.cornerLabels[1] + " or " + opt.cornerLabels[2] + "/" +
-      opt.cornerLabels[3] + "); the ligament needs a width");
+    if (((onA ? c.a2 : c.b2) - (onA ? c.a1 : c.b1)).norm() < 1e-6)
+    {
+      const std::size_t k = onA ? 0 : 2;
+      throw InputError("LigamentSheet: the two end vertices of " + opt.name + " on " +
+        (onA ? boneA : boneB).name() + " coincide (" + opt.cornerLabels[k] + " and " +
+        opt.cornerLabels[k + 1] + " are the same point); the ligament needs a width. On a "
+        "short (partial) bone, landmarks placed at percentages of its length closer than the "
+        "placement slab (2 mm) land on the same vertex: place them farther apart, or use one "
+        "mid-point landmark and a width (EndPointMode 1)");
+    }
   }
   // A1 and B1 are the same end of the ligament. Given the other way round, the quadrilateral
   // A1-A2-B2-B1 is a bow tie: its "sides" A1-B1 and A2-B2 are then the crossing diagonals,

@@ -319,7 +319,7 @@ def landmarks_crossed_sheet(tmp):
     return run(sheet(BoneBLandmark1="CBD_U", BoneBLandmark2="CBP_U"), "LigamentSheet")
 
 
-@case("error", r"end vertices on a bone coincide.*needs a width")
+@case("error", r"end vertices of CB on BoneA coincide \(CBP_R and CBP_R.*needs a width")
 def landmarks_coincident_ends(tmp):
     # both ends of the attachment on bone A are the same landmark: a sheet of zero width
     return run(sheet(BoneALandmark1="CBP_R", BoneALandmark2="CBP_R"), "LigamentSheet")

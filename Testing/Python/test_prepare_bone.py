@@ -9,7 +9,9 @@ ligament filters on the prepared pairs. Checked independently of the filter's ow
   states (OpenSim: metres, manske: mm; openforge: given, x50);
 - about 3,000 vertices; the Hausdorff distance to the repaired bone below 1 mm;
 - PlaceLandmarksByPercentage (distal end and length axis from PrepareBone's field data),
-  LigamentSheet and ExtrudeLigament on each pair run without error: closed solid.
+  LigamentSheet and ExtrudeLigament on each of the 9 radius/ulna pairs run without error:
+  closed solid (the distal CT segments: a ligament where both segments exist and are apart,
+  computed from the data, see check_pair); a sheet between touching segments is refused.
 Bad input (NaN coordinates, an empty mesh, arbitrary units) is refused with a message.
 """
 
@@ -153,57 +155,133 @@ def check_bone(simple, path):
     return proxy, out
 
 
+def section_gap(p, tp, q, tq, h, half=0.5):
+    """Smallest distance between the vertices of two bones in the slab |t - h| <= half."""
+    a, b = p[np.abs(tp - h) <= half], q[np.abs(tq - h) <= half]
+    if len(a) == 0 or len(b) == 0:
+        return 0.0
+    return float(np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(-1)).min())
+
+
+def segment_placement(rdata, udata):
+    """Test ligaments on two distal segments (the manske CT meshes), computed from the data:
+    the segments overlap along their common length axis only over the shorter one, and over
+    much of it the bones touch (the distal radioulnar joint, about 1 mm apart), where a sheet
+    between them must pass through a bone. Width w = a quarter of the overlap (at most 6 mm);
+    mid heights h (0.25 mm grid, the ligament within the overlap 0.5 mm away from its ends)
+    ranked by the smallest gap between the bones' sections over [h - w/2, h + w/2]; the best.
+    Returns (w, h, gap), h along the radius's LengthAxis."""
+    a = field(rdata, "LengthAxis")
+    check(abs(a @ field(udata, "LengthAxis")) > 0.99, "the segments' length axes differ")
+    R, U = points_of(rdata), points_of(udata)
+    tr, tu = R @ a, U @ a
+    lo, hi = max(tr.min(), tu.min()) + 0.5, min(tr.max(), tu.max()) - 0.5
+    check(hi - lo > 2.0, "the segments overlap by %.1f mm only" % (hi - lo + 1))
+    w = min(0.25 * (hi - lo + 1.0), 6.0)
+    hs = np.arange(lo, hi + 1e-9, 0.25)
+    gaps = np.array([section_gap(R, tr, U, tu, h) for h in hs])
+    g, h = max((gaps[np.abs(hs - h) <= w / 2 + 1e-9].min(), h) for h in hs
+               if h - w / 2 >= lo - 1e-9 and h + w / 2 <= hi + 1e-9)
+    return w, float(h), float(g)
+
+
+def percent_at(data, axis, h):
+    """Percent of the bone's length from its distal end at height h along `axis`."""
+    return 100.0 * (h - field(data, "DistalEnd") @ axis) / field(data, "BoneLength")
+
+
+def sheet_of(simple, name, radius, ulna, landmarks, **props):
+    """LigamentSheet with IntraBoneSamples 6, then 4 when the snapped contact line zig-zags
+    (the filter's own advice; the ~3k-vertex bones' edges are 3 to 4 mm long)."""
+    for samples in (6, 4):
+        sheet = simple.LigamentSheet(BoneA=radius, BoneB=ulna, Landmarks=landmarks,
+                                     LigamentName="CB", IntraBoneSamples=samples, **props)
+        try:
+            return sheet, lm.fetch(sheet, "LigamentSheet on prepared %s" % name)
+        except lm.LigamentError as e:
+            if samples == 4 or "lower IntraBoneSamples" not in str(e):
+                raise
+
+
 def check_pair(simple, name, radius, ulna, partial, head_to_toe=False):
     """PlaceLandmarksByPercentage on both prepared bones, then LigamentSheet and ExtrudeLigament.
     head_to_toe: the bones are not articulated but lie with their distal ends at opposite
     sides (the openforge pair: radius distal at +x, ulna at -x, as test_place_landmarks also
     finds); the ulna's percentages are then measured from the radius's distal side, so that
-    the sheet is not twisted."""
-    # Full bones: the central band's percentages (Noda et al. 2009, Data/iom_definition.json:
-    # CBP_R 64, CBD_R 53, CBP_U 44, CBD_U 29); the distal segments: their proximal part,
-    # away from the distal radioulnar joint where the bones touch.
-    pr, pu = ([92.0, 80.0], [92.0, 80.0]) if partial else ([64.0, 53.0], [44.0, 29.0])
-    lr = simple.PlaceLandmarksByPercentage(Bone=radius, OtherBone=ulna, Labels=["P_R", "D_R"],
-                                           Percentages=pr)
-    extra = {}
+    the sheet is not twisted.
+    Full bones: the central band's percentages (Noda et al. 2009, Data/iom_definition.json:
+    CBP_R 64, CBD_R 53, CBP_U 44, CBD_U 29), four landmarks. Distal segments: one mid-point
+    landmark per bone at the same height (segment_placement) and the ligament's width along
+    the LengthAxis (LigamentSheet EndPointMode 1)."""
+    rdata, udata = lm.fetch(radius), lm.fetch(ulna)
+    if partial:
+        width, h, g = segment_placement(rdata, udata)
+        axis = field(rdata, "LengthAxis")
+        rprops = dict(Labels=["M_R"], Percentages=[percent_at(rdata, axis, h)])
+        uprops = dict(Labels=["M_U"], Percentages=[percent_at(udata, axis, h)])
+        sprops = dict(EndPointMode=1, BoneAMidLandmark="M_R", BoneBMidLandmark="M_U",
+                      BoneAWidth=width, BoneBWidth=width)
+        what = "mid height %.2f mm, width %.2f mm, smallest gap %.2f mm" % (h, width, g)
+    else:
+        rprops = dict(Labels=["P_R", "D_R"], Percentages=[64.0, 53.0])
+        uprops = dict(Labels=["P_U", "D_U"], Percentages=[44.0, 29.0])
+        sprops = dict(BoneALandmark1="P_R", BoneALandmark2="D_R", BoneBLandmark1="P_U",
+                      BoneBLandmark2="D_U")
+        what = "central band percentages"
     if head_to_toe:
-        extra = dict(DistalEnd=3, DistalHint=list(field(lm.fetch(radius), "DistalEnd")))
-    lu = simple.PlaceLandmarksByPercentage(Bone=ulna, OtherBone=radius, Labels=["P_U", "D_U"],
-                                           Percentages=pu, **extra)
-    for p, what in ((lr, "radius"), (lu, "ulna")):
-        d = lm.fetch(p, "PlaceLandmarks %s %s" % (name, what))
-        if head_to_toe and what == "ulna":
+        uprops.update(DistalEnd=3, DistalHint=list(field(rdata, "DistalEnd")))
+    lr = simple.PlaceLandmarksByPercentage(Bone=radius, OtherBone=ulna, **rprops)
+    lu = simple.PlaceLandmarksByPercentage(Bone=ulna, OtherBone=radius, **uprops)
+    for p, which, bone in ((lr, "radius", rdata), (lu, "ulna", udata)):
+        d = lm.fetch(p, "PlaceLandmarks %s %s" % (name, which))
+        if head_to_toe and which == "ulna":
             continue
         check(field(d, "DistalEndMethod") == "hint" and "PrepareBone" in field(d, "DistalEndReason"),
-              "%s %s: distal end not taken from PrepareBone (%s)" % (name, what,
-                                                                     field(d, "DistalEndReason")))
-        bone = lm.fetch(radius if what == "radius" else ulna)
+              "%s %s: distal end not taken from PrepareBone (%s)" % (
+                  name, which, field(d, "DistalEndReason")))
         check(abs(field(d, "LengthAxis") @ field(bone, "LengthAxis")) > 1 - 1e-9,
-              "%s %s: PlaceLandmarks did not use the prepared LengthAxis" % (name, what))
-    both = simple.AppendGeometry(Input=[lr, lu])
-    # IntraBoneSamples: 6 (the ~3k-vertex bones' edges are 3 to 4 mm long), then 4 when the
-    # snapped contact line zig-zags (the filter's own advice in its message).
-    for samples in (6, 4):
-        sheet = simple.LigamentSheet(BoneA=radius, BoneB=ulna, Landmarks=both, LigamentName="CB",
-                                     BoneALandmark1="P_R", BoneALandmark2="D_R",
-                                     BoneBLandmark1="P_U", BoneBLandmark2="D_U",
-                                     IntraBoneSamples=samples)
-        try:
-            s = lm.fetch(sheet, "LigamentSheet on prepared %s" % name)
-            break
-        except lm.LigamentError as e:
-            if samples == 4 or "lower IntraBoneSamples" not in str(e):
-                raise
+              "%s %s: PlaceLandmarks did not use the prepared LengthAxis" % (name, which))
+    sheet, s = sheet_of(simple, name, radius, ulna, simple.AppendGeometry(Input=[lr, lu]),
+                        **sprops)
     check(s.GetNumberOfCells() > 0, "%s: empty sheet" % name)
-    for axis_name, bone in (("BoneAAxis", radius), ("BoneBAxis", ulna)):
-        check(abs(field(s, axis_name) @ field(lm.fetch(bone), "LengthAxis")) > 1 - 1e-9,
+    for axis_name, bone in (("BoneAAxis", rdata), ("BoneBAxis", udata)):
+        check(abs(field(s, axis_name) @ field(bone, "LengthAxis")) > 1 - 1e-9,
               "%s: LigamentSheet %s is not the prepared LengthAxis" % (name, axis_name))
+    if partial:
+        # The realised widths (distance of the end contact vertices): the corners are the
+        # mid-points +/- w/2 along the LengthAxis projected onto the bone, so shorter where the
+        # attachment lies on a rounded end (InjurySample2's 7 mm ulna cap: 0.7 of 1.9 mm).
+        for wname in ("WidthA", "WidthB"):
+            check(0.25 * width < field(s, wname) < 2.0 * width + 2.0, "%s: %s %.2f for %.2f mm"
+                  % (name, wname, field(s, wname), width))
+        what += ", realised widths %.2f and %.2f mm" % (field(s, "WidthA"), field(s, "WidthB"))
     solid = lm.fetch(simple.ExtrudeLigament(Input=sheet, Thickness=0.3 if partial else 1.3),
                      "ExtrudeLigament on prepared %s" % name)
     check(boundary_edges(solid) == 0, "%s: solid not closed" % name)
     check(field(solid, "Volume") > 0, "%s: solid volume" % name)
-    print("%s: sheet %d points, solid volume %.1f mm^3" % (name, s.GetNumberOfPoints(),
-                                                            field(solid, "Volume")))
+    print("%s: %s; sheet %d points, solid volume %.1f mm^3" % (
+        name, what, s.GetNumberOfPoints(), field(solid, "Volume")))
+
+
+def touching_segments_refused(simple, radius, ulna):
+    """The honest refusal on real data: on ControlSample2 the proximal 80-92 % of each
+    segment's own length lies in the distal radioulnar joint (the bones about 1 mm apart,
+    and the heights differ since the segments differ in length); a sheet there passes
+    through the ulna and must be refused with that message."""
+    lr = simple.PlaceLandmarksByPercentage(Bone=radius, OtherBone=ulna, Labels=["P_R", "D_R"],
+                                           Percentages=[92.0, 80.0])
+    lu = simple.PlaceLandmarksByPercentage(Bone=ulna, OtherBone=radius, Labels=["P_U", "D_U"],
+                                           Percentages=[92.0, 80.0])
+    try:
+        sheet_of(simple, "ControlSample2 (touching)", radius, ulna,
+                 simple.AppendGeometry(Input=[lr, lu]), BoneALandmark1="P_R",
+                 BoneALandmark2="D_R", BoneBLandmark1="P_U", BoneBLandmark2="D_U")
+    except lm.LigamentError as e:
+        check("would pass through" in str(e) and "should lie on the borders" in str(e),
+              "unexpected message: %s" % e)
+        print("touching segments refused: %s" % str(e).split("LigamentSheet: ")[-1])
+        return
+    raise AssertionError("a sheet through the touching ControlSample2 segments was accepted")
 
 
 def bad_input(simple):
@@ -236,20 +314,11 @@ def main():
     pairs += [("openforge/left_radius.stl", "openforge/left_ulna.stl")]
     pairs += [("manske/%s_Radius_Mesh.vtk" % s, "manske/%s_Ulna_Mesh.vtk" % s)
               for s in ("ControlSample1_R", "ControlSample2_L", "InjurySample2_R")]
-    # Not asserted (reported): on the distal segments of ControlSample2 and InjurySample2 the
-    # sheet between their proximal parts passes through a bone or collapses (the bones touch
-    # there; InjurySample2's ulna is a 7 mm cap), see docs/PrepareBone.md.
-    known = {"manske/ControlSample2_L_Radius_Mesh.vtk", "manske/InjurySample2_R_Radius_Mesh.vtk"}
-    failed = []
     for ra, ul in pairs:
-        try:
-            check_pair(simple, ra.split("/")[0] + ":" + os.path.basename(ra), prepared[ra],
-                       prepared[ul], "manske" in ra, head_to_toe="openforge" in ra)
-        except (AssertionError, lm.LigamentError) as e:
-            print("%s pair %s: %s" % ("not modelled (known)" if ra in known else "FAILED", ra, e))
-            if ra not in known:
-                failed.append(ra)
-    check(not failed, "ligament filters failed on the prepared pairs %s" % failed)
+        check_pair(simple, ra.split("/")[0] + ":" + os.path.basename(ra), prepared[ra],
+                   prepared[ul], "manske" in ra, head_to_toe="openforge" in ra)
+    touching_segments_refused(simple, prepared["manske/ControlSample2_L_Radius_Mesh.vtk"],
+                              prepared["manske/ControlSample2_L_Ulna_Mesh.vtk"])
     bad_input(simple)
 
 
