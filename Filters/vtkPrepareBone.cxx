@@ -18,7 +18,7 @@ vtkStandardNewMacro(vtkPrepareBone);
 
 vtkPrepareBone::vtkPrepareBone()
 {
-  this->SetNumberOfInputPorts(2);
+  this->SetNumberOfInputPorts(3);
 }
 
 vtkPrepareBone::~vtkPrepareBone() = default;
@@ -44,7 +44,9 @@ void vtkPrepareBone::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "DistalHint: " << this->DistalHint[0] << " " << this->DistalHint[1] << " "
      << this->DistalHint[2] << "\n"
      << indent << "DistalLandmark: " << this->DistalLandmark << "\n"
-     << indent << "Side: " << this->Side << "\n";
+     << indent << "Side: " << this->Side << "\n"
+     << indent << "ReferenceSide: " << this->ReferenceSide << "\n"
+     << indent << "SideRatioThreshold: " << this->SideRatioThreshold << "\n";
 }
 
 int vtkPrepareBone::FillInputPortInformation(int port, vtkInformation* info)
@@ -54,7 +56,7 @@ int vtkPrepareBone::FillInputPortInformation(int port, vtkInformation* info)
     info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
     return 1;
   }
-  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port == 2 ? "vtkPolyData" : "vtkPointSet");
   info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
   return 1;
 }
@@ -99,6 +101,32 @@ ligament::Vec3 labelledPoint(vtkPointSet* landmarks, const std::string& label)
   throw ligament::InputError("PrepareBone: no landmark labelled '" + label +
     "' in Landmarks (labels present: " + (present.empty() ? "none" : present) + ")");
 }
+/// The side of the Reference input: given, or its field data Side ("left"/"right").
+ligament::BoneSide referenceSideOf(vtkPolyData* reference, int choice)
+{
+  if (choice == vtkPrepareBone::REFERENCE_LEFT)
+  {
+    return ligament::BoneSide::Left;
+  }
+  if (choice == vtkPrepareBone::REFERENCE_RIGHT)
+  {
+    return ligament::BoneSide::Right;
+  }
+  vtkAbstractArray* a = reference->GetFieldData()->GetAbstractArray("Side");
+  const std::string side =
+    a && a->GetNumberOfValues() > 0 ? a->GetVariantValue(0).ToString() : std::string();
+  if (side == "left")
+  {
+    return ligament::BoneSide::Left;
+  }
+  if (side == "right")
+  {
+    return ligament::BoneSide::Right;
+  }
+  throw ligament::InputError("PrepareBone: ReferenceSide is 'from the Reference's field data' "
+    "but the Reference input has " + (a ? "Side '" + side + "'" : std::string("no field data Side")) +
+    "; set ReferenceSide to Left or Right (the side of the Reference bone)");
+}
 } // namespace
 
 int vtkPrepareBone::RequestData(
@@ -139,6 +167,16 @@ int vtkPrepareBone::RequestData(
     {
       opt.anatomy.distal = static_cast<ligament::DistalEndChoice>(this->DistalEnd);
       opt.anatomy.distalHint = ligament::Vec3(this->DistalHint);
+    }
+    vtkPolyData* referenceData =
+      inputVector[2]->GetNumberOfInformationObjects() > 0 ? vtkPolyData::GetData(inputVector[2], 0) : nullptr;
+    ligament::TriMesh reference;
+    if (referenceData)
+    {
+      reference = ligament::vtk::toTriMesh(referenceData, "Reference");
+      opt.anatomy.sideReference = &reference;
+      opt.anatomy.referenceSide = referenceSideOf(referenceData, this->ReferenceSide);
+      opt.anatomy.sideRatioThreshold = this->SideRatioThreshold;
     }
     if (!(this->SpikeFactor > 1))
     {
@@ -192,9 +230,18 @@ int vtkPrepareBone::RequestData(
       addField(fd, "DistalEnd", r.anatomy.distalEnd);
       addField(fd, "ProximalEnd", r.anatomy.proximalEnd);
     }
-    addField(fd, "Side", std::string(r.anatomy.side == ligament::BoneSide::Left ? "left"
-        : r.anatomy.side == ligament::BoneSide::Right                         ? "right"
-                                                                              : "unknown"));
+    addField(fd, "Side", std::string(ligament::boneSideName(r.anatomy.side)));
+    addField(fd, "SideMethod", r.anatomy.sideMethod);
+    if (r.anatomy.sideCompared)
+    {
+      const ligament::SideDecision& sd = r.anatomy.sideDecision;
+      addField(fd, "ReferenceSide", std::string(ligament::boneSideName(opt.anatomy.referenceSide)));
+      addField(fd, "SideRMSDirect", sd.rmsDirect);
+      addField(fd, "SideRMSMirrored", sd.rmsMirrored);
+      addField(fd, "SideRatio", sd.ratio);
+      addField(fd, "SideRatioThreshold", sd.minRatio);
+      addField(fd, "SideFromReference", std::string(sd.determined ? ligament::boneSideName(sd.side) : "undetermined"));
+    }
     addField(fd, "BoundaryEdges", static_cast<double>(r.boundaryEdges));
     addField(fd, "Closed", r.closed ? 1.0 : 0.0);
     addField(fd, "Area", r.area);

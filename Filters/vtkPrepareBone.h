@@ -4,7 +4,10 @@
  * length axis / ends / side as field data.
  *
  * Input port 0: Bone (vtkPolyData surface, any units). Optional port 1: Landmarks (a point
- * set with a string point array `Label`), used when DistalEnd is NEARER_LANDMARK.
+ * set with a string point array `Label`), used when DistalEnd is NEARER_LANDMARK. Optional
+ * port 2: Reference (a bone surface of the same type whose side is known: ReferenceSide, or
+ * its field data Side when ReferenceSide is FROM_REFERENCE_FIELD), used to tell the side
+ * (ligament::detectSide) unless Side is given.
  * Output: the prepared triangle surface (mm, manifold, consistently outward oriented; open
  * only where the bone is cut, unless FillHoles is ALL) with the report as field data (see
  * docs/PrepareBone.md). Point and cell arrays of the input are not carried over (the
@@ -31,6 +34,7 @@ public:
   enum ResolutionModes { KEEP = 0, ISOTROPIC_REMESHING = 1, DECIMATION = 2 };
   enum DistalModes { AUTOMATIC = 0, MINUS_AXIS = 1, PLUS_AXIS = 2, NEARER_HINT = 3, NEARER_LANDMARK = 4 };
   enum Sides { UNKNOWN_SIDE = 0, LEFT = 1, RIGHT = 2 };
+  enum ReferenceSides { FROM_REFERENCE_FIELD = 0, REFERENCE_LEFT = 1, REFERENCE_RIGHT = 2 };
 
   ///@{ Units
   vtkSetClampMacro(BoneType, int, RADIUS, GENERIC);
@@ -75,6 +79,13 @@ public:
   vtkGetCharFromStdStringMacro(DistalLandmark);
   vtkSetClampMacro(Side, int, UNKNOWN_SIDE, RIGHT);
   vtkGetMacro(Side, int);
+  /// Side of the Reference input: from its field data Side (default), left or right.
+  vtkSetClampMacro(ReferenceSide, int, FROM_REFERENCE_FIELD, REFERENCE_RIGHT);
+  vtkGetMacro(ReferenceSide, int);
+  /// The worse of the two reference fits (as it is, mirrored) must be this many times the
+  /// better one, else the side is undetermined.
+  vtkSetMacro(SideRatioThreshold, double);
+  vtkGetMacro(SideRatioThreshold, double);
   ///@}
 
 protected:
@@ -102,6 +113,8 @@ protected:
   double DistalHint[3] = { 0, 0, 0 };
   std::string DistalLandmark;
   int Side = UNKNOWN_SIDE;
+  int ReferenceSide = FROM_REFERENCE_FIELD;
+  double SideRatioThreshold = 1.2;
 
 private:
   vtkPrepareBone(const vtkPrepareBone&) = delete;

@@ -19,11 +19,16 @@
         TargetVertices or TargetEdgeLength; the Hausdorff distance to the repaired mesh is
         reported (warning above Tolerance). Anatomy: length axis, length, distal and proximal
         ends (radius: distal at the larger end; ulna: at the smaller end; a partial bone: the
-        intact end, the cut being proximal; or given), side (given). Output field data:
+        intact end, the cut being proximal; or given), side (given, or told by the optional
+        Reference input: a bone of the same type whose side is known, rigidly aligned to the
+        prepared bone as it is and mirrored; the better fit tells the side, undetermined when
+        the two RMS distances differ by less than SideRatioThreshold). Output field data:
         Units, UnitScale, UnitReason, the repair counts, ResolutionMethod, TargetEdgeLength,
         HausdorffDistance, MeanDistance, BoneLength, LengthAxis (distal to proximal when the
         distal end is known), LengthAxisMethod, PartialBone, DistalEnd, ProximalEnd,
-        DistalEndMethod, DistalEndReason, Side, BoundaryEdges, Closed, Area, Volume,
+        DistalEndMethod, DistalEndReason, Side, SideMethod (with a Reference also
+        ReferenceSide, SideRMSDirect, SideRMSMirrored, SideRatio, SideRatioThreshold,
+        SideFromReference), BoundaryEdges, Closed, Area, Volume,
         PreparationSummary. PlaceLandmarksByPercentage and LigamentSheet use LengthAxis and
         DistalEnd when present.
       </Documentation>
@@ -46,6 +51,17 @@
           <DataType value="vtkPointSet" />
         </DataTypeDomain>
         <Documentation>Optional labelled points (string point array Label), in the prepared bone's units (mm); DistalLandmark names the one near the distal end.</Documentation>
+        <Hints><Optional /></Hints>
+      </InputProperty>
+      <InputProperty name="Reference" port_index="2" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Documentation>Optional bone surface of the same type (and the same part: full bone or the same segment) whose side is known, for example an atlas mean or a labelled bone (mm, m, cm or um: converted like the bone). The prepared bone is rigidly aligned to it (principal axes, ICP, one uniform scale) as it is and mirrored; the clearly better fit tells the side (Side, SideMethod with both RMS distances). Ignored for Side when Side is given (then only checked: a warning when they disagree).</Documentation>
         <Hints><Optional /></Hints>
       </InputProperty>
 
@@ -163,8 +179,21 @@
           <Entry value="1" text="Left" />
           <Entry value="2" text="Right" />
         </EnumerationDomain>
-        <Documentation>The body side, stored as field data Side (not detected from a single bone).</Documentation>
+        <Documentation>The body side, stored as field data Side (SideMethod "given"); overrides the Reference. Unknown: told by the Reference input when connected (a single bone's shape does not tell its side without a reference), else unknown.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="ReferenceSide" command="SetReferenceSide" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="From the Reference's field data Side" />
+          <Entry value="1" text="Left" />
+          <Entry value="2" text="Right" />
+        </EnumerationDomain>
+        <Documentation>The side of the Reference bone: its field data Side (a PrepareBone output with Side given), or left or right. Refused when taken from field data that has no left/right Side.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="SideRatioThreshold" command="SetSideRatioThreshold"
+        number_of_elements="1" default_values="1.2" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="1.01" max="10" />
+        <Documentation>The worse of the two Reference fits (as it is, mirrored) must have at least this many times the RMS distance of the better one; below it the side is undetermined (a nearly mirror-symmetric shape, such as the synthetic demo bones or a cylinder).</Documentation>
+      </DoubleVectorProperty>
 
       <PropertyGroup label="Units">
         <Property name="BoneType" />
@@ -190,6 +219,9 @@
         <Property name="DistalHint" />
         <Property name="DistalLandmark" />
         <Property name="Side" />
+        <Property name="Reference" />
+        <Property name="ReferenceSide" />
+        <Property name="SideRatioThreshold" />
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="Ligament Modeling" />

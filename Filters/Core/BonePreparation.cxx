@@ -3,6 +3,7 @@
 #include "BoneAxis.h"
 #include "LandmarkPlacement.h"
 #include "MeshChecks.h"
+#include "RigidAlignment.h"
 #include "Similarity.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -866,6 +867,60 @@ ResolutionReport changeResolution(TriMesh& mesh, const ResolutionOptions& o, con
   return r;
 }
 
+const char* boneSideName(BoneSide side)
+{
+  return side == BoneSide::Left ? "left" : side == BoneSide::Right ? "right" : "unknown";
+}
+
+SideDecision detectSide(const TriMesh& bone, const TriMesh& reference, BoneSide referenceSide,
+  double minRatio, int threads)
+{
+  if (referenceSide != BoneSide::Left && referenceSide != BoneSide::Right)
+  {
+    throw InputError("PrepareBone: the side of the Reference bone is not known; set "
+                     "ReferenceSide (left or right) or give a reference whose field data Side "
+                     "is left or right");
+  }
+  if (!(minRatio > 1) || !std::isfinite(minRatio))
+  {
+    throw InputError("PrepareBone: SideRatioThreshold must be above 1 (got " + fmt(minRatio) + ")");
+  }
+  // The bone (all its vertices) onto the reference surface: a partial bone still finds its
+  // counterpart on a full reference. One uniform scale absorbs the size difference between
+  // people; exact closest points because references may be coarse (model bones).
+  RigidAlignmentOptions ro;
+  ro.allowScaling = true;
+  ro.exactClosestPoints = true;
+  ro.threads = threads;
+  SideDecision d;
+  d.minRatio = minRatio;
+  ro.mirror = MirrorMode::Off;
+  d.rmsDirect = alignRigid(bone, reference, ro).rmsDistance;
+  ro.mirror = MirrorMode::On;
+  d.rmsMirrored = alignRigid(bone, reference, ro).rmsDistance;
+  const double better = std::min(d.rmsDirect, d.rmsMirrored);
+  const double worse = std::max(d.rmsDirect, d.rmsMirrored);
+  d.ratio = better > 0 ? worse / better : (worse > 0 ? std::numeric_limits<double>::infinity() : 1.0);
+  const std::string numbers = "RMS mirrored " + fmt(d.rmsMirrored, 3) + " mm vs " +
+    fmt(d.rmsDirect, 3) + " mm as it is, ratio " + fmt(d.ratio, 3) + ", threshold " + fmt(minRatio, 3);
+  if (d.ratio >= minRatio)
+  {
+    d.determined = true;
+    const bool same = d.rmsDirect < d.rmsMirrored;
+    const BoneSide other = referenceSide == BoneSide::Left ? BoneSide::Right : BoneSide::Left;
+    d.side = same ? referenceSide : other;
+    d.method = "reference (" + numbers + "; the reference is " + boneSideName(referenceSide) +
+      ", the bone fits it better " + (same ? "as it is" : "mirrored") + ")";
+  }
+  else
+  {
+    d.method = "undetermined (" + numbers + ": the bone and its mirror image fit the " +
+      boneSideName(referenceSide) + " reference about equally; the shape is nearly mirror "
+      "symmetric, give Side)";
+  }
+  return d;
+}
+
 Anatomy detectAnatomy(const TriMesh& mesh, const AnatomyOptions& o,
   const std::vector<BoundaryLoop>& filledCuts)
 {
@@ -877,7 +932,17 @@ Anatomy detectAnatomy(const TriMesh& mesh, const AnatomyOptions& o,
   a.partial = f.partial;
   a.axisMethod = f.method;
   a.side = o.side;
-  a.sideMethod = o.side == BoneSide::Unknown ? "undetermined" : "given";
+  a.sideMethod = o.side == BoneSide::Unknown ? "undetermined (no Side given, no Reference)" : "given";
+  if (o.sideReference)
+  {
+    a.sideCompared = true;
+    a.sideDecision = detectSide(mesh, *o.sideReference, o.referenceSide, o.sideRatioThreshold);
+    if (o.side == BoneSide::Unknown)
+    {
+      a.side = a.sideDecision.side;
+      a.sideMethod = a.sideDecision.method;
+    }
+  }
   a.endSizeMinus = endSectionSize(mesh, f.axis, false);
   a.endSizePlus = endSectionSize(mesh, f.axis, true);
   bool plus = false; // distal towards +axis
@@ -1060,14 +1125,55 @@ TriMesh prepareBone(const TriMesh& input, const PreparationOptions& options,
 
   AnatomyOptions ao = options.anatomy;
   ao.type = options.units.type;
+  TriMesh reference;
+  if (ao.sideReference)
+  {
+    // The reference in mm (automatic units for the same bone type), as the bone.
+    reference = *ao.sideReference;
+    try
+    {
+      requireValidSurface(reference, "PrepareBone Reference");
+      UnitOptions uo;
+      uo.type = options.units.type;
+      uo.genericRange = options.units.genericRange;
+      const UnitDecision ud = convertUnits(reference, uo);
+      report.log.push_back("reference: units " + ud.unit + ", x" + fmt(ud.scale));
+    }
+    catch (const InputError& e)
+    {
+      throw InputError(std::string("PrepareBone: the Reference input (used to tell the side): ") +
+        e.what() + ". Give a bone surface of the same type in mm, m, cm or um (for example "
+        "another PrepareBone output or an atlas mean)");
+    }
+    ao.sideReference = &reference;
+  }
+  reportProgress(progress, 0.92);
   report.anatomy = detectAnatomy(m, ao, filledCuts);
   const Anatomy& an = report.anatomy;
   line.str("");
   line << "anatomy: " << boneTypeName(ao.type) << (an.partial ? " (partial)" : "") << ", length "
        << fmt(an.length) << " mm along its " << an.axisMethod << "; distal end: " << an.distalMethod
-       << " (" << an.distalReason << "); side: "
-       << (an.side == BoneSide::Left ? "left" : an.side == BoneSide::Right ? "right" : "unknown");
+       << " (" << an.distalReason << "); side: " << boneSideName(an.side) << " ("
+       << an.sideMethod << ")";
   report.log.push_back(line.str());
+  if (an.sideCompared && ao.side != BoneSide::Unknown)
+  {
+    const SideDecision& sd = an.sideDecision;
+    if (sd.determined && sd.side != ao.side)
+    {
+      report.warnings.push_back(std::string("the given Side is ") + boneSideName(ao.side) +
+        " but the Reference says " + boneSideName(sd.side) + ": " + sd.method +
+        "; the given side is kept. Check Side, ReferenceSide and the Reference bone");
+    }
+    else
+    {
+      report.log.push_back("side check against the Reference: " + sd.method);
+    }
+  }
+  else if (an.sideCompared && !an.sideDecision.determined)
+  {
+    report.warnings.push_back("the side is not known: " + an.sideDecision.method);
+  }
   if (!an.distalKnown)
   {
     report.warnings.push_back("the distal end is not known: " + an.distalReason);

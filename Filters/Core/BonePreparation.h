@@ -168,12 +168,45 @@ enum class BoneSide
   Right = 2
 };
 
+const char* boneSideName(BoneSide side); ///< "left", "right", "unknown"
+
+/// The side of a bone told by a reference bone of the same type (and the same part: full or
+/// the same partial segment) whose side is known: the bone is rigidly aligned (principal axes
+/// + ICP, with one uniform scale, alignRigid) to the reference once as it is and once
+/// mirrored. The fit of the same side is clearly better; when neither RMS distance is at
+/// least `minRatio` times the other the side is undetermined (nearly mirror-symmetric shapes).
+struct SideDecision
+{
+  BoneSide side = BoneSide::Unknown;
+  bool determined = false;
+  double rmsDirect = 0;   ///< RMS distance (mm) of the bone fitted to the reference as it is
+  double rmsMirrored = 0; ///< ... and mirrored
+  double ratio = 1;       ///< worse / better RMS
+  double minRatio = 0;    ///< the threshold used
+  std::string method;     ///< "reference (RMS mirrored x mm vs y mm ...)" or "undetermined (...)"
+};
+
+/// Default threshold of detectSide: the worse fit must be 1.2 times the better one.
+constexpr double kSideRatioThreshold = 1.2;
+
+/// Side of `bone` from `reference` (both mm; referenceSide Left or Right). Throws InputError
+/// for an unknown referenceSide, minRatio <= 1, or meshes alignRigid refuses (empty,
+/// non-finite, metre-scaled).
+SideDecision detectSide(const TriMesh& bone, const TriMesh& reference, BoneSide referenceSide,
+  double minRatio = kSideRatioThreshold, int threads = 0);
+
 struct AnatomyOptions
 {
   BoneType type = BoneType::Radius;
   DistalEndChoice distal = DistalEndChoice::Automatic;
   Vec3 distalHint = Vec3::Zero();
-  BoneSide side = BoneSide::Unknown; ///< from the user: a single bone does not tell its side here
+  /// From the user; overrides the reference (a disagreeing reference gives a warning).
+  BoneSide side = BoneSide::Unknown;
+  /// Optional reference bone of known side (detectSide), in mm after prepareBone's unit step
+  /// (prepareBone converts it with automatic units first). Not owned.
+  const TriMesh* sideReference = nullptr;
+  BoneSide referenceSide = BoneSide::Unknown;
+  double sideRatioThreshold = kSideRatioThreshold;
 };
 
 struct Anatomy
@@ -190,7 +223,9 @@ struct Anatomy
   std::string distalReason;
   double endSizeMinus = 0, endSizePlus = 0; ///< largest section diameters near each end (mm)
   BoneSide side = BoneSide::Unknown;
-  std::string sideMethod;     ///< "given" or "undetermined"
+  std::string sideMethod;     ///< "given", "reference (...)", "undetermined ..."
+  bool sideCompared = false;  ///< a reference was given: sideDecision is valid
+  SideDecision sideDecision;
 };
 
 /// Length axis, length, ends and side. Full (closed) bones: the principal axis; radius distal

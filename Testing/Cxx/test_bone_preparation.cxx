@@ -1,7 +1,8 @@
 // PrepareBone core (Filters/Core/BonePreparation): analytic shapes of known size (capsule:
-// length, area, volume), unit detection, the distal-end rules, partial (cut) bones, and a
+// length, area, volume), unit detection, the distal-end rules, partial (cut) bones, a
 // catalogue of damaged inputs made from a clean capsule, each repaired or refused with a
-// clear message.
+// clear message, and the side from a reference bone (real OpenSim bones and mirrored copies;
+// symmetric capsules undetermined).
 #include "BonePreparation.h"
 #include "MeshChecks.h"
 #include "TestMeshes.h"
@@ -9,8 +10,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iostream>
+#include <iterator>
 #include <limits>
 #include <random>
+#include <sstream>
+#include <stdexcept>
 
 using namespace ligament;
 using ligament::testing::contains;
@@ -493,4 +499,171 @@ TEST(BonePreparationDamage, BadInputIsRefusedWithAMessage)
   few.resolution.targetVertices = 3;
   EXPECT_TRUE(contains(messageOf([&] { prepareBone(capsule(kCapsuleR, kCapsuleH, 16, 4, 10), few, r); }),
     "TargetVertices"));
+}
+
+// ---------------------------------------------------------------------------------------
+// Side from a reference bone (detectSide, prepareBone with AnatomyOptions::sideReference) on
+// the OpenSim bones of ../shared/data/forearm/opensim (metres; r_* and arm_r_* are right
+// bones, l_* left ones: the l_ files are the r_ ones mirrored in z; arm_r_* come from another
+// model, so they are a different right bone).
+namespace
+{
+/// The numbers between the tags of the DataArray whose opening tag contains `key`, after
+/// position `from` (the OpenSim files are ASCII VTK XML).
+std::vector<double> asciiArray(const std::string& xml, const std::string& key, std::size_t from = 0)
+{
+  const std::size_t k = xml.find(key, from);
+  if (k == std::string::npos)
+    throw std::runtime_error("no " + key + " in the file");
+  const std::size_t start = xml.find('>', k) + 1;
+  const std::size_t end = xml.find('<', start);
+  std::istringstream in(xml.substr(start, end - start));
+  std::vector<double> v;
+  for (double x; in >> x;)
+    v.push_back(x);
+  return v;
+}
+
+/// An ASCII VTK XML PolyData of triangles (Points, Polys connectivity/offsets), in its units.
+TriMesh readAsciiVtp(const std::string& path)
+{
+  std::ifstream f(path);
+  if (!f)
+    throw std::runtime_error("cannot open " + path + " (is ../shared/data there?)");
+  const std::string xml((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::vector<double> p = asciiArray(xml, "DataArray", xml.find("<Points>"));
+  const std::size_t polys = xml.find("<Polys>");
+  const std::vector<double> conn = asciiArray(xml, "Name=\"connectivity\"", polys);
+  const std::vector<double> offs = asciiArray(xml, "Name=\"offsets\"", polys);
+  TriMesh m;
+  for (std::size_t i = 0; i + 2 < p.size(); i += 3)
+    m.points.emplace_back(p[i], p[i + 1], p[i + 2]);
+  std::size_t begin = 0;
+  for (const double o : offs)
+  {
+    const auto end = static_cast<std::size_t>(o);
+    for (std::size_t j = begin + 1; j + 1 < end; ++j) // fan (the files hold triangles)
+      m.triangles.push_back({ static_cast<int>(conn[begin]), static_cast<int>(conn[j]),
+        static_cast<int>(conn[j + 1]) });
+    begin = end;
+  }
+  return m;
+}
+
+TriMesh opensim(const std::string& name)
+{
+  return readAsciiVtp(std::string(LIGAMENT_SHARED_DATA) + "/forearm/opensim/" + name);
+}
+
+/// Mirrored across x = 0 (triangles reversed, so that it stays outward oriented).
+TriMesh mirroredX(TriMesh m)
+{
+  for (auto& p : m.points)
+    p.x() = -p.x();
+  for (auto& t : m.triangles)
+    std::swap(t[1], t[2]);
+  return m;
+}
+
+/// prepareBone (default resolution) with a side reference.
+PreparationReport prepareWithReference(const TriMesh& bone, const TriMesh& reference,
+  BoneType type, BoneSide referenceSide, BoneSide given = BoneSide::Unknown)
+{
+  PreparationOptions o;
+  o.units.type = type;
+  o.anatomy.side = given;
+  o.anatomy.sideReference = &reference;
+  o.anatomy.referenceSide = referenceSide;
+  PreparationReport r;
+  prepareBone(bone, o, r);
+  return r;
+}
+} // namespace
+
+TEST(BonePreparationSide, OpenSimBonesTellTheirSideAgainstAReference)
+{
+  for (const std::string bone : { "radius", "ulna" })
+  {
+    SCOPED_TRACE(bone);
+    const BoneType type = bone == "radius" ? BoneType::Radius : BoneType::Ulna;
+    const TriMesh reference = opensim("r_" + bone + ".vtp"); // right, metres: converted
+    const TriMesh other = opensim("arm_r_" + bone + ".vtp"); // another right bone
+    const PreparationReport right = prepareWithReference(other, reference, type, BoneSide::Right);
+    ASSERT_TRUE(right.anatomy.sideCompared);
+    const SideDecision& d = right.anatomy.sideDecision;
+    EXPECT_TRUE(d.determined) << d.method;
+    EXPECT_EQ(right.anatomy.side, BoneSide::Right) << d.method;
+    EXPECT_LT(d.rmsDirect * kSideRatioThreshold, d.rmsMirrored) << d.method;
+    EXPECT_TRUE(contains(right.anatomy.sideMethod, "reference (RMS mirrored")) << right.anatomy.sideMethod;
+    std::cout << bone << " arm_r_ vs r_: " << d.method << "\n";
+
+    // The same bone mirrored must flip the answer, with the two RMS values exchanged about.
+    const PreparationReport left =
+      prepareWithReference(mirroredX(other), reference, type, BoneSide::Right);
+    const SideDecision& m = left.anatomy.sideDecision;
+    EXPECT_TRUE(m.determined) << m.method;
+    EXPECT_EQ(left.anatomy.side, BoneSide::Left) << m.method;
+    EXPECT_LT(m.rmsMirrored * kSideRatioThreshold, m.rmsDirect) << m.method;
+    std::cout << bone << " arm_r_ mirrored vs r_: " << m.method << "\n";
+
+    // A left reference: the right bone is the other side of it.
+    const PreparationReport vsLeft =
+      prepareWithReference(other, opensim("l_" + bone + ".vtp"), type, BoneSide::Left);
+    EXPECT_EQ(vsLeft.anatomy.side, BoneSide::Right) << vsLeft.anatomy.sideMethod;
+
+    // A given Side overrides the reference; a disagreeing reference gives a warning.
+    const PreparationReport given =
+      prepareWithReference(other, reference, type, BoneSide::Right, BoneSide::Left);
+    EXPECT_EQ(given.anatomy.side, BoneSide::Left);
+    EXPECT_EQ(given.anatomy.sideMethod, "given");
+    bool warned = false;
+    for (const auto& w : given.warnings)
+      warned = warned || contains(w, "the given Side is left but the Reference says right");
+    EXPECT_TRUE(warned);
+  }
+}
+
+TEST(BonePreparationSide, MirrorSymmetricShapesAreUndetermined)
+{
+  // Two capsules of different size (both mirror symmetric): the bone and its mirror image fit
+  // equally, so the side cannot be told.
+  const TriMesh bone = capsule(kCapsuleR, kCapsuleH);
+  const TriMesh reference = capsule(13.0, 200.0, 48, 12, 40);
+  const SideDecision d = detectSide(bone, reference, BoneSide::Right);
+  EXPECT_FALSE(d.determined) << d.method;
+  EXPECT_EQ(d.side, BoneSide::Unknown);
+  EXPECT_LT(d.ratio, kSideRatioThreshold);
+  EXPECT_TRUE(contains(d.method, "undetermined")) << d.method;
+
+  PreparationOptions o;
+  o.units.type = BoneType::Generic;
+  o.anatomy.sideReference = &reference;
+  o.anatomy.referenceSide = BoneSide::Left;
+  PreparationReport r;
+  prepareBone(bone, o, r);
+  EXPECT_EQ(r.anatomy.side, BoneSide::Unknown);
+  EXPECT_TRUE(contains(r.anatomy.sideMethod, "undetermined (")) << r.anatomy.sideMethod;
+  bool warned = false;
+  for (const auto& w : r.warnings)
+    warned = warned || contains(w, "the side is not known");
+  EXPECT_TRUE(warned);
+}
+
+TEST(BonePreparationSide, BadReferencesAreRefused)
+{
+  const TriMesh bone = capsule(kCapsuleR, kCapsuleH);
+  EXPECT_TRUE(contains(messageOf([&] { detectSide(bone, bone, BoneSide::Unknown); }),
+    "side of the Reference bone is not known"));
+  EXPECT_TRUE(contains(messageOf([&] { detectSide(bone, bone, BoneSide::Left, 1.0); }),
+    "SideRatioThreshold must be above 1"));
+  TriMesh tiny = capsule(0.1, 0.5); // 0.7 units long: no unit makes it a radius
+  PreparationOptions o;
+  o.anatomy.sideReference = &tiny;
+  o.anatomy.referenceSide = BoneSide::Left;
+  PreparationReport r;
+  const std::string msg = messageOf([&] { prepareBone(bone, o, r); });
+  EXPECT_TRUE(contains(msg, "the Reference input (used to tell the side)")) << msg;
+  const TriMesh empty;
+  o.anatomy.sideReference = &empty;
+  EXPECT_TRUE(contains(messageOf([&] { prepareBone(bone, o, r); }), "PrepareBone: the Reference input"));
 }
