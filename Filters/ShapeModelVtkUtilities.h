@@ -187,7 +187,81 @@ struct TrainingSet
 {
   std::vector<TriMesh> shapes;
   std::vector<LandmarkSet> landmarks;
+  std::vector<std::string> warnings; ///< from the shapes' field data (trainingFieldChecks)
 };
+
+/// A string field data value of a data object, or "" when absent.
+inline std::string stringField(vtkDataObject* d, const char* name)
+{
+  vtkAbstractArray* a = d ? d->GetFieldData()->GetAbstractArray(name) : nullptr;
+  return a && a->GetNumberOfValues() > 0 ? a->GetVariantValue(0).ToString() : std::string();
+}
+
+/// The training shapes' field data, as PrepareBone writes it:
+/// - Side ("left"/"right"; swapped when the shape also carries Mirrored = 1, as RigidAlign's
+///   output of a mirrored shape does): shapes of both sides are refused, since the rigid
+///   alignment does not mirror and one model of left and right bones is no shape model;
+/// - Units: PrepareBone's outputs are in mm (Units names the input's unit, with UnitScale);
+///   "normalised" shapes (arbitrary input units scaled to a typical length) have no measured
+///   size: refused when mixed with measured shapes, a warning when all are; a Units field
+///   other than mm without PrepareBone's UnitScale says the shape was not converted: refused.
+/// Returns the warnings.
+inline std::vector<std::string> trainingFieldChecks(vtkDataObject* input, const std::string& filter)
+{
+  std::vector<std::string> warnings;
+  const auto leaves = leavesOf(input);
+  std::string left, right, normalised, measured;
+  auto add = [](std::string& list, std::size_t i) {
+    list += (list.empty() ? "" : ", ") + std::to_string(i);
+  };
+  for (std::size_t i = 0; i < leaves.size(); ++i)
+  {
+    vtkDataObject* d = leaves[i];
+    std::string side = stringField(d, "Side");
+    vtkAbstractArray* mirrored = d->GetFieldData()->GetAbstractArray("Mirrored");
+    if (mirrored && mirrored->GetNumberOfValues() > 0 && mirrored->GetVariantValue(0).ToDouble() == 1.0)
+    {
+      side = side == "left" ? "right" : side == "right" ? "left" : side;
+    }
+    if (side == "left")
+      add(left, i);
+    else if (side == "right")
+      add(right, i);
+    const std::string units = stringField(d, "Units");
+    const bool prepared = d->GetFieldData()->GetAbstractArray("UnitScale") != nullptr;
+    if (units == "normalised")
+      add(normalised, i);
+    else
+      add(measured, i);
+    if (!units.empty() && units != "mm" && !prepared)
+    {
+      throw InputError(filter + ": shape " + std::to_string(i) + " has the field data Units '" +
+        units + "' (not converted to millimetres); convert it first (PrepareBone, or a "
+        "Transform to mm)");
+    }
+  }
+  if (!left.empty() && !right.empty())
+  {
+    throw InputError(filter + ": the training shapes are of both sides (field data Side, from "
+      "PrepareBone): left " + left + ", right " + right + ". The rigid alignment does not "
+      "mirror, so one model of left and right bones would model the mirroring, not the "
+      "anatomy: mirror the shapes of one side first (RigidAlign with Mirror On onto a shape of "
+      "the other side; its output says Mirrored) or build one model per side");
+  }
+  if (!normalised.empty() && !measured.empty())
+  {
+    throw InputError(filter + ": shape(s) " + normalised + " were normalised to a typical length by "
+      "PrepareBone (arbitrary input units, Units 'normalised') and shape(s) " + measured +
+      " were measured: their sizes are not comparable. Give the normalised shapes' units "
+      "(PrepareBone Units or ScaleFactor) or normalise all");
+  }
+  if (!normalised.empty())
+  {
+    warnings.push_back(filter + ": every training shape was normalised to a typical length by "
+      "PrepareBone (Units 'normalised'): the model has no measured size variation");
+  }
+  return warnings;
+}
 
 inline TrainingSet trainingSetOf(vtkInformationVector** inputVector, const std::string& filter)
 {
@@ -198,6 +272,7 @@ inline TrainingSet trainingSetOf(vtkInformationVector** inputVector, const std::
     t.landmarks =
       landmarkSetsOf(vtkDataObject::GetData(inputVector[1], 0), filter + " input Landmarks");
   }
+  t.warnings = trainingFieldChecks(vtkDataObject::GetData(inputVector[0], 0), filter);
   for (std::size_t i = 0; i < t.shapes.size(); ++i)
   {
     requireBoneSurface(t.shapes[i], filter + " shape " + std::to_string(i), nullptr);

@@ -47,6 +47,10 @@ int vtkBuildShapeModel::RequestData(
     }
     using namespace ligament;
     const lvtk::TrainingSet training = lvtk::trainingSetOf(inputVector, "BuildShapeModel");
+    for (const auto& w : training.warnings)
+    {
+      vtkWarningMacro(<< w);
+    }
     const std::vector<TriMesh>& shapes = training.shapes;
     const std::vector<LandmarkSet>& landmarks = training.landmarks;
     ModelBuildingOptions opt = lvtk::buildingOptions(this);

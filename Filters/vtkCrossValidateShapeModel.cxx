@@ -49,6 +49,10 @@ int vtkCrossValidateShapeModel::RequestData(
     }
     using namespace ligament;
     const lvtk::TrainingSet training = lvtk::trainingSetOf(inputVector, "CrossValidateShapeModel");
+    for (const auto& w : training.warnings)
+    {
+      vtkWarningMacro(<< w);
+    }
     const std::vector<TriMesh>& shapes = training.shapes;
     const std::vector<LandmarkSet>& landmarks = training.landmarks;
     ModelBuildingOptions opt = lvtk::buildingOptions(this);

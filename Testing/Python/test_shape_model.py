@@ -1,5 +1,8 @@
 """BuildShapeModel, RegisterShapeModel and CrossValidateShapeModel through paraview.simple on
-synthetic bone-like shapes (deformed ellipsoids, mm), plus the error cases.
+synthetic bone-like shapes (deformed ellipsoids, mm), plus the error cases, and the training
+shapes' field data as PrepareBone writes it (Side, Units): mixed sides refused unless one side
+is marked Mirrored, unconverted or mixed normalised/measured units refused, all normalised
+accepted with a warning.
 
 Run by CTest under pvpython (LIGAMENT_PLUGIN, PYTHONPATH set)."""
 
@@ -99,6 +102,48 @@ def expect_error(make, words, what):
 FAST = dict(Rank=40, IterationCounts=[10, 15, 20, 30])
 
 
+def with_fields(pd, **fields):
+    """A copy of pd with string (or number) field data."""
+    from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkStringArray
+    out = vtkPolyData()
+    out.DeepCopy(pd)
+    for name, value in fields.items():
+        a = vtkStringArray() if isinstance(value, str) else vtkDoubleArray()
+        a.SetName(name)
+        a.InsertNextValue(value)
+        out.GetFieldData().AddArray(a)
+    return out
+
+
+def field_data_checks():
+    """The training shapes' field data (PrepareBone's Side and Units)."""
+    sides = ["right", "right", "left", "left"]
+    mixed = producer(multiblock([with_fields(s, Side=d) for s, d in zip(SHAPES, sides)]))
+    for f in ("BuildShapeModel", "CrossValidateShapeModel"):
+        expect_error(lambda: getattr(simple, f)(Shapes=mixed, **FAST),
+                     ["%s: the training shapes are of both sides" % f, "left 2, 3", "right 0, 1",
+                      "mirror the shapes of one side first", "one model per side"],
+                     "%s with left and right shapes" % f)
+    expect_error(lambda: simple.BuildShapeModel(Shapes=producer(multiblock(
+        [with_fields(SHAPES[0], Units="cm")] + SHAPES[1:])), **FAST),
+        ["shape 0 has the field data Units 'cm'", "not converted"], "Units cm, not converted")
+    prepared = [with_fields(s, Units=u, UnitScale=k) for s, u, k in
+                zip(SHAPES, ["normalised", "m", "m", "m"], [47.0, 1000.0, 1000.0, 1000.0])]
+    expect_error(lambda: simple.BuildShapeModel(Shapes=producer(multiblock(prepared)), **FAST),
+                 ["shape(s) 0 were normalised", "shape(s) 1, 2, 3 were measured", "not comparable"],
+                 "normalised mixed with measured")
+    # Left shapes mirrored by RigidAlign (Mirrored = 1) count as right; all normalised: a
+    # warning, and the model is built.
+    ok = [with_fields(s, Side=d, Mirrored=1.0 if d == "left" else 0.0, Units="normalised",
+                      UnitScale=50.0) for s, d in zip(SHAPES, sides)]
+    from ligament_modeling.ligaments import fetch_with_warnings
+    model, warnings = fetch_with_warnings(
+        simple.BuildShapeModel(Shapes=producer(multiblock(ok)), **FAST), "mirrored left shapes")
+    check(model.GetFieldData().GetArray("NumberOfShapes").GetValue(0) == 4, "4 shapes")
+    check(any("no measured size variation" in w for w in warnings), "warnings %s" % warnings)
+    print("ok   mirrored left shapes built; warning: %s" % warnings)
+
+
 def main():
     shapes_src = producer(multiblock(SHAPES))
     lms_src = producer(multiblock([landmarks_of(s) for s in SHAPES]))
@@ -182,6 +227,7 @@ def main():
     check(np.all(np.isfinite(loo)) and np.all(loo >= 0), "finite errors")
 
     # --- errors ------------------------------------------------------------------------------
+    field_data_checks()
     expect_error(lambda: simple.BuildShapeModel(Shapes=producer(multiblock(SHAPES[:1]))),
                  ["at least 2 training shapes"], "one shape")
     expect_error(lambda: simple.BuildShapeModel(Shapes=shapes_src, BoneSigma=0.0, **FAST),
