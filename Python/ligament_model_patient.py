@@ -46,7 +46,9 @@ def parse_args(argv):
                     help="a bone of the patient, e.g. radius=p01_radius.stl (both bones of the "
                          "definition)")
     ap.add_argument("--patients", help="folder of patients instead of --bone (cohort mode)")
-    ap.add_argument("--side", help="the patient's side, left or right (cohort: for subjects "
+    ap.add_argument("--side", help="the patient's side, left or right (one patient: may be left "
+                                   "out when the bone files carry PrepareBone's field data Side, "
+                                   "which a given side must agree with; cohort: for subjects "
                                    "whose file names do not say it)")
     ap.add_argument("--output", required=True,
                     help="output folder (one patient: its files; cohort: one folder each)")
@@ -138,8 +140,6 @@ def main(argv=None):
         if not args.bone:
             raise InputError("give the patient's bones (--bone radius=PATH --bone ulna=PATH) "
                              "or a folder of patients (--patients DIR)")
-        if not args.side:
-            raise InputError("--side left|right is required for one patient")
         bones = {}
         for b in args.bone:
             name, sep, path = b.partition("=")

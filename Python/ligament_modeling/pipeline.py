@@ -98,6 +98,51 @@ def _definition(definition):
     return definition
 
 
+def bone_side_field(path):
+    """The field data Side ("left"/"right") of a bone mesh file that carries one (a PrepareBone
+    output saved as .vtp or legacy .vtk), else None ("unknown", no field, other formats).
+    Read with VTK's readers directly (no pipeline proxies)."""
+    low = path.lower()
+    if low.endswith(".vtp"):
+        from vtkmodules.vtkIOXML import vtkXMLPolyDataReader as Reader
+    elif low.endswith(".vtk"):
+        from vtkmodules.vtkIOLegacy import vtkPolyDataReader as Reader
+    else:
+        return None
+    reader = Reader()
+    reader.SetFileName(path)
+    reader.Update()
+    out = reader.GetOutput()
+    a = out.GetFieldData().GetAbstractArray("Side") if out is not None else None
+    value = a.GetValue(0) if a is not None and a.IsA("vtkStringArray") and a.GetNumberOfValues() else None
+    return value if value in SIDES else None
+
+
+def _side_of_bones(names, given, side, log):
+    """The patient's side from the argument and the bones' field data Side (PrepareBone's):
+    (side, source). Refused: bones whose Side fields disagree, a declared side that
+    contradicts them, no side at all."""
+    fields = {n: bone_side_field(given[n]) for n in names}
+    known = {n: v for n, v in fields.items() if v}
+    described = ", ".join("the %s %s has Side %s" % (n, given[n], v) for n, v in known.items())
+    if len(set(known.values())) > 1:
+        raise InputError("the bones' field data Side disagree: %s; "
+                         "a patient's bones are of one side, check the files" % described)
+    from_bones = next(iter(known.values()), None)
+    if side is None:
+        if from_bones is None:
+            raise InputError("the patient's side is not known: give --side left|right (the bone "
+                             "files carry no field data Side; PrepareBone writes one when Side "
+                             "is given or told by a Reference)")
+        log("side: %s, from the bones' field data Side" % from_bones)
+        return from_bones, "bones' field data Side"
+    if from_bones is not None and from_bones != side:
+        raise InputError("--side %s contradicts the bones' field data Side (as PrepareBone "
+                         "writes it): %s; use --side %s, or check the files"
+                         % (side, described, from_bones))
+    return side, "given" + (" (agrees with the bones' field data Side)" if from_bones else "")
+
+
 def check_units(data, path, what):
     """The bone checks of ligaments.check_bone (triangles, finite, millimetres)."""
     return check_bone(data, what, path)
@@ -647,7 +692,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     atlas = atlas_of(atlas)
     definition = _definition(definition or atlas.definition)
     ligs = select_ligaments(definition, ligaments)
-    side = normalise_side(side)
+    side = normalise_side(side) if side else None
     opts = dict(options)
     mirror_override = opts.pop("mirror", None)
     check_bones = opts.pop("check_bones", True)
@@ -670,6 +715,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     for n in names:
         if not os.path.isfile(given[n]):
             raise InputError("%s mesh not found: %s" % (n, given[n]))
+    side, side_source = _side_of_bones(names, given, side, log)
     models = {}
     for n in names:
         if n not in atlas.bones:
@@ -779,7 +825,8 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
         status = "ok" if not failed else "failed"
         timings["total"] = round(time.time() - t_start, 3)
         result = {
-            "status": status, "subject": subject, "side": side, "time": _now(),
+            "status": status, "subject": subject, "side": side, "side_source": side_source,
+            "time": _now(),
             "inputs": {"atlas": atlas.path, "bones": {n: os.path.abspath(given[n]) for n in names},
                        "definition": os.path.abspath(definition.path)},
             "options": {"ligaments": [l.name for l in ligs], "tetrahedralize": bool(tetrahedralize),

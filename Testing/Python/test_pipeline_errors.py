@@ -1,5 +1,6 @@
 """Clear errors of the patient pipeline tools (issue 4 "must show"): unknown ligament or landmark
-names, a side mismatch, bones swapped, metre-scaled input, landmark files with missing or
+names, a side mismatch (also against the bones' field data Side, which is used when --side is
+not given), bones swapped, metre-scaled input, landmark files with missing or
 duplicate labels, too few shapes, mixed units, an output folder that cannot be written, an
 interrupted run. Each: the exit status (2 bad input, 130 interrupted), the message text, and no
 output or partial file left. The tools' main() runs in this process (their exit status and
@@ -24,6 +25,27 @@ from pipeline_testing import (DEFINITION, FAST_ATLAS, TOOLS, anterior_bump, bone
 sys.path.insert(0, TOOLS)
 import ligament_build_atlas  # noqa: E402
 import ligament_model_patient  # noqa: E402
+
+
+def with_side(path, side, folder):
+    """A copy of the mesh file in folder with the field data Side (as PrepareBone writes it)."""
+    from vtkmodules.vtkCommonCore import vtkStringArray
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLPolyDataWriter
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    a = vtkStringArray()
+    a.SetName("Side")
+    a.InsertNextValue(side)
+    r.GetOutput().GetFieldData().AddArray(a)
+    os.makedirs(folder, exist_ok=True)
+    out = os.path.join(folder, os.path.basename(path))
+    w = vtkXMLPolyDataWriter()
+    w.SetFileName(out)
+    w.SetInputData(r.GetOutput())
+    w.SetDataModeToBinary()
+    check(w.Write() == 1, "could not write %s" % out)
+    return out
 
 
 def run(tool, argv):
@@ -83,6 +105,26 @@ def main():
     # side mismatch: right bones declared left (the right models mirrored fit them worse)
     expect(ligament_model_patient, args(good, o("c")) + ["--side", "left"], 2,
            ["look like right bones, not left", "--side right"], "side mismatch", o("c"))
+    # the bones' field data Side (PrepareBone): checked against --side, used without it
+    sided = {b: with_side(p, "right", os.path.join(tmp, "sided")) for b, p in good.items()}
+    expect(ligament_model_patient, args(sided, o("s1")) + ["--side", "left"], 2,
+           ["--side left contradicts the bones' field data Side", "has Side right",
+            "use --side right"], "side contradicts the bones' field data", o("s1"))
+    mixed = dict(sided, ulna=with_side(good["ulna"], "left", os.path.join(tmp, "sided_left")))
+    expect(ligament_model_patient, args(mixed, o("s2")), 2,
+           ["the bones' field data Side disagree", "has Side left", "has Side right"],
+           "bones of both sides by their field data", o("s2"))
+    expect(ligament_model_patient, args(good, o("s3")), 2,
+           ["the patient's side is not known", "--side left|right"], "no side at all", o("s3"))
+    rc, out, err = run(ligament_model_patient, args(sided, o("s4")) + [
+        "--no-tets", "--ligaments", "CB", "--fe-formats", "none"])
+    check(rc == 0, "side from the bones' field data: %s" % err)
+    with open(os.path.join(o("s4"), "run.json")) as f:
+        r = json.load(f)
+    check(r["side"] == "right" and r["side_source"] == "bones' field data Side",
+          "run.json side %s (%s)" % (r["side"], r["side_source"]))
+    check("side: right, from the bones' field data Side" in out, "progress line")
+    print("ok   side from the bones' field data: right")
     # bones swapped
     swapped = {"radius": good["ulna"], "ulna": good["radius"]}
     expect(ligament_model_patient, args(swapped, o("d")) + ["--side", "right"], 2,
