@@ -17,7 +17,11 @@
         landmarks, LandmarkLabels and LandmarkPointIds (the model's landmark vertices).
         Refused: fewer than 2 shapes, non-surface blocks, bad kernel parameters, impossible
         ranks, a landmark collection of another length, labels of the reference missing from
-        some shape.
+        some shape; shapes of both sides by their field data Side (PrepareBone; a shape with
+        Mirrored = 1, as RigidAlign writes, counts as the other side): mirror one side or
+        build one model per side; a field data Units other than mm without UnitScale (not
+        converted); shapes normalised by PrepareBone (Units normalised) mixed with measured
+        ones (all normalised: a warning).
       </Documentation>
       <InputProperty name="Shapes" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">

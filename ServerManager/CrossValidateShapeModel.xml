@@ -9,6 +9,8 @@
         MeanDistance, RMSDistance, MaxDistance (mm, fitted model vertices to the left-out
         surface: the generalisation error) and, with landmarks, LandmarkError_LABEL (mm, the
         fitted model's landmark vertex to the labelled landmark of the left-out shape).
+        The training shapes' field data are checked as in Build Shape Model (both sides by
+        Side refused, unconverted or mixed normalised/measured Units refused).
       </Documentation>
       <InputProperty name="Shapes" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
