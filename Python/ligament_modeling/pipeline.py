@@ -868,8 +868,10 @@ def scan_patients(patients_dir, bone_names, side=None):
     subject. Accepted layouts (bone = a name of the definition's bones, ext a mesh extension):
         <subject>_<side>_<bone>.<ext>   or   <subject>_<bone>.<ext>          (flat)
         <subject>/<side>_<bone>.<ext>   or   <subject>/<bone>.<ext>          (one folder each)
-    The side comes from the name, else from `side`; a subject without a side, with a bone
-    missing, or with two files for a bone gets a "problem" (reported, not fatal)."""
+    The side comes from the name, else from `side`, else from the bones' field data Side
+    (when the files carry one and agree; model_patient checks them); a subject without a
+    side, with a bone missing, or with two files for a bone gets a "problem" (reported, not
+    fatal)."""
     if not os.path.isdir(patients_dir):
         raise InputError("patients folder not found: %s" % patients_dir)
     bones = "|".join(re.escape(b) for b in bone_names)
@@ -913,9 +915,12 @@ def scan_patients(patients_dir, bone_names, side=None):
         if len(sides) > 1:
             e["problem"] = e["problem"] or "both sides in the file names (%s)" % ", ".join(sides)
         s = sides[0] if sides else (normalise_side(side) if side else None)
+        if s is None:  # the bones' field data Side (saved PrepareBone outputs), if one
+            fields = {bone_side_field(p) for p in e["bones"].values()} - {None}
+            s = fields.pop() if len(fields) == 1 else None
         if s is None and not e["problem"]:
-            e["problem"] = ("no side: name the files <subject>_<left|right>_<bone>.<ext> or "
-                            "give --side")
+            e["problem"] = ("no side: name the files <subject>_<left|right>_<bone>.<ext>, "
+                            "give --side, or give bone files with the field data Side")
         missing = [b for b in bone_names if b not in e["bones"]]
         if missing and not e["problem"]:
             e["problem"] = "no %s mesh in %s" % (" or ".join(missing), patients_dir)

@@ -125,6 +125,16 @@ def main():
           "run.json side %s (%s)" % (r["side"], r["side_source"]))
     check("side: right, from the bones' field data Side" in out, "progress line")
     print("ok   side from the bones' field data: right")
+    # a cohort folder: a subject without a side in its names takes its bones' Side
+    cohort_dir = os.path.join(tmp, "cohort_sides")
+    os.makedirs(cohort_dir)
+    for b in ("radius", "ulna"):
+        shutil.copy(sided[b], os.path.join(cohort_dir, "q_%s.vtp" % b))
+        shutil.copy(good[b], os.path.join(cohort_dir, "n_%s.vtp" % b))
+    rows = {r["subject"]: r for r in lm.pipeline.scan_patients(cohort_dir, ["radius", "ulna"])}
+    check(rows["q"]["side"] == "right" and not rows["q"]["problem"], "cohort side %s" % rows["q"])
+    check(rows["n"]["side"] is None and "no side" in rows["n"]["problem"], "no side %s" % rows["n"])
+    print("ok   cohort subject side from the bones' field data")
     # bones swapped
     swapped = {"radius": good["ulna"], "ulna": good["radius"]}
     expect(ligament_model_patient, args(swapped, o("d")) + ["--side", "right"], 2,
