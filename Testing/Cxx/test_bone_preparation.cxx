@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -565,6 +566,12 @@ TriMesh mirroredX(TriMesh m)
   return m;
 }
 
+bool hasWarning(const PreparationReport& r, const std::string& text)
+{
+  return std::any_of(
+    r.warnings.begin(), r.warnings.end(), [&](const std::string& w) { return contains(w, text); });
+}
+
 /// prepareBone (default resolution) with a side reference.
 PreparationReport prepareWithReference(const TriMesh& bone, const TriMesh& reference,
   BoneType type, BoneSide referenceSide, BoneSide given = BoneSide::Unknown)
@@ -616,10 +623,7 @@ TEST(BonePreparationSide, OpenSimBonesTellTheirSideAgainstAReference)
       prepareWithReference(other, reference, type, BoneSide::Right, BoneSide::Left);
     EXPECT_EQ(given.anatomy.side, BoneSide::Left);
     EXPECT_EQ(given.anatomy.sideMethod, "given");
-    bool warned = false;
-    for (const auto& w : given.warnings)
-      warned = warned || contains(w, "the given Side is left but the Reference says right");
-    EXPECT_TRUE(warned);
+    EXPECT_TRUE(hasWarning(given, "the given Side is left but the Reference says right"));
   }
 }
 
@@ -643,10 +647,7 @@ TEST(BonePreparationSide, MirrorSymmetricShapesAreUndetermined)
   prepareBone(bone, o, r);
   EXPECT_EQ(r.anatomy.side, BoneSide::Unknown);
   EXPECT_TRUE(contains(r.anatomy.sideMethod, "undetermined (")) << r.anatomy.sideMethod;
-  bool warned = false;
-  for (const auto& w : r.warnings)
-    warned = warned || contains(w, "the side is not known");
-  EXPECT_TRUE(warned);
+  EXPECT_TRUE(hasWarning(r, "the side is not known"));
 }
 
 TEST(BonePreparationSide, BadReferencesAreRefused)
