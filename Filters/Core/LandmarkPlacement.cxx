@@ -390,6 +390,21 @@ PlacementResult placeLandmarksByPercentage(
     }
     lm.point = bone.points[static_cast<std::size_t>(lm.vertexId)];
     lm.percent = 100.0 * hb[static_cast<std::size_t>(lm.vertexId)] / length;
+    for (const auto& earlier : r.landmarks)
+    {
+      if (earlier.vertexId == lm.vertexId)
+      {
+        // Short (partial) bones: percentages closer than the slab land on one vertex, and a
+        // ligament between the two would have no width.
+        r.warnings.push_back(name + ": landmarks '" + earlier.label + "' and '" + lm.label +
+          "' are the same bone vertex (requested " + fmt(earlier.requestedPercent, 2) + " and " +
+          fmt(lm.requestedPercent, 2) + " %: " +
+          fmt(std::abs(earlier.requestedPercent - lm.requestedPercent) * length / 100.0, 2) +
+          " mm apart on this " + fmt(length) + " mm bone, SlabThickness " +
+          fmt(opt.slabThickness) + " mm); a ligament between them has no width: place them "
+          "farther apart");
+      }
+    }
     r.landmarks.push_back(lm);
   }
   return r;

@@ -191,3 +191,24 @@ TEST(LandmarkPlacement, InputErrors)
   opt.slabThickness = 0;
   EXPECT_NE(message(r, u).find("SlabThickness"), std::string::npos);
 }
+
+TEST(LandmarkPlacement, LandmarksOnOneVertexAreWarnedAbout)
+{
+  // 50.4 and 50.45 % of 240 mm (120.96 and 121.08 mm, 0.12 mm apart): both 2 mm slabs hold
+  // only the ring at z = 121 mm (rings 1.98 mm apart), so both land on its crest vertex.
+  const TriMesh r = radiusLike(), u = ulnaLike();
+  PlacementOptions opt;
+  opt.labels = { "A", "B", "C" };
+  opt.percentages = { 50.4, 50.45, 70.0 };
+  opt.distalEnd = DistalEndMode::MinusAxis;
+  const PlacementResult res = placeLandmarksByPercentage(r, u, opt);
+  ASSERT_EQ(res.landmarks.size(), 3u);
+  EXPECT_EQ(res.landmarks[0].vertexId, res.landmarks[1].vertexId);
+  int warned = 0;
+  for (const auto& w : res.warnings)
+    warned += w.find("landmarks 'A' and 'B' are the same bone vertex") != std::string::npos &&
+      w.find("0.12 mm apart on this 240.0 mm bone") != std::string::npos;
+  EXPECT_EQ(warned, 1);
+  for (const auto& w : res.warnings)
+    EXPECT_EQ(w.find("'C'"), std::string::npos) << w;
+}

@@ -11,7 +11,8 @@ ligament filters on the prepared pairs. Checked independently of the filter's ow
 - PlaceLandmarksByPercentage (distal end and length axis from PrepareBone's field data),
   LigamentSheet and ExtrudeLigament on each of the 9 radius/ulna pairs run without error:
   closed solid (the distal CT segments: a ligament where both segments exist and are apart,
-  computed from the data, see check_pair); a sheet between touching segments is refused.
+  computed from the data, see check_pair); a sheet between touching segments is refused, and
+  landmarks that coincide on a short segment are warned about.
 Bad input (NaN coordinates, an empty mesh, arbitrary units) is refused with a message.
 """
 
@@ -284,6 +285,21 @@ def touching_segments_refused(simple, radius, ulna):
     raise AssertionError("a sheet through the touching ControlSample2 segments was accepted")
 
 
+def short_segment_warned(simple, ulna, radius):
+    """InjurySample2's ulna is a 7.4 mm cap: 80 and 92 % of its length are 0.9 mm apart, within
+    the 2 mm placement slab, so both land on one vertex; PlaceLandmarksByPercentage says so."""
+    from ligament_modeling.ligaments import fetch_with_warnings
+    d, warnings = fetch_with_warnings(simple.PlaceLandmarksByPercentage(
+        Bone=ulna, OtherBone=radius, Labels=["P_U", "D_U"], Percentages=[92.0, 80.0]),
+        "PlaceLandmarks on the InjurySample2 ulna cap")
+    ids = d.GetPointData().GetArray("BoneVertexId")
+    check(ids.GetValue(0) == ids.GetValue(1), "the two landmarks are on different vertices")
+    check(any("landmarks 'P_U' and 'D_U' are the same bone vertex" in w for w in warnings),
+          "no warning about the coinciding landmarks: %s" % warnings)
+    print("coinciding landmarks on the short segment warned about: %s"
+          % [w for w in warnings if "same bone vertex" in w][0])
+
+
 def bad_input(simple):
     def refused(pd, needle, **props):
         try:
@@ -319,6 +335,8 @@ def main():
                    prepared[ul], "manske" in ra, head_to_toe="openforge" in ra)
     touching_segments_refused(simple, prepared["manske/ControlSample2_L_Radius_Mesh.vtk"],
                               prepared["manske/ControlSample2_L_Ulna_Mesh.vtk"])
+    short_segment_warned(simple, prepared["manske/InjurySample2_R_Ulna_Mesh.vtk"],
+                         prepared["manske/InjurySample2_R_Radius_Mesh.vtk"])
     bad_input(simple)
 
 
