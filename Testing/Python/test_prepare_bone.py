@@ -148,6 +148,9 @@ def check_bone(simple, path):
                 name, field(out, "DistalEndReason")))
     check(field(out, "Side") == ("right" if side(path) == 2 else "left" if side(path) == 1
                                  else "unknown"), "%s: Side" % name)
+    check(field(out, "SideMethod") == ("given" if side(path) else
+                                       "undetermined (no Side given, no Reference)"),
+          "%s: SideMethod %s" % (name, field(out, "SideMethod")))
     print("%s: %s, x%g, %s, length %.1f mm, %d vertices, Hausdorff %.3f mm, %s open edges, "
           "distal: %s, spikes %d, self-intersections %d" % (
               name, field(out, "Units"), field(out, "UnitScale"), field(out, "LengthAxisMethod"),
