@@ -873,7 +873,7 @@ const char* boneSideName(BoneSide side)
 }
 
 SideDecision detectSide(const TriMesh& bone, const TriMesh& reference, BoneSide referenceSide,
-  double minRatio, int threads)
+  double minRatio, int threads, const ProgressFn& progress)
 {
   if (referenceSide != BoneSide::Left && referenceSide != BoneSide::Right)
   {
@@ -895,8 +895,10 @@ SideDecision detectSide(const TriMesh& bone, const TriMesh& reference, BoneSide 
   SideDecision d;
   d.minRatio = minRatio;
   ro.mirror = MirrorMode::Off;
+  ro.progress = [&progress](double f) { reportProgress(progress, 0.5 * f); };
   d.rmsDirect = alignRigid(bone, reference, ro).rmsDistance;
   ro.mirror = MirrorMode::On;
+  ro.progress = [&progress](double f) { reportProgress(progress, 0.5 + 0.5 * f); };
   d.rmsMirrored = alignRigid(bone, reference, ro).rmsDistance;
   const double better = std::min(d.rmsDirect, d.rmsMirrored);
   const double worse = std::max(d.rmsDirect, d.rmsMirrored);
@@ -922,7 +924,7 @@ SideDecision detectSide(const TriMesh& bone, const TriMesh& reference, BoneSide 
 }
 
 Anatomy detectAnatomy(const TriMesh& mesh, const AnatomyOptions& o,
-  const std::vector<BoundaryLoop>& filledCuts)
+  const std::vector<BoundaryLoop>& filledCuts, const ProgressFn& progress)
 {
   const LengthFrame f = lengthFrame(mesh, filledCuts);
   Anatomy a;
@@ -936,7 +938,8 @@ Anatomy detectAnatomy(const TriMesh& mesh, const AnatomyOptions& o,
   if (o.sideReference)
   {
     a.sideCompared = true;
-    a.sideDecision = detectSide(mesh, *o.sideReference, o.referenceSide, o.sideRatioThreshold);
+    a.sideDecision =
+      detectSide(mesh, *o.sideReference, o.referenceSide, o.sideRatioThreshold, 0, progress);
     if (o.side == BoneSide::Unknown)
     {
       a.side = a.sideDecision.side;
@@ -1148,7 +1151,7 @@ TriMesh prepareBone(const TriMesh& input, const PreparationOptions& options,
     ao.sideReference = &reference;
   }
   reportProgress(progress, 0.92);
-  report.anatomy = detectAnatomy(m, ao, filledCuts);
+  report.anatomy = detectAnatomy(m, ao, filledCuts, sub(0.92, 0.99));
   const Anatomy& an = report.anatomy;
   line.str("");
   line << "anatomy: " << boneTypeName(ao.type) << (an.partial ? " (partial)" : "") << ", length "

@@ -193,7 +193,7 @@ constexpr double kSideRatioThreshold = 1.2;
 /// for an unknown referenceSide, minRatio <= 1, or meshes alignRigid refuses (empty,
 /// non-finite, metre-scaled).
 SideDecision detectSide(const TriMesh& bone, const TriMesh& reference, BoneSide referenceSide,
-  double minRatio = kSideRatioThreshold, int threads = 0);
+  double minRatio = kSideRatioThreshold, int threads = 0, const ProgressFn& progress = {});
 
 struct AnatomyOptions
 {
@@ -235,7 +235,7 @@ struct Anatomy
 /// intact end distal, as for distal segments from wrist CT). Generic bones: only by hint or
 /// given end. Throws InputError only for bad hints.
 Anatomy detectAnatomy(const TriMesh& mesh, const AnatomyOptions& options,
-  const std::vector<BoundaryLoop>& filledCuts = {});
+  const std::vector<BoundaryLoop>& filledCuts = {}, const ProgressFn& progress = {});
 
 struct PreparationOptions
 {

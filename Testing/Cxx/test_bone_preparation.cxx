@@ -644,8 +644,14 @@ TEST(BonePreparationSide, MirrorSymmetricShapesAreUndetermined)
   o.anatomy.sideReference = &reference;
   o.anatomy.referenceSide = BoneSide::Left;
   PreparationReport r;
-  prepareBone(bone, o, r);
+  std::vector<double> progress;
+  prepareBone(bone, o, r, [&](double f) { progress.push_back(f); });
   EXPECT_EQ(r.anatomy.side, BoneSide::Unknown);
+  // The two rigid fits report progress between 0.92 and 0.99, the whole run in order.
+  EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
+  EXPECT_GT(std::count_if(progress.begin(), progress.end(),
+              [](double f) { return f > 0.92 && f < 0.99; }), 10);
+  EXPECT_DOUBLE_EQ(progress.back(), 1.0);
   EXPECT_TRUE(contains(r.anatomy.sideMethod, "undetermined (")) << r.anatomy.sideMethod;
   EXPECT_TRUE(hasWarning(r, "the side is not known"));
 }
