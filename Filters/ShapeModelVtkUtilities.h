@@ -188,6 +188,7 @@ struct TrainingSet
   std::vector<TriMesh> shapes;
   std::vector<LandmarkSet> landmarks;
   std::vector<std::string> warnings; ///< from the shapes' field data (trainingFieldChecks)
+  std::string side; ///< "left"/"right" when every shape's field data Side says so, else ""
 };
 
 /// A string field data value of a data object, or "" when absent.
@@ -205,10 +206,13 @@ inline std::string stringField(vtkDataObject* d, const char* name)
 ///   "normalised" shapes (arbitrary input units scaled to a typical length) have no measured
 ///   size: refused when mixed with measured shapes, a warning when all are; a Units field
 ///   other than mm without PrepareBone's UnitScale says the shape was not converted: refused.
-/// Returns the warnings.
-inline std::vector<std::string> trainingFieldChecks(vtkDataObject* input, const std::string& filter)
+/// Returns the warnings; `side` becomes "left"/"right" when every shape has that (effective)
+/// Side, else "".
+inline std::vector<std::string> trainingFieldChecks(
+  vtkDataObject* input, const std::string& filter, std::string* side = nullptr)
 {
   std::vector<std::string> warnings;
+  std::size_t sided = 0;
   const auto leaves = leavesOf(input);
   std::string left, right, normalised, measured;
   auto add = [](std::string& list, std::size_t i) {
@@ -223,6 +227,8 @@ inline std::vector<std::string> trainingFieldChecks(vtkDataObject* input, const 
     {
       side = side == "left" ? "right" : side == "right" ? "left" : side;
     }
+    if (side == "left" || side == "right")
+      ++sided;
     if (side == "left")
       add(left, i);
     else if (side == "right")
@@ -260,6 +266,10 @@ inline std::vector<std::string> trainingFieldChecks(vtkDataObject* input, const 
     warnings.push_back(filter + ": every training shape was normalised to a typical length by "
       "PrepareBone (Units 'normalised'): the model has no measured size variation");
   }
+  if (side)
+  {
+    *side = sided == leaves.size() && sided > 0 ? (left.empty() ? "right" : "left") : "";
+  }
   return warnings;
 }
 
@@ -272,7 +282,7 @@ inline TrainingSet trainingSetOf(vtkInformationVector** inputVector, const std::
     t.landmarks =
       landmarkSetsOf(vtkDataObject::GetData(inputVector[1], 0), filter + " input Landmarks");
   }
-  t.warnings = trainingFieldChecks(vtkDataObject::GetData(inputVector[0], 0), filter);
+  t.warnings = trainingFieldChecks(vtkDataObject::GetData(inputVector[0], 0), filter, &t.side);
   for (std::size_t i = 0; i < t.shapes.size(); ++i)
   {
     requireBoneSurface(t.shapes[i], filter + " shape " + std::to_string(i), nullptr);

@@ -64,6 +64,10 @@ int vtkBuildShapeModel::RequestData(
     lvtk::addField(fd, "GaussianProcessRank", static_cast<double>(r.gpModel.rank()));
     lvtk::addArray(fd, "RegistrationMeanDistance", r.registrationMeanDistance);
     lvtk::addArray(fd, "RegistrationRMSDistance", r.registrationRmsDistance);
+    if (!training.side.empty())
+    {
+      lvtk::addField(fd, "Side", training.side); // every training shape's side
+    }
     this->UpdateProgress(1.0);
     return 1;
   });

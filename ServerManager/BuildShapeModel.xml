@@ -21,7 +21,8 @@
         Mirrored = 1, as RigidAlign writes, counts as the other side): mirror one side or
         build one model per side; a field data Units other than mm without UnitScale (not
         converted); shapes normalised by PrepareBone (Units normalised) mixed with measured
-        ones (all normalised: a warning).
+        ones (all normalised: a warning). When every shape has the same (effective) Side, the
+        output carries it as field data Side.
       </Documentation>
       <InputProperty name="Shapes" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">

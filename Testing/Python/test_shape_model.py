@@ -140,8 +140,10 @@ def field_data_checks():
     model, warnings = fetch_with_warnings(
         simple.BuildShapeModel(Shapes=producer(multiblock(ok)), **FAST), "mirrored left shapes")
     check(model.GetFieldData().GetArray("NumberOfShapes").GetValue(0) == 4, "4 shapes")
+    side = model.GetFieldData().GetAbstractArray("Side")
+    check(side is not None and side.GetValue(0) == "right", "the model's Side (all right)")
     check(any("no measured size variation" in w for w in warnings), "warnings %s" % warnings)
-    print("ok   mirrored left shapes built; warning: %s" % warnings)
+    print("ok   mirrored left shapes built, model Side right; warning: %s" % warnings)
 
 
 def main():
