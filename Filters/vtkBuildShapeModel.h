@@ -14,7 +14,9 @@
  * with point arrays Mode0, Mode1, ... (3 components: basis vector * sqrt(variance), mm) and
  * field data Variance (one value per mode, mm^2), NoiseVariance, Rank, NumberOfShapes,
  * ReferenceIndex, RegistrationMeanDistance and RegistrationRMSDistance (per shape, mm) and,
- * with landmarks, LandmarkLabels and LandmarkPointIds.
+ * with landmarks, LandmarkLabels and LandmarkPointIds, and Side when every training shape
+ * has the same field data Side. The shapes' field data are checked first
+ * (ligament::vtk::trainingFieldChecks: mixed sides, unconverted or mixed normalised units).
  */
 #pragma once
 
