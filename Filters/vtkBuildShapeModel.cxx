@@ -61,6 +61,11 @@ int vtkBuildShapeModel::RequestData(
     }
     using namespace ligament;
     const lvtk::TrainingSet training = lvtk::trainingSetOf(inputVector, "BuildShapeModel");
+    for (const auto& w : training.warnings)
+    {
+      if (!ranks || ranks->rank() == 0) // once, not from every rank
+        vtkWarningMacro(<< w);
+    }
     const std::vector<TriMesh>& shapes = training.shapes;
     const std::vector<LandmarkSet>& landmarks = training.landmarks;
     ModelBuildingOptions opt = lvtk::buildingOptions(this);
@@ -82,6 +87,10 @@ int vtkBuildShapeModel::RequestData(
     lvtk::addArray(fd, "RegistrationRMSDistance", r.registrationRmsDistance);
     lvtk::addArray(fd, "RegisteredByRank",
       std::vector<double>(r.registeredBy.begin(), r.registeredBy.end()));
+    if (!training.side.empty())
+    {
+      lvtk::addField(fd, "Side", training.side); // every training shape's side
+    }
     this->UpdateProgress(1.0);
     return 1;
   });

@@ -98,6 +98,51 @@ def _definition(definition):
     return definition
 
 
+def bone_side_field(path):
+    """The field data Side ("left"/"right") of a bone mesh file that carries one (a PrepareBone
+    output saved as .vtp or legacy .vtk), else None ("unknown", no field, other formats).
+    Read with VTK's readers directly (no pipeline proxies)."""
+    low = path.lower()
+    if low.endswith(".vtp"):
+        from vtkmodules.vtkIOXML import vtkXMLPolyDataReader as Reader
+    elif low.endswith(".vtk"):
+        from vtkmodules.vtkIOLegacy import vtkPolyDataReader as Reader
+    else:
+        return None
+    reader = Reader()
+    reader.SetFileName(path)
+    reader.Update()
+    out = reader.GetOutput()
+    a = out.GetFieldData().GetAbstractArray("Side") if out is not None else None
+    value = a.GetValue(0) if a is not None and a.IsA("vtkStringArray") and a.GetNumberOfValues() else None
+    return value if value in SIDES else None
+
+
+def _side_of_bones(names, given, side, log):
+    """The patient's side from the argument and the bones' field data Side (PrepareBone's):
+    (side, source). Refused: bones whose Side fields disagree, a declared side that
+    contradicts them, no side at all."""
+    fields = {n: bone_side_field(given[n]) for n in names}
+    known = {n: v for n, v in fields.items() if v}
+    described = ", ".join("the %s %s has Side %s" % (n, given[n], v) for n, v in known.items())
+    if len(set(known.values())) > 1:
+        raise InputError("the bones' field data Side disagree: %s; "
+                         "a patient's bones are of one side, check the files" % described)
+    from_bones = next(iter(known.values()), None)
+    if side is None:
+        if from_bones is None:
+            raise InputError("the patient's side is not known: give --side left|right (the bone "
+                             "files carry no field data Side; PrepareBone writes one when Side "
+                             "is given or told by a Reference)")
+        log("side: %s, from the bones' field data Side" % from_bones)
+        return from_bones, "bones' field data Side"
+    if from_bones is not None and from_bones != side:
+        raise InputError("--side %s contradicts the bones' field data Side (as PrepareBone "
+                         "writes it): %s; use --side %s, or check the files"
+                         % (side, described, from_bones))
+    return side, "given" + (" (agrees with the bones' field data Side)" if from_bones else "")
+
+
 def check_units(data, path, what):
     """The bone checks of ligaments.check_bone (triangles, finite, millimetres)."""
     return check_bone(data, what, path)
@@ -646,7 +691,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     atlas = atlas_of(atlas)
     definition = _definition(definition or atlas.definition)
     ligs = select_ligaments(definition, ligaments)
-    side = normalise_side(side)
+    side = normalise_side(side) if side else None
     opts = dict(options)
     mirror_override = opts.pop("mirror", None)
     check_bones = opts.pop("check_bones", True)
@@ -669,6 +714,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     for n in names:
         if not os.path.isfile(given[n]):
             raise InputError("%s mesh not found: %s" % (n, given[n]))
+    side, side_source = _side_of_bones(names, given, side, log)
     models = {}
     for n in names:
         if n not in atlas.bones:
@@ -778,7 +824,8 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
         status = "ok" if not failed else "failed"
         timings["total"] = round(time.time() - t_start, 3)
         result = {
-            "status": status, "subject": subject, "side": side, "time": _now(),
+            "status": status, "subject": subject, "side": side, "side_source": side_source,
+            "time": _now(),
             "inputs": {"atlas": atlas.path, "bones": {n: os.path.abspath(given[n]) for n in names},
                        "definition": os.path.abspath(definition.path)},
             "options": {"ligaments": [l.name for l in ligs], "tetrahedralize": bool(tetrahedralize),
@@ -820,8 +867,10 @@ def scan_patients(patients_dir, bone_names, side=None):
     subject. Accepted layouts (bone = a name of the definition's bones, ext a mesh extension):
         <subject>_<side>_<bone>.<ext>   or   <subject>_<bone>.<ext>          (flat)
         <subject>/<side>_<bone>.<ext>   or   <subject>/<bone>.<ext>          (one folder each)
-    The side comes from the name, else from `side`; a subject without a side, with a bone
-    missing, or with two files for a bone gets a "problem" (reported, not fatal)."""
+    The side comes from the name, else from `side`, else from the bones' field data Side
+    (when the files carry one and agree; model_patient checks them); a subject without a
+    side, with a bone missing, or with two files for a bone gets a "problem" (reported, not
+    fatal)."""
     if not os.path.isdir(patients_dir):
         raise InputError("patients folder not found: %s" % patients_dir)
     bones = "|".join(re.escape(b) for b in bone_names)
@@ -865,9 +914,12 @@ def scan_patients(patients_dir, bone_names, side=None):
         if len(sides) > 1:
             e["problem"] = e["problem"] or "both sides in the file names (%s)" % ", ".join(sides)
         s = sides[0] if sides else (normalise_side(side) if side else None)
+        if s is None:  # the bones' field data Side (saved PrepareBone outputs), if one
+            fields = {bone_side_field(p) for p in e["bones"].values()} - {None}
+            s = fields.pop() if len(fields) == 1 else None
         if s is None and not e["problem"]:
-            e["problem"] = ("no side: name the files <subject>_<left|right>_<bone>.<ext> or "
-                            "give --side")
+            e["problem"] = ("no side: name the files <subject>_<left|right>_<bone>.<ext>, "
+                            "give --side, or give bone files with the field data Side")
         missing = [b for b in bone_names if b not in e["bones"]]
         if missing and not e["problem"]:
             e["problem"] = "no %s mesh in %s" % (" or ".join(missing), patients_dir)
