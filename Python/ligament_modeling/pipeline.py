@@ -30,6 +30,7 @@ Errors: InputError (bad input or arguments: exit 2 of the tools) or LigamentErro
 failed: exit 1), each with a message saying what is wrong, with which file, what to do.
 """
 
+import contextlib
 import copy
 import csv
 import datetime
@@ -264,6 +265,58 @@ def _require_plugin():
     return simple
 
 
+def _threads_per_rank(options, size):
+    """Under MPI the ranks of one node share its cores: unless the options give
+    NumberOfThreads, each rank's filters use its share of them."""
+    if any(k.replace("_", "").lower() == "numberofthreads" for k in options):
+        return options
+    local = int(os.environ.get("OMPI_COMM_WORLD_LOCAL_SIZE") or
+                os.environ.get("MPI_LOCALNRANKS") or size)
+    return dict(options, NumberOfThreads=max(1, (os.cpu_count() or 1) // max(1, local)))
+
+
+def _quiet(*args, **kwargs):
+    pass
+
+
+def _no_context():
+    return contextlib.nullcontext()
+
+
+def _read_training_group(simple, items, needed, definition, bone, side, training_dir, log):
+    """Read one (bone, side) group of training meshes and landmark files: (shapes, landmark
+    polydata, extents, label sets, common labels). Refuses missing labels and mixed units."""
+    shapes, lmsets, extents, label_sets = [], [], [], []
+    for it in items:
+        _, data = read_polydata(simple, it["mesh"], "training mesh", MESH_EXTENSIONS)
+        extents.append(check_units(data, it["mesh"], "training mesh"))
+        shapes.append(data)
+        _, pts = read_landmarks(simple, it["landmarks"])
+        missing = [l for l in needed if l not in pts]
+        if missing:
+            raise InputError("landmark file %s lacks %s, needed by the definition %s on "
+                             "the %s (it has %s)"
+                             % (it["landmarks"], ", ".join(missing),
+                                os.path.basename(definition.path), bone,
+                                ", ".join(pts) or "none"))
+        label_sets.append(pts)
+    if max(extents) > 5.0 * min(extents):
+        i, j = extents.index(min(extents)), extents.index(max(extents))
+        raise InputError("training meshes of %s %s have mixed units: %s is %.4g long, "
+                         "%s %.4g; scale them all to millimetres"
+                         % (side, bone, items[i]["mesh"], extents[i], items[j]["mesh"],
+                            extents[j]))
+    # Labels carried in the model: those every landmark file of the group has.
+    common = [l for l in label_sets[0] if all(l in s for s in label_sets[1:])]
+    dropped = sorted({l for s in label_sets for l in s} - set(common))
+    if dropped:
+        log("%s %s: labels not in every landmark file, left out: %s"
+            % (side, bone, ", ".join(dropped)))
+    for pts in label_sets:
+        lmsets.append(landmark_polydata(common, [pts[l] for l in common]))
+    return shapes, lmsets, extents, label_sets, common
+
+
 def build_atlas(training_dir, output_dir, definition=None, bones=None, progress=None,
                 **model_options):
     """Build one PCA shape model per (bone, side) of a training folder (see the module
@@ -309,44 +362,35 @@ def build_atlas(training_dir, output_dir, definition=None, bones=None, progress=
     written = []
     models = {}
     before = _sources()
+    # Under MPI (pvbatch --symmetric) every rank reads every training file itself (local
+    # pipelines), BuildShapeModel shares its registrations over the ranks, the .h5 writer
+    # gathers to rank 0, and rank 0 writes atlas.json.
+    controller, rank, size = _mpi()
+    reading = local_pipelines if size > 1 else _no_context
+    if size > 1:
+        props = _threads_per_rank(props, size)
+        if rank > 0:
+            log = _quiet     # rank 0 reports
     try:
         for (bone, side), items in sorted(groups.items()):
             t0 = time.time()
             needed = _definition_labels(definition, bone)
-            shapes, lmsets, extents, label_sets = [], [], [], []
-            for it in items:
-                _, data = read_polydata(simple, it["mesh"], "training mesh", MESH_EXTENSIONS)
-                extents.append(check_units(data, it["mesh"], "training mesh"))
-                shapes.append(data)
-                _, pts = read_landmarks(simple, it["landmarks"])
-                missing = [l for l in needed if l not in pts]
-                if missing:
-                    raise InputError("landmark file %s lacks %s, needed by the definition %s on "
-                                     "the %s (it has %s)"
-                                     % (it["landmarks"], ", ".join(missing),
-                                        os.path.basename(definition.path), bone,
-                                        ", ".join(pts) or "none"))
-                label_sets.append(pts)
-            if max(extents) > 5.0 * min(extents):
-                i, j = extents.index(min(extents)), extents.index(max(extents))
-                raise InputError("training meshes of %s %s have mixed units: %s is %.4g long, "
-                                 "%s %.4g; scale them all to millimetres"
-                                 % (side, bone, items[i]["mesh"], extents[i], items[j]["mesh"],
-                                    extents[j]))
-            # Labels carried in the model: those every landmark file of the group has.
-            common = [l for l in label_sets[0] if all(l in s for s in label_sets[1:])]
-            dropped = sorted({l for s in label_sets for l in s} - set(common))
-            if dropped:
-                log("%s %s: labels not in every landmark file, left out: %s"
-                    % (side, bone, ", ".join(dropped)))
-            for pts in label_sets:
-                lmsets.append(landmark_polydata(common, [pts[l] for l in common]))
-            log("%s %s: %d shapes (%s), %d landmarks, building the model ..."
-                % (side, bone, len(shapes), ", ".join(it["subject"] for it in items), len(common)))
-            build = simple.BuildShapeModel(Shapes=producer(simple, _multiblock(shapes)),
-                                           Landmarks=producer(simple, _multiblock(lmsets)),
-                                           **props)
-            model = fetch(build, "BuildShapeModel %s %s" % (side, bone))
+            with reading():
+                shapes, lmsets, extents, label_sets, common = _read_training_group(
+                    simple, items, needed, definition, bone, side, training_dir, log)
+            log("%s %s: %d shapes (%s), %d landmarks, building the model%s ..."
+                % (side, bone, len(shapes), ", ".join(it["subject"] for it in items), len(common),
+                   " on %d ranks" % size if size > 1 else ""))
+            with reading():
+                inputs = dict(Shapes=producer(simple, _multiblock(shapes)),
+                              Landmarks=producer(simple, _multiblock(lmsets)))
+            build = simple.BuildShapeModel(**inputs, **props)
+            if size > 1:
+                from . import update
+                update(build, "BuildShapeModel %s %s" % (side, bone))
+                model = build.GetClientSideObject().GetOutputDataObject(0)  # rank 0: the model
+            else:
+                model = fetch(build, "BuildShapeModel %s %s" % (side, bone))
             var = model.GetFieldData().GetArray("Variance")
             variance = [float(var.GetValue(i)) for i in range(var.GetNumberOfTuples())] \
                 if var is not None else []
@@ -361,7 +405,7 @@ def build_atlas(training_dir, output_dir, definition=None, bones=None, progress=
             finally:
                 simple.Delete(writer)
             written += [path, os.path.join(out, "%s_%s.landmarks.json" % (bone, side))]
-            if not os.path.exists(path):
+            if rank == 0 and not os.path.exists(path):
                 raise LigamentError("writing %s failed (no file written)" % path)
             models.setdefault(bone, {})[side] = {
                 "file": name, "mirror": False, "subjects": [it["subject"] for it in items],
@@ -384,8 +428,9 @@ def build_atlas(training_dir, output_dir, definition=None, bones=None, progress=
                     log("%s %s: no training shapes, the %s model serves it mirrored"
                         % (side, bone, other))
         def_copy = os.path.join(out, "definition.json")
-        with open(definition.path, "r", encoding="utf-8") as f:
-            write_text(def_copy, f.read())
+        if rank == 0:
+            with open(definition.path, "r", encoding="utf-8") as f:
+                write_text(def_copy, f.read())
         written.append(def_copy)
         manifest = {
             "format": "LigamentModeling atlas", "format_version": ATLAS_FORMAT_VERSION,
@@ -400,14 +445,18 @@ def build_atlas(training_dir, output_dir, definition=None, bones=None, progress=
                         "plugin": plugin_path(), "seconds": round(time.time() - t_start, 2)},
         }
         path = os.path.join(out, "atlas.json")
-        write_text(path, json.dumps(manifest, indent=2) + "\n")
+        if rank == 0:
+            write_text(path, json.dumps(manifest, indent=2) + "\n")
     except BaseException:
-        for p in written:
-            if os.path.exists(p):
-                os.remove(p)
+        if rank == 0:
+            for p in written:
+                if os.path.exists(p):
+                    os.remove(p)
         raise
     finally:
         _delete_new_sources(before)
+    if controller is not None:
+        controller.Barrier()   # every rank returns once atlas.json is there
     log("atlas %s: %s (%.1f s)" % (path, ", ".join(
         "%s %s%s" % (b, s, " (mirrored %s)" % models[b][s]["mirror_of"] if models[b][s]["mirror"]
                      else "") for b in sorted(models) for s in SIDES), time.time() - t_start))
@@ -1131,11 +1180,8 @@ def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, li
     if controller is not None:
         controller.Barrier()
     mine = [s for i, s in enumerate(subjects) if i % size == rank]
-    if size > 1 and not any(k.replace("_", "").lower() == "numberofthreads" for k in options):
-        # The ranks of one node share its cores: each rank's filters use its share.
-        local = int(os.environ.get("OMPI_COMM_WORLD_LOCAL_SIZE") or
-                    os.environ.get("MPI_LOCALNRANKS") or size)
-        options = dict(options, NumberOfThreads=max(1, (os.cpu_count() or 1) // max(1, local)))
+    if size > 1:
+        options = _threads_per_rank(options, size)
     prefix = "rank %d: " % rank if size > 1 else ""
     log("%s%d subjects in %s, %d on this rank%s" % (prefix, len(subjects), patients_dir,
                                                     len(mine), " of %d" % size if size > 1 else ""))
