@@ -195,6 +195,13 @@ int vtkShapeModelReader::RequestData(
     fd->AddArray(rank);
     ligament::vtk::addField(fd, "BuildTime", m.buildTime);
     ligament::vtk::addField(fd, "BuilderName", m.builderName);
+    for (const auto& kv : m.builderParameters)
+    {
+      if (kv.first == "side" && (kv.second == "left" || kv.second == "right"))
+      {
+        ligament::vtk::addField(fd, "Side", kv.second); // the side of the training shapes
+      }
+    }
 
     // Landmarks: field data of the instance (so the writer keeps them) and port 1.
     const vtkIdType nl = static_cast<vtkIdType>(m.landmarks.size());

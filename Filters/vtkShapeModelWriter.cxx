@@ -116,6 +116,13 @@ void vtkShapeModelWriter::WriteData()
       m.noiseVariance = noise->GetNumberOfTuples() ? noise->GetComponent(0, 0) : 0.0;
     }
     m.buildTime = stringField(fd, "BuildTime");
+    // The training shapes' side (BuildShapeModel's Side field data), kept as a builder
+    // parameter so that TransferLandmarks can tell whether to mirror the model.
+    const std::string side = stringField(fd, "Side");
+    if (side == "left" || side == "right")
+    {
+      m.builderParameters.emplace_back("side", side);
+    }
     const std::string builder = stringField(fd, "BuilderName");
     if (!builder.empty())
     {

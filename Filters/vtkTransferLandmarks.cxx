@@ -204,6 +204,31 @@ int vtkTransferLandmarks::RequestData(
     }
     LandmarkTransferOptions to;
     to.rigid.mirror = static_cast<MirrorMode>(this->Mirror);
+    // Sides from the field data (BuildShapeModel / ShapeModelReader: the training shapes'
+    // side; PrepareBone: the bone's): when both are known they decide Automatic mirroring,
+    // and a Mirror setting that contradicts them is reported.
+    const std::string modelSide = lvtk::stringField(modelIn, "Side");
+    const std::string boneSide = lvtk::stringField(boneIn, "Side");
+    const bool sidesKnown = (modelSide == "left" || modelSide == "right") &&
+      (boneSide == "left" || boneSide == "right");
+    std::string mirrorReason = this->Mirror == 2 ? "automatic (better rigid fit)" : "given";
+    if (sidesKnown)
+    {
+      const bool mirror = modelSide != boneSide;
+      const std::string sides = "the model is of " + modelSide + " bones and the bone is a " +
+        boneSide + " one (field data Side)";
+      if (this->Mirror == 2)
+      {
+        to.rigid.mirror = mirror ? MirrorMode::On : MirrorMode::Off;
+        mirrorReason = "from the sides: " + sides;
+      }
+      else if ((this->Mirror == 1) != mirror)
+      {
+        vtkWarningMacro(<< kWhat << ": Mirror is " << (this->Mirror ? "On" : "Off") << " but "
+                        << sides << "; set Mirror to " << (mirror ? "On" : "Off")
+                        << " or Automatic, or check the Side of the inputs");
+      }
+    }
     to.rigid.threads = opt.threads;
     to.fitting = opt.fitting;
     to.observationNoise = this->ObservationNoise;
@@ -260,6 +285,7 @@ int vtkTransferLandmarks::RequestData(
     lvtk::addField(fd, "RMSDistance", r.rmsDistance);
     lvtk::addField(fd, "RigidRMSDistance", r.rigidRmsDistance);
     lvtk::addField(fd, "Mirrored", r.mirrored ? 1.0 : 0.0);
+    lvtk::addField(fd, "MirrorReason", mirrorReason);
     lvtk::addField(fd, "NoiseStandardDeviation", r.noiseStandardDeviation);
     lvtk::addField(fd, "PoseRefinements", static_cast<double>(r.poseRefinements));
     lvtk::addField(fd, "RigidSeconds", r.rigidSeconds);

@@ -14,7 +14,8 @@ import re
 
 from . import LigamentError, _LOCAL, fetch, update
 
-__all__ = ["tmp_name", "make_output_folder", "write_text", "save_data", "writer_for"]
+__all__ = ["tmp_name", "make_output_folder", "write_text", "save_atomic", "save_data",
+           "writer_for"]
 
 
 def tmp_name(path):
@@ -112,21 +113,28 @@ def _save_local(path, tmp, proxy, props):
             os.path.basename(path), _strip_vtk_prefix(messages[0]) if messages else "the writer failed"))
 
 
+def save_atomic(path, save, error=LigamentError):
+    """Call save(tmp) with a temporary name in path's folder, check that it wrote something,
+    then rename it to path; the temporary file never outlives the call. Returns path."""
+    tmp = tmp_name(path)
+    try:
+        save(tmp)
+        if not os.path.isfile(tmp) or os.path.getsize(tmp) == 0:
+            raise error("writing %s failed (no output written)" % path)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return path
+
+
 def save_data(simple, path, proxy, xml=True, **props):
     """Write proxy's output into a temporary name in the same folder, then os.replace.
     XML files in inline binary mode; props are set on the writer where it has them."""
+    if _LOCAL[0]:
+        return save_atomic(path, lambda tmp: _save_local(path, tmp, proxy, props))
     tmp = tmp_name(path)
     writer = None
-    if _LOCAL[0]:
-        try:
-            _save_local(path, tmp, proxy, props)
-            if not os.path.exists(tmp) or os.path.getsize(tmp) == 0:
-                raise LigamentError("writing %s failed (no output written)" % path)
-            os.replace(tmp, path)
-        finally:
-            if os.path.exists(tmp):
-                os.remove(tmp)
-        return path
     try:
         writer = simple.CreateWriter(tmp, proxy)
         if writer is None:

@@ -26,7 +26,7 @@ import os
 
 import numpy as np
 
-from .files import tmp_name, write_text
+from .files import save_atomic, write_text
 from .ligaments import InputError
 
 __all__ = ["ReportError", "render_subject", "distance_boxplot", "error_histogram",
@@ -43,16 +43,7 @@ class ReportError(InputError):
 
 def _save_atomic(path, save):
     """Call save(tmp) with a temporary name in path's folder, then rename to path."""
-    tmp = tmp_name(path)
-    try:
-        save(tmp)
-        if not os.path.isfile(tmp) or os.path.getsize(tmp) == 0:
-            raise ReportError("writing %s failed (nothing written)" % path)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-    return path
+    return save_atomic(path, save, ReportError)
 
 
 def read_png(path):

@@ -562,9 +562,15 @@ def write_report(ctx, res, out_dir):
       "Cap: a method is skipped at a size when the power-law prediction from its two previous "
       "sizes (exponent between 1 and 3) exceeds %.0f s (model building: %.0f s)." % (ctx.timer.max_repeats, ctx.timer.budget,
                                                           ctx.timer.cap, ctx.build_cap))
-    w("- **The machine was shared** (2 cores, other builds and tests running; see the load "
-      "averages): absolute times are inflated and noisy; ratios measured seconds apart are fairer. "
-      "Re-run the command on a quiet machine for clean numbers.")
+    cores = os.cpu_count() or 1
+    if res.get("load_start", 0.0) > 0.75 * cores + 0.5:
+        w("- **The machine was shared** (load average %.2f at the start on %d cores: other "
+          "builds or tests were running): absolute times are inflated and noisy; ratios "
+          "measured seconds apart are fairer. Re-run the command on a quiet machine for clean "
+          "numbers." % (res["load_start"], cores))
+    else:
+        w("- No other jobs were running (load average %.2f at the start on %d cores; the "
+          "benchmark itself keeps up to 2 cores busy)." % (res.get("load_start", 0.0), cores))
     w("- Meshes: real bone geometry at every size: the manske CT radius `ControlSample1_R` "
       "(36k vertices; for MeshSimilarity against `ControlSample2_L`, centroids aligned), coarsened "
       "by `vtkQuadricClustering` (1k, 3k, 10k) or refined by `vtkAdaptiveSubdivisionFilter` "
@@ -661,8 +667,8 @@ def write_report(ctx, res, out_dir):
     if tr or reg:
         w("## Landmark transfer and model fitting")
         w("")
-        w("TransferLandmarks end to end (rigid alignment of the model mean, pose-refined model "
-          "fitting, landmarks to the nearest bone vertex, posterior covariances): a PCA model (9 "
+        w("TransferLandmarks end to end (rigid alignment of the model mean, pose and shape "
+          "fitted jointly, landmarks to the nearest bone vertex, posterior covariances): a PCA model (9 "
           "modes) on the level's radius made from 10 smooth random deformations with known "
           "correspondence (no registration, built outside the timing) and 5 landmarks; the "
           "patient is a model instance (coefficients N(0,1) clipped to +-2) moved by 15 degrees "
@@ -819,6 +825,7 @@ def main():
     ap.add_argument("--max-level", default="1M", help="largest vertex level (1k 3k 10k 36k 100k 300k 1M)")
     args = ap.parse_args()
     t_start = time.perf_counter()
+    load_start = os.getloadavg()[0]   # before this run adds its own load
     names = [n for n, _ in LEVELS]
     levels = LEVELS[:names.index(args.max_level) + 1]
     if args.quick:
@@ -883,6 +890,7 @@ def main():
     res["headline"] = headline(res)
     res["total_seconds"] = time.perf_counter() - t_start
     res["load_end"] = " ".join("%.2f" % x for x in os.getloadavg())
+    res.setdefault("load_start", load_start)
     write_report(ctx, res, args.output)
     bad = [(r["level"], c) for r in res.get("similarity", []) for c in r["checks"] if not c[2]]
     bad += [r["level"] for r in res.get("tetgen", []) if r["ours"].get("tets") != r["direct"].get("tets")

@@ -12,6 +12,7 @@
 #include <map>
 #include <random>
 #include <utility>
+#include <vector>
 
 namespace gpmm_test
 {
@@ -86,6 +87,25 @@ inline Eigen::VectorXd randomCoefficients(int k, unsigned seed, double clip = 2.
   for (int i = 0; i < k; ++i)
     a(i) = std::max(-clip, std::min(clip, g(rng)));
   return a;
+}
+
+/// `count` instances of a rank-`rank` multi-scale GP on `ref` (coefficients N(0,1) clipped to
+/// +-clip, seeds seed, seed + 1, ...), each rigidly aligned to `ref` (as BuildShapeModel
+/// aligns its training shapes), so that a PCA of them has modes of shape, not of pose.
+inline std::vector<TriMesh> alignedGpSamples(
+  const TriMesh& ref, int rank, int count, unsigned seed, double clip = 2.0)
+{
+  ligament::LowRankOptions o;
+  o.rank = rank;
+  const ligament::ShapeModel gp =
+    ligament::lowRankApproximation(ref, *ligament::makeMultiScaleKernel({}), o);
+  std::vector<TriMesh> shapes;
+  for (int s = 0; s < count; ++s)
+  {
+    const TriMesh m = gp.instance(randomCoefficients(gp.rank(), seed + static_cast<unsigned>(s), clip));
+    shapes.push_back(ligament::transformed(m, ligament::alignPoints(m.points, ref.points)));
+  }
+  return shapes;
 }
 
 /// A rotation about a unit axis by `angle` radians.

@@ -47,17 +47,7 @@ TriMesh asymmetricBone()
 ShapeModel syntheticPcaModel()
 {
   const TriMesh ref = asymmetricBone();
-  LowRankOptions o;
-  o.rank = 20;
-  const ShapeModel gp = lowRankApproximation(ref, *makeMultiScaleKernel({}), o);
-  // Training shapes aligned to the reference (as BuildShapeModel does), so that the modes
-  // carry shape, not pose.
-  std::vector<TriMesh> shapes;
-  for (unsigned s = 0; s < 10; ++s)
-  {
-    const TriMesh m = gp.instance(randomCoefficients(gp.rank(), 100 + s, 2.0));
-    shapes.push_back(transformed(m, alignPoints(m.points, ref.points)));
-  }
+  const std::vector<TriMesh> shapes = alignedGpSamples(ref, 20, 10, 100);
   PcaOptions po;
   for (int id : kLandmarkIds)
     po.referenceLandmarks.emplace_back("L" + std::to_string(id), shapes[0].points[static_cast<std::size_t>(id)]);

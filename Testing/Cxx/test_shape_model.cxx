@@ -227,16 +227,7 @@ TEST(ShapeModelFitting, JointPoseAndShapeRecoverAKnownRigidMotion)
   TriMesh ref = boneLike(3);
   for (auto& p : ref.points)
     p.x() *= 1.0 + 0.3 * std::exp(-(p - Vec3(9, 6, 20)).squaredNorm() / 100.0);
-  LowRankOptions o;
-  o.rank = 20;
-  const ShapeModel gp = lowRankApproximation(ref, *makeMultiScaleKernel({}), o);
-  std::vector<TriMesh> shapes;
-  for (unsigned s = 0; s < 8; ++s)
-  {
-    const TriMesh m = gp.instance(randomCoefficients(gp.rank(), 50 + s, 2.0));
-    shapes.push_back(transformed(m, alignPoints(m.points, ref.points)));
-  }
-  const ShapeModel model = buildPcaModel(shapes, PcaOptions{});
+  const ShapeModel model = buildPcaModel(alignedGpSamples(ref, 20, 8, 50), PcaOptions{});
   const Eigen::VectorXd truth = randomCoefficients(model.rank(), 3, 1.0);
   const TriMesh instance = model.instance(truth);
   for (bool mirror : { false, true })

@@ -191,6 +191,37 @@ def main():
     check(np.array_equal(array(from_file, "BoneVertexId"), array(out, "BoneVertexId")),
           "same bone vertices as from the in-memory model")
 
+    # --- Sides from the field data (PrepareBone's Side on the bone, the training shapes' Side
+    # carried by BuildShapeModel and the .h5 file) -------------------------------------------
+    def sided(pd, side):
+        from vtkmodules.vtkCommonCore import vtkStringArray
+        a = vtkStringArray()
+        a.SetName("Side")
+        a.InsertNextValue(side)
+        pd.GetFieldData().AddArray(a)
+        return pd
+    right_shapes = [sided(polydata(deformed(c), TRIS), "right") for c in coeffs]
+    right_model = simple.BuildShapeModel(
+        Shapes=producer(multiblock(right_shapes)),
+        Landmarks=producer(multiblock([lm_set(points_of(x)) for x in right_shapes])), **FAST)
+    check(text_field(lm.fetch(right_model), "Side") == "right", "BuildShapeModel carries Side")
+    sided_path = os.path.join(tmp, "right_model.h5")
+    simple.SaveData(sided_path, right_model)
+    right_file = simple.OpenDataFile(sided_path)
+    check(text_field(lm.fetch(right_file), "Side") == "right", "the .h5 file keeps Side")
+    left_bone = producer(sided(polydata(truth, TRIS[:, ::-1]), "left"))
+    for model_proxy, what in ((right_model, "in memory"), (right_file, "from .h5")):
+        res = lm.fetch(simple.TransferLandmarks(Model=model_proxy, Bone=left_bone, Mirror=2))
+        reason = text_field(res, "MirrorReason")
+        print("sides, model %s: Mirrored %d, %s" % (what, field(res, "Mirrored")[0], reason))
+        check(field(res, "Mirrored")[0] == 1 and "from the sides" in reason and
+              max(errors(res, truth).values()) < 2.0, "Automatic mirror from the sides (%s)" % what)
+    from ligament_modeling.ligaments import fetch_with_warnings
+    _, warned = fetch_with_warnings(simple.TransferLandmarks(Model=right_model, Bone=left_bone,
+                                                             Mirror=0), "Mirror Off, sides differ")
+    check(any("Mirror is Off but the model is of right bones and the bone is a left one" in w
+              for w in warned), "a Mirror setting against the sides is reported: %s" % warned)
+
     # --- A plain reference surface with labelled landmarks (GP model on it) --------------------
     gp = lm.fetch(simple.TransferLandmarks(Model=producer(shapes[0]), Bone=patient, Mirror=1,
                                            ModelLandmarks=producer(lm_set(points_of(shapes[0]))),
