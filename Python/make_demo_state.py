@@ -7,7 +7,7 @@ tetrahedral meshes) with a front view. File names in the state are relative to D
               "Search files under specified directory" (the state file's folder, the default)
     pvpython: LoadState("Data/iom_demo.pvsm", data_directory="Data")
 
-Usage: xvfb-run -a pvpython Python/make_demo_state.py [OUTPUT.pvsm]   (default Data/iom_demo.pvsm;
+Usage: PYTHONPATH=Python python3 -m ligament_modeling.xvfb -- pvpython Python/make_demo_state.py [OUTPUT.pvsm]   (default Data/iom_demo.pvsm;
 it renders once to place the camera, hence a display)
 The file is written under a temporary name and renamed."""
 
