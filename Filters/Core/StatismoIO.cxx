@@ -836,6 +836,15 @@ std::vector<ModelLandmark> readLandmarksJson(const std::string& path)
     }
     ModelLandmark l;
     l.label = id->get<std::string>();
+    if (l.label.empty())
+    {
+      throw InputError(where + ".id is empty; every landmark needs a name" + expected);
+    }
+    for (const auto& other : out)
+    {
+      if (other.label == l.label)
+        throw InputError(where + ".id '" + l.label + "' appears twice; landmark labels must be unique");
+    }
     if (!coords->is_array() || coords->size() != 3)
     {
       throw InputError(where + ".coordinates ('" + l.label + "') is not an array of 3 numbers" +
@@ -1258,6 +1267,11 @@ ShapeModel readStatismoModel(const std::string& path, std::vector<std::string>* 
       {
         r.fail("/landmarks/pointIds: landmark '" + l.label + "' has point id " +
           std::to_string(l.pointId) + ", outside -1.." + std::to_string(n - 1));
+      }
+      if (l.label.empty())
+      {
+        r.fail("/landmarks/labels: landmark " + std::to_string(i) +
+          " has an empty label (every landmark needs a name)");
       }
       if (!seen.insert(l.label).second)
       {

@@ -486,6 +486,31 @@ TEST(StatismoIO, ErrorsNameTheProblem)
                   H5Dclose(d);
                 }),
     { "version 0.8", "only version 0.9" });
+  // A landmark without a name (found by fuzz_statismo_reader): refused, not returned.
+  const std::string labelled = tmp("emptylabel.h5");
+  writeStatismoModel(makeModel(), labelled, false);
+  editFile(labelled, [](hid_t f) {
+                  hid_t d = H5Dopen2(f, "/landmarks/labels", H5P_DEFAULT);
+                  hid_t sp = H5Dget_space(d);
+                  hsize_t n = 0;
+                  H5Sget_simple_extent_dims(sp, &n, nullptr);
+                  H5Sclose(sp);
+                  H5Dclose(d);
+                  H5Ldelete(f, "/landmarks/labels", H5P_DEFAULT);
+                  hid_t t = H5Tcopy(H5T_C_S1);
+                  H5Tset_size(t, 8);
+                  hid_t space = H5Screate_simple(1, &n, nullptr);
+                  hid_t nd = H5Dcreate2(f, "/landmarks/labels", t, space, H5P_DEFAULT,
+                    H5P_DEFAULT, H5P_DEFAULT);
+                  std::vector<char> buf(8 * n, '\0'); // label 0 empty, the others "b", "c", ...
+                  for (hsize_t i = 1; i < n; ++i)
+                    buf[8 * i] = static_cast<char>('a' + i);
+                  H5Dwrite(nd, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+                  H5Dclose(nd);
+                  H5Sclose(space);
+                  H5Tclose(t);
+                });
+  expectError(labelled, { "/landmarks/labels", "empty label" });
 
   // Non-orthonormal basis: read, with a warning.
   const std::string scaled = variant("scaled.h5", [](hid_t f) {
