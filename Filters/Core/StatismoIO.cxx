@@ -578,10 +578,23 @@ public:
     return std::string(buf.data(), strnlen(buf.data(), size));
   }
 
+  /// One string, not an array of them: H5Dread/H5Aread fill as many as the space holds.
+  void requireOneElement(hid_t spaceId, const std::string& what)
+  {
+    Handle sp = space(spaceId);
+    const hssize_t n = sp ? H5Sget_simple_extent_npoints(sp.get()) : -1;
+    if (n != 1)
+    {
+      fail(what + " holds " + std::to_string(static_cast<long long>(n)) +
+        " elements; expected one string");
+    }
+  }
+
   std::string readString(const std::string& path)
   {
     Handle d = open(path, "Statismo writes it with every model");
     requireClass(d.get(), path, H5T_STRING, "string");
+    requireOneElement(H5Dget_space(d.get()), path);
     Handle t = type(H5Dget_type(d.get()));
     return stringFrom(t.get(), [&](hid_t mem, void* buf) {
       return H5Dread(d.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
@@ -602,6 +615,7 @@ public:
     {
       fail(std::string("attribute ") + name + " of " + object + " is not a string");
     }
+    requireOneElement(H5Aget_space(a.get()), std::string("attribute ") + name + " of " + object);
     return stringFrom(t.get(), [&](hid_t mem, void* buf) { return H5Aread(a.get(), mem, buf); });
   }
 

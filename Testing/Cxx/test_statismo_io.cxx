@@ -486,6 +486,24 @@ TEST(StatismoIO, ErrorsNameTheProblem)
                   H5Dclose(d);
                 }),
     { "version 0.8", "only version 0.9" });
+  // A string dataset holding an array of strings (found by fuzz_statismo_reader: the read
+  // filled past a one-string buffer): refused.
+  expectError(variant("stringarray.h5",
+                [](hid_t f) {
+                  H5Ldelete(f, "/modelinfo/build-time", H5P_DEFAULT);
+                  hid_t t = H5Tcopy(H5T_C_S1);
+                  H5Tset_size(t, 16);
+                  const hsize_t n = 4;
+                  hid_t space = H5Screate_simple(1, &n, nullptr);
+                  hid_t d = H5Dcreate2(f, "/modelinfo/build-time", t, space, H5P_DEFAULT,
+                    H5P_DEFAULT, H5P_DEFAULT);
+                  const std::vector<char> buf(64, 'x');
+                  H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+                  H5Dclose(d);
+                  H5Sclose(space);
+                  H5Tclose(t);
+                }),
+    { "/modelinfo/build-time", "holds 4 elements", "one string" });
   // A landmark without a name (found by fuzz_statismo_reader): refused, not returned.
   const std::string labelled = tmp("emptylabel.h5");
   writeStatismoModel(makeModel(), labelled, false);
