@@ -850,15 +850,6 @@ std::vector<ModelLandmark> readLandmarksJson(const std::string& path)
     }
     ModelLandmark l;
     l.label = id->get<std::string>();
-    if (l.label.empty())
-    {
-      throw InputError(where + ".id is empty; every landmark needs a name" + expected);
-    }
-    for (const auto& other : out)
-    {
-      if (other.label == l.label)
-        throw InputError(where + ".id '" + l.label + "' appears twice; landmark labels must be unique");
-    }
     if (!coords->is_array() || coords->size() != 3)
     {
       throw InputError(where + ".coordinates ('" + l.label + "') is not an array of 3 numbers" +
@@ -1300,8 +1291,16 @@ ShapeModel readStatismoModel(const std::string& path, std::vector<std::string>* 
     if (::access(sidecar.c_str(), R_OK) == 0)
     {
       m.landmarks = readLandmarksJson(sidecar);
+      std::set<std::string> names;
       for (auto& l : m.landmarks)
       {
+        if (l.label.empty() || !names.insert(l.label).second)
+        {
+          throw InputError(file + ": the landmark file " + sidecar + (l.label.empty()
+              ? std::string(" has a landmark with an empty id")
+              : " has the id '" + l.label + "' twice") +
+            "; every landmark needs a unique name");
+        }
         double best = std::numeric_limits<double>::infinity();
         for (std::size_t i = 0; i < n; ++i)
         {

@@ -394,6 +394,23 @@ TEST(StatismoIO, LandmarkSidecar)
   EXPECT_EQ(r.landmarks[0].pointId, 4);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("sidecar"), std::string::npos);
+  // A sidecar naming one landmark twice, or one without a name, is refused.
+  for (const std::string& bad : { std::string("[{\"id\":\"tip\",\"coordinates\":[1,2,3]},"
+                                              "{\"id\":\"tip\",\"coordinates\":[4,5,6]}]"),
+         std::string("[{\"id\":\"\",\"coordinates\":[1,2,3]}]") })
+  {
+    writeBytes(tmp("sidecar.landmarks.json"), bad);
+    try
+    {
+      readStatismoModel(p, nullptr);
+      ADD_FAILURE() << "sidecar accepted: " << bad;
+    }
+    catch (const InputError& e)
+    {
+      EXPECT_NE(std::string(e.what()).find("every landmark needs a unique name"), std::string::npos)
+        << e.what();
+    }
+  }
 
   // Scalismo's own files carry extra keys.
   writeBytes(tmp("extra.json"),
