@@ -2,9 +2,11 @@
 # plugin in pvpython / pvbatch and use the filters through paraview.simple.
 find_package(GTest REQUIRED)
 
-# Real bone meshes live beside the project root (../shared/data), never inside it.
-get_filename_component(LIGAMENT_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
-set(LIGAMENT_SHARED_DATA "${LIGAMENT_SHARED_DATA}" CACHE PATH "Folder of the shared real bone meshes")
+# The real bone meshes the tests use ship with the project (Data/bones: OpenSim, openforge and
+# ManskeLab meshes, each folder with its licence and attribution), so a fresh clone needs nothing
+# beside it.
+set(LIGAMENT_BONE_DATA "${PROJECT_SOURCE_DIR}/Data/bones" CACHE PATH
+  "Folder of the real bone meshes (opensim/, openforge/, manske/)")
 
 file(GLOB ligament_cxx_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Cxx/test_*.cxx")
 list(SORT ligament_cxx_tests)
@@ -13,7 +15,7 @@ target_link_libraries(LigamentCoreTests PRIVATE LigamentCore GTest::gtest_main C
   PkgConfig::LIGAMENT_HDF5) # the Statismo file tests inspect the files with HDF5 directly
 target_compile_definitions(LigamentCoreTests PRIVATE
   CGAL_NDEBUG
-  LIGAMENT_SHARED_DATA="${LIGAMENT_SHARED_DATA}"
+  LIGAMENT_BONE_DATA="${LIGAMENT_BONE_DATA}"
   LIGAMENT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(LIGAMENT_ENABLE_SANITIZERS)
   # The sanitizer run-time options (halt on the first report, leak checking) and the
@@ -41,7 +43,7 @@ find_program(PVBATCH_EXECUTABLE pvbatch REQUIRED)
 # test_batch_*.py under pvbatch), with the plugin path and the data folders in the environment.
 set(ligament_py_env
   "LIGAMENT_PLUGIN=${LIGAMENT_PLUGIN_PATH}"
-  "LIGAMENT_SHARED_DATA=${LIGAMENT_SHARED_DATA}"
+  "LIGAMENT_BONE_DATA=${LIGAMENT_BONE_DATA}"
   "LIGAMENT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "PYTHONPATH=${PROJECT_SOURCE_DIR}/Python:${CMAKE_CURRENT_SOURCE_DIR}/Python"
   "PVBATCH=${PVBATCH_EXECUTABLE}"

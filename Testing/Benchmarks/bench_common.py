@@ -9,14 +9,14 @@ import subprocess
 import numpy as np
 
 from vtkmodules.vtkFiltersCore import vtkQuadricClustering, vtkTriangleFilter
-from vtkmodules.vtkIOLegacy import vtkPolyDataReader
+from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
 
-MANSKE = os.path.join(os.environ.get("LIGAMENT_SHARED_DATA", ""), "forearm", "manske")
+MANSKE = os.path.join(os.environ.get("LIGAMENT_BONE_DATA", ""), "manske")
 
 
 def read_manske(name):
-    """A manske CT bone (legacy .vtk, mm), triangulated."""
-    r = vtkPolyDataReader()
+    """A manske CT bone (Data/bones/manske, .vtp, mm), triangulated."""
+    r = vtkXMLPolyDataReader()
     r.SetFileName(os.path.join(MANSKE, name))
     r.Update()
     t = vtkTriangleFilter()

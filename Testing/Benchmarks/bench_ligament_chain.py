@@ -10,7 +10,7 @@ and preparation are outside the timing.
 
 Run:  cmake --build <build> --target bench_ligament_chain
 or:   LIGAMENT_PLUGIN=<build>/lib/paraview-5.11/plugins/LigamentModeling/LigamentModeling.so \\
-      LIGAMENT_SHARED_DATA=<data> PYTHONPATH=<src>/Python:<src>/Testing/Python \\
+      LIGAMENT_BONE_DATA=<src>/Data/bones PYTHONPATH=<src>/Python:<src>/Testing/Python \\
       pvpython --force-offscreen-rendering Testing/Benchmarks/bench_ligament_chain.py [repeats]
 """
 
@@ -71,7 +71,7 @@ def main():
     b = polydata(*cylinder(30, 7.0, 100, 96, 200, np.pi))
     lms = {"P_R": (8, 0, 55), "D_R": (8, 0, 45), "P_U": (23, 0, 55), "D_U": (23, 0, 45)}
     worst = max(worst, time_chain(simple, "two cylinders", a, b, lms, ("P_R", "D_R", "P_U", "D_U")))
-    if os.path.isdir(os.path.join(os.environ.get("LIGAMENT_SHARED_DATA", ""), "forearm")):
+    if os.path.isdir(os.environ.get("LIGAMENT_BONE_DATA", "")):
         ra = read_bone("openforge/left_radius.stl", 50, 3)
         ul = read_bone("openforge/left_ulna.stl", 50, 3)
         lms, _ = facing_landmarks(ra, ul, {"P": 0.55, "D": 0.45}, "R_", "U_")

@@ -8,7 +8,7 @@ directed maxima RelativeDistanceAtoB/BtoA, directed means) and prints the time r
 
 Run:  cmake --build <build> --target bench_mesh_similarity
 or:   LIGAMENT_PLUGIN=<build>/lib/paraview-5.11/plugins/LigamentModeling/LigamentModeling.so \\
-      LIGAMENT_SHARED_DATA=<data> PYTHONPATH=<src>/Python:<src>/Testing/Python \\
+      LIGAMENT_BONE_DATA=<src>/Data/bones PYTHONPATH=<src>/Python:<src>/Testing/Python \\
       pvpython --force-offscreen-rendering Testing/Benchmarks/bench_mesh_similarity.py [repeats]
 Exit status 1 if a summary number (HausdorffDistance, directed maxima and means) or a
 per-vertex Distance differs by more than 1e-9 relative, except at vertices where VTK's
@@ -170,8 +170,8 @@ def bench_surface(label, a, b, vtk_repeats):
 
 print("machine:", machine())
 print("repeats per timing: %d (min reported, median in parentheses in the table)" % REPEATS)
-cs1 = read_manske("ControlSample1_R_Radius_Mesh.vtk")
-cs2_raw = read_manske("ControlSample2_L_Radius_Mesh.vtk")
+cs1 = read_manske("ControlSample1_R_Radius_Mesh.vtp")
+cs2_raw = read_manske("ControlSample2_L_Radius_Mesh.vtp")
 c1 = vtk_to_numpy(cs1.GetPoints().GetData()).astype(np.float64).mean(axis=0)
 c2 = vtk_to_numpy(cs2_raw.GetPoints().GetData()).astype(np.float64).mean(axis=0)
 cs2 = with_points(cs2_raw, pts(cs2_raw) + (c1 - c2))

@@ -7,7 +7,7 @@ in this process, minimum of the repeats (median in parentheses); the report's nu
 
 Run:  cmake --build <build> --target bench_prepare_bone
 or:   LIGAMENT_PLUGIN=<build>/lib/paraview-5.11/plugins/LigamentModeling/LigamentModeling.so \\
-      LIGAMENT_SHARED_DATA=<data> PYTHONPATH=<src>/Python:<src>/Testing/Python \\
+      LIGAMENT_BONE_DATA=<src>/Data/bones PYTHONPATH=<src>/Python:<src>/Testing/Python \\
       pvpython --force-offscreen-rendering Testing/Benchmarks/bench_prepare_bone.py [repeats (5)]
 Exit status 1 if a run fails or ends outside 2,400..3,600 vertices.
 """
@@ -32,9 +32,9 @@ def field(data, name):
 def main():
     repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 5
     print("machine: " + machine())
-    bone = read_manske("ControlSample1_R_Radius_Mesh.vtk")
+    bone = read_manske("ControlSample1_R_Radius_Mesh.vtp")
     src = producer(bone)
-    print("input: ControlSample1_R_Radius_Mesh.vtk, %d vertices, %d triangles" % (
+    print("input: ControlSample1_R_Radius_Mesh.vtp, %d vertices, %d triangles" % (
         bone.GetNumberOfPoints(), bone.GetNumberOfCells()))
     status = 0
     for method, label in ((1, "isotropic remeshing"), (2, "decimation")):

@@ -16,7 +16,7 @@ the moved Moving vertices to the Fixed surface (vtkCellLocator), and the error a
 
 Run:  cmake --build <build> --target bench_rigid_align
 or:   LIGAMENT_PLUGIN=<build>/lib/paraview-5.11/plugins/LigamentModeling/LigamentModeling.so \\
-      LIGAMENT_SHARED_DATA=<data> PYTHONPATH=<src>/Python:<src>/Testing/Python \\
+      LIGAMENT_BONE_DATA=<src>/Data/bones PYTHONPATH=<src>/Python:<src>/Testing/Python \\
       pvpython --force-offscreen-rendering Testing/Benchmarks/bench_rigid_align.py \\
       [repeats (5)] [VTK repeats (min(repeats, 3))]
 Exit status 1 if RigidAlign's result is off A by more than 0.05 mm at any vertex.
@@ -138,7 +138,7 @@ def bench(label, moving, original, A):
 print("machine:", machine())
 print("repeats per timing: RigidAlign %d, VTK %d (min reported, median in parentheses)" % (
     REPEATS, VTK_REPEATS))
-cs1 = read_manske("ControlSample1_R_Radius_Mesh.vtk")
+cs1 = read_manske("ControlSample1_R_Radius_Mesh.vtp")
 small = decimated(cs1, 30)
 p = pts(cs1)
 w, v = np.linalg.eigh(np.cov((p - p.mean(axis=0)).T))

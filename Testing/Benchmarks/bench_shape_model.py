@@ -22,19 +22,18 @@ from ligament_testing import producer  # noqa: E402
 from paraview import simple  # noqa: E402
 from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet, vtkPolyData  # noqa: E402
-from vtkmodules.vtkIOLegacy import vtkPolyDataReader  # noqa: E402
+from vtkmodules.vtkIOXML import vtkXMLPolyDataReader  # noqa: E402
 from vtkmodules.vtkFiltersCore import (vtkCleanPolyData, vtkQuadricClustering,  # noqa: E402
                                        vtkTriangleFilter)
 
 REPEATS = int(sys.argv[1]) if len(sys.argv) > 1 else 3
-DATA = os.path.join(os.environ.get("LIGAMENT_SHARED_DATA",
-                                   os.path.join(lm.project_root(), "..", "shared", "data")),
-                    "forearm", "manske")
+DATA = os.path.join(os.environ.get("LIGAMENT_BONE_DATA",
+                                   os.path.join(lm.project_root(), "Data", "bones")), "manske")
 
 
 def bone_3k():
-    r = vtkPolyDataReader()
-    r.SetFileName(os.path.join(DATA, "ControlSample1_R_Radius_Mesh.vtk"))
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(os.path.join(DATA, "ControlSample1_R_Radius_Mesh.vtp"))
     r.Update()
     t = vtkTriangleFilter()
     t.SetInputData(r.GetOutput())

@@ -6,7 +6,7 @@ context, machine line, command, date), results.json and log-log plots (PNG, matp
 Run:  cmake --build <build> --target benchmarks          (about 15-20 min on 2 cores)
   or  ./setup.sh bench
   or  LIGAMENT_PLUGIN=<build>/lib/paraview-5.11/plugins/LigamentModeling/LigamentModeling.so \\
-      LIGAMENT_SHARED_DATA=<data> PYTHONPATH=<src>/Python:<src>/Testing/Python:<src>/Testing/Benchmarks \\
+      LIGAMENT_BONE_DATA=<src>/Data/bones PYTHONPATH=<src>/Python:<src>/Testing/Python:<src>/Testing/Benchmarks \\
       pvpython --force-offscreen-rendering Testing/Benchmarks/run_benchmarks.py \\
       --core <build>/bin/ligament_bench_core [--output DIR] [--cap 60] [--quick] [--stages a,b]
 
@@ -139,8 +139,8 @@ def bare_update(proxy):
 
 class Meshes:
     def __init__(self, levels):
-        self.cs1 = read_manske("ControlSample1_R_Radius_Mesh.vtk")
-        cs2 = read_manske("ControlSample2_L_Radius_Mesh.vtk")
+        self.cs1 = read_manske("ControlSample1_R_Radius_Mesh.vtp")
+        cs2 = read_manske("ControlSample2_L_Radius_Mesh.vtp")
         self.cs2 = with_points(cs2, pts(cs2) - pts(cs2).mean(axis=0) + pts(self.cs1).mean(axis=0))
         self.levels = levels
         self.cache = {}

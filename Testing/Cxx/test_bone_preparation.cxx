@@ -504,7 +504,7 @@ TEST(BonePreparationDamage, BadInputIsRefusedWithAMessage)
 
 // ---------------------------------------------------------------------------------------
 // Side from a reference bone (detectSide, prepareBone with AnatomyOptions::sideReference) on
-// the OpenSim bones of ../shared/data/forearm/opensim (metres; r_* and arm_r_* are right
+// the OpenSim bones of Data/bones/opensim (metres; r_* and arm_r_* are right
 // bones, l_* left ones: the l_ files are the r_ ones mirrored in z; arm_r_* come from another
 // model, so they are a different right bone).
 namespace
@@ -530,7 +530,7 @@ TriMesh readAsciiVtp(const std::string& path)
 {
   std::ifstream f(path);
   if (!f)
-    throw std::runtime_error("cannot open " + path + " (is ../shared/data there?)");
+    throw std::runtime_error("cannot open " + path + " (Data/bones of the project)");
   const std::string xml((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   const std::vector<double> p = asciiArray(xml, "DataArray", xml.find("<Points>"));
   const std::size_t polys = xml.find("<Polys>");
@@ -553,7 +553,7 @@ TriMesh readAsciiVtp(const std::string& path)
 
 TriMesh opensim(const std::string& name)
 {
-  return readAsciiVtp(std::string(LIGAMENT_SHARED_DATA) + "/forearm/opensim/" + name);
+  return readAsciiVtp(std::string(LIGAMENT_BONE_DATA) + "/opensim/" + name);
 }
 
 /// Mirrored across x = 0 (triangles reversed, so that it stays outward oriented).

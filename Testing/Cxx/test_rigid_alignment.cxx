@@ -34,7 +34,7 @@ TriMesh readBinaryStl(const std::string& path, double scale)
   std::ifstream in(path, std::ios::binary);
   if (!in)
   {
-    throw std::runtime_error("cannot open " + path + " (is ../shared/data there?)");
+    throw std::runtime_error("cannot open " + path + " (Data/bones of the project)");
   }
   char header[80];
   in.read(header, 80);
@@ -76,14 +76,14 @@ TriMesh readBinaryStl(const std::string& path, double scale)
 const TriMesh& radius()
 {
   static const TriMesh m =
-    readBinaryStl(std::string(LIGAMENT_SHARED_DATA) + "/forearm/openforge/left_radius.stl", 50.0);
+    readBinaryStl(std::string(LIGAMENT_BONE_DATA) + "/openforge/left_radius.stl", 50.0);
   return m;
 }
 
 const TriMesh& ulna()
 {
   static const TriMesh m =
-    readBinaryStl(std::string(LIGAMENT_SHARED_DATA) + "/forearm/openforge/left_ulna.stl", 50.0);
+    readBinaryStl(std::string(LIGAMENT_BONE_DATA) + "/openforge/left_ulna.stl", 50.0);
   return m;
 }
 

@@ -1,7 +1,7 @@
 """Shared helpers of the Python tests (run under pvpython / pvbatch by CTest).
 
-Real bones come from $LIGAMENT_SHARED_DATA (../shared/data beside the project); they are read
-there and never copied into the project.
+Real bones come from $LIGAMENT_BONE_DATA (default: the project's Data/bones, where the meshes
+the tests use ship with their licences).
 """
 
 import os
@@ -14,9 +14,8 @@ from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkMultiBlockDataSet, vt
 
 import ligament_modeling as lm
 
-SHARED = os.environ.get("LIGAMENT_SHARED_DATA",
-                        os.path.join(lm.project_root(), "..", "shared", "data"))
-FOREARM = os.path.join(SHARED, "forearm")
+BONE_DATA = os.environ.get("LIGAMENT_BONE_DATA",
+                           os.path.join(lm.project_root(), "Data", "bones"))
 
 
 def setup():
@@ -112,12 +111,12 @@ def cylinder(cx, r, h, nt, nz, phase=0.0):
 
 
 def read_bone(relpath, scale=1.0, subdivisions=0):
-    """A shared bone mesh, triangulated and merged, scaled to mm and optionally refined by
+    """A real bone mesh of Data/bones, triangulated and merged, scaled to mm and optionally refined by
     Loop subdivision (only for the closed, manifold ones). Returns a vtkPolyData."""
     from paraview import simple
     from paraview import servermanager as sm
-    path = os.path.join(FOREARM, relpath)
-    check(os.path.exists(path), "shared bone mesh missing: %s (is ../shared/data there?)" % path)
+    path = os.path.join(BONE_DATA, relpath)
+    check(os.path.exists(path), "bone mesh missing: %s (Data/bones of the project)" % path)
     src = simple.OpenDataFile(path)
     mesh = simple.ExtractSurface(Input=src)
     mesh = simple.Triangulate(Input=mesh)

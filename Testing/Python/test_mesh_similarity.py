@@ -1,7 +1,7 @@
 """MeshSimilarity on real bone meshes (manske radii, mm) against VTK's
 vtkHausdorffDistancePointSetFilter (point-to-point), plus point-to-surface and error cases.
 
-Run by CTest under pvpython (LIGAMENT_PLUGIN, LIGAMENT_SHARED_DATA, PYTHONPATH set)."""
+Run by CTest under pvpython (LIGAMENT_PLUGIN, LIGAMENT_BONE_DATA, PYTHONPATH set)."""
 
 import math
 import os
@@ -21,7 +21,7 @@ from vtkmodules.vtkCommonDataModel import vtkCellLocator, vtkGenericCell, vtkPol
 from vtkmodules.vtkFiltersModeling import vtkHausdorffDistancePointSetFilter  # noqa: E402
 from vtkmodules.vtkCommonCore import reference as vtk_reference  # noqa: E402
 
-DATA = os.path.join(os.environ["LIGAMENT_SHARED_DATA"], "forearm", "manske")
+DATA = os.path.join(os.environ["LIGAMENT_BONE_DATA"], "manske")
 RTOL = 1e-9
 failures = []
 
@@ -44,7 +44,7 @@ def field(data, name):
 
 
 def read(name):
-    r = simple.LegacyVTKReader(FileNames=[os.path.join(DATA, name)])
+    r = simple.XMLPolyDataReader(FileName=[os.path.join(DATA, name)])
     return r, lm.fetch(r, name)
 
 
@@ -105,8 +105,8 @@ def compare_with_vtk(mesh_src, mesh, ref_src, ref, label):
 
 
 # --- 1. Two different radii (control samples 1 and 2), centroids aligned ---------------------
-cs1_src, cs1 = read("ControlSample1_R_Radius_Mesh.vtk")
-cs2_raw_src, cs2_raw = read("ControlSample2_L_Radius_Mesh.vtk")
+cs1_src, cs1 = read("ControlSample1_R_Radius_Mesh.vtp")
+cs2_raw_src, cs2_raw = read("ControlSample2_L_Radius_Mesh.vtp")
 c1 = vtk_to_numpy(cs1.GetPoints().GetData()).astype(np.float64).mean(axis=0)
 c2 = vtk_to_numpy(cs2_raw.GetPoints().GetData()).astype(np.float64).mean(axis=0)
 cs2 = translated_copy(cs2_raw, c1 - c2)

@@ -1,5 +1,5 @@
 """Issue 4 "must show": the patient pipeline on real bone meshes. The OpenSim radius_lv / ulna_lv
-pair (../shared/data/forearm/opensim, metres x1000, refined by Loop subdivision; closed and
+pair (Data/bones/opensim, metres x1000, refined by Loop subdivision; closed and
 manifold), labelled with the definition's IOM landmarks by PlaceLandmarksByPercentage. Training
 folder: 5 smoothly deformed copies of the pair (written as files, the atlas built by
 pipeline.build_atlas); patient: a further deformed copy, mirrored (a left arm: the right models

@@ -11,7 +11,7 @@
 - the landmarks face the other bone: (landmark - section centroid) . (other section centroid -
   section centroid) > 0, with the centroids computed here from the meshes;
 - distal ends detected for radius and ulna of 5 cohort subjects (demo_bones.make_cohort) and
-  of the real full bones in $LIGAMENT_SHARED_DATA/forearm (expected answers below, checked by
+  of the real full bones in $LIGAMENT_BONE_DATA (Data/bones) (expected answers below, checked by
   anatomical cues);
 - errors: empty bone, mismatched Labels/Percentages, percentages outside 0..100, metre-scaled
   bone, OtherBone in another frame.

@@ -1,5 +1,5 @@
-"""PrepareBone on every bone mesh in ../shared/data/forearm (OpenSim .vtp in metres, openforge
-.stl in arbitrary units, manske .vtk CT distal segments in mm, open at the cut), then the
+"""PrepareBone on every bone mesh in Data/bones (OpenSim .vtp in metres, openforge
+.stl in arbitrary units, manske .vtp CT distal segments in mm, open at the cut), then the
 ligament filters on the prepared pairs. Checked independently of the filter's own report:
 - manifold and consistently oriented: every directed edge used once, every undirected edge by
   at most two triangles (numpy); outward: positive signed volume (about the centroid);
@@ -25,7 +25,7 @@ from vtkmodules.vtkCommonDataModel import vtkPolyData
 from vtkmodules.vtkFiltersCore import vtkFeatureEdges
 
 import ligament_modeling as lm
-from ligament_testing import (FOREARM, check, points_of, polydata, producer, run_main, setup,
+from ligament_testing import (BONE_DATA, check, points_of, polydata, producer, run_main, setup,
                               triangles_of)
 
 
@@ -101,7 +101,7 @@ def prepare(simple, path):
 
 
 def check_bone(simple, path):
-    name = os.path.relpath(path, FOREARM)
+    name = os.path.relpath(path, BONE_DATA)
     proxy = prepare(simple, path)
     out = lm.fetch(proxy, "PrepareBone on %s" % name)
     partial = "manske" in path
@@ -323,23 +323,25 @@ def bad_input(simple):
 
 def main():
     simple = setup()
-    paths = sorted(glob.glob(os.path.join(FOREARM, "*", "*")))
-    check(len(paths) == 19, "expected the 19 shared forearm meshes, found %d" % len(paths))
+    paths = sorted(p for p in glob.glob(os.path.join(BONE_DATA, "*", "*"))
+                   if p.endswith((".vtp", ".stl")))
+    check(len(paths) == 19, "expected the 19 real forearm meshes of Data/bones, found %d"
+          % len(paths))
     prepared = {}
     for p in paths:
-        prepared[os.path.relpath(p, FOREARM)] = check_bone(simple, p)[0]
+        prepared[os.path.relpath(p, BONE_DATA)] = check_bone(simple, p)[0]
     pairs = [("opensim/%sradius%s.vtp" % (a, b), "opensim/%sulna%s.vtp" % (a, b))
              for a, b in (("arm_r_", ""), ("l_", ""), ("r_", ""), ("", ""), ("", "_lv"))]
     pairs += [("openforge/left_radius.stl", "openforge/left_ulna.stl")]
-    pairs += [("manske/%s_Radius_Mesh.vtk" % s, "manske/%s_Ulna_Mesh.vtk" % s)
+    pairs += [("manske/%s_Radius_Mesh.vtp" % s, "manske/%s_Ulna_Mesh.vtp" % s)
               for s in ("ControlSample1_R", "ControlSample2_L", "InjurySample2_R")]
     for ra, ul in pairs:
         check_pair(simple, ra.split("/")[0] + ":" + os.path.basename(ra), prepared[ra],
                    prepared[ul], "manske" in ra, head_to_toe="openforge" in ra)
-    touching_segments_refused(simple, prepared["manske/ControlSample2_L_Radius_Mesh.vtk"],
-                              prepared["manske/ControlSample2_L_Ulna_Mesh.vtk"])
-    short_segment_warned(simple, prepared["manske/InjurySample2_R_Ulna_Mesh.vtk"],
-                         prepared["manske/InjurySample2_R_Radius_Mesh.vtk"])
+    touching_segments_refused(simple, prepared["manske/ControlSample2_L_Radius_Mesh.vtp"],
+                              prepared["manske/ControlSample2_L_Ulna_Mesh.vtp"])
+    short_segment_warned(simple, prepared["manske/InjurySample2_R_Ulna_Mesh.vtp"],
+                         prepared["manske/InjurySample2_R_Radius_Mesh.vtp"])
     bad_input(simple)
 
 

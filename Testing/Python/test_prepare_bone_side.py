@@ -1,5 +1,5 @@
 """PrepareBone's side from a Reference bone (optional port Reference, ReferenceSide,
-SideRatioThreshold), on the real OpenSim bones of ../shared/data/forearm/opensim (metres;
+SideRatioThreshold), on the real OpenSim bones of Data/bones/opensim (metres;
 r_* and arm_r_* are right bones, l_* the r_ ones mirrored, arm_r_* come from another model):
 - a right bone (arm_r_) against a right reference (r_) is right, its copy mirrored here
   (vtkTransformFilter, x -> -x) is left, with the two RMS distances about exchanged; checked
@@ -20,7 +20,7 @@ from vtkmodules.vtkFiltersGeneral import vtkTransformFilter
 from vtkmodules.vtkFiltersSources import vtkCylinderSource
 
 import ligament_modeling as lm
-from ligament_testing import FOREARM, check, producer, run_main, setup
+from ligament_testing import BONE_DATA, check, producer, run_main, setup
 
 THRESHOLD = 1.2  # the default SideRatioThreshold
 
@@ -32,7 +32,7 @@ def field(data, name):
 
 
 def opensim(simple, name):
-    return simple.OpenDataFile(os.path.join(FOREARM, "opensim", name))
+    return simple.OpenDataFile(os.path.join(BONE_DATA, "opensim", name))
 
 
 def mirrored(data):

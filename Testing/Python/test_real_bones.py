@@ -1,4 +1,4 @@
-"""LigamentSheet + ExtrudeLigament on the real bones in ../shared/data/forearm, checked with
+"""LigamentSheet + ExtrudeLigament on the real bones in Data/bones, checked with
 VTK's own geometry filters (independent of the CGAL code under test):
 - every contact vertex is a bone vertex (exact coordinates and id);
 - the sheet does not pass through either bone (vtkOBBTree segment tests, vtkSelectEnclosedPoints);
@@ -27,8 +27,8 @@ CASES = [
     # the length axis, which is z in their CT frame.
     ("openforge", "openforge/left_radius.stl", "openforge/left_ulna.stl", 50.0, 3, True, None),
     ("opensim_lv", "opensim/radius_lv.vtp", "opensim/ulna_lv.vtp", 1000.0, 3, True, None),
-    ("manske_CS1", "manske/ControlSample1_R_Radius_Mesh.vtk",
-     "manske/ControlSample1_R_Ulna_Mesh.vtk", 1.0, 0, False, (0.0, 0.0, 1.0)),
+    ("manske_CS1", "manske/ControlSample1_R_Radius_Mesh.vtp",
+     "manske/ControlSample1_R_Ulna_Mesh.vtp", 1.0, 0, False, (0.0, 0.0, 1.0)),
 ]
 
 

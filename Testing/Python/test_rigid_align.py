@@ -1,4 +1,4 @@
-"""RigidAlign on the real bones in ../shared/data/forearm: a bone moved by a known transform
+"""RigidAlign on the real bones in Data/bones: a bone moved by a known transform
 (general rotations, 180-degree axis flips, a mirror) is moved back onto itself, Transform equal
 to the inverse of the applied one and RMSDistance below 1e-6; the output keeps the Moving
 arrays (normals transformed, outward after a mirror); scaling; and the error cases (empty, NaN,
@@ -7,7 +7,7 @@ overlap with TrimFraction (manske radius with its top 15 % cut off); a clustered
 its scaled original; a left radius onto a right one (Mirror = Automatic).
 
 Bones: openforge left radius (STL, x50, 2 Loop subdivisions), OpenSim radius_lv (metres, x1000,
-3 Loop subdivisions), manske ControlSample1 right radius (legacy .vtk, mm, 35,847 vertices).
+3 Loop subdivisions), manske ControlSample1 right radius (.vtp, mm, 35,847 vertices).
 """
 
 import numpy as np
@@ -26,7 +26,7 @@ simple = setup()
 BONES = [
     ("openforge radius", "openforge/left_radius.stl", 50.0, 2),
     ("OpenSim radius_lv", "opensim/radius_lv.vtp", 1000.0, 3),
-    ("manske CS1 radius", "manske/ControlSample1_R_Radius_Mesh.vtk", 1.0, 0),
+    ("manske CS1 radius", "manske/ControlSample1_R_Radius_Mesh.vtp", 1.0, 0),
 ]
 
 
@@ -249,7 +249,7 @@ def main():
             check(disp < 0.05, "%s clustered: vertices %g mm off the true transform" % (name, disp))
 
             # Left to right: ControlSample2's left radius onto ControlSample1's right one.
-            left = read_bone("manske/ControlSample2_L_Radius_Mesh.vtk")
+            left = read_bone("manske/ControlSample2_L_Radius_Mesh.vtp")
             _, off = align(left, src, Mirror="Off")
             _, auto = align(left, src, Mirror="Automatic")
             r_off = field(off, "RMSDistance").GetTuple1(0)
