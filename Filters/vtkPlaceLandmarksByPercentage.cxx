@@ -9,6 +9,10 @@
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkIntArray.h>
+#include <vtkAbstractArray.h>
+#include <vtkDataArray.h>
+
+#include <initializer_list>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
@@ -21,6 +25,7 @@ vtkStandardNewMacro(vtkPlaceLandmarksByPercentage);
 vtkPlaceLandmarksByPercentage::vtkPlaceLandmarksByPercentage()
 {
   this->SetNumberOfInputPorts(2);
+  this->SetNumberOfOutputPorts(2);
 }
 
 vtkPlaceLandmarksByPercentage::~vtkPlaceLandmarksByPercentage() = default;
@@ -68,7 +73,12 @@ void vtkPlaceLandmarksByPercentage::PrintSelf(ostream& os, vtkIndent indent)
     }
   }
   os << "\n"
-     << indent << "SlabThickness: " << this->SlabThickness << "\n"
+     << indent << "BoneLength: " << this->BoneLength << "\n"
+     << indent << "SectionSpacing: " << this->SectionSpacing << "\n"
+     << indent << "SharpnessWindow: " << this->SharpnessWindow << "\n"
+     << indent << "FacingHalfAngle: " << this->FacingHalfAngle << "\n"
+     << indent << "FacingWeight: " << this->FacingWeight << "\n"
+     << indent << "ContinuityWeight: " << this->ContinuityWeight << "\n"
      << indent << "DistalEnd: " << this->DistalEnd << "\n"
      << indent << "DistalHint: " << this->DistalHint[0] << " " << this->DistalHint[1] << " "
      << this->DistalHint[2] << "\n"
@@ -78,6 +88,12 @@ void vtkPlaceLandmarksByPercentage::PrintSelf(ostream& os, vtkIndent indent)
 int vtkPlaceLandmarksByPercentage::FillInputPortInformation(int, vtkInformation* info)
 {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
+  return 1;
+}
+
+int vtkPlaceLandmarksByPercentage::FillOutputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkPolyData");
   return 1;
 }
 
@@ -106,13 +122,22 @@ int vtkPlaceLandmarksByPercentage::RequestData(
     ligament::PlacementOptions opt;
     opt.labels = this->Labels;
     opt.percentages = this->Percentages;
-    opt.slabThickness = this->SlabThickness;
+    opt.boneLength = this->BoneLength;
+    opt.crest.step = this->SectionSpacing;
+    opt.crest.window = this->SharpnessWindow;
+    opt.crest.facingHalfAngle = this->FacingHalfAngle;
+    opt.crest.facingWeight = this->FacingWeight;
+    opt.crest.continuityWeight = this->ContinuityWeight;
     opt.distalEnd = static_cast<ligament::DistalEndMode>(this->DistalEnd);
     opt.distalHint = ligament::Vec3(this->DistalHint);
     opt.maxBoneGap = this->MaxBoneGap;
     // A bone prepared by PrepareBone carries its length axis and, when known, its distal end.
     vtkFieldData* boneFields = vtkPolyData::GetData(inputVector[0], 0)->GetFieldData();
     ligament::vtk::readField(boneFields, "LengthAxis", opt.lengthAxis);
+    if (vtkDataArray* partial = boneFields ? boneFields->GetArray("PartialBone") : nullptr)
+    {
+      opt.partialBone = partial->GetNumberOfTuples() > 0 && partial->GetTuple1(0) != 0;
+    }
     ligament::Vec3 distal;
     if (opt.distalEnd == ligament::DistalEndMode::Automatic &&
       ligament::vtk::readField(boneFields, "DistalEnd", distal))
@@ -138,6 +163,14 @@ int vtkPlaceLandmarksByPercentage::RequestData(
     requested->SetName("RequestedPercent");
     vtkNew<vtkIntArray> vertexId;
     vertexId->SetName("BoneVertexId");
+    auto named = [](const char* name) {
+      vtkNew<vtkDoubleArray> a;
+      a->SetName(name);
+      return a;
+    };
+    auto vertexDistance = named("VertexDistance");
+    auto turning = named("CrestTurning");
+    auto facing = named("FacingAngle");
     for (const auto& lm : r.landmarks)
     {
       const vtkIdType id = pts->InsertNextPoint(lm.point.data());
@@ -146,17 +179,52 @@ int vtkPlaceLandmarksByPercentage::RequestData(
       percent->InsertNextValue(lm.percent);
       requested->InsertNextValue(lm.requestedPercent);
       vertexId->InsertNextValue(lm.vertexId);
+      vertexDistance->InsertNextValue(lm.vertexDistance);
+      turning->InsertNextValue(lm.turning);
+      facing->InsertNextValue(lm.facingAngle);
     }
     output->SetPoints(pts);
     output->SetVerts(verts);
-    output->GetPointData()->AddArray(label);
-    output->GetPointData()->AddArray(percent);
-    output->GetPointData()->AddArray(requested);
-    output->GetPointData()->AddArray(vertexId);
+    for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{ label, percent,
+           requested, vertexId, vertexDistance, turning, facing })
+    {
+      output->GetPointData()->AddArray(a);
+    }
     output->GetPointData()->SetActiveScalars("PercentOfLength");
+
+    // Output 1: the crest polyline.
+    vtkPolyData* crest = vtkPolyData::GetData(outputVector, 1);
+    vtkNew<vtkPoints> cpts;
+    cpts->SetDataTypeToDouble();
+    vtkNew<vtkCellArray> line;
+    auto height = named("Height");
+    auto cpercent = named("PercentOfLength");
+    auto cturning = named("Turning");
+    auto cfacing = named("FacingAngle");
+    line->InsertNextCell(static_cast<vtkIdType>(r.crest.points.size()));
+    for (const auto& c : r.crest.points)
+    {
+      line->InsertCellPoint(cpts->InsertNextPoint(c.point.data()));
+      height->InsertNextValue(c.height);
+      cpercent->InsertNextValue(100.0 * c.height / r.boneLength);
+      cturning->InsertNextValue(c.turning);
+      cfacing->InsertNextValue(c.facingAngle);
+    }
+    crest->SetPoints(cpts);
+    crest->SetLines(line);
+    for (vtkAbstractArray* a :
+      std::initializer_list<vtkAbstractArray*>{ height, cpercent, cturning, cfacing })
+    {
+      crest->GetPointData()->AddArray(a);
+    }
+    crest->GetPointData()->SetActiveScalars("Turning");
+    ligament::vtk::addField(crest->GetFieldData(), "BoneLength", r.boneLength);
+    ligament::vtk::addField(crest->GetFieldData(), "LengthAxis", r.lengthAxis);
+    ligament::vtk::addField(crest->GetFieldData(), "DistalEnd", r.distalEnd);
 
     vtkFieldData* fd = output->GetFieldData();
     ligament::vtk::addField(fd, "BoneLength", r.boneLength);
+    ligament::vtk::addField(fd, "MeasuredLength", r.measuredLength);
     ligament::vtk::addField(fd, "DistalEnd", r.distalEnd);
     ligament::vtk::addField(fd, "LengthAxis", r.lengthAxis);
     ligament::vtk::addField(fd, "DistalEndMethod", r.distal.method);

@@ -4,15 +4,18 @@
  * the other bone (mm).
  *
  * Inputs: port 0 Bone, port 1 OtherBone (triangle surfaces, millimetres, the two bones of a
- * pair in one frame). The length axis is the bone's principal axis; the distal end is given
- * (DistalEnd 1 -axis, 2 +axis, 3 the end nearer DistalHint) or detected (0, see
- * ligament::detectDistalEnd). Each landmark is the bone vertex of the cross-section slab
- * (SlabThickness) at its height with the largest projection onto the direction from the
- * bone's section centroid to the other bone's section centroid at that height.
- * Output: vtkPolyData of vertex cells with point arrays `Label` (string), `PercentOfLength`
- * (realised, double), `RequestedPercent` (double), `BoneVertexId` (int); field data
- * `BoneLength`, `DistalEnd` (point), `LengthAxis` (unit, distal to proximal),
- * `DistalEndMethod`, `DistalEndReason`.
+ * pair in one frame). The length axis is the bone's principal axis (or PrepareBone's
+ * LengthAxis); the distal end is given (DistalEnd 1 -axis, 2 +axis, 3 the end nearer
+ * DistalHint) or detected (0, see ligament::detectDistalEnd). The crest of Bone facing
+ * OtherBone is found on cross-sections every SectionSpacing mm (the sharpest convex contour
+ * point facing OtherBone, continuous along the bone: ligament::findFacingCrest); each
+ * landmark is the crest point at its height (on the surface, not necessarily a vertex).
+ * Output 0: vtkPolyData of vertex cells with point arrays `Label` (string),
+ * `PercentOfLength` (realised), `RequestedPercent`, `BoneVertexId` (nearest vertex, int),
+ * `VertexDistance`, `CrestTurning`, `FacingAngle` (degrees); field data `BoneLength`,
+ * `MeasuredLength`, `DistalEnd` (point), `LengthAxis` (unit, distal to proximal),
+ * `DistalEndMethod`, `DistalEndReason`. Output 1: the crest as a polyline with point arrays
+ * `Height` (mm), `PercentOfLength`, `Turning`, `FacingAngle` (degrees).
  * The algorithm is ligament::placeLandmarksByPercentage (Filters/Core/LandmarkPlacement.h).
  */
 #pragma once
@@ -46,8 +49,23 @@ public:
   void ClearPercentages();
   ///@}
 
-  vtkSetMacro(SlabThickness, double);
-  vtkGetMacro(SlabThickness, double);
+  /// The whole bone's length (mm) the percentages refer to; 0 (default): the measured
+  /// extent. Give it for a partial bone (a distal CT segment).
+  vtkSetClampMacro(BoneLength, double, 0.0, 1e4);
+  vtkGetMacro(BoneLength, double);
+  /// Crest search: mm between cross-sections (1), mm of contour arc on each side for the
+  /// turning angle (2), degrees within which a contour normal faces OtherBone (45), the weight
+  /// of facing against sharpness (30 degrees), and of continuity (0.5 per degree^2 per mm).
+  vtkSetClampMacro(SectionSpacing, double, 0.05, 50.0);
+  vtkGetMacro(SectionSpacing, double);
+  vtkSetClampMacro(SharpnessWindow, double, 0.05, 50.0);
+  vtkGetMacro(SharpnessWindow, double);
+  vtkSetClampMacro(FacingHalfAngle, double, 1.0, 180.0);
+  vtkGetMacro(FacingHalfAngle, double);
+  vtkSetClampMacro(FacingWeight, double, 0.0, 1000.0);
+  vtkGetMacro(FacingWeight, double);
+  vtkSetClampMacro(ContinuityWeight, double, 0.0, 1000.0);
+  vtkGetMacro(ContinuityWeight, double);
   vtkSetClampMacro(DistalEnd, int, AUTOMATIC, NEARER_HINT);
   vtkGetMacro(DistalEnd, int);
   vtkSetVector3Macro(DistalHint, double);
@@ -60,12 +78,18 @@ protected:
   vtkPlaceLandmarksByPercentage();
   ~vtkPlaceLandmarksByPercentage() override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   std::vector<std::string> Labels;
   std::vector<double> Percentages;
-  double SlabThickness = 2.0;
+  double BoneLength = 0.0;
+  double SectionSpacing = 1.0;
+  double SharpnessWindow = 2.0;
+  double FacingHalfAngle = 45.0;
+  double FacingWeight = 30.0;
+  double ContinuityWeight = 0.5;
   int DistalEnd = AUTOMATIC;
   double DistalHint[3] = { 0, 0, 0 };
   double MaxBoneGap = 30.0;

@@ -1,6 +1,7 @@
 #include "LandmarkPlacement.h"
 
 #include "BoneAxis.h"
+#include "FacingCrest.h"
 #include "MeshChecks.h"
 #include "SpatialSearch.h"
 
@@ -26,29 +27,6 @@ std::string fmt(double v, int precision = 1)
   return os.str();
 }
 
-Vec3 centroidOf(const std::vector<Vec3>& pts, const std::vector<int>& ids)
-{
-  Vec3 c = Vec3::Zero();
-  for (int i : ids)
-  {
-    c += pts[static_cast<std::size_t>(i)];
-  }
-  return c / static_cast<double>(std::max<std::size_t>(1, ids.size()));
-}
-
-/// Ids of the points whose height lies within `half` of `h`.
-std::vector<int> slab(const std::vector<double>& heights, double h, double half)
-{
-  std::vector<int> ids;
-  for (std::size_t i = 0; i < heights.size(); ++i)
-  {
-    if (std::abs(heights[i] - h) <= half)
-    {
-      ids.push_back(static_cast<int>(i));
-    }
-  }
-  return ids;
-}
 } // namespace
 
 Vec3 orientedBoneAxis(const TriMesh& bone)
@@ -192,10 +170,10 @@ PlacementResult placeLandmarksByPercentage(
         "distal end");
     }
   }
-  if (!std::isfinite(opt.slabThickness) || !(opt.slabThickness > 0))
+  if (!std::isfinite(opt.boneLength) || opt.boneLength < 0)
   {
-    throw InputError(name + ": SlabThickness must be a positive number of mm (default 2), got " +
-      fmt(opt.slabThickness, 3));
+    throw InputError(name + ": BoneLength must be 0 (the measured length) or the bone's length "
+                            "in mm, got " + fmt(opt.boneLength, 3));
   }
 
   // Frame: oriented principal axis, then the distal end.
@@ -224,7 +202,16 @@ PlacementResult placeLandmarksByPercentage(
       iMax = static_cast<int>(i);
     }
   }
-  const double length = s[static_cast<std::size_t>(iMax)] - s[static_cast<std::size_t>(iMin)];
+  const double extent = s[static_cast<std::size_t>(iMax)] - s[static_cast<std::size_t>(iMin)];
+  r.measuredLength = extent;
+  if (opt.partialBone && !(opt.boneLength > 0))
+  {
+    throw InputError(name + ": Bone is a partial segment (PrepareBone's PartialBone; " +
+      fmt(extent) + " mm long along its axis), so percentages of the whole bone's length cannot "
+      "be measured on it: give BoneLength, the whole bone's length in mm (for example from a "
+      "radiograph), and the landmarks that fall inside the segment are placed");
+  }
+  const double length = opt.boneLength > 0 ? opt.boneLength : extent;
   r.boneLength = length;
 
   // OtherBone must lie beside Bone (same frame, same units).
@@ -302,107 +289,73 @@ PlacementResult placeLandmarksByPercentage(
     oLo = std::min(oLo, ho[i]);
     oHi = std::max(oHi, ho[i]);
   }
-  if (std::min(oHi, length) - std::max(oLo, 0.0) < 0.25 * length)
+  if (std::min(oHi, extent) - std::max(oLo, 0.0) < 0.25 * extent)
   {
     throw InputError(name + ": OtherBone overlaps Bone over only " +
-      fmt(std::max(0.0, std::min(oHi, length) - std::max(oLo, 0.0))) + " mm of its " +
-      fmt(length) + " mm length; the bones of a pair lie side by side. Are they in the same "
+      fmt(std::max(0.0, std::min(oHi, extent) - std::max(oLo, 0.0))) + " mm of its " +
+      fmt(extent) + " mm length; the bones of a pair lie side by side. Are they in the same "
       "frame? Bring them into one (for example RigidAlign or Transform) and try again");
   }
 
-  // Crest at each height: the slab vertex most prominent towards the other bone.
-  const double half = 0.5 * opt.slabThickness;
+  // Every landmark must fall inside the bone (a partial bone: inside the segment).
+  double lowest = 100, highest = 0;
+  for (std::size_t k = 0; k < opt.labels.size(); ++k)
+  {
+    const double h = 0.01 * opt.percentages[k] * length;
+    if (h > extent + 1e-9)
+    {
+      throw InputError(name + ": landmark '" + opt.labels[k] + "' at " +
+        fmt(opt.percentages[k]) + " % of the " + fmt(length) + " mm bone length lies " + fmt(h) +
+        " mm from the distal end, beyond Bone, which reaches " + fmt(extent) + " mm: no crest in "
+        "the segment there (leave it out, or check BoneLength and the distal end)");
+    }
+    lowest = std::min(lowest, opt.percentages[k]);
+    highest = std::max(highest, opt.percentages[k]);
+  }
+
+  // The crest facing OtherBone over the default range and every landmark's height.
+  CrestOptions co = opt.crest;
+  co.from = std::max(0.0, std::min(co.from, 0.01 * lowest - co.step / length));
+  co.to = std::min(extent / length, std::max(co.to, 0.01 * highest + co.step / length));
+  CrestFrame frame;
+  frame.axis = r.lengthAxis;
+  frame.distalEnd = r.distalEnd;
+  frame.length = length;
+  r.crest = findFacingCrest(bone, other, frame, co, "Bone");
+  for (const auto& w : r.crest.warnings)
+  {
+    r.warnings.push_back(name + ": " + w);
+  }
+
+  PointIndex vertices(bone.points);
   for (std::size_t k = 0; k < opt.labels.size(); ++k)
   {
     PlacedLandmark lm;
     lm.label = opt.labels[k];
     lm.requestedPercent = opt.percentages[k];
-    const double h = 0.01 * lm.requestedPercent * length;
-    double w = half;
-    std::vector<int> ids = slab(hb, h, w);
-    while (ids.size() < 3 && w < length)
-    {
-      w *= 2;
-      ids = slab(hb, h, w);
-    }
-    if (w > half)
-    {
-      r.warnings.push_back(name + ": landmark '" + lm.label + "': the " +
-        fmt(opt.slabThickness) + " mm slab held fewer than 3 bone vertices; widened to " +
-        fmt(2 * w) + " mm (a coarse bone: refine it, for example Loop Subdivision)");
-    }
-    double wo = std::max(half, w);
-    std::vector<int> oids = slab(ho, h, wo);
-    while (oids.size() < 3 && wo < 2 * length)
-    {
-      wo *= 2;
-      oids = slab(ho, h, wo);
-    }
-    if (wo > 5.0 && wo > w)
-    {
-      r.warnings.push_back(name + ": landmark '" + lm.label + "': OtherBone has no section at " +
-        fmt(lm.requestedPercent) + " % of Bone's length; its vertices within " + fmt(wo) +
-        " mm of that height give the direction to it");
-    }
-    // Centroid of a slab of at least +/-3 mm (a thin slab can hold a partial ring, whose
-    // centroid is off-centre); it only sets the direction to the other bone.
-    lm.sectionCentroid = centroidOf(bone.points, slab(hb, h, std::max(w, 3.0)));
-    lm.otherSectionCentroid = centroidOf(other.points, oids);
-    Vec3 dir = lm.otherSectionCentroid - lm.sectionCentroid;
-    dir -= dir.dot(r.lengthAxis) * r.lengthAxis;
-    if (!(dir.norm() > 1e-6))
-    {
-      throw InputError(name + ": landmark '" + lm.label + "': OtherBone's section centroid lies "
-        "on Bone's length axis, so no side of Bone faces it; are Bone and OtherBone the two "
-        "different bones of the pair?");
-    }
-    dir.normalize();
-    // The slab must reach the side facing the other bone: a slab edge cutting a tilted ring
-    // of vertices can leave only its far side. Widen (up to 4x) until some slab vertex lies
-    // within 20 degrees of the facing direction.
-    auto reachesFacingSide = [&]() {
-      for (int i : ids)
-      {
-        Vec3 q = bone.points[static_cast<std::size_t>(i)] - lm.sectionCentroid;
-        q -= q.dot(r.lengthAxis) * r.lengthAxis;
-        if (q.norm() > 0 && q.dot(dir) >= std::cos(20.0 * M_PI / 180.0) * q.norm())
-        {
-          return true;
-        }
-      }
-      return false;
-    };
-    while (!reachesFacingSide() && w < 4 * half)
-    {
-      w *= 1.5;
-      ids = slab(hb, h, w);
-    }
-    lm.slabVertices = static_cast<int>(ids.size());
-    double best = -std::numeric_limits<double>::max();
-    for (int i : ids)
-    {
-      const double v = (bone.points[static_cast<std::size_t>(i)] - lm.sectionCentroid).dot(dir);
-      if (v > best)
-      {
-        best = v;
-        lm.vertexId = i;
-      }
-    }
-    lm.point = bone.points[static_cast<std::size_t>(lm.vertexId)];
-    lm.percent = 100.0 * hb[static_cast<std::size_t>(lm.vertexId)] / length;
+    // The tips (0 and 100 %) have no section: the plane just inside the bone.
+    const double h = std::clamp(0.01 * lm.requestedPercent * length, 0.05 * co.step,
+      extent - 0.05 * co.step);
+    const CrestPoint c = crestPointAt(bone, other, r.crest, h, co, "Bone");
+    lm.point = c.point;
+    lm.percent = 100.0 * c.height / length;
+    lm.turning = c.turning;
+    lm.facingAngle = c.facingAngle;
+    lm.sectionCentroid = c.sectionCentroid;
+    lm.otherSectionCentroid = c.partnerCentroid;
+    const auto nearest = vertices.nearest(c.point);
+    lm.vertexId = nearest.first;
+    lm.vertexDistance = std::sqrt(nearest.second);
     for (const auto& earlier : r.landmarks)
     {
-      if (earlier.vertexId == lm.vertexId)
+      if ((earlier.point - lm.point).norm() < 0.5)
       {
-        // Short (partial) bones: percentages closer than the slab land on one vertex, and a
-        // ligament between the two would have no width.
+        // Percentages too close on a short (partial) bone: a ligament between them would
+        // have no width.
         r.warnings.push_back(name + ": landmarks '" + earlier.label + "' and '" + lm.label +
-          "' are the same bone vertex (requested " + fmt(earlier.requestedPercent, 2) + " and " +
-          fmt(lm.requestedPercent, 2) + " %: " +
-          fmt(std::abs(earlier.requestedPercent - lm.requestedPercent) * length / 100.0, 2) +
-          " mm apart on this " + fmt(length) + " mm bone, SlabThickness " +
-          fmt(opt.slabThickness) + " mm); a ligament between them has no width: place them "
-          "farther apart");
+          "' are " + fmt((earlier.point - lm.point).norm(), 2) + " mm apart (requested " +
+          fmt(earlier.requestedPercent, 2) + " and " + fmt(lm.requestedPercent, 2) + " % of " +
+          fmt(length) + " mm); a ligament between them has no width: place them farther apart");
       }
     }
     r.landmarks.push_back(lm);

@@ -1,8 +1,9 @@
 // Landmarks at given percentages of bone length from the distal end, on the interosseous
-// border (the crest facing the other bone of the pair). The labelling step the paper did by
-// hand. Units: millimetres. Details and limits: docs/PlaceLandmarks.md.
+// border (the crest facing the other bone of the pair, FacingCrest.h). The labelling step the
+// paper did by hand. Units: millimetres. Details and limits: docs/PlaceLandmarks.md.
 #pragma once
 
+#include "FacingCrest.h"
 #include "Mesh.h"
 
 #include <string>
@@ -23,7 +24,6 @@ struct PlacementOptions
 {
   std::vector<std::string> labels;
   std::vector<double> percentages; ///< of bone length from the distal end, each in [0, 100]
-  double slabThickness = 2.0;      ///< mm, cross-section slab at each height
   DistalEndMode distalEnd = DistalEndMode::Automatic;
   Vec3 distalHint = Vec3::Zero();
   double maxBoneGap = 30.0; ///< mm: a farther OtherBone is taken to be in another frame
@@ -32,18 +32,27 @@ struct PlacementOptions
   Vec3 lengthAxis = Vec3::Zero();
   /// Where distalHint comes from, for DistalDecision::reason ("DistalHint" when empty).
   std::string distalHintSource;
+  /// The whole bone's length (mm) the percentages refer to; 0: the measured extent along the
+  /// axis. Needed for a partial bone (a distal CT segment): its extent is not the bone's length.
+  double boneLength = 0;
+  /// The bone is a partial segment (PrepareBone's PartialBone): percentages need boneLength.
+  bool partialBone = false;
+  /// The crest search (sections, sharpness window, facing, continuity).
+  CrestOptions crest;
 };
 
 struct PlacedLandmark
 {
   std::string label;
   double requestedPercent = 0;
-  double percent = 0; ///< realised: height of the vertex above the distal end / length
-  int vertexId = -1;  ///< bone vertex the landmark lies on
-  Vec3 point = Vec3::Zero();
-  Vec3 sectionCentroid = Vec3::Zero();      ///< of the bone's slab
-  Vec3 otherSectionCentroid = Vec3::Zero(); ///< of the other bone's slab at the same height
-  int slabVertices = 0;                     ///< bone vertices in the (possibly widened) slab
+  double percent = 0;  ///< realised: height of the point above the distal end / length
+  Vec3 point = Vec3::Zero(); ///< on the crest, on the bone surface (not necessarily a vertex)
+  int vertexId = -1;   ///< the bone vertex nearest to the point
+  double vertexDistance = 0; ///< mm from the point to that vertex
+  double turning = 0;  ///< degrees: sharpness of the crest there (CrestPoint::turning)
+  double facingAngle = 0; ///< degrees between the crest's normal and the direction to OtherBone
+  Vec3 sectionCentroid = Vec3::Zero();      ///< of the bone's section
+  Vec3 otherSectionCentroid = Vec3::Zero(); ///< of the other bone's section in the same plane
 };
 
 /// How the distal end was decided, with the measured cues.
@@ -60,7 +69,9 @@ struct DistalDecision
 struct PlacementResult
 {
   std::vector<PlacedLandmark> landmarks;
-  double boneLength = 0;
+  double boneLength = 0;     ///< the length the percentages refer to (mm)
+  double measuredLength = 0; ///< the bone's extent along the axis (mm)
+  Crest crest;               ///< the crest facing OtherBone (covers every landmark's height)
   Vec3 distalEnd = Vec3::Zero();  ///< the most distal bone vertex (height 0)
   Vec3 lengthAxis = Vec3::UnitZ(); ///< unit, from distal to proximal
   DistalDecision distal;
@@ -83,8 +94,10 @@ double endSectionSize(const TriMesh& bone, const Vec3& axis, bool plus, double b
 /// section diameter by at least 15 %. Throws InputError when it cannot tell.
 DistalDecision detectDistalEnd(const TriMesh& bone, const TriMesh& other, const Vec3& axis);
 
-/// Places the landmarks. Validates both bones (non-empty, finite, millimetre scale), the
-/// labels and percentages, the slab thickness, and that OtherBone lies beside Bone.
+/// Places the landmarks on the crest of Bone facing OtherBone. Validates both bones
+/// (non-empty, finite, millimetre scale), the labels and percentages, the crest options, that
+/// OtherBone lies beside Bone, and that every percentage falls inside the bone (a partial
+/// bone: give options.boneLength).
 PlacementResult placeLandmarksByPercentage(
   const TriMesh& bone, const TriMesh& other, const PlacementOptions& options);
 

@@ -32,7 +32,9 @@ def landmark_percentages(definition=None):
 
 def place_landmarks(bone, other_bone, labels, percentages, **properties):
     """A PlaceLandmarksByPercentage proxy on `bone` paired with `other_bone` (proxies).
-    Extra keyword arguments are filter properties (DistalEnd, DistalHint, SlabThickness, ...)."""
+    Extra keyword arguments are filter properties (DistalEnd, DistalHint, BoneLength,
+    SectionSpacing, SharpnessWindow, ...). Output port 1 of the proxy is the crest polyline
+    (`paraview.simple.OutputPort(proxy, 1)`)."""
     from paraview import simple
     return simple.PlaceLandmarksByPercentage(Bone=bone, OtherBone=other_bone,
                                              Labels=list(labels),

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <functional>
 
@@ -89,13 +90,127 @@ TEST(LandmarkPlacement, CrestVerticesAtThePercentages)
   EXPECT_NEAR(res.distalEnd.z(), 0.0, 1e-9);
   for (const auto& lm : res.landmarks)
   {
-    EXPECT_NEAR(lm.percent, lm.requestedPercent, 1.0) << lm.label;
-    // on the crest column: the ring vertex at theta = pi, i.e. facing the ulna (-x)
-    EXPECT_NEAR(lm.point.y(), 0.0, 1e-9) << lm.label;
-    EXPECT_LT(lm.point.x(), 13.5 - 6.0) << lm.label;
-    EXPECT_EQ(r.points[static_cast<std::size_t>(lm.vertexId)], lm.point);
+    // exactly at the height asked for (the point lies in that cross-section)
+    EXPECT_NEAR(lm.percent, lm.requestedPercent, 1e-6) << lm.label;
+    EXPECT_NEAR(lm.point.z(), 2.4 * lm.requestedPercent, 0.01) << lm.label; // axis tilt ~1e-4
+    // on the crest: the ridge apex at theta = pi (y = 0), facing the ulna (-x), within the
+    // 0.25 mm contour sampling
+    EXPECT_NEAR(lm.point.y(), 0.0, 0.15) << lm.label;
+    EXPECT_LT(lm.point.x(), 13.5 - 7.5) << lm.label;
+    EXPECT_GT(lm.turning, 30.0) << lm.label; // a sharp ridge
+    EXPECT_LT(lm.facingAngle, 10.0) << lm.label;
+    // the nearest vertex: on the crest column, at most half a ring spacing (0.99 mm) away
+    EXPECT_NEAR(r.points[static_cast<std::size_t>(lm.vertexId)].y(), 0.0, 1e-9) << lm.label;
+    EXPECT_LT(lm.vertexDistance, 1.0) << lm.label;
     EXPECT_GT((lm.point - lm.sectionCentroid).dot(lm.otherSectionCentroid - lm.sectionCentroid), 0);
   }
+  // The crest polyline: continuous, on the ridge over the whole range (3 to 90 %).
+  ASSERT_GT(res.crest.points.size(), 200u);
+  for (std::size_t k = 0; k < res.crest.points.size(); ++k)
+  {
+    const auto& c = res.crest.points[k];
+    EXPECT_NEAR(c.point.y(), 0.0, 0.15) << "crest point at " << c.height << " mm";
+    if (k > 0)
+    {
+      EXPECT_LT((c.point - res.crest.points[k - 1].point).norm(), 1.5);
+    }
+  }
+}
+
+TEST(LandmarkPlacement, CrestOfAMirroredPairIsTheMirroredCrest)
+{
+  TriMesh r = radiusLike(), u = ulnaLike();
+  // Twist the ridge along the bone (the crest turns by 40 degrees over the length), so that
+  // the crest is not a straight line and not in a symmetry plane.
+  for (auto* m : { &r, &u })
+  {
+    for (auto& p : m->points)
+    {
+      const double a = 0.7 * p.z() / 260.0, cx = m == &r ? 13.5 : -13.5;
+      const double x = p.x() - cx, y = p.y();
+      p.x() = cx + std::cos(a) * x - std::sin(a) * y;
+      p.y() = std::sin(a) * x + std::cos(a) * y;
+    }
+  }
+  PlacementOptions opt;
+  opt.labels = { "A", "B" };
+  opt.percentages = { 30, 70 };
+  opt.distalEnd = DistalEndMode::MinusAxis;
+  const PlacementResult a = placeLandmarksByPercentage(r, u, opt);
+  TriMesh rm = r, um = u;
+  for (auto* m : { &rm, &um })
+  {
+    for (auto& p : m->points)
+      p.y() = -p.y();
+    for (auto& t : m->triangles)
+      std::swap(t[1], t[2]);
+  }
+  const PlacementResult b = placeLandmarksByPercentage(rm, um, opt);
+  for (std::size_t k = 0; k < 2; ++k)
+  {
+    Vec3 mirrored = b.landmarks[k].point;
+    mirrored.y() = -mirrored.y();
+    EXPECT_LT((mirrored - a.landmarks[k].point).norm(), 0.3) << k;
+    // and the twisted ridge is followed: the apex angle at that height
+    const double z = a.landmarks[k].point.z(), ang = 0.7 * z / 260.0 + M_PI;
+    const Vec3 d = a.landmarks[k].point - Vec3(13.5, 0, z);
+    EXPECT_NEAR(std::remainder(std::atan2(d.y(), d.x()) - ang, 2 * M_PI), 0.0, 0.05) << k;
+  }
+}
+
+TEST(LandmarkPlacement, PartialBoneNeedsItsLengthAndKeepsInside)
+{
+  // The distal 40 mm of the radius, open at the cut: as PrepareBone marks it (PartialBone).
+  const TriMesh whole = radiusLike(), u = ulnaLike();
+  TriMesh seg;
+  std::vector<int> map(whole.points.size(), -1);
+  for (const auto& t : whole.triangles)
+  {
+    bool keep = true;
+    for (int v : t)
+      keep = keep && whole.points[static_cast<std::size_t>(v)].z() < 40.0;
+    if (!keep)
+      continue;
+    std::array<int, 3> n{};
+    for (int i = 0; i < 3; ++i)
+    {
+      int& m = map[static_cast<std::size_t>(t[static_cast<std::size_t>(i)])];
+      if (m < 0)
+      {
+        m = static_cast<int>(seg.points.size());
+        seg.points.push_back(whole.points[static_cast<std::size_t>(t[static_cast<std::size_t>(i)])]);
+      }
+      n[static_cast<std::size_t>(i)] = m;
+    }
+    seg.triangles.push_back(n);
+  }
+  PlacementOptions opt;
+  opt.labels = { "DOB_R" };
+  opt.percentages = { 10 };
+  opt.distalEnd = DistalEndMode::MinusAxis;
+  opt.lengthAxis = Vec3::UnitZ();
+  opt.partialBone = true;
+  auto message = [&]() {
+    try
+    {
+      placeLandmarksByPercentage(seg, u, opt);
+    }
+    catch (const InputError& e)
+    {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message().find("partial segment"), std::string::npos) << message();
+  opt.boneLength = 240;
+  const PlacementResult res = placeLandmarksByPercentage(seg, u, opt);
+  EXPECT_NEAR(res.landmarks[0].point.z(), 24.0, 1e-3);
+  EXPECT_NEAR(res.landmarks[0].point.y(), 0.0, 0.15);
+  EXPECT_NEAR(res.boneLength, 240.0, 1e-12);
+  opt.labels = { "DOB_R", "CBD_R" };
+  opt.percentages = { 10, 53 };
+  EXPECT_NE(message().find("'CBD_R' at 53.0 % of the 240.0 mm bone length lies 127.2 mm from "
+                           "the distal end, beyond Bone"), std::string::npos) << message();
 }
 
 TEST(LandmarkPlacement, AutomaticDistalEndOfRadiusAndUlna)
@@ -188,14 +303,16 @@ TEST(LandmarkPlacement, InputErrors)
   EXPECT_NE(message(r, TriMesh()).find("OtherBone is empty"), std::string::npos);
   EXPECT_NE(message(radiusLike(0.001), u).find("metres"), std::string::npos);
   EXPECT_NE(message(r, ulnaLike(-500)).find("different frames"), std::string::npos);
-  opt.slabThickness = 0;
-  EXPECT_NE(message(r, u).find("SlabThickness"), std::string::npos);
+  opt.boneLength = -1;
+  EXPECT_NE(message(r, u).find("BoneLength must be 0"), std::string::npos);
+  opt.boneLength = 0;
+  opt.crest.window = 0;
+  EXPECT_NE(message(r, u).find("sharpness window must be positive"), std::string::npos);
 }
 
 TEST(LandmarkPlacement, LandmarksOnOneVertexAreWarnedAbout)
 {
-  // 50.4 and 50.45 % of 240 mm (120.96 and 121.08 mm, 0.12 mm apart): both 2 mm slabs hold
-  // only the ring at z = 121 mm (rings 1.98 mm apart), so both land on its crest vertex.
+  // 50.4 and 50.45 % of 240 mm (120.96 and 121.08 mm): both on the crest, 0.12 mm apart.
   const TriMesh r = radiusLike(), u = ulnaLike();
   PlacementOptions opt;
   opt.labels = { "A", "B", "C" };
@@ -203,11 +320,11 @@ TEST(LandmarkPlacement, LandmarksOnOneVertexAreWarnedAbout)
   opt.distalEnd = DistalEndMode::MinusAxis;
   const PlacementResult res = placeLandmarksByPercentage(r, u, opt);
   ASSERT_EQ(res.landmarks.size(), 3u);
-  EXPECT_EQ(res.landmarks[0].vertexId, res.landmarks[1].vertexId);
+  EXPECT_NEAR((res.landmarks[0].point - res.landmarks[1].point).norm(), 0.12, 0.01);
   int warned = 0;
   for (const auto& w : res.warnings)
-    warned += w.find("landmarks 'A' and 'B' are the same bone vertex") != std::string::npos &&
-      w.find("0.12 mm apart on this 240.0 mm bone") != std::string::npos;
+    warned += w.find("landmarks 'A' and 'B' are 0.12 mm apart") != std::string::npos &&
+      w.find("a ligament between them has no width") != std::string::npos;
   EXPECT_EQ(warned, 1);
   for (const auto& w : res.warnings)
     EXPECT_EQ(w.find("'C'"), std::string::npos) << w;

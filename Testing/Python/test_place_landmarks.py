@@ -1,13 +1,14 @@
 """PlaceLandmarksByPercentage (pvpython).
 
 - demo01 (Data/demo, SYNTHETIC): every IOM landmark of Data/iom_definition.json, placed by the
-  filter through ligament_modeling.placement.place_iom_landmarks, lies within 2 mm of the
-  analytic crest point (demo_bones.crest_landmark) and at its asked percentage within 1 %.
-  Tolerance: the demo bones have rings about 2 mm apart and 24 vertices a ring (about 2 mm
-  apart on the shaft); the filter returns a bone vertex, and the exact crest point lies on an
-  edge of the crest column, so the nearest vertex can be up to half a ring spacing away along
-  the bone and a neighbouring column where the crest is flat (distal shaft); 2 mm = one
-  vertex spacing. 1 % of length = 2.4 mm, more than the half slab (1 mm) + the axis tilt.
+  filter through ligament_modeling.placement.place_iom_landmarks, lies within 0.5 mm of the
+  analytic crest point (demo_bones.crest_landmark) and at its asked percentage (within 0.05 %:
+  the landmark is the crest point of the cross-section at that height, on the surface).
+  Tolerance: the mesh's crest column is a polyline of 2 mm edges, the analytic crest a curve,
+  and the landmark lies on the mesh's cross-section, resampled every 0.25 mm; where the crest
+  is low (the distal shaft) the sharpest point of the section is less well defined (measured:
+  0.14 mm worst on demo01, 0.22 mm over the cohort).
+  BoneVertexId is the bone vertex nearest to the landmark (VertexDistance the distance).
 - the landmarks face the other bone: (landmark - section centroid) . (other section centroid -
   section centroid) > 0, with the centroids computed here from the meshes;
 - distal ends detected for radius and ulna of 5 cohort subjects (demo_bones.make_cohort) and
@@ -69,6 +70,18 @@ def labelled(data):
             for i in range(data.GetNumberOfPoints())}
 
 
+def surface_distance(bone, point):
+    """Distance (mm) from a point to the bone's surface (VTK's cell locator)."""
+    from vtkmodules.vtkCommonDataModel import vtkCellLocator
+    from vtkmodules.vtkCommonCore import mutable, reference
+    loc = vtkCellLocator()
+    loc.SetDataSet(bone)
+    loc.BuildLocator()
+    cp, d2 = [0.0, 0.0, 0.0], mutable(0.0)
+    loc.FindClosestPoint(list(point), cp, reference(0), reference(0), d2)
+    return float(d2) ** 0.5
+
+
 def facing(bone_pts, other_pts, point, axis, slab=2.0):
     """(landmark - section centroid) . direction to the other bone's section centroid, with
     the centroids of the vertices within slab/2 of the landmark's height along axis."""
@@ -99,10 +112,12 @@ def demo01(simple):
         truth = db.crest_landmark(bone, pct)["point"]
         dist = float(np.linalg.norm(p - truth))
         worst, worst_pct = max(worst, dist), max(worst_pct, abs(realised - pct))
-        check(dist <= 2.0, "%s: %.2f mm from the analytic crest point" % (label, dist))
-        check(abs(realised - pct) <= 1.0 and requested == pct,
+        check(dist <= 0.5, "%s: %.2f mm from the analytic crest point" % (label, dist))
+        check(abs(realised - pct) <= 0.05 and requested == pct,
               "%s: realised %.2f %% for %.2f %%" % (label, realised, pct))
-        check(np.all(bone.points[vid] == p), "%s: not on bone vertex %d" % (label, vid))
+        nearest = np.linalg.norm(bone.points - p, axis=1)
+        check(abs(nearest[vid] - nearest.min()) < 1e-6,
+              "%s: BoneVertexId %d is not the nearest vertex" % (label, vid))
         check(abs(realised - 100 * (p[2] - bone.z_distal) / bone.length) <= 0.5,
               "%s: realised percentage disagrees with the generator's" % label)
         f = facing(bone.points, other.points, p, np.array([0, 0, 1.0]))
@@ -152,7 +167,7 @@ def cohort(simple):
                 pct = float(label[1:])
                 dist = float(np.linalg.norm(p - db.crest_landmark(bone, pct)["point"]))
                 worst = max(worst, dist)
-                check(dist <= 2.0 and abs(realised - pct) <= 1.0,
+                check(dist <= 0.5 and abs(realised - pct) <= 0.05,
                       "%s %s %s: %.2f mm, %.2f %%" % (fa.subject, bone.name, label, dist, realised))
                 check(facing(bone.points, other.points, p, np.array([0, 0, 1.0])) > 0,
                       "%s %s %s: not facing" % (fa.subject, bone.name, label))
@@ -175,8 +190,12 @@ def real_bones(simple):
             bp = points_of(bd)
             check(abs(field(out, "DistalEnd") @ axis - (bp @ axis).min()) < 1e-6, "DistalEnd")
             for label, (p, realised, req, vid) in labelled(out).items():
-                check(np.all(bp[vid] == p), "%s %s %s: not a bone vertex" % (name, bname, label))
-                check(abs(realised - req) <= 1.0, "%s %s %s: %.2f %%" % (name, bname, label, realised))
+                nearest = np.linalg.norm(bp - p, axis=1)
+                check(abs(nearest[vid] - nearest.min()) < 1e-6,
+                      "%s %s %s: BoneVertexId is not the nearest vertex" % (name, bname, label))
+                check(surface_distance(bd, p) < 1e-6,
+                      "%s %s %s: not on the bone surface" % (name, bname, label))
+                check(abs(realised - req) <= 0.05, "%s %s %s: %.2f %%" % (name, bname, label, realised))
                 check(facing(bp, points_of(od), p, axis) > 0,
                       "%s %s %s: not facing the other bone" % (name, bname, label))
             print("%s %s: distal end ok (%s)" % (name, bname, field(out, "DistalEndReason")))
