@@ -1,6 +1,9 @@
 #include "MeshConversion.h"
 
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkIntArray.h>
+#include <vtkPointData.h>
 #include <vtkCellArrayIterator.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
@@ -106,6 +109,67 @@ vtkSmartPointer<vtkPolyData> toPolyData(const TriMesh& mesh)
   pd->SetPoints(pts);
   pd->SetPolys(polys);
   return pd;
+}
+
+vtkSmartPointer<vtkPolyData> toRefinedPolyData(
+  vtkPolyData* input, const RefinedSurface& refined, const std::vector<int>& contacts)
+{
+  auto out = toPolyData(refined.mesh);
+  const vtkIdType n0 = input->GetNumberOfPoints();
+  vtkPointData* in = input->GetPointData();
+  vtkPointData* pd = out->GetPointData();
+  pd->InterpolateAllocate(in, out->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < n0; ++i)
+  {
+    pd->CopyData(in, i, i);
+  }
+  vtkNew<vtkIdList> corners;
+  corners->SetNumberOfIds(3);
+  for (std::size_t k = 0; k < refined.newVertexCorners.size(); ++k)
+  {
+    double w[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      corners->SetId(c, refined.newVertexCorners[k][static_cast<std::size_t>(c)]);
+      w[c] = refined.newVertexWeights[k][static_cast<std::size_t>(c)];
+    }
+    pd->InterpolatePoint(in, n0 + static_cast<vtkIdType>(k), corners, w);
+  }
+  // Cell data: each triangle from the input triangle it is part of (the input's polygons are
+  // its cells when it has only triangles, as the bones here; otherwise none is copied).
+  bool trianglesOnly = input->GetNumberOfCells() == input->GetNumberOfPolys();
+  if (trianglesOnly && input->GetPolys())
+  {
+    trianglesOnly = input->GetPolys()->GetMaxCellSize() == 3;
+  }
+  if (trianglesOnly && input->GetCellData()->GetNumberOfArrays() > 0)
+  {
+    vtkCellData* cd = out->GetCellData();
+    cd->CopyAllocate(input->GetCellData(), out->GetNumberOfCells());
+    for (std::size_t t = 0; t < refined.parentTriangle.size(); ++t)
+    {
+      cd->CopyData(input->GetCellData(), refined.parentTriangle[t], static_cast<vtkIdType>(t));
+    }
+  }
+  vtkSmartPointer<vtkIntArray> contact = vtkIntArray::SafeDownCast(pd->GetArray("LigamentContact"));
+  if (!contact)
+  {
+    contact = vtkSmartPointer<vtkIntArray>::New();
+    contact->SetName("LigamentContact");
+    contact->SetNumberOfTuples(out->GetNumberOfPoints());
+    contact->FillValue(0);
+    pd->AddArray(contact);
+  }
+  for (std::size_t k = 0; k < refined.newVertexCorners.size(); ++k)
+  {
+    contact->SetValue(n0 + static_cast<vtkIdType>(k), 0); // not interpolated
+  }
+  for (const int id : contacts)
+  {
+    contact->SetValue(id, 1);
+  }
+  out->GetFieldData()->ShallowCopy(input->GetFieldData());
+  return out;
 }
 
 vtkSmartPointer<vtkUnstructuredGrid> toUnstructuredGrid(const TetMesh& mesh)

@@ -2,6 +2,7 @@
 // pieces every LigamentModeling vtkAlgorithm shares (error guard, field-data helpers).
 #pragma once
 
+#include "BoneRefinement.h"
 #include "Mesh.h"
 
 #include <vtkAlgorithm.h>
@@ -31,6 +32,14 @@ std::vector<Vec3> toPoints(vtkPointSet* input, const std::string& what);
 
 /// vtkPolyData with the mesh's points and triangles.
 vtkSmartPointer<vtkPolyData> toPolyData(const TriMesh& mesh);
+
+/// The refined copy of `input` (BoneRefinement): the original points with their point data,
+/// the new ones with it interpolated in their triangle, the triangles with the cell data of
+/// the triangle they are part of, the field data. The point array `LigamentContact` (1 at
+/// every vertex in `contacts`, kept from an earlier refinement of the input, else 0) marks
+/// where ligaments insert.
+vtkSmartPointer<vtkPolyData> toRefinedPolyData(
+  vtkPolyData* input, const RefinedSurface& refined, const std::vector<int>& contacts);
 
 /// vtkUnstructuredGrid of VTK_TETRA cells.
 vtkSmartPointer<vtkUnstructuredGrid> toUnstructuredGrid(const TetMesh& mesh);

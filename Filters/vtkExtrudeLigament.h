@@ -2,11 +2,17 @@
  * @class vtkExtrudeLigament
  * @brief Closes a ligament sheet into a watertight solid of a given thickness (mm).
  *
- * Input: an open, consistently oriented triangle sheet (typically vtkLigamentSheet's output).
- * Output: a closed, manifold, outward-oriented triangle surface made of the sheet (bottom),
+ * Input port 0: an open, consistently oriented triangle sheet (typically vtkLigamentSheet's
+ * output 0). Optional ports 1 BoneA and 2 BoneB: the bones (vtkLigamentSheet's outputs 1 and
+ * 2, so that the sheet's BoneVertexId refer to them); with them the solid conforms to the
+ * bones: at the bone-contact vertices the top layer is laid onto the bone (the insertion
+ * footprint, inserted into the bones as vertices), and no solid vertex lies inside a bone.
+ * Output 0: a closed, manifold, outward-oriented triangle surface made of the sheet (bottom),
  * its offset along the vertex normals by Thickness (top) and side walls. All point arrays of
- * the sheet (BoneContact, BoneVertexId, ...) are copied to both layers; a point array `Layer`
- * (0 bottom, 1 top) is added, and field data Thickness, Volume and SheetArea.
+ * the sheet (BoneContact, BoneVertexId, ...) are copied to both layers (BoneVertexId of the
+ * footprint vertices: their new bone vertex); a point array `Layer` (0 bottom, 1 top) is
+ * added, and field data Thickness, Volume, SheetArea, MovedOntoBone. Outputs 1 and 2: the
+ * bones with the footprint vertices (point array LigamentContact), or as given.
  * The algorithm is ligament::extrudeSheet (Filters/Core/Extrusion.h).
  */
 #pragma once
@@ -33,8 +39,10 @@ public:
   vtkBooleanMacro(Centered, bool);
 
 protected:
-  vtkExtrudeLigament() = default;
+  vtkExtrudeLigament();
   ~vtkExtrudeLigament() override = default;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 

@@ -134,7 +134,7 @@ vtkSmartPointer<T> copyOf(T* in)
 vtkIOMLigaments::vtkIOMLigaments()
 {
   this->SetNumberOfInputPorts(5);
-  this->SetNumberOfOutputPorts(2);
+  this->SetNumberOfOutputPorts(4);
   this->UpdateLigamentInfo();
 }
 
@@ -253,6 +253,7 @@ int vtkIOMLigaments::FillInputPortInformation(int port, vtkInformation* info)
 int vtkIOMLigaments::FillOutputPortInformation(int port, vtkInformation* info)
 {
   info->Set(vtkDataObject::DATA_TYPE_NAME(), port == 0 ? "vtkMultiBlockDataSet" : "vtkPolyData");
+  // ports 1 landmarks, 2 and 3 the radius and the ulna with every ligament's contact vertices
   return 1;
 }
 
@@ -308,8 +309,8 @@ int vtkIOMLigaments::RequestData(
           name + " surface (mm)");
       return copyOf(in);
     };
-    const auto radius = bone(0, "Radius");
-    const auto ulna = bone(1, "Ulna");
+    auto radius = bone(0, "Radius");
+    auto ulna = bone(1, "Ulna");
     auto optional = [&](int port) -> vtkDataObject* {
       return inputVector[port]->GetNumberOfInformationObjects() > 0
         ? inputVector[port]->GetInformationObject(0)->Get(vtkDataObject::DATA_OBJECT())
@@ -389,13 +390,15 @@ int vtkIOMLigaments::RequestData(
       sheet->SetComputeBoneAxes(true);
       sheet->SetIntraBoneSamples(s.intraBoneSamples);
       sheet->SetInterBoneSamples(s.interBoneSamples);
-      sheet->SetSnapToBoneVertices(this->SnapToBoneVertices);
+      sheet->SetContactVertices(this->ContactVertices);
       sheet->SetMaxLandmarkDistance(this->MaxLandmarkDistance);
       vtkNew<vtkExtrudeLigament> solid;
-      solid->SetInputConnection(sheet->GetOutputPort());
+      solid->SetInputConnection(0, sheet->GetOutputPort(0));
+      solid->SetInputConnection(1, sheet->GetOutputPort(1)); // the solid conforms to the bones
+      solid->SetInputConnection(2, sheet->GetOutputPort(2));
       solid->SetThickness(s.thickness);
       vtkNew<vtkTetrahedralizeLigament> tets;
-      tets->SetInputConnection(solid->GetOutputPort());
+      tets->SetInputConnection(solid->GetOutputPort(0));
       tets->SetMaxRadiusEdgeRatio(this->MaxRadiusEdgeRatio);
       vtkAlgorithm* last = this->Tetrahedralize ? static_cast<vtkAlgorithm*>(tets.Get())
                                                 : static_cast<vtkAlgorithm*>(solid.Get());
@@ -407,7 +410,13 @@ int vtkIOMLigaments::RequestData(
       auto block = copyOf(vtkDataObject::SafeDownCast(last->GetOutputDataObject(0)));
       output->SetBlock(static_cast<unsigned int>(i), block);
       output->GetMetaData(static_cast<unsigned int>(i))->Set(vtkCompositeDataSet::NAME(), s.name.c_str());
+      // The next ligament inserts its contact points into the bones refined so far (their
+      // vertex ids stay valid: refinement only appends vertices).
+      radius = copyOf(vtkPolyData::SafeDownCast(solid->GetOutputDataObject(1)));
+      ulna = copyOf(vtkPolyData::SafeDownCast(solid->GetOutputDataObject(2)));
     }
+    vtkPolyData::GetData(outputVector, 2)->ShallowCopy(radius);
+    vtkPolyData::GetData(outputVector, 3)->ShallowCopy(ulna);
     ligament::vtk::addField(output->GetFieldData(), "DefinitionFile", file);
     this->UpdateProgress(1.0);
     return 1;

@@ -10,8 +10,11 @@
  * For each selected ligament of the definition file (DefinitionFile; empty = the project's
  * Data/iom_definition.json): Ligament Sheet -> Extrude Ligament (the ligament's thickness) ->
  * optionally Tetrahedralize Ligament, the same filters with the same settings as when applied
- * one by one. Output 0: a vtkMultiBlockDataSet with one block per ligament, named after it
- * (the closed solid, or its tetrahedra). Output 1: the landmarks used (both bones).
+ * one by one, each ligament's sheet taking the bones as refined by the ligaments before it.
+ * Output 0: a vtkMultiBlockDataSet with one block per ligament, named after it (the closed
+ * solid, or its tetrahedra). Output 1: the landmarks used (both bones). Outputs 2 and 3: the
+ * radius and the ulna with the contact points of every ligament inserted as vertices
+ * (ContactVertices 0; point array LigamentContact), the conforming bones of an FE model.
  * Progress is reported across the ligaments; Abort stops between and inside the steps.
  */
 #pragma once
@@ -59,9 +62,10 @@ public:
   /// TetGen radius-edge bound (Tetrahedralize Ligament MaxRadiusEdgeRatio). Default 1.5.
   vtkSetMacro(MaxRadiusEdgeRatio, double);
   vtkGetMacro(MaxRadiusEdgeRatio, double);
-  /// Ligament Sheet SnapToBoneVertices. Default on.
-  vtkSetMacro(SnapToBoneVertices, bool);
-  vtkGetMacro(SnapToBoneVertices, bool);
+  /// Ligament Sheet ContactVertices (0 insert into the bones, default; 1 snap to bone
+  /// vertices; 2 projected only).
+  vtkSetClampMacro(ContactVertices, int, 0, 2);
+  vtkGetMacro(ContactVertices, int);
   /// Ligament Sheet MaxLandmarkDistance (mm). Default 5.
   vtkSetMacro(MaxLandmarkDistance, double);
   vtkGetMacro(MaxLandmarkDistance, double);
@@ -82,7 +86,7 @@ protected:
   std::string DefinitionFile;
   bool Tetrahedralize = true;
   double MaxRadiusEdgeRatio = 1.5;
-  bool SnapToBoneVertices = true;
+  int ContactVertices = 0;
   double MaxLandmarkDistance = 5.0;
   int Mirror = 0;
   vtkNew<vtkDataArraySelection> LigamentSelection; // the user's choice

@@ -25,6 +25,7 @@ vtkStandardNewMacro(vtkLigamentSheet);
 vtkLigamentSheet::vtkLigamentSheet()
 {
   this->SetNumberOfInputPorts(3);
+  this->SetNumberOfOutputPorts(3);
   this->SetLigamentName("Ligament");
 }
 
@@ -52,12 +53,19 @@ void vtkLigamentSheet::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "Widths (mm): " << this->BoneAWidth << " " << this->BoneBWidth << "\n"
      << indent << "Samples: " << this->IntraBoneSamples << " x " << this->InterBoneSamples
      << "\n"
-     << indent << "SnapToBoneVertices: " << this->SnapToBoneVertices << "\n";
+     << indent << "ContactVertices: " << this->ContactVertices << "\n"
+     << indent << "MaxContactShift: " << this->MaxContactShift << "\n";
 }
 
 int vtkLigamentSheet::FillInputPortInformation(int port, vtkInformation* info)
 {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port < 2 ? "vtkPolyData" : "vtkPointSet");
+  return 1;
+}
+
+int vtkLigamentSheet::FillOutputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkPolyData");
   return 1;
 }
 
@@ -170,7 +178,8 @@ int vtkLigamentSheet::RequestData(
     opt.name = name;
     opt.intraBoneSamples = this->IntraBoneSamples;
     opt.interBoneSamples = this->InterBoneSamples;
-    opt.snapToBoneVertices = this->SnapToBoneVertices;
+    opt.contactMode = static_cast<ligament::ContactMode>(this->ContactVertices);
+    opt.maxContactShift = this->MaxContactShift;
     opt.maxLandmarkDistance = this->MaxLandmarkDistance;
 
     ligament::SheetCorners corners;
@@ -181,6 +190,8 @@ int vtkLigamentSheet::RequestData(
       vtkPolyData::GetData(inputVector[0], 0)->GetFieldData(), "LengthAxis", axisA);
     ligament::vtk::readField(
       vtkPolyData::GetData(inputVector[1], 0)->GetFieldData(), "LengthAxis", axisB);
+    boneA.setMainAxis(axisA); // the cross-sections that contact points move round
+    boneB.setMainAxis(axisB);
     if (this->EndPointMode == FOUR_LANDMARKS)
     {
       corners.a1 = landmark(all, this->BoneALandmark1, "BoneALandmark1");
@@ -200,7 +211,7 @@ int vtkLigamentSheet::RequestData(
       const ligament::Vec3 midA = landmark(all, this->BoneAMidLandmark, "BoneAMidLandmark");
       const ligament::Vec3 midB = landmark(all, this->BoneBMidLandmark, "BoneBMidLandmark");
       corners = ligament::cornersFromMidPoints(
-        midA, this->BoneAWidth, axisA, midB, this->BoneBWidth, axisB);
+        midA, this->BoneAWidth, axisA, midB, this->BoneBWidth, axisB, boneA, boneB);
       const std::string a = this->BoneAMidLandmark, b = this->BoneBMidLandmark;
       opt.cornerLabels = { a + " (end 1)", a + " (end 2)", b + " (end 1)", b + " (end 2)" };
     }
@@ -234,8 +245,36 @@ int vtkLigamentSheet::RequestData(
     ligament::vtk::addField(fd, "WidthB", r.widthB);
     ligament::vtk::addField(fd, "Length", r.length);
     ligament::vtk::addField(fd, "IntraBoneSamples", static_cast<double>(r.intraBoneSamples));
+    ligament::vtk::addField(fd, "MaxContactShift", r.maxContactShift);
+    ligament::vtk::addField(fd, "ContactVertices",
+      std::string(this->ContactVertices == INSERT ? "inserted"
+          : this->ContactVertices == SNAP         ? "snapped"
+                                                  : "projected"));
     ligament::vtk::addField(fd, "BoneAAxis", axisA);
     ligament::vtk::addField(fd, "BoneBAxis", axisB);
+    // Outputs 1 and 2: the bones, refined with the contact points as vertices.
+    for (int b = 0; b < 2; ++b)
+    {
+      vtkPolyData* in = vtkPolyData::GetData(inputVector[b], 0);
+      vtkPolyData* out = vtkPolyData::GetData(outputVector, b + 1);
+      const ligament::RefinedSurface& refined = b == 0 ? r.refinedA : r.refinedB;
+      if (this->ContactVertices != INSERT)
+      {
+        out->ShallowCopy(in);
+        continue;
+      }
+      std::vector<int> contacts;
+      for (std::size_t i = 0; i < r.boneContact.size(); ++i)
+      {
+        if (r.boneContact[i] == b + 1)
+        {
+          contacts.push_back(r.boneVertexId[i]);
+        }
+      }
+      out->ShallowCopy(ligament::vtk::toRefinedPolyData(in, refined, contacts));
+      ligament::vtk::addField(out->GetFieldData(), "InsertedContactVertices",
+        static_cast<double>(refined.inserted));
+    }
     this->UpdateProgress(1.0);
     return 1;
   });

@@ -7,9 +7,14 @@
  * (EndPointMode 0: A1, A2 on bone A, B1, B2 on bone B; A1 and B1 at the same end) or one
  * mid-point label per bone with a width per bone along the bone's main axis (EndPointMode 1;
  * the axis is computed from the mesh unless ComputeBoneAxes is off).
- * Output: the triangle sheet with point arrays `BoneContact` (0 none, 1 bone A, 2 bone B) and
- * `BoneVertexId` (snapped bone vertex id or -1), and field data `LigamentName`, `WidthA`,
- * `WidthB`, `Length` (mm), `BoneAAxis`, `BoneBAxis`.
+ * The contact points become bone vertices (ContactVertices): inserted into locally refined
+ * copies of the bones (INSERT, default), snapped to existing vertices (SNAP, the paper's
+ * method) or left as projections (PROJECT).
+ * Output 0: the triangle sheet with point arrays `BoneContact` (0 none, 1 bone A, 2 bone B) and
+ * `BoneVertexId` (its vertex of the output bone, or -1), and field data `LigamentName`,
+ * `WidthA`, `WidthB`, `Length` (mm), `IntraBoneSamples`, `MaxContactShift`, `BoneAAxis`,
+ * `BoneBAxis`. Outputs 1 and 2: bone A and bone B with the contact points as vertices (INSERT;
+ * the inputs as they are otherwise), point array `LigamentContact` (1 at contact vertices).
  * The algorithm is ligament::buildLigamentSheet (Filters/Core/LigamentSheet.h).
  */
 #pragma once
@@ -73,10 +78,21 @@ public:
   vtkGetMacro(IntraBoneSamples, int);
   vtkSetMacro(InterBoneSamples, int);
   vtkGetMacro(InterBoneSamples, int);
-  vtkSetMacro(SnapToBoneVertices, bool);
-  vtkGetMacro(SnapToBoneVertices, bool);
-  vtkBooleanMacro(SnapToBoneVertices, bool);
   ///@}
+
+  enum ContactVerticesModes
+  {
+    INSERT = 0,
+    SNAP = 1,
+    PROJECT = 2
+  };
+  /// How the contact points become bone vertices (default INSERT).
+  vtkSetClampMacro(ContactVertices, int, INSERT, PROJECT);
+  vtkGetMacro(ContactVertices, int);
+
+  /// mm a contact point may move along its fibre to where the fibre meets the bone (2).
+  vtkSetClampMacro(MaxContactShift, double, 0.0, 100.0);
+  vtkGetMacro(MaxContactShift, double);
 
   /// The labels of the current Landmarks input (port 2, its string point array Label), for the
   /// GUI's drop-downs; updates that input first when it has not run yet. Empty without input.
@@ -90,6 +106,7 @@ protected:
   vtkLigamentSheet();
   ~vtkLigamentSheet() override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
@@ -108,7 +125,8 @@ protected:
   double BoneBAxis[3] = { 0, 0, 1 };
   int IntraBoneSamples = 10;
   int InterBoneSamples = 12;
-  bool SnapToBoneVertices = true;
+  int ContactVertices = INSERT;
+  double MaxContactShift = 2.0;
   double MaxLandmarkDistance = 5.0;
   vtkNew<vtkStringArray> LandmarkLabels;
 

@@ -203,7 +203,27 @@ int vtkRigidAlign::RequestData(
     }
 
     vtkFieldData* fd = output->GetFieldData();
-    fd->ShallowCopy(moving->GetFieldData());
+    fd->DeepCopy(moving->GetFieldData());
+    // PrepareBone's geometric field data move with the bone: its axis (a direction) and its
+    // end points (points); the distal-to-proximal sense of the axis is kept.
+    for (const char* name : { "LengthAxis", "DistalEnd", "ProximalEnd" })
+    {
+      ligament::Vec3 v;
+      if (!ligament::vtk::readField(fd, name, v))
+      {
+        continue;
+      }
+      const bool point = std::string(name) != "LengthAxis";
+      Eigen::Vector4d h(v.x(), v.y(), v.z(), point ? 1.0 : 0.0);
+      const Eigen::Vector4d m = r.transform * h;
+      ligament::Vec3 moved = m.head<3>();
+      if (!point && moved.norm() > 0)
+      {
+        moved.normalize();
+      }
+      fd->RemoveArray(name);
+      ligament::vtk::addField(fd, name, moved);
+    }
     vtkNew<vtkDoubleArray> t;
     t->SetName("Transform");
     t->SetNumberOfComponents(16);

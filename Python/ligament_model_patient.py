@@ -72,8 +72,11 @@ def parse_args(argv):
     ap.add_argument("--threads", type=int, default=None, help="threads per filter (default all)")
     ap.add_argument("--max-radius-edge-ratio", type=float, default=None,
                     help="TetGen quality bound (default the filter's)")
-    ap.add_argument("--snap", choices=("on", "off"), default="on",
-                    help="LigamentSheet SnapToBoneVertices")
+    ap.add_argument("--contact", choices=("insert", "snap", "project"), default="insert",
+                    help="how the ligaments' contact points become bone vertices (LigamentSheet "
+                         "ContactVertices): inserted into the bones, written as "
+                         "<bone>_refined.vtp (default), snapped to existing bone vertices (the "
+                         "paper), or projected only")
     ap.add_argument("--force", action="store_true",
                     help="cohort: rebuild subjects whose folder is already complete")
     ap.add_argument("--isolate", action="store_true",
@@ -98,8 +101,8 @@ def options_of(args):
         opts["NumberOfThreads"] = args.threads
     if args.max_radius_edge_ratio is not None:
         opts["max_radius_edge_ratio"] = args.max_radius_edge_ratio
-    if args.snap == "off":
-        opts["snap"] = False
+    if args.contact != "insert":
+        opts["contact"] = args.contact
     if args.mirror:
         opts["mirror"] = args.mirror == "on"
     if args.no_bone_check:

@@ -82,9 +82,10 @@ def parse_args(argv):
     ap.add_argument("--max-radius-edge-ratio", type=float, default=None,
                     help="TetGen quality bound passed to TetrahedralizeLigament; None = the "
                          "filter's own default")
-    ap.add_argument("--snap", choices=("on", "off"), default="on",
-                    help="LigamentSheet SnapToBoneVertices: contact points on bone vertices "
-                         "(on, for FE boundary conditions) or projected onto the bone surface")
+    ap.add_argument("--contact", choices=("insert", "snap", "project"), default="insert",
+                    help="LigamentSheet ContactVertices: contact points inserted into the bones "
+                         "as vertices (default; <bone>_refined.vtp), snapped to existing bone "
+                         "vertices (the paper) or projected onto the bone surface")
     ap.add_argument("--threads", type=int, default=2,
                     help="threads for MeshSimilarity (the filter's NumberOfThreads)")
     return ap.parse_args(argv)
@@ -204,7 +205,7 @@ class Job:
         log("landmarks %s: %d points" % (self.paths["Landmarks"], len(self.landmark_points)))
         self.builder = LigamentBuilder(
             simple, self.bone_proxies, self.landmarks, self.definition, self.out,
-            snap=args.snap == "on", tetrahedralize=self.has_tets,
+            contact=args.contact, tetrahedralize=self.has_tets,
             max_radius_edge_ratio=args.max_radius_edge_ratio, log=log)
         self.perturbed_proxy = None
         if self.has_similarity:
@@ -287,6 +288,9 @@ class Job:
         t0 = time.time()
         self.setup()
         rows, failed = self.builder.build_all(self.ligaments, self.similarity_checked)
+        if self.args.contact == "insert":
+            for name in self.builder.write_refined_bones():
+                log("%s: the bone with every ligament's contact vertices" % name)
         self.write_tables(rows)
         info = {"definition": self.definition.path, "inputs": self.paths,
                 "options": vars(self.args), "plugin": lm.plugin_path(),

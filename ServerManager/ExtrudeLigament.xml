@@ -9,7 +9,12 @@
         Thickness millimetres along the vertex normals, and side walls. The bone-contact point
         arrays (BoneContact, BoneVertexId) are kept on both layers and a Layer array (0 sheet,
         1 offset) is added. Field data: Thickness, SheetArea and Volume (= area x thickness
-        for a flat sheet). A thickness that folds the offset surface is refused.
+        for a flat sheet), MovedOntoBone. With the two bones connected (BoneA and BoneB:
+        Ligament Sheet's outputs 1 and 2) the solid conforms to them: at every bone-contact
+        vertex the top layer is laid onto the bone, the thickness along the bone's surface (the
+        insertion footprint: the solid's end faces lie on the bone), and those vertices are
+        inserted into the bones (outputs 1 and 2); any other solid vertex that would lie inside
+        a bone is moved onto its surface. A thickness that folds the offset surface is refused.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -20,6 +25,28 @@
           <DataType value="vtkPolyData" />
         </DataTypeDomain>
         <Documentation>The ligament sheet (triangle surface with a boundary).</Documentation>
+      </InputProperty>
+      <InputProperty name="BoneA" port_index="1" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Hints><Optional /></Hints>
+        <Documentation>Optional: bone A of the sheet (Ligament Sheet's output BoneA); with BoneB the solid conforms to the bones.</Documentation>
+      </InputProperty>
+      <InputProperty name="BoneB" port_index="2" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData" />
+        </DataTypeDomain>
+        <Hints><Optional /></Hints>
+        <Documentation>Optional: bone B of the sheet (Ligament Sheet's output BoneB).</Documentation>
       </InputProperty>
       <DoubleVectorProperty name="Thickness" command="SetThickness" number_of_elements="1"
         default_values="1.3">
@@ -41,6 +68,9 @@
         <Property name="Thickness" />
         <Property name="Centered" />
       </PropertyGroup>
+      <OutputPort name="Solid" index="0" />
+      <OutputPort name="BoneA" index="1" />
+      <OutputPort name="BoneB" index="2" />
       <Hints>
         <ShowInMenu category="Ligament Modeling" />
       </Hints>

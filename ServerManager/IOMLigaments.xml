@@ -19,6 +19,8 @@
       </Documentation>
       <OutputPort name="Ligaments" index="0" />
       <OutputPort name="Landmarks" index="1" />
+      <OutputPort name="Radius" index="2" />
+      <OutputPort name="Ulna" index="3" />
       <InputProperty name="Radius" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
           <Group name="sources" />
@@ -104,10 +106,14 @@
         <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
           property="Tetrahedralize" value="1" /></Hints>
       </DoubleVectorProperty>
-      <IntVectorProperty name="SnapToBoneVertices" command="SetSnapToBoneVertices"
-        number_of_elements="1" default_values="1" panel_visibility="advanced">
-        <BooleanDomain name="bool" />
-        <Documentation>Snap the contact samples of every sheet to bone vertices (Ligament Sheet).</Documentation>
+      <IntVectorProperty name="ContactVertices" command="SetContactVertices"
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Insert into the bone" />
+          <Entry value="1" text="Snap to bone vertices" />
+          <Entry value="2" text="Projected only" />
+        </EnumerationDomain>
+        <Documentation>How the contact points of every sheet become bone vertices (Ligament Sheet). Insert (default): every ligament's contact points are inserted into the bones, one after the other, and the refined bones (outputs 2 and 3) hold the contact vertices of all ligaments.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="MaxLandmarkDistance" command="SetMaxLandmarkDistance"
         number_of_elements="1" default_values="5" panel_visibility="advanced">
@@ -130,7 +136,7 @@
       </PropertyGroup>
       <PropertyGroup label="Landmarks">
         <Property name="MaxLandmarkDistance" />
-        <Property name="SnapToBoneVertices" />
+        <Property name="ContactVertices" />
         <Property name="Mirror" />
       </PropertyGroup>
       <PropertyGroup label="Quality">

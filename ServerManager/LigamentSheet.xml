@@ -7,14 +7,20 @@
         Builds a ligament surface between two bone meshes (millimetres). Four end vertices,
         given as landmark labels (A1, A2 on bone A; B1, B2 on bone B; A1 and B1 at the same
         end) or as one mid-point label per bone plus a width along the bone's main axis, span
-        a quadrilateral. Its bone sides are sampled (Intra Bone Samples points each), every
-        sample is projected onto the nearest bone triangle and snapped to the nearest bone
-        vertex, so that the contact lines run over real bone vertices (for FE boundary
-        conditions); the interior (Inter Bone Samples rows from bone A to bone B) is
-        interpolated and triangulated with CGAL, consistently oriented. Output point arrays:
-        BoneContact (0 none, 1 bone A, 2 bone B), BoneVertexId (snapped bone vertex id or -1).
-        Field data: LigamentName, WidthA, WidthB, Length (mm), BoneAAxis, BoneBAxis.
-        Landmarks far from their bone, or a sheet that would pass through a bone, are refused.
+        a quadrilateral. Its bone sides are sampled (Intra Bone Samples points each) and every
+        sample is projected onto the nearest bone triangle; each contact point then moves along
+        its fibre (the straight line to the other bone's contact point) to where the fibre
+        first meets the bone (at most Max Contact Shift), and becomes a bone vertex, so that an
+        FE model can share nodes with the bones: by default it is inserted into a locally
+        refined copy of the bone (outputs 1 and 2, BoneA and BoneB, with the point array
+        LigamentContact), or snapped to the nearest existing vertex (the paper's method). The
+        interior (Inter Bone Samples rows from bone A to bone B) is interpolated and
+        triangulated with CGAL, consistently oriented. Output point arrays: BoneContact (0
+        none, 1 bone A, 2 bone B), BoneVertexId (its vertex of the output bone, or -1). Field
+        data: LigamentName, WidthA, WidthB, Length (mm), IntraBoneSamples, MaxContactShift,
+        ContactVertices, BoneAAxis, BoneBAxis. Refused with a message: landmarks far from their
+        bone, bones that touch where the ligament runs, a sheet that would pass through a bone
+        (deeper than 0.05 mm).
       </Documentation>
       <InputProperty name="BoneA" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -163,11 +169,27 @@
         <IntRangeDomain name="range" min="2" max="100" />
         <Documentation>Points from bone A to bone B, both contact points included (the method uses 12).</Documentation>
       </IntVectorProperty>
-      <IntVectorProperty name="SnapToBoneVertices" command="SetSnapToBoneVertices"
-        number_of_elements="1" default_values="1">
-        <BooleanDomain name="bool" />
-        <Documentation>Snap the projected contact samples to the nearest existing bone vertices.</Documentation>
+      <IntVectorProperty name="ContactVertices" command="SetContactVertices"
+        number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Insert into the bone" />
+          <Entry value="1" text="Snap to bone vertices" />
+          <Entry value="2" text="Projected only" />
+        </EnumerationDomain>
+        <Documentation>
+          How the contact points become bone vertices (for FE models that share nodes with the
+          bones). Insert (default): each contact point is inserted as a new vertex of a locally
+          refined copy of its bone (outputs BoneA and BoneB; the surface keeps its shape, the
+          original vertices keep their ids), so narrow ligaments keep all their samples. Snap:
+          the paper's method, the nearest existing bone vertex (fewer samples where the bone
+          is coarser than the sampling). Projected only: where the fibres meet the surface.
+        </Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="MaxContactShift" command="SetMaxContactShift"
+        number_of_elements="1" default_values="2" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="100" />
+        <Documentation>A contact point moves along its fibre (the straight line to the other bone's contact point) to where the fibre first meets the bone, at most this far (mm); farther, the fibre passes through the bone and the sheet is refused (Insert and Projected modes).</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="MaxLandmarkDistance" command="SetMaxLandmarkDistance"
         number_of_elements="1" default_values="5" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.01" max="100" />
@@ -195,8 +217,12 @@
       <PropertyGroup label="Sampling">
         <Property name="IntraBoneSamples" />
         <Property name="InterBoneSamples" />
-        <Property name="SnapToBoneVertices" />
+        <Property name="ContactVertices" />
+        <Property name="MaxContactShift" />
       </PropertyGroup>
+      <OutputPort name="Sheet" index="0" />
+      <OutputPort name="BoneA" index="1" />
+      <OutputPort name="BoneB" index="2" />
       <Hints>
         <ShowInMenu category="Ligament Modeling" />
       </Hints>

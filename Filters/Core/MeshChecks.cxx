@@ -1,5 +1,9 @@
 #include "MeshChecks.h"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh.h>
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -18,6 +22,28 @@ std::uint64_t edgeKey(int a, int b)
   return (lo << 32) | hi;
 }
 } // namespace
+
+bool selfIntersects(const TriMesh& m)
+{
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using SM = CGAL::Surface_mesh<K::Point_3>;
+  SM sm;
+  std::vector<SM::Vertex_index> vh;
+  vh.reserve(m.points.size());
+  for (const auto& p : m.points)
+  {
+    vh.push_back(sm.add_vertex(K::Point_3(p.x(), p.y(), p.z())));
+  }
+  for (const auto& t : m.triangles)
+  {
+    if (sm.add_face(vh[static_cast<std::size_t>(t[0])], vh[static_cast<std::size_t>(t[1])],
+          vh[static_cast<std::size_t>(t[2])]) == SM::null_face())
+    {
+      return true; // not a manifold surface: treated as intersecting
+    }
+  }
+  return CGAL::Polygon_mesh_processing::does_self_intersect(sm);
+}
 
 double surfaceArea(const TriMesh& m)
 {

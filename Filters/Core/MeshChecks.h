@@ -70,6 +70,10 @@ void requireMillimetreExtent(double extent, const std::string& what);
 SurfaceReport requireBoneSurface(const TriMesh& bone, const std::string& what,
   std::vector<std::string>* warnings);
 
+/// True when two triangles of a manifold, oriented surface intersect (other than along their
+/// shared edges and vertices): CGAL Polygon Mesh Processing, does_self_intersect.
+bool selfIntersects(const TriMesh& surface);
+
 /// Total surface area.
 double surfaceArea(const TriMesh& mesh);
 /// Signed enclosed volume (divergence theorem); positive for an outward-oriented closed mesh.

@@ -199,6 +199,40 @@ bool SurfaceIndex::segmentCrosses(const Vec3& a, const Vec3& b, double tolerance
   return impl_->intersections().do_intersect(K::Segment_3(toCgal(a2), toCgal(b2)));
 }
 
+double SurfaceIndex::firstHit(const Vec3& a, const Vec3& b, double from) const
+{
+  const Vec3 d = b - a;
+  const double dd = d.squaredNorm();
+  if (!(dd > 0))
+  {
+    return -1.0;
+  }
+  using Hit = Tree::Intersection_and_primitive_id<K::Segment_3>::Type;
+  std::vector<Hit> hits;
+  impl_->intersections().all_intersections(K::Segment_3(toCgal(a), toCgal(b)), std::back_inserter(hits));
+  double best = -1.0;
+  auto consider = [&](const K::Point_3& p) {
+    const double t = (Vec3(p.x(), p.y(), p.z()) - a).dot(d) / dd;
+    if (t >= from && (best < 0 || t < best))
+    {
+      best = t;
+    }
+  };
+  for (const Hit& h : hits)
+  {
+    if (const K::Point_3* p = boost::get<K::Point_3>(&h.first))
+    {
+      consider(*p);
+    }
+    else if (const K::Segment_3* s = boost::get<K::Segment_3>(&h.first))
+    {
+      consider(s->source()); // the segment lies in the triangle's plane
+      consider(s->target());
+    }
+  }
+  return best;
+}
+
 int SurfaceIndex::rayCrossings(const Vec3& origin, const Vec3& direction) const
 {
   K::Ray_3 ray(toCgal(origin), K::Vector_3(direction.x(), direction.y(), direction.z()));

@@ -58,6 +58,10 @@ public:
   /// when they lie within `tolerance` of it).
   bool segmentCrosses(const Vec3& a, const Vec3& b, double tolerance) const;
 
+  /// The first point where the segment from `a` to `b` meets the surface, as the parameter
+  /// t in [from, 1] of a + t (b - a); a negative value when it does not meet it there.
+  double firstHit(const Vec3& a, const Vec3& b, double from = 0.0) const;
+
   /// Number of triangles the ray from `origin` along `direction` crosses (for inside tests
   /// on closed surfaces: odd means inside).
   int rayCrossings(const Vec3& origin, const Vec3& direction) const;

@@ -77,7 +77,8 @@ def update(proxy, what=None):
     """Update a pipeline proxy and raise LigamentError with the filter's own message if it
     (or anything upstream) reported a VTK error. paraview.simple only logs such errors; the
     command-line tools and tests use this so that a failure is an exception and an exit code.
-    Works in the builtin session of pvpython and pvbatch (also under MPI)."""
+    Works in the builtin session of pvpython and pvbatch (also under MPI). `proxy` may be an
+    output port (paraview.simple.OutputPort(proxy, n)): its proxy is updated."""
     from paraview import servermanager
     messages = []
 
@@ -145,13 +146,16 @@ def _strip_vtk_prefix(message):
     return (m.group(1) if m else message).strip()
 
 
-def fetch(proxy, what=None):
-    """update() then return the output data object (builtin session)."""
+def fetch(proxy, what=None, port=None):
+    """update() then return the data object of output `port` (builtin session); by default
+    the proxy's own port (0, or n for paraview.simple.OutputPort(proxy, n))."""
     from paraview import servermanager
+    if port is None:
+        port = getattr(proxy, "Port", 0) or 0
     update(proxy, what)
     if _LOCAL[0]:
-        out = proxy.GetClientSideObject().GetOutputDataObject(0)
+        out = proxy.GetClientSideObject().GetOutputDataObject(port)
         copy = out.NewInstance()
         copy.ShallowCopy(out)
         return copy
-    return servermanager.Fetch(proxy)
+    return servermanager.Fetch(proxy, idx=port)

@@ -9,7 +9,9 @@ Shared by the main job (Python/ligament_demo.py) and the patient pipeline
 written into a folder as ``<LIG>_sheet.vtp``, ``<LIG>_solid.vtp``, ``<LIG>_tets.vtu`` (VTK XML,
 inline binary), ``<LIG>.feb``, ``<LIG>.inp`` (every file atomically, ligament_modeling.files),
 and one metrics row per ligament (widths, length, area, volume, tetrahedra and their quality),
-written as ``metrics.csv`` and ``metrics.md`` by write_metrics().
+written as ``metrics.csv`` and ``metrics.md`` by write_metrics(). With the default contact mode
+the bones with every ligament's contact vertices are written as ``<bone>_refined.vtp``
+(write_refined_bones()).
 
     import ligament_modeling as lm
     from ligament_modeling.ligaments import LigamentBuilder, read_polydata, read_landmarks
@@ -47,6 +49,7 @@ METRIC_COLUMNS = [
     ("width_b_mm", "width on BoneB", "mm"),
     ("length_mm", "length", "mm"),
     ("thickness_mm", "thickness", "mm"),
+    ("thickness_measured_mm", "measured thickness", "mm"),
     ("sheet_area_mm2", "sheet area", "mm^2"),
     ("solid_volume_mm3", "solid volume", "mm^3"),
     ("tetrahedra", "tetrahedra", ""),
@@ -281,36 +284,61 @@ def fmt(v, digits=3):
 # ----------------------------------------------------------------------------------------
 # building
 
+CONTACT_MODES = {"insert": 0, "snap": 1, "project": 2}
+
+
 class LigamentBuilder:
     """Builds ligaments of `definition` between two bone proxies {"BoneA", "BoneB"} from a
     landmark proxy (string point array Label) and writes their files into `out`.
 
-    snap: LigamentSheet SnapToBoneVertices; tetrahedralize: run TetrahedralizeLigament (and
+    contact: LigamentSheet ContactVertices ("insert": the contact points are inserted into the
+    bones, and every ligament takes the bones as refined by the ligaments before it, so that
+    refined_bones() ends with every ligament's contact vertices; "snap": snapped to existing
+    bone vertices, the paper's method; "project"); the solids conform to the bones
+    (ExtrudeLigament with the sheet's bones); tetrahedralize: run TetrahedralizeLigament (and
     the FE writers in fe_formats, e.g. ("feb", "inp")); max_radius_edge_ratio: TetGen bound
     (None = the filter's default); log: a function of one string (progress lines)."""
 
-    def __init__(self, simple, bone_proxies, landmarks, definition, out, snap=True,
+    def __init__(self, simple, bone_proxies, landmarks, definition, out, contact="insert",
                  tetrahedralize=True, fe_formats=("feb", "inp"), max_radius_edge_ratio=None,
                  log=print):
+        if contact not in CONTACT_MODES:
+            raise InputError("contact must be one of %s, got %r"
+                             % (", ".join(CONTACT_MODES), contact))
         self.simple = simple
-        self.bone_proxies = bone_proxies
+        self.bone_proxies = dict(bone_proxies)
         self.landmarks = landmarks
         self.definition = definition
         self.out = out
-        self.snap = snap
+        self.contact = contact
         self.has_tets = bool(tetrahedralize)
         self.fe_formats = tuple(fe_formats or ())
         self.max_radius_edge_ratio = max_radius_edge_ratio
         self.log = log
 
-    def sheet(self, lig, landmarks=None, snap=None):
+    def sheet(self, lig, landmarks=None, contact=None):
         """The LigamentSheet proxy of one ligament (landmarks: default the builder's)."""
-        snap = self.snap if snap is None else snap
+        contact = self.contact if contact is None else contact
         props = lig.sheet_properties()
         props.update(BoneA=self.bone_proxies["BoneA"], BoneB=self.bone_proxies["BoneB"],
                      Landmarks=self.landmarks if landmarks is None else landmarks,
-                     SnapToBoneVertices=int(bool(snap)))
+                     ContactVertices=CONTACT_MODES[contact])
         return self.simple.LigamentSheet(**props)
+
+    def refined_bones(self):
+        """{"BoneA": proxy, "BoneB": proxy}: the bones with the contact vertices of every
+        ligament built so far (the input bones when none was built)."""
+        return dict(self.bone_proxies)
+
+    def write_refined_bones(self):
+        """Writes <bone>_refined.vtp for both bones (the bones sharing nodes with the
+        ligaments); returns the file names."""
+        names = []
+        for role, proxy in self.bone_proxies.items():
+            name = "%s_refined.vtp" % self.definition.bones[role]
+            save_data(self.simple, self.path(name), proxy)
+            names.append(name)
+        return names
 
     def tetrahedralize(self, solid):
         tets = self.simple.TetrahedralizeLigament(Input=solid)
@@ -352,9 +380,11 @@ class LigamentBuilder:
             % (lig.name, sd.GetNumberOfPoints(), sd.GetNumberOfCells(), row["width_a_mm"],
                row["width_b_mm"], row["length_mm"]))
 
-        solid = s.ExtrudeLigament(Input=sheet, Thickness=lig.thickness)
+        solid = s.ExtrudeLigament(Input=sheet, BoneA=s.OutputPort(sheet, 1),
+                                  BoneB=s.OutputPort(sheet, 2), Thickness=lig.thickness)
         so = fetch(solid, "ExtrudeLigament %s" % lig.name)
-        row.update(sheet_area_mm2=field(so, "SheetArea"), solid_volume_mm3=field(so, "Volume"))
+        row.update(sheet_area_mm2=field(so, "SheetArea"), solid_volume_mm3=field(so, "Volume"),
+                   thickness_measured_mm=field(so, "MeasuredThickness"))
         save_data(s, self.path("%s_solid.vtp" % lig.name), solid)
         log("%s: solid %.1f mm thick, area %.1f mm^2, volume %.1f mm^3"
             % (lig.name, lig.thickness, row["sheet_area_mm2"], row["solid_volume_mm3"]))
@@ -385,6 +415,8 @@ class LigamentBuilder:
                 % (lig.name, int(ntet), fmt(rmin), fmt(rmax), ", ".join(written)))
         if extra is not None:
             extra(lig, solid, row)
+        # The next ligament inserts its contact points into the bones refined so far.
+        self.bone_proxies = {"BoneA": s.OutputPort(solid, 1), "BoneB": s.OutputPort(solid, 2)}
         log("%s: done in %.1f s" % (lig.name, time.time() - t0))
         return row, solid
 

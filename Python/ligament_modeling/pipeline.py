@@ -21,6 +21,8 @@ mirrored (``atlas.json``: ``"mirror": true``; TransferLandmarks Mirror = On).
 
 Patient output folder (exactly these names; evaluation tools read them):
     <LIG>_sheet.vtp  <LIG>_solid.vtp  <LIG>_tets.vtu  <LIG>.feb  <LIG>.inp   per ligament
+    <bone>_refined.vtp   each bone with every ligament's contact vertices inserted (the
+                         conforming bone an FE model shares nodes with; contact "insert")
     landmarks.csv (label,x,y,z,bone,sd_mm)  landmarks.mrk.json (3D Slicer)
     metrics.csv  metrics.md  run.json (inputs, options, timings, status per ligament)
 The folder is written as a hidden sibling ``.<name>.partial-<pid>`` and renamed into place
@@ -728,7 +730,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     bone_paths: {bone name: mesh path} for the definition's two bones; side: the patient's
     side (left/right). options: mirror (None: from the atlas and checked; True/False: force
     TransferLandmarks Mirror and skip the side check), check_side (True: the side check, two
-    quick extra fits; False skips it), check_bones (True: refuse swapped bones), subject (name for the tables), snap (True), max_radius_edge_ratio, and
+    quick extra fits; False skips it), check_bones (True: refuse swapped bones), subject (name for the tables), contact ("insert", "snap" or "project": LigamentSheet ContactVertices), max_radius_edge_ratio, and
     TransferLandmarks properties (iteration_counts, observation_noise, number_of_threads,
     pose_estimation, ...). Returns the run.json content (a dict, plus "output").
     Raises InputError (bad input, nothing written) or LigamentError (a step failed; if some
@@ -746,7 +748,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     check_bones = opts.pop("check_bones", True)
     check_side = opts.pop("check_side", True) and mirror_override is None
     subject = opts.pop("subject", None) or os.path.basename(os.path.abspath(output_dir))
-    snap = opts.pop("snap", True)
+    contact = opts.pop("contact", "insert")
     max_rer = opts.pop("max_radius_edge_ratio", None)
     # inputs named as the definition's bones
     # bone names are compared in lower case (training file names are lower-cased too)
@@ -853,7 +855,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
 
         builder = LigamentBuilder(
             simple, {"BoneA": bones[roles["BoneA"]], "BoneB": bones[roles["BoneB"]]}, lm_proxy,
-            definition, partial, snap=snap, tetrahedralize=tetrahedralize,
+            definition, partial, contact=contact, tetrahedralize=tetrahedralize,
             fe_formats=fe_formats, max_radius_edge_ratio=max_rer, log=log)
         per_lig = {}
         rows, failed = [], []
@@ -864,6 +866,9 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
             failed += f
             per_lig[lig.name] = round(time.time() - tl0, 3)
         timings["ligaments"] = per_lig
+        refined = builder.write_refined_bones() if contact == "insert" else []
+        for name in refined:
+            log("%s: the bone with every ligament's contact vertices" % name)
         write_metrics(partial, rows, definition, "Ligament metrics: %s (%s)" % (subject, side), [
             "Definition `%s`; %s = `%s`, %s = `%s`; atlas `%s`; landmarks transferred by "
             "TransferLandmarks (landmarks.csv, with their posterior standard deviation)."
@@ -878,7 +883,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
             "inputs": {"atlas": atlas.path, "bones": {n: os.path.abspath(given[n]) for n in names},
                        "definition": os.path.abspath(definition.path)},
             "options": {"ligaments": [l.name for l in ligs], "tetrahedralize": bool(tetrahedralize),
-                        "fe_formats": list(fe_formats or ()), "snap": bool(snap),
+                        "fe_formats": list(fe_formats or ()), "contact": contact,
                         "max_radius_edge_ratio": max_rer, "mirror": mirror_override,
                         "check_bones": bool(check_bones), "check_side": bool(check_side),
                         "transfer_landmarks": fit_props},

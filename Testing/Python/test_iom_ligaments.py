@@ -1,7 +1,9 @@
 """IOM Ligaments (vtkIOMLigaments): the whole IOM in one filter on the demo data.
 
 Checks that every block equals what the separate filters (Ligament Sheet -> Extrude Ligament
--> Tetrahedralize Ligament, configured from the definition with the Python reader) give:
+with the sheet's bones -> Tetrahedralize Ligament, configured from the definition with the
+Python reader, each ligament on the bones refined by the ones before) give, and the refined
+bones (outputs 2 and 3) hold every contact node as a vertex:
 same names, point and cell counts, coordinates, cell connectivity; the ligament list comes
 from the definition file (the property's domain); progress runs across the ligaments and
 Abort stops the run; an unknown ligament, a missing landmark, a bad definition file and
@@ -95,10 +97,15 @@ def main():
           "progress is not monotone from 0 to 1: %s" % progress[:20])
     print("progress events: %d" % len(progress))
 
+    # The separate filters, chained as IOM Ligaments chains them: every ligament's sheet takes
+    # the bones refined by the ligaments before it (Extrude Ligament's outputs 1 and 2).
+    bone_a, bone_b = radius, ulna
+    made = []
     for lig in definition.ligaments:
         props = lig.sheet_properties()
-        sheet = simple.LigamentSheet(BoneA=radius, BoneB=ulna, Landmarks=marks, **props)
-        solid = simple.ExtrudeLigament(Input=sheet, Thickness=lig.thickness)
+        sheet = simple.LigamentSheet(BoneA=bone_a, BoneB=bone_b, Landmarks=marks, **props)
+        solid = simple.ExtrudeLigament(Input=sheet, BoneA=simple.OutputPort(sheet, 1),
+                                       BoneB=simple.OutputPort(sheet, 2), Thickness=lig.thickness)
         tets = simple.TetrahedralizeLigament(Input=solid)
         direct = lm.fetch(tets, "separate filters %s" % lig.name)
         same(got[lig.name], direct, lig.name)
@@ -107,8 +114,35 @@ def main():
               % (lig.name, direct.GetNumberOfPoints(), direct.GetNumberOfCells()))
         if lig.name == "CB":
             cb_solid = lm.fetch(solid, "ExtrudeLigament CB")
-        for p in (tets, solid, sheet):
-            simple.Delete(p)
+        bone_a, bone_b = simple.OutputPort(solid, 1), simple.OutputPort(solid, 2)
+        made += [tets, solid, sheet]
+    # Outputs 2 and 3: the bones with every ligament's contact vertices, the separate chain's.
+    for port, mine, what in ((2, bone_a, "radius"), (3, bone_b, "ulna")):
+        ref = lm.fetch(iom, "IOMLigaments %s" % what, port=port)
+        sep = lm.fetch(mine, "the chained %s" % what)
+        check(np.array_equal(lt.points_of(ref), lt.points_of(sep)), "refined %s differs" % what)
+        n0 = lm.fetch(radius if port == 2 else ulna).GetNumberOfPoints()
+        contact = vtk_to_numpy(ref.GetPointData().GetArray("LigamentContact"))
+        check(ref.GetNumberOfPoints() > n0 and contact.sum() > 0,
+              "refined %s: %d of %d points, %d contact vertices"
+              % (what, ref.GetNumberOfPoints(), n0, contact.sum()))
+        # every contact node of every ligament is a vertex of the refined bone
+        pts = lt.points_of(ref)
+        for lig in definition.ligaments:
+            d = got[lig.name]
+            ids = vtk_to_numpy(d.GetPointData().GetArray("BoneVertexId"))
+            bc = vtk_to_numpy(d.GetPointData().GetArray("BoneContact"))
+            on = (bc == port - 1) & (ids >= 0)
+            steiner = int(((bc == port - 1) & (ids < 0)).sum())
+            print("   %s %s: %d contact nodes on bone vertices, %d TetGen Steiner points on the "
+                  "contact faces" % (lig.name, what, int(on.sum()), steiner))
+            check(np.array_equal(pts[ids[on]], lt.points_of(d)[on]),
+                  "%s: its %s contact nodes are not vertices of the refined %s"
+                  % (lig.name, what, what))
+        print("refined %s: %d points (%d inserted), %d contact vertices"
+              % (what, ref.GetNumberOfPoints(), ref.GetNumberOfPoints() - n0, contact.sum()))
+    for p in reversed(made):
+        simple.Delete(p)
 
     # Surfaces only, two ligaments.
     iom.Tetrahedralize = 0

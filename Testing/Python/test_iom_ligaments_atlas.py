@@ -75,12 +75,15 @@ def main():
 
     definition = load_definition()
     used_proxy = lt.producer(simple.servermanager.Fetch(iom, idx=1))
+    bone_a, bone_b = radius, ulna  # chained as IOM Ligaments chains them
     for i, name in enumerate(["CB", "DOB"]):
         check(data.GetMetaData(i).Get(data.NAME()) == name, "block %d is %s, not %s" % (i, data.GetMetaData(i).Get(data.NAME()), name))
         lig = definition.ligament(name)
-        sheet = simple.LigamentSheet(BoneA=radius, BoneB=ulna, Landmarks=used_proxy, **lig.sheet_properties())
-        tets = lm.fetch(simple.TetrahedralizeLigament(
-            Input=simple.ExtrudeLigament(Input=sheet, Thickness=lig.thickness)))
+        sheet = simple.LigamentSheet(BoneA=bone_a, BoneB=bone_b, Landmarks=used_proxy, **lig.sheet_properties())
+        solid = simple.ExtrudeLigament(Input=sheet, BoneA=simple.OutputPort(sheet, 1),
+                                       BoneB=simple.OutputPort(sheet, 2), Thickness=lig.thickness)
+        tets = lm.fetch(simple.TetrahedralizeLigament(Input=solid))
+        bone_a, bone_b = simple.OutputPort(solid, 1), simple.OutputPort(solid, 2)
         block = data.GetBlock(i)
         check(block.GetNumberOfCells() == tets.GetNumberOfCells() and
               np.array_equal(lt.points_of(block), lt.points_of(tets)),

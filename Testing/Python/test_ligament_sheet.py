@@ -26,16 +26,36 @@ def main():
     check(s.GetNumberOfPoints() == 120, "10 x 12 samples expected, got %d" % s.GetNumberOfPoints())
     fd = s.GetFieldData()
     close(fd.GetArray("Length").GetValue(0), D - RA - RB, 1e-9, "Length")
-    close(fd.GetArray("WidthA").GetValue(0), 10.0, 0.5, "WidthA")
+    close(fd.GetArray("WidthA").GetValue(0), 10.0, 1e-9, "WidthA")  # contact points inserted
+    close(fd.GetArray("MaxContactShift").GetValue(0), 0.0, 1e-12, "no fibre enters a bone")
     check(fd.GetAbstractArray("LigamentName").GetValue(0) == "CB", "LigamentName")
     contact = np.array([s.GetPointData().GetArray("BoneContact").GetValue(i)
                         for i in range(s.GetNumberOfPoints())])
     vid = np.array([s.GetPointData().GetArray("BoneVertexId").GetValue(i)
                     for i in range(s.GetNumberOfPoints())])
-    pa = points_of(a.GetClientSideObject().GetOutputDataObject(0))
+    # Contact vertices are vertices of the refined bones (outputs 1 and 2): the input's
+    # vertices first, unchanged, then the inserted contact points.
+    pa0 = points_of(a.GetClientSideObject().GetOutputDataObject(0))
     pts = points_of(s)
     check((contact == 1).sum() == 10 and (contact == 2).sum() == 10, "contact counts")
-    check(np.all(pa[vid[contact == 1]] == pts[contact == 1]), "contact vertices are bone A vertices")
+    for port, code in ((1, 1), (2, 2)):
+        refined = lm.fetch(sheet, "LigamentSheet bone %d" % port, port=port)
+        pr = points_of(refined)
+        check(np.all(pr[vid[contact == code]] == pts[contact == code]),
+              "contact vertices are vertices of the refined bone %d" % port)
+        flags = np.array([refined.GetPointData().GetArray("LigamentContact").GetValue(i)
+                          for i in range(refined.GetNumberOfPoints())])
+        check(set(np.nonzero(flags)[0]) == set(vid[contact == code]), "LigamentContact marks them")
+    pr = points_of(lm.fetch(sheet, port=1))
+    check(np.array_equal(pr[:len(pa0)], pa0), "the original vertices keep their ids")
+    # The paper's snapping: existing bone vertices (the 0.5 mm rings bound the width).
+    snapped = lm.fetch(simple.LigamentSheet(BoneA=a, BoneB=b, Landmarks=lms, ContactVertices=1,
+                                            BoneALandmark1="CBP_R", BoneALandmark2="CBD_R",
+                                            BoneBLandmark1="CBP_U", BoneBLandmark2="CBD_U"))
+    sid = np.array([snapped.GetPointData().GetArray("BoneVertexId").GetValue(i)
+                    for i in range(snapped.GetNumberOfPoints())])
+    check(np.all(pa0[sid[contact == 1]] == points_of(snapped)[contact == 1]),
+          "snapped contact vertices are input bone A vertices")
 
     # Mid-point mode with a width gives the same sheet.
     mid = simple.LigamentSheet(BoneA=a, BoneB=b, Landmarks=lms, EndPointMode=1,

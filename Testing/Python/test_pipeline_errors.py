@@ -173,7 +173,8 @@ def main():
                                                                      "--ligaments", "CB"])
     check(rc == 0 and sorted(os.listdir(o("g"))) == sorted(
         ["CB_sheet.vtp", "CB_solid.vtp", "landmarks.csv", "landmarks.mrk.json", "metrics.csv",
-         "metrics.md", "run.json"]), "complete run after the interrupted one: %s" % err)
+         "metrics.md", "radius_refined.vtp", "ulna_refined.vtp", "run.json"]),
+          "complete run after the interrupted one: %s %s" % (sorted(os.listdir(o("g"))), err))
     before = sorted(os.listdir(o("g")))
     os.environ["LIGAMENT_TEST_INTERRUPT_AFTER"] = "1"
     try:

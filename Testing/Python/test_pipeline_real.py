@@ -3,9 +3,9 @@ pair (Data/bones/opensim, metres x1000, refined by Loop subdivision; closed and
 manifold), labelled with the definition's IOM landmarks by PlaceLandmarksByPercentage. Training
 folder: 5 smoothly deformed copies of the pair (written as files, the atlas built by
 pipeline.build_atlas); patient: a further deformed copy, mirrored (a left arm: the right models
-serve it mirrored), rotated and translated, modelled by pipeline.model_patient (AB and DOB with
-tetrahedra; why not the other three: see main()). Every transferred landmark must lie within
-2 mm of its known vertex (the deformations keep the vertex correspondence). The same patient
+serve it mirrored), rotated and translated, modelled by pipeline.model_patient (all five IOM ligaments with tetrahedra, and the bones
+refined with their contact vertices). Every transferred landmark must lie within 2 mm of its
+known vertex (the deformations keep the vertex correspondence). The same patient
 declared a right arm must be refused by the side check. Run by CTest under pvpython."""
 
 import os
@@ -105,13 +105,10 @@ def main():
         patient[bone] = write_mesh(os.path.join(tmp, "patient_left_%s.vtp" % bone), p,
                                    pair.tris[bone][:, ::-1])
         truth.update({l: p[i] for l, i in ids[bone].items()})
-    # Of the five IOM ligaments, LigamentSheet refuses three on this pair with the landmarks
-    # PlaceLandmarksByPercentage gives (CB would cross the radius, DOAC and POC snap both ends to
-    # one vertex: CBP_R and DOAC_R fall on the same radius vertex): a property of the labelling
-    # of this bone pair, not of the transfer (the same happens with the exact landmarks, checked
-    # below). AB and DOB are built with tetrahedra.
-    res = pipeline.model_patient(atlas, patient, "left", os.path.join(tmp, "out"),
-                                 ligaments=["AB", "DOB"])
+    # All five IOM ligaments with tetrahedra (once LigamentSheet refused three on this pair with
+    # the landmarks of the support-point rule that PlaceLandmarksByPercentage used before the
+    # crest finder).
+    res = pipeline.model_patient(atlas, patient, "left", os.path.join(tmp, "out"))
     check(res["status"] == "ok", "patient run: %s" % res["ligaments"])
     got = read_csv_landmarks(os.path.join(res["output"], "landmarks.csv"))
     err = {l: float(np.linalg.norm(got[l][0] - truth[l])) for l in truth}
@@ -121,19 +118,18 @@ def main():
         res["fits"]["ulna"]["rms_mm"], res["timings_s"]["total"]))
     check(sorted(got) == sorted(truth), "labels %s" % sorted(got))
     check(max(err.values()) < MAX_ERROR_MM, "every transferred landmark within 2 mm: %s" % err)
-    for lig in ("AB", "DOB"):
+    for lig in ("CB", "AB", "DOAC", "DOB", "POC"):
         check(os.path.getsize(os.path.join(res["output"], "%s_tets.vtu" % lig)) > 0, lig)
-    # The exact landmarks on the undeformed pair: LigamentSheet refuses CB as well.
+    for bone in ("radius", "ulna"):
+        check(os.path.getsize(os.path.join(res["output"], "%s_refined.vtp" % bone)) > 0, bone)
+    # The exact landmarks on the undeformed pair: CB is built there too.
     exact = {l: pair.pts[b][i] for b in ("radius", "ulna") for l, i in ids[b].items()}
     sheet = simple.LigamentSheet(BoneA=producer(radius), BoneB=producer(ulna),
                                  Landmarks=producer(landmarks(exact)), BoneALandmark1="CBP_R",
                                  BoneALandmark2="CBD_R", BoneBLandmark1="CBP_U",
                                  BoneBLandmark2="CBD_U")
-    try:
-        lm.fetch(sheet, "CB from the exact landmarks")
-        check(False, "CB from the exact landmarks was built: the note above is out of date")
-    except lm.LigamentError as e:
-        print("as expected, with the exact landmarks too: %s" % e)
+    cb = lm.fetch(sheet, "CB from the exact landmarks")
+    check(cb.GetNumberOfCells() > 0, "CB from the exact landmarks")
     # The same patient declared as a right arm: refused by the side check.
     try:
         pipeline.model_patient(atlas, patient, "right", os.path.join(tmp, "out_right"),

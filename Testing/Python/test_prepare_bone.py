@@ -25,7 +25,8 @@ from vtkmodules.vtkCommonDataModel import vtkPolyData
 from vtkmodules.vtkFiltersCore import vtkFeatureEdges
 
 import ligament_modeling as lm
-from ligament_testing import (BONE_DATA, check, points_of, polydata, producer, run_main, setup,
+from ligament_testing import (BONE_DATA, check, landmarks, points_of, polydata, producer,
+                              run_main, setup,
                               triangles_of)
 
 
@@ -184,9 +185,30 @@ def segment_placement(rdata, udata):
     w = min(0.25 * (hi - lo + 1.0), 6.0)
     hs = np.arange(lo, hi + 1e-9, 0.25)
     gaps = np.array([section_gap(R, tr, U, tu, h) for h in hs])
+    # heights where each bone's cross-section is one piece (not, say, the ulnar head and its
+    # styloid side by side: a sheet to the styloid would pass through the head)
+    whole = np.array([pieces(rdata, a, h) == 1 and pieces(udata, a, h) == 1 for h in hs])
     g, h = max((gaps[np.abs(hs - h) <= w / 2 + 1e-9].min(), h) for h in hs
-               if h - w / 2 >= lo - 1e-9 and h + w / 2 <= hi + 1e-9)
+               if h - w / 2 >= lo - 1e-9 and h + w / 2 <= hi + 1e-9
+               and whole[np.abs(hs - h) <= w / 2 + 1e-9].all())
     return w, float(h), float(g)
+
+
+def pieces(data, axis, h):
+    """Number of connected pieces of the bone's cross-section at height h (vtkCutter)."""
+    from vtkmodules.vtkCommonDataModel import vtkPlane
+    from vtkmodules.vtkFiltersCore import vtkCutter, vtkPolyDataConnectivityFilter
+    plane = vtkPlane()
+    plane.SetOrigin(*(h * axis))
+    plane.SetNormal(*axis)
+    cut = vtkCutter()
+    cut.SetInputData(data)
+    cut.SetCutFunction(plane)
+    conn = vtkPolyDataConnectivityFilter()
+    conn.SetInputConnection(cut.GetOutputPort())
+    conn.SetExtractionModeToAllRegions()
+    conn.Update()
+    return conn.GetNumberOfExtractedRegions()
 
 
 def percent_at(data, axis, h):
@@ -221,8 +243,11 @@ def check_pair(simple, name, radius, ulna, partial, head_to_toe=False):
     if partial:
         width, h, g = segment_placement(rdata, udata)
         axis = field(rdata, "LengthAxis")
-        rprops = dict(Labels=["M_R"], Percentages=[percent_at(rdata, axis, h)])
-        uprops = dict(Labels=["M_U"], Percentages=[percent_at(udata, axis, h)])
+        # percentages of the segments' own lengths (a partial bone's BoneLength is given)
+        rprops = dict(Labels=["M_R"], Percentages=[percent_at(rdata, axis, h)],
+                      BoneLength=field(rdata, "BoneLength"))
+        uprops = dict(Labels=["M_U"], Percentages=[percent_at(udata, axis, h)],
+                      BoneLength=field(udata, "BoneLength"))
         sprops = dict(EndPointMode=1, BoneAMidLandmark="M_R", BoneBMidLandmark="M_U",
                       BoneAWidth=width, BoneBWidth=width)
         what = "mid height %.2f mm, width %.2f mm, smallest gap %.2f mm" % (h, width, g)
@@ -268,39 +293,56 @@ def check_pair(simple, name, radius, ulna, partial, head_to_toe=False):
 
 
 def touching_segments_refused(simple, radius, ulna):
-    """The honest refusal on real data: on ControlSample2 the proximal 80-92 % of each
-    segment's own length lies in the distal radioulnar joint (the bones about 1 mm apart,
-    and the heights differ since the segments differ in length); a sheet there passes
-    through the ulna and must be refused with that message."""
-    lr = simple.PlaceLandmarksByPercentage(Bone=radius, OtherBone=ulna, Labels=["P_R", "D_R"],
-                                           Percentages=[92.0, 80.0])
-    lu = simple.PlaceLandmarksByPercentage(Bone=ulna, OtherBone=radius, Labels=["P_U", "D_U"],
-                                           Percentages=[92.0, 80.0])
+    """The honest refusal on real data: on ControlSample2 the two segments meet in the distal
+    radioulnar joint (the bones about 1 mm apart). A ligament given there (its four landmarks at
+    the closest points of the two bones, 3 mm apart along the bone) has no room between the
+    bones and must be refused with a message naming it and the bones. (Placed by
+    PlaceLandmarksByPercentage the landmarks would not be there: the crest finder puts them on
+    the edges of the ulnar notch, not in the joint.)"""
+    from vtkmodules.vtkCommonDataModel import vtkPointLocator
+    rdata, udata = lm.fetch(radius), lm.fetch(ulna)
+    a = field(rdata, "LengthAxis")
+    R, U = points_of(rdata), points_of(udata)
+    loc = vtkPointLocator()
+    loc.SetDataSet(udata)
+    loc.BuildLocator()
+    near = np.array([U[loc.FindClosestPoint(*p)] for p in R])
+    gap = np.linalg.norm(R - near, axis=1)
+    i = int(np.argmin(gap))
+    h = R[i] @ a
+    band = np.nonzero(np.abs(R @ a - (h + 3.0)) < 0.5)[0]
+    check(len(band) > 0, "no radius vertices 3 mm from the closest point")
+    k = band[int(np.argmin(gap[band]))]
+    marks = landmarks({"P_R": R[k], "D_R": R[i], "P_U": near[k], "D_U": near[i]})
     try:
-        sheet_of(simple, "ControlSample2 (touching)", radius, ulna,
-                 simple.AppendGeometry(Input=[lr, lu]), BoneALandmark1="P_R",
-                 BoneALandmark2="D_R", BoneBLandmark1="P_U", BoneBLandmark2="D_U")
+        sheet_of(simple, "ControlSample2 (touching)", radius, ulna, producer(marks),
+                 BoneALandmark1="P_R", BoneALandmark2="D_R", BoneBLandmark1="P_U",
+                 BoneBLandmark2="D_U")
     except lm.LigamentError as e:
-        check("would pass through" in str(e) and "should lie on the borders" in str(e),
+        check("the bones touch where the ligament CB should run" in str(e) and
+              "BoneA" in str(e) and "BoneB" in str(e) and "distal radioulnar" in str(e),
               "unexpected message: %s" % e)
-        print("touching segments refused: %s" % str(e).split("LigamentSheet: ")[-1])
+        print("touching segments (%.2f and %.2f mm apart) refused: %s"
+              % (gap[i], gap[k], str(e).split("LigamentSheet: ")[-1]))
         return
-    raise AssertionError("a sheet through the touching ControlSample2 segments was accepted")
+    raise AssertionError("a sheet in the distal radioulnar joint of ControlSample2 was accepted")
 
 
 def short_segment_warned(simple, ulna, radius):
-    """InjurySample2's ulna is a 7.4 mm cap: 80 and 92 % of its length are 0.9 mm apart, within
-    the 2 mm placement slab, so both land on one vertex; PlaceLandmarksByPercentage says so."""
+    """InjurySample2's ulna is a 7.4 mm cap: 80 and 92 % of its length are 0.9 mm apart along
+    it, and the crest points there under 0.5 mm apart; PlaceLandmarksByPercentage says so."""
     from ligament_modeling.ligaments import fetch_with_warnings
     d, warnings = fetch_with_warnings(simple.PlaceLandmarksByPercentage(
-        Bone=ulna, OtherBone=radius, Labels=["P_U", "D_U"], Percentages=[92.0, 80.0]),
+        Bone=ulna, OtherBone=radius, Labels=["P_U", "D_U"], Percentages=[92.0, 80.0],
+        BoneLength=field(lm.fetch(ulna), "BoneLength")),
         "PlaceLandmarks on the InjurySample2 ulna cap")
-    ids = d.GetPointData().GetArray("BoneVertexId")
-    check(ids.GetValue(0) == ids.GetValue(1), "the two landmarks are on different vertices")
-    check(any("landmarks 'P_U' and 'D_U' are the same bone vertex" in w for w in warnings),
-          "no warning about the coinciding landmarks: %s" % warnings)
-    print("coinciding landmarks on the short segment warned about: %s"
-          % [w for w in warnings if "same bone vertex" in w][0])
+    gap = float(np.linalg.norm(np.subtract(d.GetPoint(0), d.GetPoint(1))))
+    said = [w for w in warnings if "landmarks 'P_U' and 'D_U' are" in w and "no width" in w]
+    check(gap < 1.0, "the two landmarks are %.2f mm apart" % gap)
+    check(said or gap >= 0.5, "no warning about the coinciding landmarks (%.2f mm): %s"
+          % (gap, warnings))
+    print("landmarks %.2f mm apart on the short segment%s" % (
+        gap, ", warned about: %s" % said[0] if said else ""))
 
 
 def bad_input(simple):

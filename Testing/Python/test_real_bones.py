@@ -1,9 +1,12 @@
 """LigamentSheet + ExtrudeLigament on the real bones in Data/bones, checked with
 VTK's own geometry filters (independent of the CGAL code under test):
-- every contact vertex is a bone vertex (exact coordinates and id);
-- the sheet does not pass through either bone (vtkOBBTree segment tests, vtkSelectEnclosedPoints);
+- every contact vertex is a vertex of the refined bone the sheet outputs (exact coordinates
+  and id), whose original vertices are the input's;
+- the sheet does not enter either bone by more than 0.05 mm (vtkImplicitPolyDataDistance along
+  every fibre, vtkSelectEnclosedPoints for the interior vertices);
 - the solid is closed and manifold (vtkFeatureEdges) with volume = area x thickness within 2 %
-  (vtkMassProperties).
+  (vtkMassProperties); conformed to the bones (Extrude Ligament with the sheet's bones), none
+  of its vertices is inside a bone.
 Coarse meshes are refined by Loop subdivision (closed ones only) and scaled to mm: the OpenSim
 bones are in metres (x1000), the openforge ones in arbitrary units (x50 gives a 236 mm radius).
 """
@@ -11,7 +14,7 @@ bones are in metres (x1000), the openforge ones in arbitrary units (x50 gives a 
 import numpy as np
 from vtkmodules.vtkCommonCore import vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkPolyData
-from vtkmodules.vtkFiltersCore import vtkFeatureEdges, vtkMassProperties
+from vtkmodules.vtkFiltersCore import vtkFeatureEdges, vtkImplicitPolyDataDistance, vtkMassProperties
 from vtkmodules.vtkFiltersModeling import vtkSelectEnclosedPoints
 from vtkmodules.vtkFiltersGeneral import vtkOBBTree
 from vtkmodules.vtkCommonDataModel import vtkCellLocator
@@ -47,16 +50,12 @@ def edge_counts(pd):
     return boundary, fe.GetOutput().GetNumberOfCells()
 
 
-def segment_hits(bone, a, b, trim):
-    tree = vtkOBBTree()
-    tree.SetDataSet(bone)
-    tree.BuildLocator()
-    d = b - a
-    n = np.linalg.norm(d)
-    u = d / n
-    pts = vtkPoints()
-    tree.IntersectWithLine(a + trim * u, b - trim * u, pts, None)
-    return pts.GetNumberOfPoints()
+def depth(bone, points):
+    """Largest depth (mm) of the points inside a closed bone (0 when all are outside):
+    VTK's signed distance to the surface."""
+    f = vtkImplicitPolyDataDistance()
+    f.SetInput(bone)
+    return max(0.0, max(-f.EvaluateFunction(*p) for p in points))
 
 
 def inside_count(bone, pts):
@@ -86,7 +85,6 @@ def check_case(simple, name, ra, ul, scale, sub, closed, axis):
     lms["MID_U"] = 0.5 * (lms["U_P"] + lms["U_D"])
     pr, pu = producer(radius), producer(ulna)
     lp = producer(landmarks(lms))
-    # Mid-points need not be vertices: snap them to the surface first (within 1 mm anyway).
     sheet = simple.LigamentSheet(BoneA=pr, BoneB=pu, Landmarks=lp, LigamentName="CB",
                                  BoneALandmark1="R_P", BoneALandmark2="R_D",
                                  BoneBLandmark1="U_P", BoneBLandmark2="U_D")
@@ -97,20 +95,24 @@ def check_case(simple, name, ra, ul, scale, sub, closed, axis):
     vid = np.array([s.GetPointData().GetArray("BoneVertexId").GetValue(i)
                     for i in range(s.GetNumberOfPoints())])
     for code, bone in ((1, radius), (2, ulna)):
-        bp = points_of(bone)
+        refined = lm.fetch(sheet, "LigamentSheet %s bone %d" % (name, code), port=code)
+        bp = points_of(refined)
+        check(np.array_equal(bp[:bone.GetNumberOfPoints()], points_of(bone)),
+              "%s: the refined bone changed the input's vertices" % name)
         sel = contact == code
         check(sel.sum() >= 2, "%s: too few contact vertices on bone %d" % (name, code))
         check(np.all(vid[sel] >= 0), "%s: contact vertex without bone vertex id" % name)
         check(np.all(bp[vid[sel]] == pts[sel]), "%s: a contact vertex is not a bone vertex" % name)
-    # Not through either bone: inter-bone segments (one per contact column) and interior vertices.
+    # Not through either bone: the fibres (one per contact column, every 0.2 mm) and the
+    # interior vertices.
     ia = np.where(contact == 1)[0]
     ib = np.where(contact == 2)[0]
-    for a_i, b_i in zip(ia, ib):
-        a, b = pts[a_i], pts[b_i]
-        trim = min(0.5, 0.1 * np.linalg.norm(b - a))
+    if closed:
         for bone in (radius, ulna):
-            check(segment_hits(bone, a, b, trim) == 0,
-                  "%s: the sheet passes through a bone between %s and %s" % (name, a, b))
+            fibres = [pts[a_i] + t * (pts[b_i] - pts[a_i]) for a_i, b_i in zip(ia, ib)
+                      for t in np.linspace(0, 1, int(np.linalg.norm(pts[b_i] - pts[a_i]) / 0.2) + 2)]
+            d = depth(bone, fibres)
+            check(d <= 0.05, "%s: the sheet enters a bone by %.3f mm" % (name, d))
     interior = pts[contact == 0]
     if closed:
         for bone in (radius, ulna):
@@ -129,6 +131,17 @@ def check_case(simple, name, ra, ul, scale, sub, closed, axis):
         area = solid.GetFieldData().GetArray("SheetArea").GetValue(0)
         close(mp.GetVolume() / (area * t), 1.0, 0.02, "%s: volume / (area x %g)" % (name, t))
         check(solid.GetFieldData().GetArray("Volume").GetValue(0) > 0, "outward orientation")
+    # Conformed to the bones: no solid vertex inside either, the thickness kept.
+    conformed = lm.fetch(simple.ExtrudeLigament(Input=sheet, BoneA=simple.OutputPort(sheet, 1),
+                                                BoneB=simple.OutputPort(sheet, 2),
+                                                Thickness=thicknesses[0]), "conformed %s" % name)
+    check(edge_counts(conformed) == (0, 0), "%s: conformed solid not closed" % name)
+    if closed:
+        for bone in (radius, ulna):
+            d = depth(bone, points_of(conformed))
+            check(d <= 0.05, "%s: the conformed solid enters a bone by %.3f mm" % (name, d))
+    close(conformed.GetFieldData().GetArray("MeasuredThickness").GetValue(0), thicknesses[0],
+          0.01 * thicknesses[0], "%s: measured thickness" % name)
 
     # Tetrahedra (TetGen, ratio bound 1.5): none inverted, volume kept, contact nodes carried.
     # On these curved, snapped sheets TetGen leaves boundary tetrahedra above the bound (see
@@ -168,13 +181,13 @@ def main():
     for case in CASES:
         check_case(simple, *case)
 
-    # Non-manifold coarse OpenSim bones (x1000, not refined): accepted without snapping, and
-    # the contact points then lie on the bone surfaces.
+    # Non-manifold coarse OpenSim bones (x1000, not refined): accepted with projected contact
+    # points (ContactVertices 2), which then lie on the bone surfaces.
     radius = read_bone("opensim/r_radius.vtp", 1000.0)
     ulna = read_bone("opensim/r_ulna.vtp", 1000.0)
     lms, _ = facing_landmarks(radius, ulna, {"P": 0.6, "D": 0.5}, "R_", "U_")
     pr, pu, lp = producer(radius), producer(ulna), producer(landmarks(lms))
-    s = lm.fetch(simple.LigamentSheet(BoneA=pr, BoneB=pu, Landmarks=lp, SnapToBoneVertices=0,
+    s = lm.fetch(simple.LigamentSheet(BoneA=pr, BoneB=pu, Landmarks=lp, ContactVertices=2,
                                       BoneALandmark1="R_P", BoneALandmark2="R_D",
                                       BoneBLandmark1="U_P", BoneBLandmark2="U_D"))
     loc = vtkCellLocator()
