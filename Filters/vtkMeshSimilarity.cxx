@@ -136,6 +136,7 @@ int vtkMeshSimilarity::RequestData(
     vtkFieldData* fd = output->GetFieldData();
     using ligament::vtk::addField;
     addField(fd, "MeanEuclideanDistance", r.meanEuclideanDistance);
+    addField(fd, "MeanSquaredDistance", r.meanSquaredDistance);
     addField(fd, "AverageSymmetricSurfaceDistance", r.averageSymmetricSurfaceDistance);
     addField(fd, "RMSSymmetricSurfaceDistance", r.rmsSymmetricSurfaceDistance);
     addField(fd, "HausdorffDistance", r.hausdorffDistance);

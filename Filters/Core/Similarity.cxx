@@ -138,6 +138,7 @@ SimilarityResult combine(DirectedDistances mr, DirectedDistances rm, double p)
   SimilarityResult r;
   const double n = static_cast<double>(mr.distance.size() + rm.distance.size());
   r.meanEuclideanDistance = mr.mean;
+  r.meanSquaredDistance = mr.distance.empty() ? 0.0 : mr.sumOfSquares / static_cast<double>(mr.distance.size());
   r.averageSymmetricSurfaceDistance = (mr.sum + rm.sum) / n;
   r.rmsSymmetricSurfaceDistance = std::sqrt((mr.sumOfSquares + rm.sumOfSquares) / n);
   r.hausdorffDistance = std::max(mr.max, rm.max);

@@ -5,6 +5,7 @@
 // Definitions (M = mesh, R = reference, d(p, X) = distance of p to X, see DistanceMethod):
 //   dMR[i] = d(M_i, R) for every vertex of M,  dRM[j] = d(R_j, M) for every vertex of R
 //   MeanEuclideanDistance            = mean(dMR)                      (directed, M -> R)
+//   MeanSquaredDistance              = mean(dMR^2)  (mm^2)            (directed, M -> R)
 //   AverageSymmetricSurfaceDistance  = (sum dMR + sum dRM) / (|M| + |R|)          (pooled)
 //   RMSSymmetricSurfaceDistance      = sqrt((sum dMR^2 + sum dRM^2) / (|M| + |R|)) (pooled)
 //   HausdorffDistance                = max(max dMR, max dRM)
@@ -59,6 +60,7 @@ struct SimilarityResult
   DirectedDistances meshToReference; ///< per vertex of M: distance to R
   DirectedDistances referenceToMesh; ///< per vertex of R: distance to M
   double meanEuclideanDistance = 0;  ///< = meshToReference.mean
+  double meanSquaredDistance = 0;    ///< = mean of meshToReference.distance^2 (mm^2)
   double averageSymmetricSurfaceDistance = 0;
   double rmsSymmetricSurfaceDistance = 0;
   double hausdorffDistance = 0;

@@ -62,6 +62,7 @@ TEST(Similarity, HandComputedPointToPoint)
   EXPECT_DOUBLE_EQ(r.referenceToMesh.distance[1], 2.0);
   EXPECT_DOUBLE_EQ(r.referenceToMesh.distance[2], 2.0);
   EXPECT_DOUBLE_EQ(r.meanEuclideanDistance, 0.5);
+  EXPECT_DOUBLE_EQ(r.meanSquaredDistance, 0.5); // (0 + 1) / 2, mm^2
   EXPECT_DOUBLE_EQ(r.meshToReference.mean, 0.5);
   EXPECT_DOUBLE_EQ(r.referenceToMesh.mean, 4.0 / 3.0);
   EXPECT_DOUBLE_EQ(r.meshToReference.max, 1.0);
@@ -118,6 +119,7 @@ TEST(Similarity, TranslatedGridGivesTheOffsetEverywhere)
     opt.threads = threads;
     const SimilarityResult r = computeSimilarity(M, R, opt);
     EXPECT_NEAR(r.meanEuclideanDistance, t, 1e-12);
+    EXPECT_NEAR(r.meanSquaredDistance, t * t, 1e-12);
     EXPECT_NEAR(r.averageSymmetricSurfaceDistance, t, 1e-12);
     EXPECT_NEAR(r.rmsSymmetricSurfaceDistance, t, 1e-12);
     EXPECT_NEAR(r.hausdorffDistance, t, 1e-12);

@@ -88,6 +88,8 @@ def compare_with_vtk(mesh_src, mesh, ref_src, ref, label):
           label + ": MeanEuclideanDistance = mean of VTK's Distance (A)")
     close(field(ours, "MeanDistanceMeshToReference"), float(np.mean(d_ab)),
           label + ": directed mean M->R")
+    close(field(ours, "MeanSquaredDistance"), float(np.mean(d_ab ** 2)),
+          label + ": MeanSquaredDistance = mean of VTK's Distance (A) squared")
     close(field(ours, "MeanDistanceReferenceToMesh"), float(np.mean(d_ba)),
           label + ": directed mean R->M = mean of VTK's Distance (B)")
     n = len(d_ab) + len(d_ba)
