@@ -4,6 +4,7 @@ Real bones come from $LIGAMENT_BONE_DATA (default: the project's Data/bones, whe
 the tests use ship with their licences).
 """
 
+import math
 import os
 import sys
 
@@ -189,6 +190,21 @@ def read_mesh(path):
     pts = vtk_to_numpy(pd.GetPoints().GetData()).astype(float)
     tris = vtk_to_numpy(pd.GetPolys().GetConnectivityArray()).reshape(-1, 3)
     return pts, tris
+
+
+def surface_distance(points, triangles, p):
+    """Distance (mm) from point p to the triangle surface (points, triangles): VTK's cell
+    locator, exact point-to-triangle distance."""
+    from vtkmodules.vtkCommonDataModel import vtkCellLocator
+    import vtkmodules.vtkCommonCore as cc
+    pd = polydata(points, triangles)
+    loc = vtkCellLocator()
+    loc.SetDataSet(pd)
+    loc.BuildLocator()
+    closest = [0.0, 0.0, 0.0]
+    cell, sub, d2 = cc.reference(0), cc.reference(0), cc.reference(0.0)
+    loc.FindClosestPoint([float(x) for x in p], closest, cell, sub, d2)
+    return math.sqrt(float(d2))
 
 
 def read_xml(path):

@@ -8,10 +8,11 @@ r_* and arm_r_* are right bones, l_* the r_ ones mirrored, arm_r_* come from ano
   a raw reference without Side is refused unless ReferenceSide is given;
 - a given Side overrides the reference (SideMethod "given"; SideFromReference still reported);
 - two mirror-symmetric shapes (cylinders of different size) give "unknown", "undetermined";
-- the synthetic demo bones (parametric, nearly mirror symmetric) are never given the wrong
-  side (their ratio is reported).
+- deformed real radii of the demo cohort (both sides, mirrored and not, three source models)
+  get their own side against the right reference.
 """
 
+import json
 import os
 
 from vtkmodules.vtkCommonTransforms import vtkTransform
@@ -122,16 +123,24 @@ def main():
     check(field(sym, "SideRatio") < THRESHOLD, "cylinder ratio %g" % field(sym, "SideRatio"))
     check(field(sym, "SideFromReference") == "undetermined", "SideFromReference")
 
-    # The synthetic demo bones (both right): one subject against another's radius. They are
-    # nearly mirror symmetric: never the wrong side, "unknown" at the default threshold.
-    demo = os.path.join(lm.project_root(), "Data", "demo")
-    d = side_of(simple, "demo01 radius vs synth001 right radius",
-                simple.OpenDataFile(os.path.join(demo, "demo01_radius.vtp")),
-                simple.OpenDataFile(os.path.join(demo, "cohort", "training",
-                                                 "synth001_R_radius.vtp")), BoneType=0)
-    check(field(d, "Side") != "left", "demo01 radius (right) taken as left")
-    print("demo bones: ratio %.3f (threshold %g)" % (field(d, "SideRatio"), THRESHOLD))
-
+    # The demo cohort: deformed real radii of both sides (three source models, half of them
+    # mirrored) against the right OpenSim reference. Bowing, torsion and bumps can make a bone
+    # and its mirror image fit about equally: never the wrong side, and most decided.
+    cohort = lm.project_root() + "/Data/demo/cohort"
+    manifest = json.load(open(os.path.join(cohort, "cohort.json")))
+    ref = opensim(simple, "r_radius.vtp")
+    decided = 0
+    for s in manifest["subjects"]:
+        d = side_of(simple, "cohort %s %s radius vs r_radius" % (s["subject"], s["side_name"]),
+                    simple.OpenDataFile(os.path.join(cohort, s["files"]["radius"])), ref,
+                    BoneType=0, ReferenceSide=2, Side=0)
+        got = field(d, "Side")
+        check(got in (s["side_name"], "unknown"), "%s %s radius taken as %s: %s"
+              % (s["subject"], s["side_name"], got, field(d, "SideMethod")))
+        decided += got == s["side_name"]
+    n = len(manifest["subjects"])
+    print("cohort radii: %d of %d sides decided (the rest undetermined, none wrong)" % (decided, n))
+    check(decided >= 0.75 * n, "only %d of %d cohort radii decided" % (decided, n))
 
 if __name__ == "__main__":
     run_main(main)
