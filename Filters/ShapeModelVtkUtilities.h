@@ -343,6 +343,8 @@ ModelBuildingOptions buildingOptions(Filter* f)
   o.referenceIndex = f->GetReferenceIndex();
   o.noiseVariance = f->GetNoiseVariance();
   o.maxModes = f->GetNumberOfModes();
+  o.surfaceAlignment = f->GetSurfaceAlignment() != 0;
+  o.alignmentLandmarkWeight = f->GetAlignmentLandmarkWeight();
   return o;
 }
 

@@ -1,5 +1,6 @@
 #include "vtkRegisterShapeModel.h"
 
+#include "RigidAlignment.h"
 #include "SpatialSearch.h"
 #include "MeshChecks.h"
 #include "ShapeModelVtkUtilities.h"
@@ -15,6 +16,8 @@
 #include <vtkPointSet.h>
 #include <vtkPolyData.h>
 #include <vtkStringArray.h>
+
+#include <Eigen/LU>
 
 #include <chrono>
 
@@ -32,6 +35,8 @@ vtkRegisterShapeModel::vtkRegisterShapeModel()
 void vtkRegisterShapeModel::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
+  os << indent << "EstimatePose: " << this->EstimatePose << "\n";
+  os << indent << "EstimateScale: " << this->EstimateScale << "\n";
 }
 
 int vtkRegisterShapeModel::FillOutputPortInformation(int, vtkInformation* info)
@@ -105,25 +110,38 @@ int vtkRegisterShapeModel::RequestData(
                        "TargetLandmarks; use the same labels in both");
     }
     this->UpdateProgress(0.02);
-    if (opt.alignRigidly)
+    const bool estimateScale = this->EstimateScale != 0;
+    const bool estimatePose = this->EstimatePose != 0 || estimateScale;
+    // Pose: reference -> target. The Gaussian process is built on the reference as given
+    // (the kernel does not change under a rigid motion, and a scale belongs to the pose).
+    Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
+    // With the scale but without AlignRigidly (the meshes already in one frame) the start of
+    // the scale comes from ICP with scaling from the input pose: the fit's one-sided
+    // distances (reference -> target) see little of a target longer than the reference (its
+    // uncovered ends), RigidAlign's symmetric ICP sees both.
+    if (opt.alignRigidly || estimateScale)
     {
-      RigidMotion start;
-      const RigidMotion* startPtr = nullptr;
+      RigidAlignmentOptions ro;
+      ro.threads = opt.threads;
+      ro.allowScaling = estimateScale;
+      ro.usePrincipalAxes = opt.alignRigidly;
       if (pairs.size() >= 3)
       {
-        std::vector<Vec3> a, b;
+        // landmark-weighted ICP from the landmarks' fit
         for (const auto& pq : pairs)
         {
-          a.push_back(pq.first);
-          b.push_back(pq.second);
+          ro.movingLandmarks.push_back(pq.first);
+          ro.fixedLandmarks.push_back(pq.second);
         }
-        start = alignPoints(a, b);
-        startPtr = &start;
+        ro.landmarkWeight = opt.fitting.landmarkWeight;
       }
-      const RigidMotion m = alignRigidly(reference, target, startPtr, opt.threads).motion;
-      reference = transformed(reference, m);
-      for (auto& pq : pairs)
-        pq.first = m.apply(pq.first);
+      if (estimatePose)
+        ro.maxIterations = 30; // the joint fit refines the pose
+      const RigidAlignmentResult rigid = alignRigid(reference, target, ro);
+      for (const auto& w : rigid.warnings)
+        if (!(estimatePose && w.rfind("RigidAlign: ICP did not converge", 0) == 0))
+          vtkWarningMacro(<< w);
+      pose = rigid.transform;
     }
     this->UpdateProgress(0.05);
     const KernelPtr kernel = makeMultiScaleKernel(opt.kernel);
@@ -134,19 +152,30 @@ int vtkRegisterShapeModel::RequestData(
     const ShapeModel model = lowRankApproximation(reference, *kernel, lr);
     const auto t1 = std::chrono::steady_clock::now();
     FittingOptions fo = opt.fitting;
+    fo.initialPose = pose;
+    fo.estimatePose = estimatePose;
+    fo.estimateScale = estimateScale;
     const PointIndex refIndex(reference.points);
     std::vector<Vec3> offsets;
     for (const auto& pq : pairs)
     {
+      // offsets in the reference frame, target landmarks in the target frame
       const int id = refIndex.nearest(pq.first).first;
       offsets.push_back(pq.first - reference.points[static_cast<std::size_t>(id)]);
-      fo.landmarks.push_back({ id, pq.second - offsets.back() });
+      fo.landmarks.push_back({ id, pq.second - pose.topLeftCorner<3, 3>() * offsets.back() });
     }
     fo.progress = lvtk::progressOf(this, 0.3, 0.98);
     const FittingResult fit = fitShapeModel(model, target, fo);
     const auto t2 = std::chrono::steady_clock::now();
 
-    output->ShallowCopy(lvtk::toPolyData(fit.fitted));
+    // The fitted instance placed on the target by the fitted pose (identity without pose
+    // estimation and rigid alignment).
+    TriMesh placed = fit.fitted;
+    placed.points = transformPoints(fit.pose, fit.fitted.points);
+    if (fit.pose.topLeftCorner<3, 3>().determinant() < 0)
+      for (auto& t : placed.triangles)
+        std::swap(t[1], t[2]);
+    output->ShallowCopy(lvtk::toPolyData(placed));
     vtkNew<vtkDoubleArray> residual;
     residual->SetName("ResidualDistance");
     residual->SetNumberOfTuples(static_cast<vtkIdType>(fit.residual.size()));
@@ -158,6 +187,14 @@ int vtkRegisterShapeModel::RequestData(
     lvtk::addField(fd, "MeanDistance", fit.meanDistance);
     lvtk::addField(fd, "MaxDistance", fit.maxDistance);
     lvtk::addField(fd, "Rank", static_cast<double>(model.rank()));
+    lvtk::addField(fd, "Scale", fit.scale);
+    {
+      std::vector<double> T;
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b)
+          T.push_back(fit.pose(a, b));
+      lvtk::addArray(fd, "Transform", T);
+    }
     lvtk::addField(fd, "Iterations", static_cast<double>(fit.iterations));
     lvtk::addField(fd, "Evaluations", static_cast<double>(fit.evaluations));
     lvtk::addField(fd, "LowRankSeconds", std::chrono::duration<double>(t1 - t0).count());
@@ -168,8 +205,8 @@ int vtkRegisterShapeModel::RequestData(
     {
       std::vector<double> ld;
       for (std::size_t l = 0; l < pairs.size(); ++l)
-        ld.push_back((fit.fitted.points[static_cast<std::size_t>(fo.landmarks[l].pointId)] + offsets[l] -
-          pairs[l].second).norm());
+        ld.push_back((placed.points[static_cast<std::size_t>(fo.landmarks[l].pointId)] +
+          fit.pose.topLeftCorner<3, 3>() * offsets[l] - pairs[l].second).norm());
       lvtk::addArray(fd, "LandmarkDistance", ld);
       vtkNew<vtkStringArray> la;
       la->SetName("LandmarkLabels");

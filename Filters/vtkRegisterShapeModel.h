@@ -13,8 +13,11 @@
  * the point array `ResidualDistance` (distance of each vertex to the target, mm) and field
  * data RMSDistance, MeanDistance, MaxDistance, Rank, Iterations, Evaluations, Coefficients, LowRankSeconds,
  * FittingSeconds (wall-clock times of the two steps) and,
- * with landmarks, LandmarkDistance and LandmarkLabels. With AlignRigidly the reference is
- * first aligned rigidly to the target. Core: ligament::fitShapeModel
+ * with landmarks, LandmarkDistance and LandmarkLabels; Transform (16, row-major, reference
+ * -> target: the pose of the fit) and Scale. With AlignRigidly the reference is first aligned
+ * rigidly (with EstimateScale: with a uniform scale) to the target; with EstimatePose /
+ * EstimateScale the pose (and scale) is optimised with the shape. The output is the fitted
+ * instance placed on the target by that pose. Core: ligament::fitShapeModel
  * (Filters/Core/ShapeModelFitting.h).
  */
 #pragma once
@@ -32,6 +35,19 @@ public:
 
   // Kernel, low-rank, fitting and model-building parameters: see vtkShapeModelAlgorithm.
 
+  /// Optimise the pose (three rotations, three translations) with the shape coefficients in
+  /// every fitting stage (joint pose and shape). Default on.
+  vtkSetMacro(EstimatePose, int);
+  vtkGetMacro(EstimatePose, int);
+  vtkBooleanMacro(EstimatePose, int);
+  /// Also one uniform scale (a similarity pose; implies EstimatePose): the Gaussian kernel has
+  /// no uniform scale, so without it a reference of another length than the target can only
+  /// slide along the shaft. With AlignRigidly the rigid alignment estimates the scale too.
+  /// Default on.
+  vtkSetMacro(EstimateScale, int);
+  vtkGetMacro(EstimateScale, int);
+  vtkBooleanMacro(EstimateScale, int);
+
   /// Convenience: the Target input (port 1).
   void SetTargetConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
 
@@ -41,6 +57,9 @@ protected:
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int EstimatePose = 1;
+  int EstimateScale = 1;
 
 private:
   vtkRegisterShapeModel(const vtkRegisterShapeModel&) = delete;

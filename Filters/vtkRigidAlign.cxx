@@ -102,6 +102,7 @@ void vtkRigidAlign::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "UsePrincipalAxes: " << this->UsePrincipalAxes << "\n";
   os << indent << "MaximumIterations: " << this->MaximumIterations << "\n";
   os << indent << "TrimFraction: " << this->TrimFraction << "\n";
+  os << indent << "LandmarkWeight: " << this->LandmarkWeight << "\n";
   os << indent << "Tolerance: " << this->Tolerance << " mm\n";
   os << indent << "ExactClosestPoints: " << this->ExactClosestPoints << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
@@ -160,6 +161,7 @@ int vtkRigidAlign::RequestData(
     opt.usePrincipalAxes = this->UsePrincipalAxes;
     opt.maxIterations = this->MaximumIterations;
     opt.trimFraction = this->TrimFraction;
+    opt.landmarkWeight = this->LandmarkWeight;
     opt.tolerance = this->Tolerance;
     opt.exactClosestPoints = this->ExactClosestPoints;
     opt.threads = this->NumberOfThreads;
@@ -244,6 +246,7 @@ int vtkRigidAlign::RequestData(
     if (!opt.movingLandmarks.empty())
     {
       addField(fd, "LandmarkRMSDistance", r.landmarkRms);
+      addField(fd, "FinalLandmarkRMSDistance", r.finalLandmarkRms);
     }
     this->UpdateProgress(1.0);
     return 1;

@@ -61,6 +61,12 @@ public:
   vtkSetMacro(TrimFraction, double);
   vtkGetMacro(TrimFraction, double);
 
+  /// With landmarks: weight of the landmark pairs in every ICP step (landmark-weighted ICP:
+  /// the mean squared point-to-plane distance plus this times the landmarks' mean squared
+  /// distance). 0 (default): the landmarks only start ICP.
+  vtkSetMacro(LandmarkWeight, double);
+  vtkGetMacro(LandmarkWeight, double);
+
   /// Convergence: stop when the RMS distance changes by less than this, mm (default 1e-6).
   vtkSetMacro(Tolerance, double);
   vtkGetMacro(Tolerance, double);
@@ -98,6 +104,7 @@ protected:
   bool UsePrincipalAxes = true;
   int MaximumIterations = 100;
   double TrimFraction = 1.0;
+  double LandmarkWeight = 0.0;
   double Tolerance = 1e-6;
   bool ExactClosestPoints = false;
   int NumberOfThreads = 0;

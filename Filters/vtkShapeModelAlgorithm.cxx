@@ -18,6 +18,8 @@ void vtkShapeModelAlgorithm::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ReferenceIndex: " << this->ReferenceIndex << "\n";
   os << indent << "NoiseVariance: " << this->NoiseVariance << "\n";
   os << indent << "NumberOfModes: " << this->NumberOfModes << "\n";
+  os << indent << "SurfaceAlignment: " << this->SurfaceAlignment << "\n";
+  os << indent << "AlignmentLandmarkWeight: " << this->AlignmentLandmarkWeight << "\n";
 }
 
 void vtkShapeModelAlgorithm::AddRegularisationWeight(double w)

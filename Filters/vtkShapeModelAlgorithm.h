@@ -73,6 +73,13 @@ public:
   /// Modes kept in the PCA model; 0 = all. Default 0.
   vtkSetMacro(NumberOfModes, int);
   vtkGetMacro(NumberOfModes, int);
+  /// With landmarks: refine their Kabsch fit by landmark-weighted ICP on the surfaces.
+  /// Default on.
+  vtkSetMacro(SurfaceAlignment, int);
+  vtkGetMacro(SurfaceAlignment, int);
+  /// Weight of the landmarks against the surfaces in that ICP (> 0). Default 1.
+  vtkSetMacro(AlignmentLandmarkWeight, double);
+  vtkGetMacro(AlignmentLandmarkWeight, double);
   ///@}
 
 protected:
@@ -96,6 +103,8 @@ protected:
   int ReferenceIndex = 0;
   double NoiseVariance = 0.0;
   int NumberOfModes = 0;
+  int SurfaceAlignment = 1;
+  double AlignmentLandmarkWeight = 1.0;
 
 private:
   vtkShapeModelAlgorithm(const vtkShapeModelAlgorithm&) = delete;

@@ -121,6 +121,7 @@ void vtkTransferLandmarks::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ObservationNoise: " << this->ObservationNoise << "\n";
   os << indent << "PoseEstimation: " << this->PoseEstimation << "\n";
   os << indent << "MaximumPoseRefinements: " << this->MaximumPoseRefinements << "\n";
+  os << indent << "EstimateScale: " << this->EstimateScale << "\n";
 }
 
 int vtkTransferLandmarks::FillInputPortInformation(int port, vtkInformation* info)
@@ -236,6 +237,14 @@ int vtkTransferLandmarks::RequestData(
     to.alignRigidly = opt.alignRigidly;
     to.poseEstimation = static_cast<ligament::PoseEstimation>(this->PoseEstimation);
     to.poseRefinements = this->MaximumPoseRefinements;
+    // Scale: automatic = on for a Gaussian process built here on a plain reference surface
+    // (its kernel has no uniform scale), off for a shape model (PCA models of bones of
+    // different lengths carry the length as modes).
+    to.estimateScale = this->EstimateScale == 1 || (this->EstimateScale == 2 && !isModel);
+    const std::string scaleReason = std::string(to.estimateScale ? "on" : "off") +
+      (this->EstimateScale != 2 ? " (given)"
+        : isModel ? " (automatic: a shape model, whose modes carry the length)"
+                  : " (automatic: a Gaussian process on a plain reference surface)");
     const LandmarkTransferResult r = transferLandmarks(model, bone, to);
     for (const auto& w : r.warnings)
       vtkWarningMacro(<< w);
@@ -285,6 +294,8 @@ int vtkTransferLandmarks::RequestData(
     lvtk::addField(fd, "RMSDistance", r.rmsDistance);
     lvtk::addField(fd, "RigidRMSDistance", r.rigidRmsDistance);
     lvtk::addField(fd, "Mirrored", r.mirrored ? 1.0 : 0.0);
+    lvtk::addField(fd, "Scale", r.scale);
+    lvtk::addField(fd, "ScaleEstimation", scaleReason);
     lvtk::addField(fd, "MirrorReason", mirrorReason);
     lvtk::addField(fd, "NoiseStandardDeviation", r.noiseStandardDeviation);
     lvtk::addField(fd, "PoseRefinements", static_cast<double>(r.poseRefinements));

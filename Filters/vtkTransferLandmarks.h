@@ -19,7 +19,7 @@
  * ModelPointId, DistanceToFit, FittedPosition, Covariance (9 components, row-major, mm^2),
  * StandardDeviation (sqrt(trace/3), mm), LargestStandardDeviation (mm); field data
  * RMSDistance, RigidRMSDistance, Transform (16, row-major, model -> bone), Mirrored,
- * NoiseStandardDeviation, PoseRefinements, Coefficients. Output 1: the fitted model in the bone's frame.
+ * NoiseStandardDeviation, PoseRefinements, Coefficients, Scale, ScaleEstimation. Output 1: the fitted model in the bone's frame.
  */
 #pragma once
 
@@ -51,6 +51,12 @@ public:
   /// model, each followed by a refit. Default 10; 0 = align the mean only.
   vtkSetClampMacro(MaximumPoseRefinements, int, 0, 100);
   vtkGetMacro(MaximumPoseRefinements, int);
+  /// One uniform scale estimated with the pose (similarity model -> bone): 0 off, 1 on,
+  /// 2 automatic (default): on when the Model is a plain reference surface (the Gaussian
+  /// process built on it has no length variation), off for a shape model (a PCA model of
+  /// bones of different lengths has its length modes). Field data Scale, ScaleEstimation.
+  vtkSetClampMacro(EstimateScale, int, 0, 2);
+  vtkGetMacro(EstimateScale, int);
 
 protected:
   vtkTransferLandmarks();
@@ -63,6 +69,7 @@ protected:
   double ObservationNoise = 0.0;
   int PoseEstimation = 0;
   int MaximumPoseRefinements = 10;
+  int EstimateScale = 2;
 
 private:
   vtkTransferLandmarks(const vtkTransferLandmarks&) = delete;

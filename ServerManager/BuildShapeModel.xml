@@ -59,8 +59,18 @@
       <IntVectorProperty name="AlignRigidly" command="SetAlignRigidly" number_of_elements="1"
         default_values="1">
         <BooleanDomain name="bool" />
-        <Documentation>Rigidly align every shape to the reference first (with 3 or more landmarks: their least-squares Kabsch fit, no ICP, since surface ICP slides bones of different lengths along the shaft; without landmarks: principal axes, then ICP).</Documentation>
+        <Documentation>Rigidly align every shape to the reference first (with 3 or more landmarks: their least-squares Kabsch fit, refined by landmark-weighted ICP on the surfaces with SurfaceAlignment; without landmarks: principal axes, then ICP).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SurfaceAlignment" command="SetSurfaceAlignment" number_of_elements="1"
+        default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>With landmarks: refine their Kabsch fit by ICP on the surfaces with the landmark pairs as weighted extra correspondences (landmark-weighted point-to-plane ICP). The landmarks hold the position along the shaft (where surface ICP alone slides bones of different lengths), the surfaces set the rotation about the shaft (which nearly collinear crest landmarks leave to their noise). Off: the landmark fit alone.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="AlignmentLandmarkWeight" command="SetAlignmentLandmarkWeight"
+        number_of_elements="1" default_values="1.0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>Weight of the landmarks' mean squared distance (mm^2) against the surfaces' mean squared point-to-plane distance in the alignment ICP (SurfaceAlignment); > 0.</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="DistributeRegistrations" command="SetDistributeRegistrations"
         number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool" />
@@ -139,6 +149,8 @@
       <PropertyGroup label="Model">
         <Property name="ReferenceIndex" />
         <Property name="AlignRigidly" />
+        <Property name="SurfaceAlignment" />
+        <Property name="AlignmentLandmarkWeight" />
         <Property name="NoiseVariance" />
         <Property name="NumberOfModes" />
         <Property name="DistributeRegistrations" />

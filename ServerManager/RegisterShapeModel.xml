@@ -13,8 +13,12 @@
         reference (same vertices, order and triangles, so in correspondence with it) with the
         point array ResidualDistance (mm to the Target) and field data RMSDistance,
         MeanDistance, MaxDistance, Rank, Iterations, Evaluations, Coefficients, LowRankSeconds and
-        FittingSeconds (wall-clock seconds of the two steps) and, with
-        landmarks, LandmarkDistance and LandmarkLabels.
+        FittingSeconds (wall-clock seconds of the two steps), Transform (16 values,
+        row-major: the fitted pose, reference to target) and Scale (its uniform scale) and, with
+        landmarks, LandmarkDistance and LandmarkLabels. By default the pose and one uniform
+        scale are optimised with the shape (EstimatePose, EstimateScale), so that a reference
+        of another length keeps its correspondence along the shaft; the output is the fitted
+        instance placed on the target by that pose.
       </Documentation>
       <InputProperty name="Reference" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -65,7 +69,17 @@
       <IntVectorProperty name="AlignRigidly" command="SetAlignRigidly" number_of_elements="1"
         default_values="0">
         <BooleanDomain name="bool" />
-        <Documentation>Rigidly align the reference to the target first (landmarks when at least 3 pairs are given, else principal axes; then ICP).</Documentation>
+        <Documentation>Rigidly align the reference to the target first (landmarks when at least 3 pairs are given, then landmark-weighted ICP; else principal axes, then ICP); with EstimateScale the alignment estimates a uniform scale too (symmetric ICP).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="EstimatePose" command="SetEstimatePose" number_of_elements="1"
+        default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Optimise the pose of the reference (three rotations, three translations) with the shape coefficients in every fitting stage (joint pose and shape, exact gradient). Off: the deformation alone moves the reference from its (aligned) pose.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="EstimateScale" command="SetEstimateScale" number_of_elements="1"
+        default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>Also optimise one uniform scale of the pose (a similarity; implies EstimatePose). The Gaussian kernel has no uniform scale, so without it a reference shorter or longer than the target is matched by sliding along the shaft (correspondence lost there). Field data Scale.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="LandmarkScale" command="SetLandmarkScale" number_of_elements="1"
         default_values="4.0">
@@ -129,6 +143,8 @@
       </IntVectorProperty>
       <PropertyGroup label="Alignment">
         <Property name="AlignRigidly" />
+        <Property name="EstimatePose" />
+        <Property name="EstimateScale" />
       </PropertyGroup>
       <PropertyGroup label="Gaussian process kernel">
         <Property name="LandmarkScale" />

@@ -18,7 +18,8 @@
         Transform (16 values: the 4x4 moving-to-fixed matrix, row-major), RMSDistance (mm,
         over the kept matches), RMSDistanceAll (mm, all Moving vertices), Iterations,
         Converged, Scale, Mirrored, FlipCandidate, Initialisation (principal axes, landmarks
-        or identity) and, with landmarks, LandmarkRMSDistance. Optional MovingLandmarks and
+        or identity) and, with landmarks, LandmarkRMSDistance (of their own fit) and
+        FinalLandmarkRMSDistance (at the final transform). Optional MovingLandmarks and
         FixedLandmarks inputs give the initial alignment instead of the principal axes. Refused: empty or NaN meshes,
         metre-scaled meshes, meshes whose sizes differ by more than a factor of 8 (different
         units) unless Allow Scaling is on, and out-of-range parameters.
@@ -126,6 +127,19 @@
           Moving has no counterpart on Fixed (cut shafts, partial scans).
         </Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="LandmarkWeight" command="SetLandmarkWeight"
+        number_of_elements="1" default_values="0.0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>
+          With MovingLandmarks and FixedLandmarks: weight of the landmark pairs in every ICP
+          step (landmark-weighted ICP: the mean squared point-to-plane surface distance plus
+          LandmarkWeight times the mean squared landmark distance, both mm^2). The landmarks
+          then hold what the surfaces leave free (for example the position along the shaft of
+          bones of different lengths) and the surfaces what the landmarks leave free (the
+          rotation about the line of nearly collinear landmarks). 0 (default): the landmarks
+          only start ICP. Field data FinalLandmarkRMSDistance.
+        </Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1"
         default_values="1e-6" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="1e-12" max="1" />
@@ -159,6 +173,7 @@
       <PropertyGroup label="ICP">
         <Property name="MaximumIterations" />
         <Property name="TrimFraction" />
+        <Property name="LandmarkWeight" />
         <Property name="Tolerance" />
         <Property name="ExactClosestPoints" />
         <Property name="NumberOfThreads" />

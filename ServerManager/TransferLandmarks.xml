@@ -16,7 +16,7 @@
         mm^2), StandardDeviation (sqrt(trace/3), mm) and LargestStandardDeviation (square root
         of the largest eigenvalue, mm); field data RMSDistance (fit), RigidRMSDistance,
         Transform (16 values, row-major, model to bone), Mirrored, NoiseStandardDeviation, PoseRefinements,
-        Coefficients. The second output is the fitted model on the bone. The covariance is the
+        Coefficients, Scale (uniform scale of the transform, 1 without EstimateScale) and ScaleEstimation. The second output is the fitted model on the bone. The covariance is the
         Gaussian (Laplace, Gauss-Newton) posterior of the model coefficients given the fitted
         surface as point-to-plane observations with noise ObservationNoise
         (docs/TransferLandmarks.md).
@@ -78,6 +78,15 @@
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="PoseEstimation" value="1" />
         </Hints>
         <Documentation>Alternating pose estimation only: at most this many rigid re-alignments of the fitted model to the bone, each followed by a refit from the last coefficients (stops when the pose changes by less than 0.01 mm). 0: only the mean is aligned.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="EstimateScale" command="SetEstimateScale" number_of_elements="1"
+        default_values="2">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Off" />
+          <Entry value="1" text="On" />
+          <Entry value="2" text="Automatic" />
+        </EnumerationDomain>
+        <Documentation>Estimate one uniform scale with the pose (a similarity transform from the model to the bone): the rigid alignment of the mean with scaling (symmetric ICP), then the scale as a seventh pose parameter of the joint fit. Automatic (default): on when Model is a plain reference surface (the Gaussian process built on it has no length variation, so a bone of another length could only be matched by sliding along the shaft), off for a shape model (a PCA model of bones of different lengths has its length modes). Field data Scale and ScaleEstimation report it.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="ObservationNoise" command="SetObservationNoise" number_of_elements="1"
         default_values="0.0">
@@ -151,6 +160,7 @@
         <Property name="Mirror" />
         <Property name="PoseEstimation" />
         <Property name="MaximumPoseRefinements" />
+        <Property name="EstimateScale" />
       </PropertyGroup>
       <PropertyGroup label="Gaussian process kernel (plain reference surface only)">
         <Property name="LandmarkScale" />

@@ -95,7 +95,7 @@ LandmarkTransferResult transferLandmarks(
   RigidAlignmentOptions ro = options.rigid;
   ro.movingLandmarks.clear();
   ro.fixedLandmarks.clear();
-  ro.allowScaling = false;
+  ro.allowScaling = options.estimateScale;
   ro.progress = [&](double f) { progress(0.2 * f); };
   using Clock = std::chrono::steady_clock;
   const auto seconds = [](Clock::time_point t0) {
@@ -133,6 +133,7 @@ LandmarkTransferResult transferLandmarks(
   FittingOptions fo = options.fitting;
   fo.landmarks.clear();
   fo.estimatePose = joint;
+  fo.estimateScale = joint && options.estimateScale;
   const int rounds = options.alignRigidly && options.poseEstimation == PoseEstimation::Alternating
     ? options.poseRefinements + 1
     : 1;
@@ -162,7 +163,7 @@ LandmarkTransferResult transferLandmarks(
       fo.initialCoefficients = fit.coefficients;
       r.poseRefinements = round;
       // Pose change: translation at the model's centre plus rotation angle x extent.
-      const Eigen::Matrix3d dR = d.transform.topLeftCorner<3, 3>();
+      const Eigen::Matrix3d dR = d.transform.topLeftCorner<3, 3>() / d.scale;
       const double angle = std::acos(std::max(-1.0, std::min(1.0, (dR.trace() - 1.0) / 2.0)));
       const double change = (d.transform.topRightCorner<3, 1>() + (dR - Eigen::Matrix3d::Identity()) * patientCentre).norm() +
         angle * extent;
@@ -178,6 +179,7 @@ LandmarkTransferResult transferLandmarks(
     r.fittingEvaluations += fit.evaluations;
   }
   r.fittingSeconds = seconds(fittingStart);
+  r.scale = std::cbrt(std::abs(r.transform.topLeftCorner<3, 3>().determinant()));
   r.coefficients = fit.coefficients;
   r.rmsDistance = fit.rmsDistance;
   r.fitted = fit.fitted;

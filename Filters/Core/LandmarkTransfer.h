@@ -52,6 +52,13 @@ struct LandmarkTransferOptions
   /// here from the rigid alignment and poseEstimation).
   FittingOptions fitting;
   PoseEstimation poseEstimation = PoseEstimation::Joint;
+  /// Estimate one uniform scale with the pose (a similarity transform model -> patient): the
+  /// rigid alignment of the mean with scaling (RigidAlign's symmetric ICP), then the scale
+  /// as a seventh pose parameter of the joint fit (or in every re-alignment of Alternating).
+  /// For a model with no length variation (a Gaussian process on one reference bone) and a
+  /// patient bone of another length: the Gaussian kernel has no uniform scale, so the fit
+  /// could only slide along the shaft. Off (default) for PCA models, which have length modes.
+  bool estimateScale = false;
   /// Alternating only: at most this many pose refinements: after each fit, the fitted instance is aligned
   /// rigidly to the patient again (ICP from the current pose) and the model refitted from the
   /// last coefficients, so that pose and shape are estimated together (the rigid alignment
@@ -84,6 +91,7 @@ struct LandmarkTransferResult
 {
   std::vector<TransferredLandmark> landmarks;
   Eigen::Matrix4d transform = Eigen::Matrix4d::Identity(); ///< model -> patient
+  double scale = 1.0; ///< uniform scale of the transform (1 unless estimateScale)
   bool mirrored = false;
   double rigidRmsDistance = 0;
   double rmsDistance = 0;          ///< RMS distance of the fitted model to the patient (mm)

@@ -317,13 +317,25 @@ private:
   std::unique_ptr<SurfaceIndex> surface_;
 };
 
+/// Landmark pairs that take part in ICP (landmark-weighted ICP): Moving landmarks (moving
+/// coordinates), the Fixed ones, and the weight of their mean squared distance.
+struct LandmarkPairs
+{
+  const std::vector<Vec3>* moving = nullptr;
+  const std::vector<Vec3>* fixed = nullptr;
+  double weight = 0;
+};
+
 struct IcpRun
 {
   Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();
   double rms = 0;
   double rmsAll = 0;
+  /// RMS distance of the transformed Moving landmarks to the Fixed ones (with LandmarkPairs).
+  double landmarkRms = 0;
   /// With scaling: sqrt of the mean of the two trimmed mean squared distances (Moving ->
-  /// Fixed and Fixed -> Moving); without it, rms.
+  /// Fixed and Fixed -> Moving); without it, rms. With landmark pairs: sqrt(that squared +
+  /// weight x the landmarks' mean squared distance), the objective ICP lowers.
   double symmetricRms = 0;
   int iterations = 0;
   bool converged = false;
@@ -367,8 +379,11 @@ std::size_t keptCount(std::size_t n, double fraction)
 /// (only with scaling) the objective is symmetric: see alignRigid.
 IcpRun runIcp(const std::vector<Vec3>& source, const Eigen::Matrix4d& T0,
   const FixedSurface& fixed, const RigidAlignmentOptions& opt, int maxIterations, WorkPool& pool,
-  const ProgressFn& progress, const ReverseMatches* reverse = nullptr)
+  const ProgressFn& progress, const ReverseMatches* reverse = nullptr,
+  const LandmarkPairs* landmarks = nullptr)
 {
+  const std::size_t nl =
+    landmarks && landmarks->weight > 0 && landmarks->moving ? landmarks->moving->size() : 0;
   const std::size_t n = source.size();
   const std::size_t keep = keptCount(n, opt.trimFraction);
   const int unknowns = opt.allowScaling ? 7 : 6;
@@ -424,6 +439,16 @@ IcpRun runIcp(const std::vector<Vec3>& source, const Eigen::Matrix4d& T0,
       run.symmetricRms = std::sqrt(
         0.5 * (kept / static_cast<double>(keep) + keptR / static_cast<double>(keepR)));
     }
+    double landmarkMean = 0;
+    for (std::size_t l = 0; l < nl; ++l)
+      landmarkMean += (apply(run.transform, (*landmarks->moving)[l]) - (*landmarks->fixed)[l]).squaredNorm();
+    if (nl > 0)
+    {
+      landmarkMean /= static_cast<double>(nl);
+      run.landmarkRms = std::sqrt(landmarkMean);
+      run.symmetricRms =
+        std::sqrt(run.symmetricRms * run.symmetricRms + landmarks->weight * landmarkMean);
+    }
     if (!std::isfinite(run.symmetricRms))
     {
       throw AlgorithmError("RigidAlign: the ICP distances became non-finite at iteration " +
@@ -470,6 +495,21 @@ IcpRun runIcp(const std::vector<Vec3>& source, const Eigen::Matrix4d& T0,
     {
       const std::size_t j = orderR[k].second;
       addRow(xr[j], (*reverse->points)[j], nrmR[j], 1.0 / static_cast<double>(keepR));
+    }
+    // Landmark pairs: point-to-point, one row per coordinate (a "plane" normal to each axis),
+    // weighted so that the landmark term is weight x their mean against the surface mean.
+    if (nl > 0)
+    {
+      // One-sided: the surface rows (weight 1) sum to keep x their mean. Symmetric: the two
+      // means sum to 2 x the squared symmetric RMS.
+      const double wl = landmarks->weight / static_cast<double>(nl) *
+        (reverse ? 2.0 : static_cast<double>(keep));
+      for (std::size_t l = 0; l < nl; ++l)
+      {
+        const Vec3 xl = apply(run.transform, (*landmarks->moving)[l]);
+        for (int d = 0; d < 3; ++d)
+          addRow(xl, (*landmarks->fixed)[l], Vec3::Unit(d), wl);
+      }
     }
     Eigen::VectorXd u;
     {
@@ -531,6 +571,13 @@ void requireOptions(const RigidAlignmentOptions& o)
     std::ostringstream os;
     os << "Tolerance is " << o.tolerance
        << "; it must be a positive RMS change in mm (default 1e-6)";
+    fail(os.str());
+  }
+  if (!(o.landmarkWeight >= 0) || !std::isfinite(o.landmarkWeight))
+  {
+    std::ostringstream os;
+    os << "the landmark weight is " << o.landmarkWeight
+       << "; it must be >= 0 (0: landmarks only start ICP)";
     fail(os.str());
   }
   if (o.candidateIterations < 1)
@@ -795,6 +842,11 @@ RigidAlignmentResult alignRigid(
   const ReverseMatches reverse{ &fixedVertices, movingSurface.get() };
   const ReverseMatches* reversePtr = opt.allowScaling ? &reverse : nullptr;
 
+  // Landmark-weighted ICP: the landmark pairs take part in every step (landmarkWeight > 0).
+  LandmarkPairs landmarkPairs;
+  if (useLandmarks && opt.landmarkWeight > 0)
+    landmarkPairs = { &opt.movingLandmarks, &opt.fixedLandmarks, opt.landmarkWeight };
+
   // Rank the candidates by the trimmed RMS after a few ICP iterations on a subsample.
   Eigen::Matrix4d start = candidates.front().T;
   if (candidates.size() > 1)
@@ -809,7 +861,7 @@ RigidAlignmentResult alignRigid(
       try
       {
         r = runIcp(sample, candidates[c].T, surface, opt, opt.candidateIterations, pool, {},
-          opt.allowScaling ? &reverseSample : nullptr);
+          opt.allowScaling ? &reverseSample : nullptr, &landmarkPairs);
       }
       catch (const AlgorithmError&)
       {
@@ -865,13 +917,21 @@ RigidAlignmentResult alignRigid(
     icpProgress = [&](double f) { opt.progress(0.3 + 0.7 * f); };
   }
   const IcpRun run =
-    runIcp(source, start, surface, opt, opt.maxIterations, pool, icpProgress, reversePtr);
+    runIcp(source, start, surface, opt, opt.maxIterations, pool, icpProgress, reversePtr,
+      &landmarkPairs);
   result.transform = run.transform;
   result.rmsDistance = run.rms;
   result.rmsDistanceAll = run.rmsAll;
   result.iterations = run.iterations;
   result.converged = run.converged;
   result.scale = cbrtAbsDet(run.transform);
+  if (useLandmarks)
+  {
+    double sum = 0;
+    for (std::size_t i = 0; i < opt.movingLandmarks.size(); ++i)
+      sum += (apply(run.transform, opt.movingLandmarks[i]) - opt.fixedLandmarks[i]).squaredNorm();
+    result.finalLandmarkRms = std::sqrt(sum / static_cast<double>(opt.movingLandmarks.size()));
+  }
   result.mirrored = run.transform.topLeftCorner<3, 3>().determinant() < 0;
   if (opt.allowScaling && (result.scale < 0.5 * s0 || result.scale > 2 * s0))
   {

@@ -64,6 +64,14 @@ struct RigidAlignmentOptions
   /// a reflection with MirrorMode::On, the better of both after ICP with Auto).
   std::vector<Vec3> movingLandmarks;
   std::vector<Vec3> fixedLandmarks;
+  /// Weight w of the landmark pairs in ICP (landmark-weighted ICP). 0 (default): the
+  /// landmarks only start ICP. > 0: every ICP step minimises the mean squared point-to-plane
+  /// distance of the (kept) surface matches plus w times the mean squared distance of the
+  /// transformed Moving landmarks to the Fixed ones (point-to-point, all three coordinates),
+  /// so that the landmarks hold what the surfaces leave free (the position along the shaft of
+  /// two bones of different lengths) and the surfaces set what the landmarks leave free
+  /// (the rotation about the line of nearly collinear landmarks). Both terms are in mm^2.
+  double landmarkWeight = 0.0;
   /// Worker threads for the correspondence search; 0 = all hardware threads.
   int threads = 0;
   /// Called from the calling thread only, with a fraction in [0, 1].
@@ -86,6 +94,9 @@ struct RigidAlignmentResult
   std::string initialisation;
   /// Landmark fit RMS (mm) of the chosen landmark transform (0 without landmarks).
   double landmarkRms = 0;
+  /// RMS distance (mm) of the transformed Moving landmarks to the Fixed ones at the final
+  /// transform (0 without landmarks).
+  double finalLandmarkRms = 0;
   /// Winning candidate with principal axes: index into candidateRms (first the 4 or 8
   /// principal-axis sign candidates, then the input pose, unmirrored and/or mirrored);
   /// -1 without principal axes or with landmarks.

@@ -36,15 +36,22 @@ RigidMotion alignPoints(const std::vector<Vec3>& moving, const std::vector<Vec3>
   return motionOf(landmarkTransform(moving, fixed, false, false, "rigid landmark alignment"));
 }
 
-RigidAlignmentReport alignRigidly(
-  const TriMesh& moving, const TriMesh& fixed, const RigidMotion* initial, int threads)
+RigidAlignmentReport alignRigidly(const TriMesh& moving, const TriMesh& fixed,
+  const RigidMotion* initial, int threads, const AlignmentLandmarks* landmarks)
 {
   // The RigidAlign filter's algorithm (principal-axis candidates, point-to-plane ICP); with a
-  // start, ICP refines it alone.
+  // start, ICP refines it alone; with landmarks, landmark-weighted ICP from their fit.
   RigidAlignmentOptions opt;
   opt.threads = threads;
   RigidMotion start;
-  if (initial)
+  if (landmarks)
+  {
+    opt.movingLandmarks = landmarks->moving;
+    opt.fixedLandmarks = landmarks->fixed;
+    opt.landmarkWeight = landmarks->weight;
+    opt.usePrincipalAxes = false;
+  }
+  else if (initial)
   {
     start = *initial;
     opt.usePrincipalAxes = false;
@@ -53,6 +60,7 @@ RigidAlignmentReport alignRigidly(
   RigidAlignmentReport report;
   report.motion = motionOf(r.transform).after(start);
   report.rmsDistance = r.rmsDistanceAll;
+  report.landmarkRms = r.finalLandmarkRms;
   return report;
 }
 

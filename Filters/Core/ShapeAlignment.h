@@ -39,12 +39,28 @@ struct RigidAlignmentReport
 {
   RigidMotion motion;
   double rmsDistance = 0; ///< RMS distance of the moved vertices to `fixed` (mm)
+  double landmarkRms = 0; ///< with landmarks: RMS distance of the moved landmarks to the fixed ones (mm)
+};
+
+/// Corresponding landmarks for alignRigidly: moving[i] (on the moving surface) <-> fixed[i].
+struct AlignmentLandmarks
+{
+  std::vector<Vec3> moving;
+  std::vector<Vec3> fixed;
+  /// Weight of the landmarks' mean squared distance against the surfaces' mean squared
+  /// point-to-plane distance in every ICP step (landmark-weighted ICP); > 0.
+  double weight = 1.0;
 };
 
 /// The rigid motion taking `moving` onto `fixed` (surfaces, no correspondence needed).
 /// `initial`, when given (for example a landmark alignment), is the only start: it is
-/// refined by ICP and decides the orientation.
-RigidAlignmentReport alignRigidly(
-  const TriMesh& moving, const TriMesh& fixed, const RigidMotion* initial = nullptr, int threads = 0);
+/// refined by ICP and decides the orientation. `landmarks` (>= 3 pairs, not collinear), when
+/// given, replace `initial`: ICP starts from their least-squares (Kabsch) fit and keeps them
+/// as weighted point-to-point correspondences (RigidAlignmentOptions::landmarkWeight), so
+/// that the surfaces set what the landmarks leave free and the other way round. Throws
+/// InputError for collinear landmarks.
+RigidAlignmentReport alignRigidly(const TriMesh& moving, const TriMesh& fixed,
+  const RigidMotion* initial = nullptr, int threads = 0,
+  const AlignmentLandmarks* landmarks = nullptr);
 
 } // namespace ligament

@@ -257,6 +257,12 @@ ModelBuildingResult buildShapeModel(const std::vector<TriMesh>& shapes,
   {
     requireValidSurface(shapes[static_cast<std::size_t>(s)], "shape model training shape " + std::to_string(s));
   }
+  if (o.surfaceAlignment && !(o.alignmentLandmarkWeight > 0 && std::isfinite(o.alignmentLandmarkWeight)))
+  {
+    throw InputError("shape model: the alignment landmark weight must be > 0 (got " +
+      num(o.alignmentLandmarkWeight) + "); 1 weighs the landmarks' mean squared distance like "
+      "the surfaces' (switch the surface term off to align by the landmarks alone)");
+  }
   const KernelPtr kernel = makeMultiScaleKernel(o.kernel);
   const TriMesh& reference = shapes[static_cast<std::size_t>(ref)];
   const bool useLandmarks = !landmarks.empty() && !landmarks[static_cast<std::size_t>(ref)].empty();
@@ -299,29 +305,35 @@ ModelBuildingResult buildShapeModel(const std::vector<TriMesh>& shapes,
     RigidMotion m;
     if (s != ref && o.alignRigidly)
     {
-      // With >= 3 labelled landmarks the alignment is their least-squares (Kabsch) fit and is
-      // not refined by surface ICP: between bones of different lengths the closest-point ICP
-      // objective is nearly flat along the shaft, and ICP slides the shape along it and tilts
-      // it (on the synthetic demo cohort by up to 21 mm and 13 degrees away from the landmark
-      // fit, not converged after 100 iterations). That arbitrary pose then becomes PCA modes,
-      // which a landmark-free fit (cross-validation, TransferLandmarks) uses to slide the model
-      // along the bone. Without landmarks (or collinear ones): principal axes + ICP.
+      // With >= 3 labelled landmarks: their least-squares (Kabsch) fit, refined by
+      // landmark-weighted ICP on the surfaces (surfaceAlignment). The landmarks alone leave
+      // the rotation about their line free when they are nearly collinear (crest landmarks
+      // along the shaft), so it follows their noise; surface ICP alone slides bones of
+      // different lengths along the shaft and tilts them (the synthetic demo cohort by up to
+      // 21 mm and 13 degrees away from the landmark fit), which PCA then learns as modes.
+      // Together the landmarks hold the position along the shaft and the surfaces set the
+      // rotation about it. Without landmarks (or collinear ones): principal axes + ICP.
       bool done = false;
       if (useLandmarks && refLandmarks.size() >= 3)
       {
-        std::vector<Vec3> mv, fx;
+        AlignmentLandmarks pairs;
+        pairs.weight = o.alignmentLandmarkWeight;
         for (const auto& lp : refLandmarks)
         {
-          mv.push_back(landmarkOf(landmarks[us], lp.first, s, refLandmarks));
-          fx.push_back(lp.second);
+          pairs.moving.push_back(landmarkOf(landmarks[us], lp.first, s, refLandmarks));
+          pairs.fixed.push_back(lp.second);
         }
         try
         {
-          m = alignPoints(mv, fx);
+          m = o.surfaceAlignment
+            ? alignRigidly(shapes[us], reference, nullptr, o.threads, &pairs).motion
+            : alignPoints(pairs.moving, pairs.fixed);
           done = true;
         }
-        catch (const InputError&)
+        catch (const InputError& e)
         {
+          if (std::string(e.what()).find("one line") == std::string::npos)
+            throw;
           // collinear landmarks: principal axes + ICP
         }
       }

@@ -48,6 +48,14 @@ struct ModelBuildingOptions
   int referenceIndex = 0;
   /// Rigidly align every shape to the reference before registration.
   bool alignRigidly = true;
+  /// With >= 3 landmarks: refine their least-squares (Kabsch) fit by landmark-weighted ICP
+  /// on the surfaces (true, default), so that the rotation about the line of nearly
+  /// collinear landmarks (crest landmarks along the shaft) is set by the bone shape; false:
+  /// the landmark fit alone (the behaviour before).
+  bool surfaceAlignment = true;
+  /// Weight of the landmarks' mean squared distance against the surfaces' mean squared
+  /// point-to-plane distance in that ICP (> 0).
+  double alignmentLandmarkWeight = 1.0;
   MultiScaleKernelParameters kernel;
   /// Low-rank GP approximation (rank, method, tolerance); progress/threads are set here.
   LowRankOptions lowRank;

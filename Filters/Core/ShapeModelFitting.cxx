@@ -59,8 +59,9 @@ struct Objective
   double landmarkWeight;
   double eta;
   int threads;
-  int k;                   // shape coefficients; with pose the variables are [alpha, w, tau]
+  int k;                   // shape coefficients; with pose the variables are [alpha, w, tau(, sigma)]
   bool pose = false;
+  bool scale = false;      // the pose has a uniform scale exp(sigma), the last variable
   Eigen::Matrix3d A0 = Eigen::Matrix3d::Identity(); // pose at the start of the stage
   Vec3 t0 = Vec3::Zero();
   Vec3 g = Vec3::Zero();   // centre of the rotation (target frame)
@@ -69,12 +70,15 @@ struct Objective
   Eigen::VectorXd bestX;
   Eigen::VectorXd x3;       // current instance (model frame)
   Eigen::VectorXd residual; // 3N: A^T (y - closest point), i.e. the residual in the model frame
-  std::vector<Vec3> moment; // per vertex: u x (R^T r), for the rotation gradient
+  std::vector<Vec3> moment; // per vertex: u x (s R^T r), for the rotation gradient
+  std::vector<double> radial; // per vertex: s u . (R^T r), for the scale gradient
 
-  /// The pose of the variables v: y = A x + t.
+  /// The pose of the variables v: y = A x + t = s R(w) (A0 x + t0 - g) + g + tau, with
+  /// s = exp(sigma) (1 without scale).
   void poseOf(const Eigen::VectorXd& v, Eigen::Matrix3d& A, Vec3& t, Eigen::Matrix3d& R,
-    Eigen::Matrix3d& Jr) const
+    Eigen::Matrix3d& Jr, double& s) const
   {
+    s = 1.0;
     if (!pose)
     {
       R = Jr = Eigen::Matrix3d::Identity();
@@ -83,8 +87,10 @@ struct Objective
       return;
     }
     rotationAndJacobian(v.segment<3>(k), R, Jr);
-    A = R * A0;
-    t = R * (t0 - g) + g + v.segment<3>(k + 3);
+    if (scale)
+      s = std::exp(v(k + 6));
+    A = s * R * A0;
+    t = s * R * (t0 - g) + g + v.segment<3>(k + 3);
   }
 
   double operator()(const Eigen::VectorXd& v, Eigen::VectorXd& grad)
@@ -95,12 +101,17 @@ struct Objective
     x3 += mean;
     Eigen::Matrix3d A, R, Jr;
     Vec3 t;
-    poseOf(v, A, t, R, Jr);
+    double sc = 1.0;
+    poseOf(v, A, t, R, Jr, sc);
     const Eigen::Matrix3d At = A.transpose();
+    const Eigen::Matrix3d Rt = R.transpose();
     const auto N = static_cast<std::size_t>(mean.size() / 3);
     residual.resize(mean.size());
     if (pose)
+    {
       moment.resize(N);
+      radial.resize(N);
+    }
     const bool haveHints = hints.size() == N;
     hints.resize(N);
     detail::parallelChunks(N, threads, 256, [&](std::size_t lo, std::size_t hi) {
@@ -110,12 +121,13 @@ struct Objective
         const Vec3 x = x3.segment<3>(ii);
         const Vec3 y = A * x + t;
         hints[i] = haveHints ? target.closest(y, hints[i]) : target.closest(y);
-        const Vec3 s = At * (y - hints[i]); // model frame
-        residual.segment<3>(ii) = s;
+        const Vec3 r = y - hints[i];
+        residual.segment<3>(ii) = At * r; // pulled back to the model frame (alpha gradient)
         if (pose)
         {
-          const Vec3 u = A0 * x + t0 - g, Rr = A0 * s; // R^T r = A0 A^T r
+          const Vec3 u = A0 * x + t0 - g, Rr = sc * (Rt * r);
           moment[i] = u.cross(Rr);
+          radial[i] = u.dot(Rr);
         }
       }
     });
@@ -125,16 +137,20 @@ struct Objective
     grad.head(k).noalias() = (2.0 * invN) * (Q.transpose() * residual);
     grad.head(k) += (2.0 * eta) * a;
     Vec3 gw = Vec3::Zero(), gt = Vec3::Zero();
+    double gs = 0.0;
     if (pose)
     {
       Vec3 m = Vec3::Zero(), rs = Vec3::Zero();
+      double ds = 0.0;
       for (std::size_t i = 0; i < N; ++i)
       {
         m += moment[i];
+        ds += radial[i];
         rs += residual.segment<3>(static_cast<Eigen::Index>(3 * i));
       }
       gw = (2.0 * invN) * m;
-      gt = (2.0 * invN) * (A * rs); // sum of r_i = A sum of s_i
+      gs = (2.0 * invN) * ds;
+      gt = (2.0 * invN) * (At.inverse() * rs); // sum of r_i = A^-T sum of A^T r_i
     }
     if (!landmarks.empty() && landmarkWeight > 0)
     {
@@ -148,9 +164,10 @@ struct Objective
         grad.head(k).noalias() += (2.0 * wl) * (Q.middleRows<3>(3 * l.pointId).transpose() * s);
         if (pose)
         {
-          const Vec3 u = A0 * x + t0 - g, Rr = A0 * s;
+          const Vec3 u = A0 * x + t0 - g, Rr = sc * (Rt * r);
           gw += (2.0 * wl) * u.cross(Rr);
           gt += (2.0 * wl) * r;
+          gs += (2.0 * wl) * u.dot(Rr);
         }
       }
     }
@@ -158,6 +175,8 @@ struct Objective
     {
       grad.segment<3>(k) = Jr.transpose() * gw;
       grad.segment<3>(k + 3) = gt;
+      if (scale)
+        grad(k + 6) = gs;
     }
     if (f < bestF)
     {
@@ -236,19 +255,30 @@ FittingResult fitShapeModel(
     }
   }
 
+  double initialScale = 1.0;
   {
     const Eigen::Matrix3d L = o.initialPose.topLeftCorner<3, 3>();
-    const double err = (L.transpose() * L - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    initialScale = std::cbrt(std::abs(L.determinant()));
+    const double err = initialScale > 0 && std::isfinite(initialScale)
+      ? (L.transpose() * L / (initialScale * initialScale) - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff()
+      : std::numeric_limits<double>::infinity();
     if (!o.initialPose.allFinite() || !(err < 1e-6) ||
       (o.initialPose.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-12)
     {
-      throw InputError("shape model fitting: the initial pose must be a rigid transform "
-                       "(orthogonal linear part, possibly a mirror; last row 0 0 0 1); it is off by " +
-        num(err));
+      throw InputError("shape model fitting: the initial pose must be a rigid transform, "
+                       "possibly with a uniform scale (linear part a positive multiple of an "
+                       "orthogonal matrix, possibly a mirror; last row 0 0 0 1); it is off by " + num(err));
     }
   }
+  if (o.estimateScale && !(o.maximumScaleChange > 1 && std::isfinite(o.maximumScaleChange)))
+  {
+    throw InputError("shape model fitting: the maximum scale change must be > 1 (got " +
+      num(o.maximumScaleChange) + ")");
+  }
   const Eigen::MatrixXd Q = model.basis * model.variance.cwiseSqrt().asDiagonal();
-  const int nv = o.estimatePose ? k + 6 : k;
+  const bool withPose = o.estimatePose || o.estimateScale;
+  const int npose = withPose ? (o.estimateScale ? 7 : 6) : 0;
+  const int nv = k + npose;
   Eigen::VectorXd a = Eigen::VectorXd::Zero(k);
   if (o.initialCoefficients.size() > 0)
   {
@@ -260,12 +290,13 @@ FittingResult fitShapeModel(
   a = a.cwiseMax(lb.head(k)).cwiseMin(ub.head(k));
 
   Objective f{ Q, model.mean, target, {}, o.landmarks, o.landmarkWeight, 0.0, o.threads, k };
-  f.pose = o.estimatePose;
+  f.pose = withPose;
+  f.scale = o.estimateScale;
   f.A0 = o.initialPose.topLeftCorner<3, 3>();
   f.t0 = o.initialPose.topRightCorner<3, 1>();
   // Pose variables: the rotation about the centre of the posed mean, and the translation.
-  Eigen::VectorXd poseCurvature = Eigen::VectorXd::Zero(6);
-  if (o.estimatePose)
+  Eigen::VectorXd poseCurvature = Eigen::VectorXd::Zero(npose);
+  if (withPose)
   {
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (int i = 0; i < N; ++i)
@@ -290,7 +321,10 @@ FittingResult fitShapeModel(
     // is normal to the surface): rotation about axis j moves u by |e_j x u|.
     for (int j = 0; j < 3; ++j)
       poseCurvature(j) = (2.0 / 3.0) * std::max(second.sum() - second(j), 1e-12);
-    poseCurvature.tail(3).setConstant(2.0 / 3.0);
+    poseCurvature.segment<3>(3).setConstant(2.0 / 3.0);
+    // Scale: d y / d sigma = s R u, so the curvature is about a third of mean |u|^2.
+    if (o.estimateScale)
+      poseCurvature(6) = (2.0 / 3.0) * std::max(second.sum(), 1e-12);
   }
   Eigen::VectorXd v = Eigen::VectorXd::Zero(nv);
   v.head(k) = a;
@@ -320,8 +354,16 @@ FittingResult fitShapeModel(
     Eigen::VectorXd d(nv);
     d.head(k) =
       (2.0 * model.variance / (3.0 * N)).array().max(1e-12).matrix() + Eigen::VectorXd::Constant(k, 2.0 * f.eta);
-    if (o.estimatePose)
-      d.tail(6) = poseCurvature;
+    if (withPose)
+      d.tail(npose) = poseCurvature;
+    if (o.estimateScale)
+    {
+      // The scale stays within maximumScaleChange of the initial pose's (sigma is relative
+      // to the scale at the start of this stage).
+      const double current = std::cbrt(std::abs(f.A0.determinant()));
+      lb(k + 6) = std::log(initialScale / o.maximumScaleChange / current);
+      ub(k + 6) = std::log(initialScale * o.maximumScaleChange / current);
+    }
     const Eigen::VectorXd scale = d.cwiseSqrt();
     auto scaled = [&](const Eigen::VectorXd& b, Eigen::VectorXd& gb) {
       const Eigen::VectorXd var = b.cwiseQuotient(scale);
@@ -346,15 +388,16 @@ FittingResult fitShapeModel(
     // Every point the solver accepted was evaluated, so the best evaluated one is at least
     // as good as its final x.
     v = f.bestX.size() == nv ? f.bestX : Eigen::VectorXd(x.cwiseQuotient(scale));
-    if (o.estimatePose)
+    if (withPose)
     {
-      // Fold the pose into A0, t0: the next stage starts from w = tau = 0.
+      // Fold the pose into A0, t0: the next stage starts from w = tau = sigma = 0.
       Eigen::Matrix3d A, R, Jr;
       Vec3 t;
-      f.poseOf(v, A, t, R, Jr);
+      double sc = 1.0;
+      f.poseOf(v, A, t, R, Jr, sc);
       f.A0 = A;
       f.t0 = t;
-      v.tail(6).setZero();
+      v.tail(npose).setZero();
     }
     out.objective = f.bestF;
     done += o.iterations[s];
@@ -367,6 +410,7 @@ FittingResult fitShapeModel(
   out.fitted = model.instance(a);
   out.pose.topLeftCorner<3, 3>() = f.A0;
   out.pose.topRightCorner<3, 1>() = f.t0;
+  out.scale = std::cbrt(std::abs(f.A0.determinant()));
   out.residual.resize(static_cast<std::size_t>(N));
   detail::parallelChunks(static_cast<std::size_t>(N), o.threads, 256,
     [&](std::size_t lo, std::size_t hi) {

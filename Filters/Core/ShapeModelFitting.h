@@ -38,11 +38,19 @@ struct FittingOptions
   double landmarkWeight = 1.0;
   /// Starting coefficients (empty = zero = the model mean).
   Eigen::VectorXd initialCoefficients;
-  /// Model frame -> target frame (4x4; linear part orthogonal, det +-1). The model and the
-  /// landmark positions above are compared in the target's frame.
+  /// Model frame -> target frame (4x4; linear part s x orthogonal, det +-s^3: rigid, possibly
+  /// mirrored, with a uniform scale s > 0). The model and the landmark positions above are
+  /// compared in the target's frame.
   Eigen::Matrix4d initialPose = Eigen::Matrix4d::Identity();
   /// Optimise the rigid pose (3 rotations, 3 translations) together with the coefficients.
   bool estimatePose = false;
+  /// Also optimise one uniform scale of the pose (a similarity: 7 pose parameters, the log
+  /// of the scale the seventh; implies estimatePose). For a model without a length mode (a
+  /// Gaussian process on one reference bone) fitted to bones of another length.
+  bool estimateScale = false;
+  /// With estimateScale: the scale stays within [1/maximumScaleChange, maximumScaleChange]
+  /// times the initial pose's scale (> 1).
+  double maximumScaleChange = 1.5;
   int threads = 0;     ///< closest-point threads; 0 = all hardware threads
   ProgressFn progress; ///< called from the calling thread only
 };
@@ -52,6 +60,7 @@ struct FittingResult
   Eigen::VectorXd coefficients; ///< rank() values (standard deviations)
   TriMesh fitted;               ///< the model instance (model frame): reference triangles and vertex order
   Eigen::Matrix4d pose = Eigen::Matrix4d::Identity(); ///< model -> target at the end
+  double scale = 1.0; ///< uniform scale of the pose (cube root of |det| of its linear part)
   std::vector<double> residual; ///< per fitted vertex: distance of pose * fitted to the target surface (mm)
   double meanDistance = 0;
   double rmsDistance = 0;

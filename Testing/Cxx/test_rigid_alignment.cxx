@@ -387,6 +387,54 @@ TEST(RigidAlignment, LandmarkInitialisation)
     std::string::npos);
 }
 
+TEST(RigidAlignment, LandmarkWeightedIcp)
+{
+  // The landmark pairs as weighted point-to-point correspondences in every ICP step.
+  const TriMesh& bone = radius();
+  const Eigen::Matrix4d A = rigid(rot(35, { 1, 2, -1 }), { 12, -7, 30 });
+  std::vector<Vec3> fixedLm, movingLm, noisyLm;
+  int k = 0;
+  for (int i : { 10, 90, 170, 250, 300 })
+  {
+    const Vec3& p = bone.points[static_cast<std::size_t>(i)];
+    fixedLm.push_back(p);
+    noisyLm.push_back(p + Vec3(0.6, -0.5, 0.4) * ((k++ % 2) ? 1.0 : -1.0));
+    movingLm.push_back(transformPoints(A, { p })[0]);
+  }
+  RigidAlignmentOptions opt;
+  opt.movingLandmarks = movingLm;
+  opt.fixedLandmarks = fixedLm;
+  opt.landmarkWeight = 1.0;
+  // Exact landmarks on an exact copy: the transform exactly, landmarks on their partners.
+  const RigidAlignmentResult exact = alignRigid(moved(bone, A), bone, opt);
+  EXPECT_LT(maxEntryDifference(exact.transform, A.inverse()), 1e-6) << exact.transform;
+  EXPECT_LT(exact.finalLandmarkRms, 1e-6);
+  // Noisy landmarks: the larger their weight, the closer the result to their own fit and the
+  // further from the surfaces' (exact) transform.
+  opt.fixedLandmarks = noisyLm;
+  double lastLandmarkRms = std::numeric_limits<double>::infinity(), lastSurfaceRms = 0, kabsch = 0;
+  for (double w : { 0.0, 0.1, 1.0, 100.0 })
+  {
+    opt.landmarkWeight = w;
+    const RigidAlignmentResult r = alignRigid(moved(bone, A), bone, opt);
+    std::cout << "landmark weight " << w << ": surface RMS " << r.rmsDistance
+              << " mm, landmark RMS " << r.finalLandmarkRms << " mm (Kabsch " << r.landmarkRms << ")\n";
+    if (w == 0.0)
+      EXPECT_LT(r.rmsDistance, 1e-6); // landmarks only start ICP
+    EXPECT_LE(r.finalLandmarkRms, lastLandmarkRms + 1e-9);
+    EXPECT_GE(r.rmsDistance, lastSurfaceRms - 1e-9);
+    EXPECT_GE(r.finalLandmarkRms, r.landmarkRms - 1e-6); // Kabsch is the landmarks' optimum
+    lastLandmarkRms = r.finalLandmarkRms;
+    lastSurfaceRms = r.rmsDistance;
+    kabsch = r.landmarkRms;
+  }
+  // A large weight: nearly the landmarks' own fit.
+  EXPECT_LT(lastLandmarkRms, 1.01 * kabsch);
+  EXPECT_GT(lastSurfaceRms, 0.05);
+  opt.landmarkWeight = -1;
+  EXPECT_NE(messageOf([&] { alignRigid(bone, bone, opt); }).find("landmark weight"), std::string::npos);
+}
+
 TEST(RigidAlignment, IsolatedMovingPointsAreIgnored)
 {
   const Eigen::Matrix4d A = rigid(rot(70, { 1, 0, 2 }), { 0, 9, -4 });

@@ -282,6 +282,79 @@ TEST(ShapeModelFitting, JointPoseAndShapeRecoverAKnownRigidMotion)
   EXPECT_LT((b.coefficients - truth).norm(), 0.05 * (1.0 + truth.norm()));
 }
 
+TEST(ShapeModelFitting, JointSimilarityRecoversAKnownScale)
+{
+  // As above, the target an instance moved by a similarity: scale 1.08 or 0.92 (and a
+  // rotation, translation, second a mirror). The PCA model has no scale mode, so only the
+  // seventh pose parameter (log scale, exact gradient) can match it; the fit starts at scale
+  // 1, 8 degrees and 4 mm off.
+  TriMesh ref = boneLike(3);
+  for (auto& p : ref.points)
+    p.x() *= 1.0 + 0.3 * std::exp(-(p - Vec3(9, 6, 20)).squaredNorm() / 100.0);
+  const ShapeModel model = buildPcaModel(alignedGpSamples(ref, 20, 8, 50), PcaOptions{});
+  const Eigen::VectorXd truth = randomCoefficients(model.rank(), 3, 1.0);
+  const TriMesh instance = model.instance(truth);
+  for (const auto& [scale, mirror] : { std::pair<double, bool>{ 1.08, false }, { 0.92, true } })
+  {
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
+    if (mirror)
+      R = R * Eigen::Vector3d(-1, 1, 1).asDiagonal();
+    T.topLeftCorner<3, 3>() = scale * R;
+    T.topRightCorner<3, 1>() = Vec3(25, -10, 40);
+    TriMesh target = instance;
+    target.points = transformPoints(T, instance.points);
+    Eigen::Matrix4d off = Eigen::Matrix4d::Identity();
+    off.topLeftCorner<3, 3>() = Eigen::AngleAxisd(8.0 * M_PI / 180.0, Vec3(0.3, 1, 0.2).normalized()).toRotationMatrix();
+    off.topRightCorner<3, 1>() = Vec3(2, -3, 1.5);
+    Eigen::Matrix4d start = off * T;
+    start.topLeftCorner<3, 3>() /= scale; // rigid start
+    FittingOptions fo;
+    fo.initialPose = start;
+    fo.estimatePose = true;
+    fo.estimateScale = true;
+    const FittingResult fit = fitShapeModel(model, target, fo);
+    double corr = 0;
+    for (std::size_t i = 0; i < instance.points.size(); ++i)
+      corr += (fit.pose.topLeftCorner<3, 3>() * fit.fitted.points[i] + fit.pose.topRightCorner<3, 1>() -
+        target.points[i]).norm();
+    corr /= static_cast<double>(instance.points.size());
+    const Eigen::Matrix3d dR = fit.pose.topLeftCorner<3, 3>() / fit.scale * R.transpose();
+    const double angle = std::acos(std::min(1.0, (dR.trace() - 1.0) / 2.0)) * 180.0 / M_PI;
+    std::cout << "similarity joint fit (scale " << scale << (mirror ? ", mirrored" : "") << "): scale "
+              << fit.scale << ", RMS " << fit.rmsDistance << " mm, rotation error " << angle
+              << " deg, mean correspondence error " << corr << " mm, " << fit.evaluations << " evaluations\n";
+    EXPECT_NEAR(fit.scale, scale, 1e-4);
+    EXPECT_EQ((fit.pose.topLeftCorner<3, 3>().determinant() < 0), mirror);
+    EXPECT_LT(fit.rmsDistance, 1e-3);
+    EXPECT_LT(angle, 0.01);
+    EXPECT_LT(corr, 0.01);
+    // The rigid joint fit from the same start cannot absorb the scale.
+    fo.estimateScale = false;
+    const FittingResult rigidFit = fitShapeModel(model, target, fo);
+    EXPECT_NEAR(rigidFit.scale, 1.0, 1e-9);
+    EXPECT_GT(rigidFit.rmsDistance, 20 * fit.rmsDistance);
+    // The scale stays within maximumScaleChange of the start.
+    fo.estimateScale = true;
+    fo.maximumScaleChange = 1.02;
+    const FittingResult bounded = fitShapeModel(model, target, fo);
+    EXPECT_LE(std::abs(std::log(bounded.scale)), std::log(1.02) + 1e-9);
+  }
+  FittingOptions bad;
+  bad.estimateScale = true;
+  bad.maximumScaleChange = 1.0;
+  EXPECT_TRUE(contains(messageOf([&] { fitShapeModel(model, instance, bad); }), "maximum scale change"));
+  // A similarity start is accepted (the scale is part of the pose).
+  FittingOptions scaled;
+  scaled.initialPose.topLeftCorner<3, 3>() *= 1.1;
+  TriMesh bigger = instance;
+  for (auto& p : bigger.points)
+    p *= 1.1;
+  const FittingResult b = fitShapeModel(model, bigger, scaled);
+  EXPECT_NEAR(b.scale, 1.1, 1e-12);
+  EXPECT_LT(b.rmsDistance, 1e-2);
+}
+
 TEST(ShapeModelFitting, Errors)
 {
   const TriMesh ref = boneLike(2);
@@ -505,13 +578,14 @@ TEST(ShapeModelBuilder, PipelineAndLeaveOneOut)
   }
 }
 
-TEST(ShapeModelBuilder, LandmarksAloneAlignBonesOfDifferentLengths)
+TEST(ShapeModelBuilder, LandmarksHoldTheShaftPositionOfALongerBone)
 {
   // A longer copy of the bone (stretched by 25% along its length axis z) moved rigidly by m,
   // with landmarks at corresponding (stretched, moved) positions. The landmarks are placed
   // symmetrically (diagonal covariance), so their Kabsch fit undoes m's rotation exactly
-  // despite the stretch; surface ICP between bones of different lengths is free to slide and
-  // tilt the shape along the shaft. The builder must keep the landmark fit (no ICP).
+  // despite the stretch; surface ICP alone between bones of different lengths is free to
+  // slide and tilt the shape along the shaft. Landmark-weighted ICP (the default) must stay
+  // near the landmark fit; the landmark fit alone (surfaceAlignment off) is exactly Kabsch.
   const TriMesh ref = boneLike(3);
   TriMesh longer = ref;
   for (auto& p : longer.points)
@@ -533,14 +607,139 @@ TEST(ShapeModelBuilder, LandmarksAloneAlignBonesOfDifferentLengths)
   ModelBuildingOptions bo;
   bo.lowRank.rank = 30;
   bo.fitting.iterations = { 5, 5, 5, 5 };
+  bo.surfaceAlignment = false;
   const ModelBuildingResult r = buildShapeModel({ ref, transformed(longer, m) }, lms, bo);
   const RigidMotion kabsch = alignPoints(mv, fx);
   EXPECT_LT((r.motions[1].rotation - kabsch.rotation).norm(), 1e-9);
   EXPECT_LT((r.motions[1].translation - kabsch.translation).norm(), 1e-9);
   // the true orientation and, along the axis, the landmarks' centroid
   EXPECT_LT((r.motions[1].rotation * m.rotation - Eigen::Matrix3d::Identity()).norm(), 1e-9);
-  const RigidMotion back = r.motions[1].after(m);
-  EXPECT_LT(back.translation.norm(), 1e-9);
+  EXPECT_LT(r.motions[1].after(m).translation.norm(), 1e-9);
+
+  // Landmark-weighted ICP: near the truth; surface ICP alone from the same start slides off.
+  bo.surfaceAlignment = true;
+  const ModelBuildingResult w = buildShapeModel({ ref, transformed(longer, m) }, lms, bo);
+  const RigidMotion surfaceOnly = alignRigidly(transformed(longer, m), ref, &kabsch).motion;
+  auto angleOf = [](const Eigen::Matrix3d& R) {
+    return std::acos(std::min(1.0, (R.trace() - 1.0) / 2.0)) * 180.0 / M_PI;
+  };
+  const RigidMotion backW = w.motions[1].after(m), backS = surfaceOnly.after(m);
+  std::cout << "longer bone: landmark-weighted ICP " << angleOf(backW.rotation) << " deg, "
+            << backW.translation.norm() << " mm off; surface ICP alone " << angleOf(backS.rotation)
+            << " deg, " << backS.translation.norm() << " mm off\n";
+  EXPECT_LT(angleOf(backW.rotation), 1.0);
+  EXPECT_LT(backW.translation.norm(), 1.0);
+  EXPECT_GT(backS.translation.norm(), 3.0 * backW.translation.norm());
+  bo.alignmentLandmarkWeight = 0;
+  EXPECT_TRUE(contains(messageOf([&] { buildShapeModel({ ref, transformed(longer, m) }, lms, bo); }),
+    "alignment landmark weight"));
+}
+
+TEST(ShapeModelBuilder, SurfaceAlignmentBeatsNoisyNearlyCollinearLandmarks)
+{
+  // Issue 13: crest landmarks lie nearly on one line along the shaft, so their Kabsch fit
+  // leaves the rotation about the shaft to their noise. Training set: an elongated,
+  // asymmetric bone (elliptic section 12 x 8 mm, 120 mm long) and GP deformations of it,
+  // each moved by a random rigid motion; 5 landmarks at known vertices along the +x crest
+  // (within 1.6 mm of one line), with 1 mm of Gaussian noise per coordinate. Leave-one-out
+  // landmark error (fitted model vs the true, noise-free landmark vertex, in the aligned
+  // frame): landmark-weighted ICP (surface term) against the landmark fit alone.
+  const TriMesh ref = boneLike(3, 12, 8, 60);
+  LowRankOptions o;
+  o.rank = 40;
+  const ShapeModel gen = lowRankApproximation(ref, *makeMultiScaleKernel({}), o);
+  std::vector<int> ids;
+  for (double z0 : { -30.0, -15.0, 0.0, 15.0, 30.0 })
+  {
+    int best = 0;
+    double score = -1e300;
+    for (std::size_t i = 0; i < ref.points.size(); ++i)
+    {
+      const Vec3& p = ref.points[i];
+      const double sc = p.x() - 3 * std::abs(p.z() - z0) - 3 * std::abs(p.y());
+      if (sc > score)
+      {
+        score = sc;
+        best = static_cast<int>(i);
+      }
+    }
+    ids.push_back(best);
+  }
+  const int n = 8;
+  std::mt19937 rng(2024);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<TriMesh> shapes;
+  std::vector<LandmarkSet> noisy;
+  std::vector<std::vector<Vec3>> truth; // per shape, in its own frame
+  std::vector<RigidMotion> moves;
+  for (int s = 0; s < n; ++s)
+  {
+    const TriMesh d = s == 0 ? ref : gen.instance(randomCoefficients(gen.rank(), 500 + s, 2.0));
+    const RigidMotion mv = s == 0 ? RigidMotion{}
+                                  : smallMotion(Vec3(noise(rng), noise(rng), noise(rng)), 0.3,
+                                      Vec3(10 * noise(rng), 10 * noise(rng), 10 * noise(rng)));
+    moves.push_back(mv);
+    shapes.push_back(transformed(d, mv));
+    LandmarkSet l;
+    std::vector<Vec3> t;
+    for (std::size_t j = 0; j < ids.size(); ++j)
+    {
+      const Vec3 p = mv.apply(d.points[static_cast<std::size_t>(ids[j])]);
+      t.push_back(p);
+      l.emplace_back(std::string(1, static_cast<char>('A' + j)), p + Vec3(noise(rng), noise(rng), noise(rng)));
+    }
+    truth.push_back(t);
+    noisy.push_back(l);
+  }
+  auto angleOf = [](const Eigen::Matrix3d& R) {
+    return std::acos(std::max(-1.0, std::min(1.0, (R.trace() - 1.0) / 2.0))) * 180.0 / M_PI;
+  };
+  // The true alignment of shape s: the least-squares rigid motion onto the reference over
+  // all its vertices (known correspondence).
+  std::vector<RigidMotion> ideal;
+  for (const auto& sh : shapes)
+    ideal.push_back(alignPoints(sh.points, ref.points));
+  double loo[2] = { 0, 0 }, worst[2] = { 0, 0 }, rotation[2] = { 0, 0 }, corr[2] = { 0, 0 };
+  for (int surface : { 0, 1 })
+  {
+    ModelBuildingOptions bo;
+    bo.lowRank.rank = 40;
+    bo.surfaceAlignment = surface == 1;
+    const ModelBuildingResult r = buildShapeModel(shapes, noisy, bo);
+    std::vector<double> errors;
+    for (int i = 0; i < n; ++i)
+    {
+      const auto ui = static_cast<std::size_t>(i);
+      // rotation of the alignment against the true one
+      const RigidMotion& mi = r.motions[ui];
+      rotation[surface] += angleOf(mi.rotation * ideal[ui].rotation.transpose()) / n;
+      std::vector<TriMesh> rest;
+      for (int s = 0; s < n; ++s)
+        if (s != i)
+          rest.push_back(r.registered[static_cast<std::size_t>(s)]);
+      const ShapeModel m = buildPcaModel(rest, PcaOptions{});
+      const FittingResult fit = fitShapeModel(m, r.aligned[ui], bo.fitting);
+      for (std::size_t j = 0; j < ids.size(); ++j)
+        errors.push_back((fit.fitted.points[static_cast<std::size_t>(ids[j])] - mi.apply(truth[ui][j])).norm());
+      // correspondence of the whole fitted bone: every vertex against its true position
+      double c = 0;
+      for (std::size_t v = 0; v < ref.points.size(); ++v)
+        c += (fit.fitted.points[v] - mi.apply(shapes[ui].points[v])).norm();
+      corr[surface] += c / static_cast<double>(ref.points.size()) / n;
+    }
+    for (double e : errors)
+    {
+      loo[surface] += e / static_cast<double>(errors.size());
+      worst[surface] = std::max(worst[surface], e);
+    }
+    std::cout << (surface ? "landmark-weighted ICP" : "landmark fit alone") << ": leave-one-out landmark error mean "
+              << loo[surface] << " mm, max " << worst[surface] << " mm; mean vertex correspondence error "
+              << corr[surface] << " mm; rotation of the alignment off the true one by " << rotation[surface]
+              << " deg on average\n";
+  }
+  EXPECT_LT(loo[1], 0.8 * loo[0]);
+  EXPECT_LT(corr[1], 0.5 * corr[0]);
+  EXPECT_LT(rotation[1], 0.25 * rotation[0]);
 }
 
 namespace
