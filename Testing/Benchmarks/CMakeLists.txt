@@ -20,6 +20,8 @@ ligament_add_benchmark(shape_model
   "RegisterShapeModel (rank 100, 3k-vertex radius) and BuildShapeModel (18 bones of 3k)")
 ligament_add_benchmark(rigid_align
   "RigidAlign vs vtkIterativeClosestPointTransform (rigid, 100 iterations)")
+ligament_add_benchmark(registration_length
+  "TransferLandmarks / RegisterShapeModel onto real bones 10 % shorter or longer, bent and twisted (landmark errors)")
 ligament_add_benchmark(prepare_bone
   "PrepareBone: a 36k-vertex CT radius (manske) to 3k vertices, isotropic remeshing and decimation")
 
