@@ -49,6 +49,10 @@ def parse_args(argv):
                          "(BuildShapeModel IterationCounts)")
     ap.add_argument("--threads", type=int, default=None,
                     help="threads (BuildShapeModel NumberOfThreads; default all)")
+    ap.add_argument("--pool-sides", action="store_true",
+                    help="one model per bone from both sides: the bones of the less frequent "
+                         "side mirrored into the other (twice the shapes); it serves the other "
+                         "side mirrored")
     return ap.parse_args(argv)
 
 
@@ -70,7 +74,7 @@ def main(argv=None):
         if args.rank < 1:
             raise InputError("--rank must be >= 1, got %d" % args.rank)
         pipeline.build_atlas(args.training, args.output, definition=args.definition,
-                             bones=args.bones, **options)
+                             bones=args.bones, pool_sides=args.pool_sides, **options)
         print("[atlas] finished", flush=True)
 
     return cli.run_tool("atlas", run)

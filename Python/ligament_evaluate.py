@@ -1,7 +1,7 @@
 """Evaluate generated ligaments and landmarks against a ground truth (the paper's tables).
 
 One subject:
-    pvpython Python/ligament_evaluate.py --generated OUT/synth013 --truth TRUTHDIR \\
+    pvpython Python/ligament_evaluate.py --generated OUT/subj018 --truth TRUTHDIR \\
         [--truth-landmarks FILE ...] --output EVAL
 A cohort (every held-out subject of a cohort.json that has a folder GENERATED/<subject>):
     pvpython Python/ligament_evaluate.py --cohort Data/demo/cohort --generated OUT --output EVAL

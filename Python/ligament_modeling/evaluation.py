@@ -1,7 +1,7 @@
 """Evaluation of generated ligaments and landmarks against a ground truth, in the paper's terms.
 
     from ligament_modeling import evaluation as ev
-    res = ev.evaluate_subject("out/synth013", truth_ligaments={"CB": "truth/x_CB_solid.vtp"},
+    res = ev.evaluate_subject("out/subj018", truth_ligaments={"CB": "truth/x_CB_solid.vtp"},
                               truth_landmarks={"CBP_R": (x, y, z), ...})
     ev.write_tables("eval", [res])      # similarity.csv/.md, landmarks.csv/.md, widths.csv/.md
 
@@ -9,15 +9,20 @@ Metrics (all in mm):
 
 * Ligament meshes: the plugin's MeshSimilarity filter, Mesh = generated solid `<LIG>_solid.vtp`,
   Reference = the truth solid, point to point (the method's nearest-vertex distances):
-  Hausdorff, mean Euclidean (vertices of the generated mesh to the nearest truth vertex),
-  average symmetric surface distance (ASSD) and RMS symmetric surface distance; the per-vertex
-  distances of the generated mesh (its `Distance` array) are kept for the plots.
+  Hausdorff, mean Euclidean (vertices of the generated mesh to the nearest truth vertex, mm),
+  mean squared distance (the same distances squared, mm^2), average symmetric surface distance
+  (ASSD) and RMS symmetric surface distance; the per-vertex distances of the generated mesh (its
+  `Distance` array) are kept for the plots. The paper's "d_ME" is put beside our mean squared
+  distance, the quantity it most plausibly is (PAPER["d_ME_note"]), not beside the mean
+  Euclidean distance.
 * Landmarks: the distance of every generated landmark to its truth, and the paper's
   *mid-point error* of each ligament end: the distance between the generated and the true
   mid-point of the ligament's insertion on that bone (the mid-point of the two end
   landmarks of a four-landmark ligament, the mid-point landmark itself otherwise).
 * Widths: the realised insertion widths of the sheets (field data WidthA / WidthB of
-  `<LIG>_sheet.vtp`) beside the definition's widths (the paper's defaults).
+  `<LIG>_sheet.vtp`) beside the definition's widths (the paper's defaults) and, when given,
+  the subject's true widths (the width errors, as the paper's table of modelled against
+  measured widths).
 
 The paper's values (the automatic-ligament-modelling paper this project implements, as
 summarised in the project's reference notes, iom-anatomy.md) are in PAPER and are written
@@ -45,28 +50,35 @@ class EvaluationError(InputError):
     """Missing or inconsistent evaluation inputs (exit status 2 of the tools)."""
 
 
-# metric key, MeshSimilarity field data, title
-METRICS = (("hausdorff_mm", "HausdorffDistance", "Hausdorff"),
-           ("mean_euclidean_mm", "MeanEuclideanDistance", "mean Euclidean (M to GT)"),
-           ("assd_mm", "AverageSymmetricSurfaceDistance", "average symmetric surface"),
-           ("rmssd_mm", "RMSSymmetricSurfaceDistance", "RMS symmetric"))
+# metric key, MeshSimilarity field data, title (with the unit)
+METRICS = (("hausdorff_mm", "HausdorffDistance", "Hausdorff (mm)"),
+           ("mean_euclidean_mm", "MeanEuclideanDistance", "mean Euclidean distance M to GT (mm)"),
+           ("mean_squared_mm2", "MeanSquaredDistance", "mean squared distance M to GT (mm^2)"),
+           ("assd_mm", "AverageSymmetricSurfaceDistance", "average symmetric surface (mm)"),
+           ("rmssd_mm", "RMSSymmetricSurfaceDistance", "RMS symmetric (mm)"))
 
-# The paper's published numbers (mm). Similarity: averages over 15 ligaments in 5 specimens;
+# The paper's published numbers. Similarity: averages over 15 ligaments in 5 specimens;
 # landmark errors: leave-one-out mean of the shape model, mid-point errors per ligament.
 PAPER = {
     "source": "the automatic ligament-modelling paper (IOM), values as listed in the "
               "project's reference notes (iom-anatomy.md)",
     "similarity": {
-        "transferred": {"hausdorff_mm": 30.60, "mean_euclidean_mm": 408.82, "assd_mm": 14.00,
+        "transferred": {"hausdorff_mm": 30.60, "mean_squared_mm2": 408.82, "assd_mm": 14.00,
                         "rmssd_mm": 15.44},
-        "known": {"hausdorff_mm": 6.97, "mean_euclidean_mm": 0.59, "assd_mm": 1.25,
+        "known": {"hausdorff_mm": 6.97, "mean_squared_mm2": 0.59, "assd_mm": 1.25,
                   "rmssd_mm": 1.69},
     },
-    "similarity_note": "mean Euclidean 408.82 with shape-model landmarks: the paper's value, "
-                       "caused by outliers",
+    "d_ME_note": "the paper's d_ME (called a mean Euclidean distance in its table, a mean "
+                 "square error in its abstract) exceeds its Hausdorff distance in four rows "
+                 "(e.g. 3067 vs 95.98), which no mean of distances can: it is set beside our "
+                 "mean squared distance (mm^2), not beside our mean Euclidean distance (mm), "
+                 "for which the paper gives no value",
+    "similarity_note": "d_ME 408.82 with shape-model landmarks: the paper's value, caused by "
+                       "outliers",
     "loo_landmark_error_mm": 3.0,
     "midpoint_error_mm": {"CB": "2.5-12", "DOAC": "2.5-12", "DOB": "2.5-12", "AB": "about 30"},
     "widths_mm": {"CB": 9.7, "DOAC": 3.2, "DOB": 4.4, "AB": 7.0},
+    "measured_cb_width_mm": 35.0,
     "conditions": {"known": "with known insertion sites", "transferred":
                    "with shape-model landmarks"},
 }
@@ -255,12 +267,14 @@ def find_truth_ligaments(folder, names, subject=None):
 
 def evaluate_subject(generated_dir, truth_ligaments, truth_landmarks=None, definition=None,
                      ligaments=None, subject=None, condition="", threads=2, progress=None,
-                     distance_dir=None):
+                     distance_dir=None, true_widths=None):
     """Evaluate one generated subject folder (`<LIG>_solid.vtp`, `<LIG>_sheet.vtp`,
     `landmarks.csv`) against truth_ligaments {LIG: path} and truth_landmarks {label: xyz}
     (None: no landmark evaluation). distance_dir: write every generated solid with its
-    Distance array there as `<subject>[_<condition>]_<LIG>_distance.vtp`. Returns a dict: subject, condition, ligaments (rows with
-    the metrics and distances), widths, landmarks, midpoints."""
+    Distance array there as `<subject>[_<condition>]_<LIG>_distance.vtp`. true_widths:
+    {LIG: (width on bone A, on bone B)} the subject's true widths (mm) for the width errors.
+    Returns a dict: subject, condition, ligaments (rows with the metrics and distances),
+    widths, landmarks, midpoints."""
     from .definition import load_definition
     definition = load_definition(definition) if definition is None or isinstance(definition, str) \
         else definition
@@ -317,6 +331,8 @@ def evaluate_subject(generated_dir, truth_ligaments, truth_landmarks=None, defin
                        "width_b_mm": w.get("width_b_mm"), "length_mm": w.get("length_mm"),
                        "definition_width_a_mm": lig.width_a,
                        "definition_width_b_mm": lig.width_b,
+                       "true_width_a_mm": (true_widths or {}).get(name, (None, None))[0],
+                       "true_width_b_mm": (true_widths or {}).get(name, (None, None))[1],
                        "paper_width_mm": PAPER["widths_mm"].get(name)})
     result = {"subject": subject, "condition": condition, "ligaments": rows, "widths": widths,
               "landmarks": [], "midpoints": []}
@@ -395,7 +411,7 @@ def condition_title(cond):
 def similarity_markdown(summary):
     """The paper's table (averages over every ligament and subject), ours beside theirs."""
     conds = list(summary["similarity"])
-    head = ["metric (mm)"]
+    head = ["metric"]
     for c in conds:
         head += ["ours: %s (mean +/- SD, n)" % condition_title(c)]
         if c in PAPER["similarity"]:
@@ -407,9 +423,52 @@ def similarity_markdown(summary):
             s = summary["similarity"][c][key]
             row.append("%s +/- %s (%d)" % (fmt(s["mean"]), fmt(s["sd"]), s["n"]))
             if c in PAPER["similarity"]:
-                row.append(fmt(PAPER["similarity"][c][key]))
+                row.append(fmt(PAPER["similarity"][c].get(key)) or "(none)")
         rows.append(row)
     return _md_table(head, rows)
+
+
+def per_ligament_markdown(summary):
+    """One row per ligament, every metric for each condition side by side (known insertion
+    sites | shape-model landmarks), the paper's layout of its per-ligament table."""
+    conds = list(summary["per_ligament"])
+    names = list(dict.fromkeys(n for c in conds for n in summary["per_ligament"][c]))
+    head = ["ligament"]
+    for _, _, title in METRICS:
+        head += ["%s: %s" % (title, condition_title(c).replace("with ", "")) for c in conds]
+    rows = []
+    for name in names:
+        row = [name]
+        for key, _, _ in METRICS:
+            for c in conds:
+                st = summary["per_ligament"][c].get(name)
+                row.append(fmt(st[key]["mean"]) if st else "")
+        rows.append(row)
+    return _md_table(head, rows)
+
+
+def width_error_markdown(w_rows):
+    """The paper's table of widths: per ligament and condition, the modelled width (the
+    realised width of the sheet, mean over subjects and both bones) against the measured
+    (true) one, and the mean absolute error."""
+    rows = []
+    for cond in dict.fromkeys(x["condition"] for x in w_rows):
+        for name in dict.fromkeys(x["ligament"] for x in w_rows if x["condition"] == cond):
+            sel = [x for x in w_rows if x["condition"] == cond and x["ligament"] == name]
+            got = [v for x in sel for v in (x["width_a_mm"], x["width_b_mm"]) if v is not None]
+            true = [v for x in sel for v in (x.get("true_width_a_mm"), x.get("true_width_b_mm"))
+                    if v is not None]
+            err = [abs(g - t) for x in sel for g, t in ((x["width_a_mm"], x.get("true_width_a_mm")),
+                                                          (x["width_b_mm"], x.get("true_width_b_mm")))
+                   if g is not None and t is not None]
+            rows.append([condition_title(cond), name, len(sel),
+                         fmt(float(np.mean(got))) if got else "",
+                         fmt(float(np.mean(true))) if true else "",
+                         fmt(float(np.mean(err))) if err else "",
+                         fmt(float(np.max(err))) if err else ""])
+    return _md_table(["condition", "ligament", "subjects", "modelled width (mean, mm)",
+                      "measured (true) width (mean, mm)", "mean abs. error (mm)",
+                      "max abs. error (mm)"], rows)
 
 
 def write_tables(output, results, title="Evaluation", notes=()):
@@ -430,7 +489,8 @@ def write_tables(output, results, title="Evaluation", notes=()):
                                              "error_mm"])
     w_rows = [x for r in results for x in r["widths"]]
     w_cols = ["subject", "condition", "ligament", "mode", "width_a_mm", "width_b_mm",
-              "length_mm", "definition_width_a_mm", "definition_width_b_mm", "paper_width_mm"]
+              "length_mm", "definition_width_a_mm", "definition_width_b_mm", "true_width_a_mm",
+              "true_width_b_mm", "paper_width_mm"]
     files["widths.csv"] = _csv(w_rows, w_cols)
 
     md = ["# %s" % title, ""]
@@ -442,7 +502,10 @@ def write_tables(output, results, title="Evaluation", notes=()):
            "(nearest vertex). Paper: averages over 15 ligaments in 5 specimens (%s)."
            % PAPER["source"], ""]
     md += similarity_markdown(summary)
-    md += ["", "Paper note: %s." % PAPER["similarity_note"], ""]
+    md += ["", "Paper notes: %s; %s." % (PAPER["similarity_note"], PAPER["d_ME_note"]), ""]
+    md += ["## Per ligament, both arms (the paper's layout)", ""]
+    md += per_ligament_markdown(summary)
+    md += [""]
     md += ["## Per ligament (mean over subjects)", ""]
     head = ["condition", "ligament", "n"] + [t for _, _, t in METRICS]
     rows = []
@@ -475,17 +538,27 @@ def write_tables(output, results, title="Evaluation", notes=()):
         md += _md_table(["condition", "ligament", "n (ends)", "ours mean", "ours max",
                          "paper (shape-model landmarks)"], rows)
     if w_rows:
+        if any(x.get("true_width_a_mm") is not None for x in w_rows):
+            md += ["", "## Width errors: modelled against measured (true) widths", "",
+                   "The paper's table: its CB modelled at the population width 9.7 mm against "
+                   "about %.0f mm measured. Widths along the bones: the realised widths of the "
+                   "sheets (distance of the end contact points) against the subject's true "
+                   "widths (CB: the distance of its true end sites)." % PAPER["measured_cb_width_mm"], ""]
+            md += width_error_markdown(w_rows)
         md += ["", "## Realised widths (field data WidthA / WidthB of the sheets, mm)", ""]
         md += _md_table(["subject", "condition", "ligament", "mode", "radius (A)", "ulna (B)",
-                         "definition A / B", "paper default"],
+                         "true A / B", "definition A / B", "paper default"],
                         [[x["subject"], condition_title(x["condition"]), x["ligament"],
                           x["mode"], fmt(x["width_a_mm"]), fmt(x["width_b_mm"]),
+                          "%s / %s" % (fmt(x.get("true_width_a_mm")), fmt(x.get("true_width_b_mm")))
+                          if x.get("true_width_a_mm") is not None else "",
                           "%s / %s" % (fmt(x["definition_width_a_mm"], 1),
                                        fmt(x["definition_width_b_mm"], 1)),
                           fmt(x["paper_width_mm"], 1)] for x in w_rows])
         md += ["", "Four-landmark ligaments (CB) take their widths from the landmarks, not "
-               "from the definition's width; the widths of mid-point ligaments are snapped to "
-               "bone vertices (about 2 mm apart on 3K-vertex bones)."]
+               "from the definition's width; the widths of mid-point ligaments are the "
+               "definition's (shape-model landmarks: the population widths) or the subject's "
+               "(known insertion sites), realised between inserted contact points."]
     files["evaluation.md"] = "\n".join(md) + "\n"
     paths = {}
     for name, text in files.items():

@@ -292,8 +292,12 @@ def _read_training_group(simple, items, needed, definition, bone, side, training
     for it in items:
         _, data = read_polydata(simple, it["mesh"], "training mesh", MESH_EXTENSIONS)
         extents.append(check_units(data, it["mesh"], "training mesh"))
-        shapes.append(data)
         _, pts = read_landmarks(simple, it["landmarks"])
+        if it.get("mirror"):  # a bone of the other side, pooled (build_atlas pool_sides)
+            from .realbones import mirrored_polydata
+            data = mirrored_polydata(data)
+            pts = {l: (-p[0], p[1], p[2]) for l, p in pts.items()}
+        shapes.append(data)
         missing = [l for l in needed if l not in pts]
         if missing:
             raise InputError("landmark file %s lacks %s, needed by the definition %s on "
@@ -320,12 +324,15 @@ def _read_training_group(simple, items, needed, definition, bone, side, training
 
 
 def build_atlas(training_dir, output_dir, definition=None, bones=None, progress=None,
-                **model_options):
+                pool_sides=False, **model_options):
     """Build one PCA shape model per (bone, side) of a training folder (see the module
     docstring for the naming), write them and atlas.json into output_dir; returns the path of
     atlas.json. bones: names (list or comma-separated) to build, default all found.
     model_options: BuildShapeModel properties (Rank=40, IterationCounts=[...], NumberOfModes,
-    ...; snake_case accepted), defaults DEFAULT_MODEL_OPTIONS."""
+    ...; snake_case accepted), defaults DEFAULT_MODEL_OPTIONS. pool_sides=True: one model per
+    bone from the bones of both sides, those of the less frequent side mirrored (x -> -x) into
+    the other (twice the shapes when a cohort is split between sides); it serves the other
+    side mirrored."""
     log = progress or _default_progress("atlas")
     t_start = time.time()
     definition = _definition(definition)
@@ -339,6 +346,19 @@ def build_atlas(training_dir, output_dir, definition=None, bones=None, progress=
             raise InputError("--bones: no training meshes for %s in %s (found %s)"
                              % (", ".join(unknown), training_dir, ", ".join(found)))
         groups = {k: v for k, v in groups.items() if k[0] in wanted}
+    pooled = {}
+    if pool_sides:
+        merged = {}
+        for bone in sorted({b for b, _ in groups}):
+            by_side = {sd: groups.get((bone, sd), []) for sd in SIDES}
+            target = max(SIDES, key=lambda sd: (len(by_side[sd]), sd == "right"))
+            items = list(by_side[target])
+            for sd in SIDES:
+                if sd != target:
+                    items += [dict(it, mirror=True) for it in by_side[sd]]
+            merged[(bone, target)] = sorted(items, key=lambda it: it["subject"])
+            pooled[bone] = [it["subject"] for it in items if it.get("mirror")]
+        groups = merged
     for (bone, side), items in sorted(groups.items()):
         if len(items) < 2:
             other = [s for s in SIDES if s != side and len(groups.get((bone, s), [])) >= 2]
@@ -411,6 +431,7 @@ def build_atlas(training_dir, output_dir, definition=None, bones=None, progress=
                 raise LigamentError("writing %s failed (no file written)" % path)
             models.setdefault(bone, {})[side] = {
                 "file": name, "mirror": False, "subjects": [it["subject"] for it in items],
+                "pooled_mirrored": [it["subject"] for it in items if it.get("mirror")],
                 "training_files": [os.path.basename(it["mesh"]) for it in items],
                 "landmarks": common, "modes": len(variance),
                 "variance_mm2": [round(v, 6) for v in variance],

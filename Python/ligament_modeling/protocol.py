@@ -1,16 +1,18 @@
 """The paper's evaluation protocol on a cohort (used by the main job, Python/ligament_demo.py).
 
 * Leave-one-out landmark error of the shape models over the training subjects:
-  - loo_fast(): per (bone, side) group of the training folder, the plugin's
+  - loo_full() (the main job's default, the paper's protocol without leaks): see below;
+  - loo_fast() (an option, labelled as such in every table): per (bone, side) group of the training folder, the plugin's
     CrossValidateShapeModel (each shape registered once; for every shape i, a PCA model of
     the others is fitted to shape i, no landmark terms; error of the fitted landmarks against
     shape i's labelled ones). The left-out shape is rigidly pre-aligned to the reference as in
-    BuildShapeModel (with its landmarks when it has >= 3), so this measures the model's
-    landmark prediction, not the rigid alignment.
+    BuildShapeModel, with its own true landmarks when it has >= 3: it uses the answer for the
+    pose, so it measures the model's landmark prediction only, and is easier than a patient.
   - loo_full(): for every training subject i an atlas without subject i (pipeline.build_atlas
     on the other subjects of the same side) and pipeline.model_patient on subject i's bones
     (TransferLandmarks: rigid alignment from scratch, model fit, nearest vertex): the whole
-    patient path; about 12 times the cost of one atlas.
+    patient path, the left-out subject modelled from its bone alone; about 12 times the cost
+    of one atlas.
 * known_site_ligaments(): the ligaments built from the true landmarks (the paper's "known
   insertion sites"), written as a patient folder (<LIG>_sheet.vtp, <LIG>_solid.vtp, ...).
 
@@ -122,10 +124,16 @@ def loo_full(training_dir, work_dir, definition, model_options=None, progress=pr
         quiet = (lambda m: None)
         atlas = pipeline.build_atlas(train, os.path.join(fold, "atlas"), definition,
                                      progress=quiet, **(model_options or {}))
-        result = pipeline.model_patient(atlas, {b: it["mesh"] for b, it in bones.items()}, side,
-                                        os.path.join(fold, "patient"), definition,
-                                        tetrahedralize=False, progress=quiet, subject=subject,
-                                        **(fit_options or {}))
+        try:
+            result = pipeline.model_patient(atlas, {b: it["mesh"] for b, it in bones.items()},
+                                            side, os.path.join(fold, "patient"), definition,
+                                            ligaments=[definition.ligaments[0].name],
+                                            tetrahedralize=False, progress=quiet,
+                                            subject=subject, **(fit_options or {}))
+        except LigamentError as e:
+            result = getattr(e, "result", None)  # the landmarks were transferred
+            if result is None:
+                raise
         from .evaluation import read_generated_landmarks
         got = read_generated_landmarks(os.path.join(result["output"], "landmarks.csv"))[0]
         for bone, it in sorted(bones.items()):

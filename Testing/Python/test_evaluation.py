@@ -88,7 +88,8 @@ def main():
         b = write_vtp(polydata(pts + [0, 0, d], tris), os.path.join(tmp, "b.vtp"))
         s = ev.similarity(b, a)
         for key, _, _ in ev.METRICS:
-            close(s[key], d, 1e-9, "offset grids %s" % key)
+            want = d * d if key == "mean_squared_mm2" else d
+            close(s[key], want, 1e-9, "offset grids %s" % key)
         close(float(s["distances"].max()), d, 1e-9, "Distance array")
         check(len(s["distances"]) == len(pts), "one distance per mesh vertex")
 
@@ -103,12 +104,13 @@ def main():
         close(s["mean_euclidean_mm"], 0.0, 1e-12, "mean Euclidean M -> GT")
         close(s["assd_mm"], D / (nm + nr), 1e-9, "ASSD")
         close(s["rmssd_mm"], np.sqrt(D * D / (nm + nr)), 1e-9, "RMS")
+        close(s["mean_squared_mm2"], 0.0, 1e-12, "mean squared M -> GT")
 
         # 3. against VTK's own point-to-point Hausdorff filter on a truth ligament and a
         #    perturbed copy
         from vtkmodules.vtkFiltersModeling import vtkHausdorffDistancePointSetFilter
         from vtkmodules.util.numpy_support import vtk_to_numpy
-        truth = os.path.join(COHORT, "truth", "synth013_truth_AB_solid.vtp")
+        truth = os.path.join(COHORT, "truth", "subj018_truth_AB_solid.vtp")
         tpd = read_vtp(truth)
         rng = np.random.default_rng(4)
         noisy = shifted(tpd, [0.4, -0.2, 0.9])
@@ -126,6 +128,7 @@ def main():
         dm = vtk_to_numpy(h.GetOutput(0).GetPointData().GetArray("Distance"))
         dr = vtk_to_numpy(h.GetOutput(1).GetPointData().GetArray("Distance"))
         close(s["mean_euclidean_mm"], float(dm.mean()), 1e-9, "mean Euclidean vs VTK")
+        close(s["mean_squared_mm2"], float((dm ** 2).mean()), 1e-9, "mean squared vs VTK")
         close(s["assd_mm"], float((dm.sum() + dr.sum()) / (len(dm) + len(dr))), 1e-9, "ASSD vs VTK")
         close(s["rmssd_mm"], float(np.sqrt(((dm ** 2).sum() + (dr ** 2).sum()) / (len(dm) + len(dr)))),
               1e-9, "RMS vs VTK")
@@ -133,7 +136,7 @@ def main():
 
         # 4. landmark and mid-point errors of known displacements
         lms = {}
-        for f in ("synth013_R_radius_landmarks.csv", "synth013_R_ulna_landmarks.csv"):
+        for f in ("subj018_R_radius_landmarks.csv", "subj018_R_ulna_landmarks.csv"):
             lms.update(ev.read_generated_landmarks(os.path.join(COHORT, "heldout", f))[0])
         gen = {k: np.array(v, float) for k, v in lms.items()}
         gen["CBP_R"] = gen["CBP_R"] + [0, 0, 3.0]     # along the bone, opposite
@@ -160,20 +163,29 @@ def main():
 
         # 5. the tool on one subject: solids = truth shifted by s (below half the smallest
         #    vertex spacing, so every nearest vertex is the vertex's own twin: every metric s)
-        gdir = os.path.join(tmp, "synth013")
+        gdir = os.path.join(tmp, "subj018")
         os.makedirs(gdir)
         tdir = os.path.join(tmp, "truth")
         os.makedirs(tdir)
         shifts = {}
         for name in ("CB", "AB"):
-            src = os.path.join(COHORT, "truth", "synth013_truth_%s_solid.vtp" % name)
+            src = os.path.join(COHORT, "truth", "subj018_truth_%s_solid.vtp" % name)
             shutil.copy(src, tdir)
             pd = read_vtp(src)
             p = vtk_to_numpy(pd.GetPoints().GetData()).astype(float)
             t = vtk_to_numpy(pd.GetPolys().GetConnectivityArray()).reshape(-1, 3)
-            # on this structured grid the nearest other vertex is an edge neighbour
-            dmin = float(min(np.linalg.norm(p[t[:, i]] - p[t[:, (i + 1) % 3]], axis=1).min()
-                             for i in range(3)))
+            # the smallest distance between two vertices (VTK's point locator)
+            from vtkmodules.vtkCommonDataModel import vtkStaticPointLocator
+            from vtkmodules.vtkCommonCore import vtkIdList
+            loc = vtkStaticPointLocator()
+            loc.SetDataSet(pd)
+            loc.BuildLocator()
+            ids = vtkIdList()
+            dmin = np.inf
+            for i in range(len(p)):
+                loc.FindClosestNPoints(2, p[i], ids)
+                j = ids.GetId(0) if ids.GetId(0) != i else ids.GetId(1)
+                dmin = min(dmin, float(np.linalg.norm(p[j] - p[i])))
             sft = 0.4 * dmin
             shifts[name] = sft
             write_vtp(shifted(pd, [0, sft, 0]), os.path.join(gdir, "%s_solid.vtp" % name))
@@ -181,7 +193,7 @@ def main():
             f.write("label,x,y,z,bone,sd_mm\n")
             for k, v in gen.items():
                 f.write("%s,%r,%r,%r,x,0.5\n" % (k, v[0], v[1], v[2]))
-        for f in ("synth013_R_radius_landmarks.csv", "synth013_R_ulna_landmarks.csv"):
+        for f in ("subj018_R_radius_landmarks.csv", "subj018_R_ulna_landmarks.csv"):
             shutil.copy(os.path.join(COHORT, "heldout", f), tdir)
         out = os.path.join(tmp, "eval")
         rc, text = run(["--help"])
@@ -189,12 +201,13 @@ def main():
         rc, text = run(["--generated", gdir, "--truth", tdir, "--ligaments", "CB,AB",
                         "--condition", "known", "--output", out])
         check(rc == 0, "evaluate failed (%s): %s" % (rc, text))
-        check("[evaluate] synth013 CB (known)" in text, "progress lines")
+        check("[evaluate] subj018 CB (known)" in text, "progress lines")
         rows = {r["ligament"]: r for r in read_csv(os.path.join(out, "similarity.csv"))}
         check(sorted(rows) == ["AB", "CB"], "similarity rows %s" % sorted(rows))
         for name, r in rows.items():
             for key, _, _ in ev.METRICS:
-                close(float(r[key]), shifts[name], 1e-4, "%s %s" % (name, key))
+                want = shifts[name] ** 2 if key == "mean_squared_mm2" else shifts[name]
+                close(float(r[key]), want, 1e-4, "%s %s" % (name, key))
         lrows = {r["label"]: r for r in read_csv(os.path.join(out, "landmarks.csv"))}
         close(float(lrows["CBP_U"]["error_mm"]), 5.0, 1e-4, "table CBP_U")
         close(float(lrows["CBP_U"]["sd_mm"]), 0.5, 1e-9, "table sd")
@@ -204,12 +217,12 @@ def main():
         md = open(os.path.join(out, "evaluation.md")).read()
         check("paper: with known insertion sites" in md and "6.97" in md and "0.59" in md,
               "the paper's values beside ours")
-        check("| Hausdorff | %.2f +/- " % np.mean(list(shifts.values())) in md,
+        check("| Hausdorff (mm) | %.2f +/- " % np.mean(list(shifts.values())) in md,
               "dataset mean in evaluation.md")
         info = json.load(open(os.path.join(out, "results.json")))
         check(info["summary"]["similarity"]["known"]["hausdorff_mm"]["n"] == 2, "results.json")
         dist = [f for f in os.listdir(os.path.join(out, "distances"))]
-        check(sorted(dist) == ["synth013_known_AB_distance.vtp", "synth013_known_CB_distance.vtp"],
+        check(sorted(dist) == ["subj018_known_AB_distance.vtp", "subj018_known_CB_distance.vtp"],
               "distance meshes %s" % dist)
         check(read_vtp(os.path.join(out, "distances", dist[0])).GetPointData().GetArray("Distance")
               is not None, "Distance array written")
