@@ -4,6 +4,7 @@
 #include "MeshConversion.h"
 #include "vtkExtrudeLigament.h"
 #include "vtkLigamentSheet.h"
+#include "vtkPlaceLandmarksByPercentage.h"
 #include "vtkTetrahedralizeLigament.h"
 #include "vtkTransferLandmarks.h"
 
@@ -146,7 +147,8 @@ void vtkIOMLigaments::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "DefinitionFile: " << this->GetResolvedDefinitionFile() << "\n"
      << indent << "Tetrahedralize: " << this->Tetrahedralize << "\n"
      << indent << "MaxRadiusEdgeRatio: " << this->MaxRadiusEdgeRatio << "\n"
-     << indent << "Mirror: " << this->Mirror << "\n";
+     << indent << "Mirror: " << this->Mirror << "\n"
+     << indent << "LandmarksOntoCrest: " << this->LandmarksOntoCrest << "\n";
 }
 
 std::string vtkIOMLigaments::DefaultDefinitionFile()
@@ -343,10 +345,26 @@ int vtkIOMLigaments::RequestData(
         t->SetInputData(0, copyOf(pairs[b].first));
         t->SetInputData(1, pairs[b].second);
         t->SetMirror(this->Mirror);
-        run(this, t, { t }, 0.02 + 0.14 * b, 0.16 + 0.14 * b,
+        run(this, t, { t }, 0.02 + 0.12 * b, 0.14 + 0.12 * b,
           std::string("landmark transfer to the ") + names[b]);
-        both->AddInputData(copyOf(vtkPolyData::SafeDownCast(t->GetOutputDataObject(0))));
         transfers.push_back(t);
+      }
+      for (int b = 0; b < 2; ++b)
+      {
+        auto transferred = copyOf(vtkPolyData::SafeDownCast(transfers[b]->GetOutputDataObject(0)));
+        if (!this->LandmarksOntoCrest)
+        {
+          both->AddInputData(transferred);
+          continue;
+        }
+        // Each landmark onto the crest facing the other bone at its transferred height.
+        vtkNew<vtkPlaceLandmarksByPercentage> crest;
+        crest->SetInputData(0, pairs[b].second);
+        crest->SetInputData(1, pairs[1 - b].second);
+        crest->SetInputData(2, transferred);
+        run(this, crest, { crest }, 0.26 + 0.02 * b, 0.28 + 0.02 * b,
+          std::string("transferred landmarks onto the crest of the ") + names[b]);
+        both->AddInputData(copyOf(vtkPolyData::SafeDownCast(crest->GetOutputDataObject(0))));
       }
       both->Update();
       landmarks = copyOf(both->GetOutput());

@@ -72,6 +72,11 @@ public:
   /// Atlas mode: Transfer Landmarks Mirror (0 off, 1 on, 2 automatic). Default 0.
   vtkSetClampMacro(Mirror, int, 0, 2);
   vtkGetMacro(Mirror, int);
+  /// Atlas mode: move every transferred landmark onto its bone's crest facing the other bone
+  /// at its transferred height (Place Landmarks By Percentage, AtHeightsOf). Default on.
+  vtkSetMacro(LandmarksOntoCrest, bool);
+  vtkGetMacro(LandmarksOntoCrest, bool);
+  vtkBooleanMacro(LandmarksOntoCrest, bool);
 
   vtkMTimeType GetMTime() override;
 
@@ -89,6 +94,7 @@ protected:
   int ContactVertices = 0;
   double MaxLandmarkDistance = 5.0;
   int Mirror = 0;
+  bool LandmarksOntoCrest = true;
   vtkNew<vtkDataArraySelection> LigamentSelection; // the user's choice
   vtkNew<vtkDataArraySelection> LigamentInfo;      // the definition's ligaments
   bool ExplicitSelection = false;                  // LigamentSelection holds the choice

@@ -17,6 +17,7 @@
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
+#include <vtkPointSet.h>
 #include <vtkPolyData.h>
 #include <vtkStringArray.h>
 
@@ -24,7 +25,7 @@ vtkStandardNewMacro(vtkPlaceLandmarksByPercentage);
 
 vtkPlaceLandmarksByPercentage::vtkPlaceLandmarksByPercentage()
 {
-  this->SetNumberOfInputPorts(2);
+  this->SetNumberOfInputPorts(3);
   this->SetNumberOfOutputPorts(2);
 }
 
@@ -85,8 +86,14 @@ void vtkPlaceLandmarksByPercentage::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "MaxBoneGap: " << this->MaxBoneGap << "\n";
 }
 
-int vtkPlaceLandmarksByPercentage::FillInputPortInformation(int, vtkInformation* info)
+int vtkPlaceLandmarksByPercentage::FillInputPortInformation(int port, vtkInformation* info)
 {
+  if (port == 2)
+  {
+    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+    return 1;
+  }
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
   return 1;
 }
@@ -146,6 +153,35 @@ int vtkPlaceLandmarksByPercentage::RequestData(
       opt.distalHint = distal;
       opt.distalHintSource = "the Bone's field data DistalEnd (PrepareBone)";
     }
+    vtkPointSet* atHeights = inputVector[2]->GetNumberOfInformationObjects() > 0
+      ? vtkPointSet::GetData(inputVector[2], 0)
+      : nullptr;
+    if (atHeights)
+    {
+      auto* labels = vtkStringArray::SafeDownCast(
+        atHeights->GetPointData()->GetAbstractArray("Label"));
+      if (!labels || labels->GetNumberOfValues() != atHeights->GetNumberOfPoints())
+      {
+        throw ligament::InputError("PlaceLandmarksByPercentage: AtHeightsOf has no string point "
+          "array Label (one per point); connect labelled landmarks, e.g. Transfer Landmarks' "
+          "output");
+      }
+      if (atHeights->GetNumberOfPoints() == 0)
+      {
+        throw ligament::InputError("PlaceLandmarksByPercentage: AtHeightsOf has no points; "
+          "connect the landmarks to move onto the crest, or disconnect it to use Labels and "
+          "Percentages");
+      }
+      opt.labels.clear();
+      opt.percentages.clear();
+      for (vtkIdType i = 0; i < atHeights->GetNumberOfPoints(); ++i)
+      {
+        double p[3];
+        atHeights->GetPoint(i, p);
+        opt.labels.push_back(labels->GetValue(i));
+        opt.atPoints.emplace_back(p[0], p[1], p[2]);
+      }
+    }
     const ligament::PlacementResult r = ligament::placeLandmarksByPercentage(bone, other, opt);
     for (const auto& w : r.warnings)
     {
@@ -189,6 +225,15 @@ int vtkPlaceLandmarksByPercentage::RequestData(
            requested, vertexId, vertexDistance, turning, facing })
     {
       output->GetPointData()->AddArray(a);
+    }
+    if (atHeights)
+    {
+      auto moved = named("MovedBy");
+      for (std::size_t k = 0; k < r.landmarks.size(); ++k)
+      {
+        moved->InsertNextValue((r.landmarks[k].point - opt.atPoints[k]).norm());
+      }
+      output->GetPointData()->AddArray(moved);
     }
     output->GetPointData()->SetActiveScalars("PercentOfLength");
 

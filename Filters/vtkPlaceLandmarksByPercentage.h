@@ -16,6 +16,10 @@
  * `MeasuredLength`, `DistalEnd` (point), `LengthAxis` (unit, distal to proximal),
  * `DistalEndMethod`, `DistalEndReason`. Output 1: the crest as a polyline with point arrays
  * `Height` (mm), `PercentOfLength`, `Turning`, `FacingAngle` (degrees).
+ * Optional port 2 AtHeightsOf (labelled points, string point array `Label`, e.g. landmarks
+ * transferred by a shape model): each of its points is placed on the crest at its own height
+ * (Labels and Percentages are then ignored); output 0 also gets `MovedBy` (mm from the given
+ * point).
  * The algorithm is ligament::placeLandmarksByPercentage (Filters/Core/LandmarkPlacement.h).
  */
 #pragma once

@@ -77,6 +77,11 @@ def parse_args(argv):
                          "ContactVertices): inserted into the bones, written as "
                          "<bone>_refined.vtp (default), snapped to existing bone vertices (the "
                          "paper), or projected only")
+    ap.add_argument("--refine-landmarks", choices=("crest", "none"), default="crest",
+                    help="crest (default): each transferred landmark moved onto its bone's "
+                         "crest facing the other bone at its transferred height "
+                         "(PlaceLandmarksByPercentage); none: the nearest bone vertex only "
+                         "(the paper)")
     ap.add_argument("--force", action="store_true",
                     help="cohort: rebuild subjects whose folder is already complete")
     ap.add_argument("--isolate", action="store_true",
@@ -103,6 +108,8 @@ def options_of(args):
         opts["max_radius_edge_ratio"] = args.max_radius_edge_ratio
     if args.contact != "insert":
         opts["contact"] = args.contact
+    if args.refine_landmarks != "crest":
+        opts["refine_landmarks"] = args.refine_landmarks
     if args.mirror:
         opts["mirror"] = args.mirror == "on"
     if args.no_bone_check:

@@ -129,6 +129,11 @@
         </EnumerationDomain>
         <Documentation>Atlas mode: mirror the models before fitting (left/right forearm; Transfer Landmarks Mirror).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="LandmarksOntoCrest" command="SetLandmarksOntoCrest"
+        number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>Atlas mode: move every transferred landmark onto its bone's crest facing the other bone, at its transferred height (Place Landmarks By Percentage with AtHeightsOf). Off: the nearest bone vertex of the fit (the paper).</Documentation>
+      </IntVectorProperty>
 
       <PropertyGroup label="Definition">
         <Property name="DefinitionFile" />
@@ -138,6 +143,7 @@
         <Property name="MaxLandmarkDistance" />
         <Property name="ContactVertices" />
         <Property name="Mirror" />
+        <Property name="LandmarksOntoCrest" />
       </PropertyGroup>
       <PropertyGroup label="Quality">
         <Property name="Tetrahedralize" />

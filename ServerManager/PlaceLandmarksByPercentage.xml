@@ -50,6 +50,17 @@
         </DataTypeDomain>
         <Documentation>The other bone of the pair, in the same frame (for the radius: the ulna).</Documentation>
       </InputProperty>
+      <InputProperty name="AtHeightsOf" port_index="2" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet" />
+        </DataTypeDomain>
+        <Hints><Optional /></Hints>
+        <Documentation>Optional labelled points (string point array Label, e.g. the output of Transfer Landmarks): each is placed on the crest at its own height, so a landmark keeps how far along the bone the shape model put it and lies on the interosseous border; Labels and Percentages are then ignored. Output point array MovedBy: mm from the given point.</Documentation>
+      </InputProperty>
 
       <StringVectorProperty name="Labels" command="AddLabel" clean_command="ClearLabels"
         repeat_command="1" number_of_elements_per_command="1" number_of_elements="0">

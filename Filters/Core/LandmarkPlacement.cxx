@@ -134,9 +134,29 @@ DistalDecision detectDistalEnd(const TriMesh& bone, const TriMesh& other, const 
 }
 
 PlacementResult placeLandmarksByPercentage(
-  const TriMesh& bone, const TriMesh& other, const PlacementOptions& opt)
+  const TriMesh& bone, const TriMesh& other, const PlacementOptions& given)
 {
   const std::string name = "PlaceLandmarksByPercentage";
+  PlacementOptions opt = given;
+  const bool atPoints = !opt.atPoints.empty();
+  if (atPoints)
+  {
+    if (opt.atPoints.size() != opt.labels.size())
+    {
+      throw InputError(name + ": " + std::to_string(opt.atPoints.size()) + " points for " +
+        std::to_string(opt.labels.size()) + " labels; give one point (whose height is used) per "
+        "label");
+    }
+    for (std::size_t i = 0; i < opt.atPoints.size(); ++i)
+    {
+      if (!opt.atPoints[i].allFinite())
+      {
+        throw InputError(name + ": the point of landmark '" + opt.labels[i] +
+          "' is not finite; give finite coordinates (mm)");
+      }
+    }
+    opt.percentages.assign(opt.labels.size(), 50.0); // measured below, once the frame is known
+  }
   PlacementResult r;
   requireBoneSurface(bone, name + ": Bone", &r.warnings);
   requireBoneSurface(other, name + ": OtherBone", &r.warnings);
@@ -277,6 +297,13 @@ PlacementResult placeLandmarksByPercentage(
   r.distalEnd = bone.points[static_cast<std::size_t>(r.distal.plus ? iMax : iMin)];
 
   auto height = [&](const Vec3& p) { return (p - r.distalEnd).dot(r.lengthAxis); };
+  if (atPoints)
+  {
+    for (std::size_t k = 0; k < opt.labels.size(); ++k)
+    {
+      opt.percentages[k] = std::clamp(100.0 * height(opt.atPoints[k]) / length, 0.0, 100.0);
+    }
+  }
   std::vector<double> hb(bone.points.size()), ho(other.points.size());
   for (std::size_t i = 0; i < bone.points.size(); ++i)
   {

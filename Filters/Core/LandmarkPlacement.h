@@ -39,6 +39,12 @@ struct PlacementOptions
   bool partialBone = false;
   /// The crest search (sections, sharpness window, facing, continuity).
   CrestOptions crest;
+  /// Onto the crest at given heights: when not empty (one point per label, e.g. landmarks
+  /// transferred by a shape model), each landmark is placed at the height of its point (its
+  /// percentage of length, measured in this bone's frame) and `percentages` is ignored. The
+  /// point keeps what it knows (how far along the bone) and the crest gives where the
+  /// interosseous border is at that height.
+  std::vector<Vec3> atPoints;
 };
 
 struct PlacedLandmark

@@ -744,6 +744,32 @@ def _check_swapped(simple, names, given, data, bones, readers, log):
                             rms[(a, b)], rms[(b, b)]))
 
 
+def _landmarks_onto_crest(simple, names, bones, transferred, log):
+    """Move the transferred landmarks of each bone onto its crest facing the other bone at
+    their transferred heights (placement.onto_crest); changes `transferred` in place and
+    returns {label: distance moved, mm}. A bone whose crest cannot be found keeps its
+    landmarks where the transfer put them (logged)."""
+    from .placement import onto_crest
+    moved = {}
+    for n in names:
+        other = names[1] if n == names[0] else names[0]
+        own = [(l, v[1]) for l, v in transferred.items() if v[0] == n]
+        if not own:
+            continue
+        try:
+            placed = onto_crest(bones[n], bones[other], own)
+        except LigamentError as e:
+            log("%s: landmarks left where transferred: no crest (%s)" % (n, e))
+            continue
+        for l, (q, _, d) in placed.items():
+            transferred[l] = (n, q, transferred[l][2])
+            moved[l] = d
+        log("%s: %d landmarks onto the crest at their transferred heights (moved %.2f mm on "
+            "average, at most %.2f mm)" % (n, len(placed), sum(placed[l][2] for l in placed)
+                                          / len(placed), max(placed[l][2] for l in placed)))
+    return moved
+
+
 def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligaments=None,
                   tetrahedralize=True, fe_formats=("feb", "inp"), progress=None, **options):
     """Transfer the atlas landmarks to a patient's bones and build every ligament.
@@ -751,7 +777,10 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     bone_paths: {bone name: mesh path} for the definition's two bones; side: the patient's
     side (left/right). options: mirror (None: from the atlas and checked; True/False: force
     TransferLandmarks Mirror and skip the side check), check_side (True: the side check, two
-    quick extra fits; False skips it), check_bones (True: refuse swapped bones), subject (name for the tables), contact ("insert", "snap" or "project": LigamentSheet ContactVertices), max_radius_edge_ratio, and
+    quick extra fits; False skips it), check_bones (True: refuse swapped bones), subject (name for the tables), contact ("insert", "snap" or "project": LigamentSheet ContactVertices), max_radius_edge_ratio,
+    refine_landmarks ("crest", the default: each transferred landmark moved onto its bone's
+    crest facing the other bone at its transferred height, placement.onto_crest; "none": the
+    paper's nearest bone vertex only), and
     TransferLandmarks properties (iteration_counts, observation_noise, number_of_threads,
     pose_estimation, ...). Returns the run.json content (a dict, plus "output").
     Raises InputError (bad input, nothing written) or LigamentError (a step failed; if some
@@ -771,6 +800,9 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     subject = opts.pop("subject", None) or os.path.basename(os.path.abspath(output_dir))
     contact = opts.pop("contact", "insert")
     max_rer = opts.pop("max_radius_edge_ratio", None)
+    refine = opts.pop("refine_landmarks", "crest")
+    if refine not in ("crest", "none"):
+        raise InputError("refine_landmarks: 'crest' or 'none', got %r" % (refine,))
     # inputs named as the definition's bones
     # bone names are compared in lower case (training file names are lower-cased too)
     roles = {r: n.lower() for r, n in definition.bones.items()}
@@ -860,12 +892,18 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
             _check_side(names, given, side, mirror, fits)
         timings["transfer"] = round(time.time() - t0, 3)
 
+        moved = {}
+        if refine == "crest":
+            t0 = time.time()
+            moved = _landmarks_onto_crest(simple, names, bones, transferred, log)
+            timings["crest"] = round(time.time() - t0, 3)
         labels = list(transferred)
         lm_proxy = producer(simple, landmark_polydata(labels, [transferred[l][1] for l in labels]))
-        lines = ["label,x,y,z,bone,sd_mm"]
+        lines = ["label,x,y,z,bone,sd_mm,moved_to_crest_mm"]
         for l in labels:
             n, p, s = transferred[l]
-            lines.append("%s,%.6f,%.6f,%.6f,%s,%.4f" % (l, p[0], p[1], p[2], n, s))
+            lines.append("%s,%.6f,%.6f,%.6f,%s,%.4f,%s" % (l, p[0], p[1], p[2], n, s,
+                                                           "%.4f" % moved[l] if l in moved else ""))
         write_text(os.path.join(partial, "landmarks.csv"), "\n".join(lines) + "\n")
         lmio.write_landmarks(os.path.join(partial, "landmarks.mrk.json"),
                              [(l, transferred[l][1]) for l in labels])

@@ -15,7 +15,7 @@ See docs/PlaceLandmarks.md.
 
 from .definition import load_definition
 
-__all__ = ["landmark_percentages", "place_landmarks", "place_iom_landmarks"]
+__all__ = ["landmark_percentages", "place_landmarks", "place_iom_landmarks", "onto_crest"]
 
 
 def landmark_percentages(definition=None):
@@ -54,3 +54,26 @@ def place_iom_landmarks(radius, ulna, definition=None, radius_properties=None,
     u = place_landmarks(ulna, radius, *specs["BoneB"], **(ulna_properties or {}))
     both = simple.AppendGeometry(Input=[r, u])  # vtkAppendPolyData
     return {"radius": r, "ulna": u, "landmarks": both}
+
+
+def onto_crest(bone, other_bone, labelled_points, **properties):
+    """Landmarks moved onto the bone's crest facing the other bone, each at its own height:
+    `labelled_points` [(label, (x, y, z))] (e.g. landmarks transferred by a shape model) go to
+    PlaceLandmarksByPercentage's optional input AtHeightsOf, which places each on the crest at
+    the point's percentage of length (docs/PlaceLandmarks.md). So a landmark keeps what the
+    shape model knows (how far along the bone it lies) and gets what the bone itself shows
+    (where its interosseous border is). Returns {label: (point, bone vertex id, distance moved
+    in mm)}; raises LigamentError (the filter's message) where no crest can be found."""
+    from paraview import simple
+    from . import fetch
+    from .ligaments import landmark_polydata, producer
+    labels = [l for l, _ in labelled_points]
+    given = producer(simple, landmark_polydata(labels, [p for _, p in labelled_points]))
+    placed = fetch(simple.PlaceLandmarksByPercentage(Bone=bone, OtherBone=other_bone,
+                                                     AtHeightsOf=given, **properties),
+                   "PlaceLandmarksByPercentage (landmarks onto the crest)")
+    pd = placed.GetPointData()
+    lab, vid, moved = (pd.GetAbstractArray("Label"), pd.GetArray("BoneVertexId"),
+                       pd.GetArray("MovedBy"))
+    return {lab.GetValue(i): (placed.GetPoint(i), int(vid.GetValue(i)), float(moved.GetValue(i)))
+            for i in range(placed.GetNumberOfPoints())}

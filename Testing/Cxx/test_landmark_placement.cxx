@@ -117,6 +117,41 @@ TEST(LandmarkPlacement, CrestVerticesAtThePercentages)
   }
 }
 
+TEST(LandmarkPlacement, OntoTheCrestAtTheHeightsOfGivenPoints)
+{
+  // Points off the crest (anterior of the ridge, some outside the bone) go onto the crest at
+  // their own heights: the result equals placing at those heights' percentages.
+  const TriMesh r = radiusLike(), u = ulnaLike();
+  PlacementOptions opt;
+  opt.labels = { "CBP_R", "CBD_R", "DOB_R" };
+  opt.distalEnd = DistalEndMode::MinusAxis;
+  opt.atPoints = { Vec3(0.0, 9.0, 153.6), Vec3(-8.0, -4.0, 127.2), Vec3(3.0, 20.0, 24.0) };
+  const PlacementResult res = placeLandmarksByPercentage(r, u, opt);
+  PlacementOptions byPercent = opt;
+  byPercent.atPoints.clear();
+  byPercent.percentages.clear();
+  for (const Vec3& p : opt.atPoints)
+  {
+    byPercent.percentages.push_back(100.0 * (p - res.distalEnd).dot(res.lengthAxis) / res.boneLength);
+  }
+  const PlacementResult ref = placeLandmarksByPercentage(r, u, byPercent);
+  ASSERT_EQ(res.landmarks.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k)
+  {
+    const auto& lm = res.landmarks[k];
+    EXPECT_EQ(lm.label, opt.labels[k]);
+    EXPECT_NEAR(lm.point.z(), opt.atPoints[k].z(), 0.01) << lm.label; // its own height
+    EXPECT_NEAR(lm.point.y(), 0.0, 0.15) << lm.label;                 // on the ridge
+    EXPECT_LT((lm.point - ref.landmarks[k].point).norm(), 1e-9) << lm.label;
+    EXPECT_NEAR(lm.requestedPercent, byPercent.percentages[k], 1e-12);
+  }
+  // one point per label, finite
+  opt.atPoints.pop_back();
+  EXPECT_THROW(placeLandmarksByPercentage(r, u, opt), InputError);
+  opt.atPoints.push_back(Vec3(0, std::nan(""), 10));
+  EXPECT_THROW(placeLandmarksByPercentage(r, u, opt), InputError);
+}
+
 TEST(LandmarkPlacement, CrestOfAMirroredPairIsTheMirroredCrest)
 {
   TriMesh r = radiusLike(), u = ulnaLike();

@@ -61,17 +61,31 @@ def main():
     data = lm.fetch(iom, "IOMLigaments (atlas)")
     used = labelled(simple.servermanager.Fetch(iom, idx=1))
 
-    expected = {}
-    for name, bone in (("radius", radius), ("ulna", ulna)):
-        expected.update(labelled(lm.fetch(simple.TransferLandmarks(Model=models[name], Bone=bone),
-                                          "TransferLandmarks %s" % name)))
+    # the atlas landmarks: Transfer Landmarks, then each onto the crest at its height (Place
+    # Landmarks By Percentage with AtHeightsOf), by default
+    expected, transferred = {}, {}
+    pair = {"radius": (radius, ulna), "ulna": (ulna, radius)}
+    for name in ("radius", "ulna"):
+        bone, other = pair[name]
+        tl = simple.TransferLandmarks(Model=models[name], Bone=bone)
+        transferred.update(labelled(lm.fetch(tl, "TransferLandmarks %s" % name)))
+        expected.update(labelled(lm.fetch(simple.PlaceLandmarksByPercentage(
+            Bone=bone, OtherBone=other, AtHeightsOf=tl), "onto the crest %s" % name)))
     check(sorted(used) == sorted(expected) == sorted(all_marks),
           "labels %s vs %s" % (sorted(used), sorted(expected)))
     for k in expected:
         check(np.array_equal(used[k], expected[k]), "%s: %s vs %s" % (k, used[k], expected[k]))
     err = max(np.linalg.norm(used[k] - all_marks[k]) for k in used)
-    print("atlas landmarks equal Transfer Landmarks; largest distance to the demo landmarks %.2f mm" % err)
+    before = max(np.linalg.norm(transferred[k] - all_marks[k]) for k in used)
+    print("atlas landmarks equal Transfer Landmarks moved onto the crests; largest distance to "
+          "the demo landmarks %.2f mm (%.2f mm before the crest step)" % (err, before))
     check(err < 10.0, "transferred landmarks %.1f mm from the demo's" % err)
+    # off: Transfer Landmarks' own points
+    iom.LandmarksOntoCrest = 0
+    plain = labelled(simple.servermanager.Fetch(iom, idx=1))
+    for k in transferred:
+        check(np.array_equal(plain[k], transferred[k]), "LandmarksOntoCrest off: %s" % k)
+    iom.LandmarksOntoCrest = 1
 
     definition = load_definition()
     used_proxy = lt.producer(simple.servermanager.Fetch(iom, idx=1))
