@@ -1,27 +1,28 @@
-"""Runs the main job (Python/ligament_demo.py, ./setup.sh demo) on the built-in SYNTHETIC demo
-cohort into a temporary folder and checks every output and its numbers: the atlas, the
-held-out subjects' ligaments (sheet, solid, tets, FE files) from transferred and from true
-landmarks, the leave-one-out table, the evaluation against the truth ligaments and the
+"""Runs the main job (Python/ligament_demo.py, ./setup.sh demo) on the built-in demo cohort
+(forearms made from the real bones of Data/bones by smooth deformations, each with its own
+true insertion sites and widths and truth ligaments of an independent construction:
+Data/demo/cohort/README.md) into a temporary folder and checks every output and its numbers:
+the atlas, the held-out subjects' ligaments (sheet, solid, tets, FE files) from transferred and
+from true landmarks, the leave-one-out table, the evaluation against the truth ligaments and the
 report. The former single-subject job is tested by test_batch_single_subject.py.
 
-Bounds (the data are synthetic, so they are the construction's own limits, not the paper's):
-* ligaments from the known insertion sites: the generated solid has its sheet on the bone
-  crests and its other layer one thickness (1.3 mm) away, the truth is centred on the
-  crest-to-crest surface (+/- 0.65 mm) and sampled every <= 0.5 mm; the contact points are
-  snapped to bone vertices (<= ~1 mm from the crest line at 2 mm spacing). So every generated
-  vertex is within 0.65 + 0.35 + 1 = 2 mm of a truth vertex in the interior, the mean
-  Euclidean distance is <= 1 mm, and the Hausdorff distance (also truth -> generated, where the
-  generated mesh has few vertices: up to half a sheet cell, <= 2.5 mm here, plus 0.65) < 4 mm;
-* transferred landmarks on the held-out subjects: mean below 2 mm (the issue's bound for
-  transferred landmarks on real bones);
-* leave-one-out: a fold whose model is in correspondence puts each landmark vertex within
-  half the 2 mm bone-vertex spacing of the labelled landmark, so the median is below 1 mm and
-  at least 20 of the 24 left-out bones have a mean error below 1 mm (allowing a few folds
-  whose bone lies outside the other five's range: synth002's left radius is 21 mm longer than
-  the other left radii, about 4 SD along the length mode, and the landmark-free fit does not
-  reach it); the mean is below the paper's 3 mm. Before the builder kept the landmark
-  alignment (surface ICP slid bones of different lengths along the shaft) 8 bones failed,
-  mean 5.26 mm: these bounds catch that.
+Bounds (measured 2026-12-16 in brackets; the bounds leave room for other machines, not for
+another method):
+* ligaments built: at least 16 of the 20 in each arm (17 and 17); every failure recorded with
+  the filter's message in run.json (the ones measured: a DOB or POC near the distal radioulnar
+  joint "would pass through" a bone within MaxContactShift);
+* known insertion sites: every built ligament has a mean Euclidean distance to the truth of at
+  most 1 mm (0.38-0.63: the truth is centred on its mid-surface, ours has its sheet on the
+  bones and its top one thickness away) and a Hausdorff distance under 7 mm (0.97-5.22, the
+  largest where the truth is laid onto a bone); realised widths within 0.5 mm of the subject's
+  true widths (mid-point ligaments);
+* shape-model landmarks with population widths: worse than the known sites (the paper's
+  finding: mean Hausdorff 10.06 vs 1.84 mm) but not absurd (mean Hausdorff under 20 mm);
+* leave-one-out (full: an atlas without the subject, its bones alone): 16 x 12 rows, mean
+  between 2 and 12 mm (7.65). The lower bound catches a leak: each subject's sites are drawn
+  2 % of the length (about 5 mm) from the population sites, which no shape model can predict,
+  so an error below 2 mm means the answer was used;
+* held-out transferred landmarks: mean between 2 and 12 mm (8.52), with a posterior SD each.
 """
 
 import csv
@@ -87,73 +88,90 @@ def main():
         check("[demo] finished" in text, "finished line")
         check(not hidden_files(out), "temporary files left: %s" % hidden_files(out))
 
-        # 1. atlas: four sub-models
+        # 1. atlas: a model per bone (left and right pooled: the less frequent side mirrored)
         atlas = json.load(open(os.path.join(out, "atlas", "atlas.json")))
-        check(len(atlas.get("models", atlas.get("entries", []))) == 4 or
-              sum(1 for n in os.listdir(os.path.join(out, "atlas")) if n.endswith(".h5")) == 4,
-              "atlas with radius/ulna x left/right")
+        check(sorted(atlas["models"]) == ["radius", "ulna"] and
+              all(sorted(v) == ["left", "right"] for v in atlas["models"].values()),
+              "atlas models: %s" % atlas["models"].keys())
+        for bone, sides in atlas["models"].items():
+            for side, m in sides.items():
+                check(os.path.isfile(os.path.join(out, "atlas", m["file"])), "%s missing" % m["file"])
+                check(len(m["subjects"]) == len(manifest["training"]), "%s %s subjects" % (bone, side))
 
-        # 2./3. every held-out subject, both conditions, every ligament
+        # 2./3. every held-out subject, both conditions: the built ligaments' files, the
+        # failed ones with their message
+        built = {"transferred": 0, "known": 0}
         for s in held:
             for cond in ("transferred", "known"):
                 folder = os.path.join(out, "patients", s, cond)
+                state = {r["ligament"]: r for r in rows(os.path.join(folder, "metrics.csv"))}
+                check(sorted(state) == sorted(names), "%s %s metrics rows" % (s, cond))
                 for lig in names:
-                    for suffix in ("_sheet.vtp", "_solid.vtp"):
+                    if state[lig]["status"] != "ok":
+                        check("Ligament" in state[lig]["note"],
+                              "%s %s %s failed without a message: %s" % (s, cond, lig, state[lig]))
+                        continue
+                    built[cond] += 1
+                    suffixes = ["_sheet.vtp", "_solid.vtp"]
+                    if cond == "transferred":
+                        suffixes += ["_tets.vtu", ".feb", ".inp"]
+                    for suffix in suffixes:
                         check(os.path.isfile(os.path.join(folder, lig + suffix)),
                               "%s %s %s%s missing" % (s, cond, lig, suffix))
-                    if cond == "transferred":
-                        for suffix in ("_tets.vtu", ".feb", ".inp"):
-                            check(os.path.isfile(os.path.join(folder, lig + suffix)),
-                                  "%s %s%s missing" % (s, lig, suffix))
                 check(os.path.isfile(os.path.join(folder, "landmarks.csv")), "landmarks.csv")
+        total = len(held) * len(names)
+        for cond, n in built.items():
+            check(n >= total - 4, "%s: only %d of %d ligaments built" % (cond, n, total))
 
-        # 4. leave-one-out over the 12 training subjects x 12 landmarks
+        # 4. leave-one-out (full) over the training subjects x 12 landmarks
         loo = rows(os.path.join(out, "loo", "loo_landmarks.csv"))
-        check(len(loo) == 12 * 12, "%d leave-one-out rows" % len(loo))
+        check(len(loo) == len(manifest["training"]) * 12, "%d leave-one-out rows" % len(loo))
         check({r["subject"] for r in loo} == set(manifest["training"]), "LOO subjects")
         err = np.array([float(r["error_mm"]) for r in loo])
-        check(np.median(err) < 1.0, "LOO median %.2f mm" % np.median(err))
-        check(err.mean() < 3.0, "LOO mean %.2f mm" % err.mean())
-        per_bone = {}
-        for r in loo:
-            per_bone.setdefault((r["subject"], r["bone"]), []).append(float(r["error_mm"]))
-        good = sum(1 for v in per_bone.values() if np.mean(v) < 1.0)
-        check(len(per_bone) == 24 and good >= 20,
-              "LOO: only %d of %d left-out bones within 1 mm" % (good, len(per_bone)))
+        check(2.0 < err.mean() < 12.0, "LOO mean %.2f mm (below 2: a leak; above 12: broken)"
+              % err.mean())
 
-        # 5. evaluation: 3 subjects x 5 ligaments x 2 conditions
+        # 5. evaluation: one row per built ligament and condition
         sim = rows(os.path.join(out, "evaluation", "similarity.csv"))
-        check(len(sim) == len(held) * len(names) * 2, "%d similarity rows" % len(sim))
+        check(len(sim) == sum(built.values()), "%d similarity rows for %d built ligaments"
+              % (len(sim), sum(built.values())))
         for r in sim:
             h, m, a, q = (float(r[k]) for k in ("hausdorff_mm", "mean_euclidean_mm", "assd_mm",
                                                  "rmssd_mm"))
-            check(0 < m <= 1.0 and 0 < a <= q <= h < 4.0,
+            msq = float(r["mean_squared_mm2"])
+            check(0 < a <= q <= h and m * m <= msq + 1e-3,
                   "%s %s %s: H %.2f mean %.2f ASSD %.2f RMS %.2f" % (r["subject"], r["condition"],
                                                                     r["ligament"], h, m, a, q))
+            if r["condition"] == "known":
+                check(m <= 1.0 and h < 7.0, "known %s %s: H %.2f mean %.2f" % (
+                    r["subject"], r["ligament"], h, m))
+        mean_h = {c: np.mean([float(r["hausdorff_mm"]) for r in sim if r["condition"] == c])
+                  for c in ("known", "transferred")}
+        check(mean_h["known"] < mean_h["transferred"] < 20.0,
+              "mean Hausdorff known %.2f, transferred %.2f mm" % (mean_h["known"],
+                                                                  mean_h["transferred"]))
         lmk = rows(os.path.join(out, "evaluation", "landmarks.csv"))
-        check(len(lmk) == len(held) * 12, "held-out landmark rows")
         mean_lmk = np.mean([float(r["error_mm"]) for r in lmk])
-        check(mean_lmk < 2.0, "held-out transferred landmark error %.2f mm" % mean_lmk)
+        check(len(lmk) > 0 and 2.0 < mean_lmk < 12.0,
+              "held-out transferred landmark error %.2f mm" % mean_lmk)
         check(all(r["sd_mm"] != "" for r in lmk), "posterior SD of every transferred landmark")
         widths = rows(os.path.join(out, "evaluation", "widths.csv"))
         for r in widths:
-            if r["mode"] == "mid_point_width":
-                for k, d in (("width_a_mm", "definition_width_a_mm"),
-                             ("width_b_mm", "definition_width_b_mm")):
-                    check(abs(float(r[k]) - float(r[d])) <= max(0.15 * float(r[d]), 2.2),
-                          "%s width %s vs %s" % (r["ligament"], r[k], r[d]))
+            if r["condition"] == "known" and r["mode"] == "mid_point_width":
+                for k, t in (("width_a_mm", "true_width_a_mm"), ("width_b_mm", "true_width_b_mm")):
+                    check(abs(float(r[k]) - float(r[t])) <= 0.5,
+                          "%s %s %s vs true %s" % (r["subject"], r["ligament"], r[k], r[t]))
         md = open(os.path.join(out, "evaluation", "evaluation.md")).read()
-        for word in ("6.97", "0.59", "1.25", "1.69", "30.60", "SYNTHETIC"):
+        for word in ("6.97", "0.59", "1.25", "1.69", "30.60", "not a validation"):
             check(word in md, "evaluation.md lacks %s" % word)
 
         # run.json holds the same averages as the table
         info = json.load(open(os.path.join(out, "run.json")))
-        known = [r for r in sim if r["condition"] == "known"]
-        check(abs(info["similarity"]["known"]["hausdorff_mm"]
-                  - np.mean([float(r["hausdorff_mm"]) for r in known])) < 1e-3, "run.json")
+        check(abs(info["similarity"]["known"]["hausdorff_mm"] - mean_h["known"]) < 1e-3, "run.json")
         check(abs(info["loo"]["all"]["mean"] - err.mean()) < 1e-4, "run.json LOO mean")
         summary = open(os.path.join(out, "summary.md")).read()
-        check("SYNTHETIC" in summary and "6.97" in summary and "3.00" in summary, "summary.md")
+        check("not a validation" in summary and "6.97" in summary and "3.00" in summary,
+              "summary.md")
 
         # 6. report: a render per subject and condition, plots, report.md/html
         rep = os.path.join(out, "report")
@@ -165,7 +183,7 @@ def main():
         for n in ("distances_boxplot.png", "landmark_errors.png", "report.md", "report.html"):
             check(os.path.isfile(os.path.join(rep, n)), "report/%s missing" % n)
         rmd = open(os.path.join(rep, "report.md")).read()
-        check("SYNTHETIC" in rmd and "ours: known insertion sites" in rmd and "6.97" in rmd,
+        check("ours: known insertion sites" in rmd and "6.97" in rmd,
               "report.md: ours beside the paper's")
     print("test_batch_demo: OK")
 
