@@ -40,6 +40,7 @@ packages=(
   clang libclang-rt-14-dev
   python3-numpy python3-matplotlib python3-pyqt5 xvfb xauth
   valgrind
+  calculix-ccx
 )
 
 missing=()
