@@ -4,6 +4,7 @@
 #include "MeshConversion.h"
 
 #include <vtkAbstractArray.h>
+#include <vtkCellData.h>
 #include <vtkCellArray.h>
 #include <vtkCellArrayIterator.h>
 #include <vtkDataArray.h>
@@ -79,6 +80,15 @@ void vtkLigamentFEWriter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "BoneBName: " << this->BoneBName << "\n";
   os << indent << "PartName: " << this->PartName << "\n";
   os << indent << "SurfaceName: " << this->SurfaceName << "\n";
+  os << indent << "FEModel: " << (this->FEModel ? "static" : "mesh") << "\n";
+  os << indent << "Strain: " << this->Strain << "\n";
+  os << indent << "FiberModulus: " << this->FiberModulus << " MPa\n";
+  os << indent << "TransverseModulus: " << this->TransverseModulus << " MPa\n";
+  os << indent << "AxialPoissonRatio: " << this->AxialPoissonRatio << "\n";
+  os << indent << "TransversePoissonRatio: " << this->TransversePoissonRatio << "\n";
+  os << indent << "AxialShearModulus: " << this->AxialShearModulus << " MPa\n";
+  os << indent << "FiberToeStretch: " << this->FiberToeStretch << "\n";
+  os << indent << "FiberToeExponent: " << this->FiberToeExponent << "\n";
 }
 
 int vtkLigamentFEWriter::FillInputPortInformation(int, vtkInformation* info)
@@ -104,9 +114,10 @@ void vtkLigamentFEWriter::WriteData()
     vtkFieldData* fd = input->GetFieldData();
 
     std::vector<int> labels;
-    if (vtkDataArray* a = this->LabelArrayName.empty()
-          ? nullptr
-          : input->GetPointData()->GetArray(this->LabelArrayName.c_str()))
+    vtkDataArray* a = this->LabelArrayName.empty()
+      ? nullptr
+      : input->GetPointData()->GetArray(this->LabelArrayName.c_str());
+    if (a)
     {
       labels.resize(static_cast<std::size_t>(a->GetNumberOfTuples()));
       for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
@@ -127,6 +138,37 @@ void vtkLigamentFEWriter::WriteData()
     opt.partName = pick(this->PartName, "LigamentName", "Ligament");
     opt.surfaceName = this->SurfaceName.empty() ? std::string("OuterSurface") : this->SurfaceName;
     const std::string path = this->FileName ? this->FileName : "";
+    ligament::FEStaticModel model;
+    if (this->FEModel == 1)
+    {
+      const std::string why = what + " (FEModel static, " + opt.partName + ")";
+      if (!a)
+        throw ligament::InputError(why + ": the mesh has no point array '" +
+          this->LabelArrayName + "' of bone-contact labels (1 bone A, 2 bone B); a complete "
+          "model needs them for its boundary conditions and fibre direction; tetrahedralize a "
+          "LigamentSheet solid, or set FEModel to Mesh");
+      ligament::FEMaterial mat;
+      mat.fiberModulus = this->FiberModulus;
+      mat.transverseModulus = this->TransverseModulus;
+      mat.axialPoissonRatio = this->AxialPoissonRatio;
+      mat.transversePoissonRatio = this->TransversePoissonRatio;
+      mat.axialShearModulus = this->AxialShearModulus;
+      mat.fiberToeStretch = this->FiberToeStretch;
+      mat.fiberToeExponent = this->FiberToeExponent;
+      std::vector<ligament::Vec3> fibers;
+      vtkDataArray* fa = input->GetCellData()->GetArray("FiberDirection");
+      if (fa && fa->GetNumberOfComponents() == 3 &&
+        fa->GetNumberOfTuples() == input->GetNumberOfCells())
+      {
+        fibers.resize(static_cast<std::size_t>(fa->GetNumberOfTuples()));
+        for (vtkIdType i = 0; i < fa->GetNumberOfTuples(); ++i)
+          fa->GetTuple(i, fibers[static_cast<std::size_t>(i)].data());
+      }
+      model = ligament::makeStaticModel(mesh, labels, mat, this->Strain, fibers, why);
+      opt.model = &model;
+      opt.heading = "LigamentModeling static model of ligament " + opt.partName +
+        " (mm, N, MPa)";
+    }
     if (this->Format() == 0)
       ligament::writeFEBio(path, mesh, sets, opt);
     else

@@ -8,6 +8,12 @@
  * ("<BoneBName>_contact") and the outer boundary surface (SurfaceName). Bone names: the
  * BoneAName / BoneBName properties, else the string field data BoneAName / BoneBName, else
  * "BoneA" / "BoneB". Part name: PartName, else the field data LigamentName, else "Ligament".
+ * FEModel 0 (default) writes the mesh only; FEModel 1 a complete static model: the material
+ * (FiberModulus, TransverseModulus, AxialPoissonRatio, TransversePoissonRatio,
+ * AxialShearModulus; FEBio also FiberToeStretch, FiberToeExponent), the fibre direction per
+ * element (the input's cell array FiberDirection, else computed from the contact labels,
+ * ligament::fiberField), bone A's contact nodes fixed and bone B's displaced along their
+ * fibres by Strain, a static step and output requests (docs/FEExport.md).
  * Files are written to a temporary file in the same folder and renamed over FileName.
  * The algorithms are ligament::writeFEBio / writeAbaqus (Filters/Core/FEExport.h).
  */
@@ -39,6 +45,29 @@ public:
   vtkSetStdStringFromCharMacro(SurfaceName);
   vtkGetCharFromStdStringMacro(SurfaceName);
 
+  /// 0: the mesh only (default); 1: a complete static model.
+  vtkSetClampMacro(FEModel, int, 0, 1);
+  vtkGetMacro(FEModel, int);
+  /// Fibre strain by which bone B's contact nodes are displaced along their fibres.
+  vtkSetMacro(Strain, double);
+  vtkGetMacro(Strain, double);
+  /// Material (MPa): E1 along the fibres, E2 = E3 across, nu12 = nu13, nu23, G12 = G13.
+  vtkSetMacro(FiberModulus, double);
+  vtkGetMacro(FiberModulus, double);
+  vtkSetMacro(TransverseModulus, double);
+  vtkGetMacro(TransverseModulus, double);
+  vtkSetMacro(AxialPoissonRatio, double);
+  vtkGetMacro(AxialPoissonRatio, double);
+  vtkSetMacro(TransversePoissonRatio, double);
+  vtkGetMacro(TransversePoissonRatio, double);
+  vtkSetMacro(AxialShearModulus, double);
+  vtkGetMacro(AxialShearModulus, double);
+  /// FEBio's fibre toe region: lam_max and the exponent c4.
+  vtkSetMacro(FiberToeStretch, double);
+  vtkGetMacro(FiberToeStretch, double);
+  vtkSetMacro(FiberToeExponent, double);
+  vtkGetMacro(FiberToeExponent, double);
+
 protected:
   vtkLigamentFEWriter();
   ~vtkLigamentFEWriter() override;
@@ -54,6 +83,15 @@ protected:
   std::string BoneBName;
   std::string PartName;
   std::string SurfaceName = "OuterSurface";
+  int FEModel = 0;
+  double Strain = 0.02;
+  double FiberModulus = 166.0;
+  double TransverseModulus = 11.0;
+  double AxialPoissonRatio = 0.4;
+  double TransversePoissonRatio = 0.4;
+  double AxialShearModulus = 11.0 / 2.8;
+  double FiberToeStretch = 1.03;
+  double FiberToeExponent = 61.44;
 
 private:
   vtkLigamentFEWriter(const vtkLigamentFEWriter&) = delete;

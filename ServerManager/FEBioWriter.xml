@@ -9,8 +9,11 @@
         &lt;Mesh&gt; section of an FEBio model (febio_spec version 4.0): &lt;Nodes&gt;,
         &lt;Elements type="tet4"&gt;, one &lt;NodeSet&gt; per bone with the bone-contact
         nodes (BoneContact 1 and 2) and the outer boundary as a &lt;Surface&gt; of outward
-        tri3 facets. Ids are 1-based; coordinates in mm, written exactly. Materials, domains
-        and boundary conditions are left to the FE model.
+        tri3 facets. Ids are 1-based; coordinates in mm, every number at most 20
+        characters and exact to about 1e-13. With FE Model
+        Static the file is a complete static model (Module, Material "trans iso
+        Mooney-Rivlin" with per-element fibres, MeshDomains, MeshData, Boundary, LoadData,
+        Step, Output) that febio4 runs as it is.
         The file is written to a temporary file in the same folder and then renamed, so an
         existing file is replaced only by a complete one. Node set names: BoneAName and
         BoneBName (else the field data BoneAName / BoneBName, else BoneA / BoneB) followed
@@ -55,6 +58,72 @@
         default_values="OuterSurface" panel_visibility="advanced">
         <Documentation>Name of the outer boundary surface.</Documentation>
       </StringVectorProperty>
+      <IntVectorProperty name="FEModel" command="SetFEModel" number_of_elements="1"
+        default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Mesh" />
+          <Entry value="1" text="Static" />
+        </EnumerationDomain>
+        <Documentation>
+          Mesh: the mesh, node sets and surface only. Static: a ready-to-run static model of
+          the ligament: a fibre-reinforced material with the fibre direction per element (the
+          input's cell array FiberDirection, else computed from the contact labels), bone A's
+          contact nodes fixed, bone B's displaced along their fibres by Strain, a static step
+          and output requests (displacements, stresses, reaction forces). Needs both contact
+          node sets.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="Strain" command="SetStrain" number_of_elements="1"
+        default_values="0.02">
+        <DoubleRangeDomain name="range" min="0" max="0.2" />
+        <Documentation>Fibre strain applied by displacing bone B's contact nodes along their fibres (Static).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="FiberModulus" command="SetFiberModulus" number_of_elements="1"
+        default_values="166">
+        <DoubleRangeDomain name="range" min="0" max="2000" />
+        <Documentation>E1 along the fibres in MPa (default 166: the central band pulled along its fibres, Blangino et al.; docs/FEExport.md).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="TransverseModulus" command="SetTransverseModulus"
+        number_of_elements="1" default_values="11">
+        <DoubleRangeDomain name="range" min="0" max="200" />
+        <Documentation>E2 = E3 across the fibres in MPa (default 11: human MCL across its fibres, Quapp and Weiss 1998).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="AxialPoissonRatio" command="SetAxialPoissonRatio"
+        number_of_elements="1" default_values="0.4" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="-1" max="3" />
+        <Documentation>nu12 = nu13 (default 0.4; the CalculiX model: FEBio's matrix is isotropic).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="TransversePoissonRatio" command="SetTransversePoissonRatio"
+        number_of_elements="1" default_values="0.4" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="-1" max="0.5" />
+        <Documentation>nu23 (default 0.4); FEBio's matrix: mu = E2/(2(1+nu23)), k = E2/(3(1-2 nu23)).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="AxialShearModulus" command="SetAxialShearModulus"
+        number_of_elements="1" default_values="3.9285714285714284" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="200" />
+        <Documentation>G12 = G13 in MPa (CalculiX; default E2/(2(1+nu23)) = 3.93, the matrix shear modulus).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="FiberToeStretch" command="SetFiberToeStretch"
+        number_of_elements="1" default_values="1.03" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="1" max="1.5" />
+        <Documentation>FEBio lam_max: the fibre stretch where the exponential toe region ends (default 1.03).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="FiberToeExponent" command="SetFiberToeExponent"
+        number_of_elements="1" default_values="61.44" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1000" />
+        <Documentation>FEBio c4: the exponent of the toe region (default 61.44).</Documentation>
+      </DoubleVectorProperty>
+      <PropertyGroup label="Model">
+        <Property name="FEModel" />
+        <Property name="Strain" />
+        <Property name="FiberModulus" />
+        <Property name="TransverseModulus" />
+        <Property name="AxialPoissonRatio" />
+        <Property name="TransversePoissonRatio" />
+        <Property name="AxialShearModulus" />
+        <Property name="FiberToeStretch" />
+        <Property name="FiberToeExponent" />
+      </PropertyGroup>
       <PropertyGroup label="Names">
         <Property name="BoneAName" />
         <Property name="BoneBName" />
