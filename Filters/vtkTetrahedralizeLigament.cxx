@@ -1,8 +1,11 @@
 #include "vtkTetrahedralizeLigament.h"
 
+#include "FiberField.h"
 #include "MeshConversion.h"
 #include "Tetrahedralize.h"
 
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkInformation.h>
@@ -14,6 +17,8 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
+
+#include <algorithm>
 
 vtkStandardNewMacro(vtkTetrahedralizeLigament);
 
@@ -67,6 +72,9 @@ void vtkTetrahedralizeLigament::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MaxVolume: " << this->MaxVolume << " mm^3\n";
   os << indent << "PreserveBoundary: " << this->PreserveBoundary << "\n";
   os << indent << "TargetEdgeLength: " << this->TargetEdgeLength << " mm\n";
+  os << indent << "AutoRemesh: " << this->AutoRemesh << "\n";
+  os << indent << "MaxShareAboveBound: " << this->MaxShareAboveBound << "\n";
+  os << indent << "ComputeFiberDirection: " << this->ComputeFiberDirection << "\n";
   os << indent << "LabelArrayName: " << this->LabelArrayName << "\n";
 }
 
@@ -108,8 +116,13 @@ int vtkTetrahedralizeLigament::RequestData(
     opt.maxVolume = this->MaxVolume;
     opt.preserveBoundary = this->PreserveBoundary;
     opt.targetEdgeLength = this->TargetEdgeLength;
+    opt.autoRemesh = this->AutoRemesh;
+    opt.maxShareAboveBound = this->MaxShareAboveBound;
+    if (vtkDataArray* th = input->GetFieldData()->GetArray("Thickness"))
+      if (th->GetNumberOfTuples() > 0 && th->GetComponent(0, 0) > 0)
+        opt.thickness = th->GetComponent(0, 0);
     const ligament::TetrahedralizeResult r = ligament::tetrahedralizeSurface(
-      surface, labels, opt, ligament::vtk::progressOf(this, 0.0, 0.95));
+      surface, labels, opt, ligament::vtk::progressOf(this, 0.0, 0.9));
 
     output->ShallowCopy(ligament::vtk::toUnstructuredGrid(r.mesh));
     const vtkIdType n = output->GetNumberOfPoints();
@@ -150,6 +163,42 @@ int vtkTetrahedralizeLigament::RequestData(
     addIntField(fd, "InvertedTetrahedra", static_cast<long long>(r.quality.inverted));
     addIntField(fd, "NumberOfSteinerPoints", static_cast<long long>(r.steinerPoints));
     addField(fd, "TetGenSwitches", r.switches);
+    addIntField(fd, "TetrahedraAboveRadiusEdgeBound", static_cast<long long>(r.quality.aboveBound));
+    addField(fd, "ShareAboveRadiusEdgeBound", r.quality.shareAboveBound());
+    addIntField(fd, "SurfaceRemeshed", r.remeshing.used ? 1 : 0);
+    addField(fd, "RemeshEdgeLength", r.remeshing.used ? r.remeshing.edgeLength : this->TargetEdgeLength);
+    addField(fd, "FirstPassShareAboveBound",
+      r.remeshing.tried ? r.remeshing.firstShare : r.quality.shareAboveBound());
+    if (r.remeshing.tried && !r.remeshing.used)
+      vtkWarningMacro(<< "TetrahedralizeLigament: " << 100.0 * r.remeshing.firstShare
+                      << " % of the tetrahedra exceed the radius-edge bound "
+                      << this->MaxRadiusEdgeRatio << "; quality remeshing at "
+                      << r.remeshing.edgeLength << " mm did not help (" << r.remeshing.note
+                      << "); the first mesh is kept");
+
+    // The fibre direction per element, when the labels mark both contact walls.
+    const bool hasA = std::find(r.labels.begin(), r.labels.end(), 1) != r.labels.end();
+    const bool hasB = std::find(r.labels.begin(), r.labels.end(), 2) != r.labels.end();
+    if (this->ComputeFiberDirection && hasA && hasB)
+    {
+      try
+      {
+        const ligament::FiberField ff = ligament::fiberField(r.mesh, r.labels,
+          "TetrahedralizeLigament fibre direction", ligament::vtk::progressOf(this, 0.9, 0.99));
+        vtkNew<vtkDoubleArray> fib;
+        fib->SetName("FiberDirection");
+        fib->SetNumberOfComponents(3);
+        fib->SetNumberOfTuples(static_cast<vtkIdType>(ff.direction.size()));
+        for (std::size_t e = 0; e < ff.direction.size(); ++e)
+          fib->SetTuple(static_cast<vtkIdType>(e), ff.direction[e].data());
+        output->GetCellData()->AddArray(fib);
+        addField(fd, "FiberLength", ff.meanLength);
+      }
+      catch (const ligament::InputError& e)
+      {
+        vtkWarningMacro(<< "no FiberDirection: " << e.what());
+      }
+    }
     this->UpdateProgress(1.0);
     return 1;
   });

@@ -11,7 +11,15 @@
  * others. A point array SurfacePointId gives the input point id of every node (-1 for new
  * points). Field data: the input's, plus MinRadiusEdgeRatio, MaxRadiusEdgeRatio,
  * MinDihedralAngle, MaxDihedralAngle, Volume, SurfaceVolume, NumberOfTetrahedra,
- * InvertedTetrahedra, NumberOfSteinerPoints and TetGenSwitches.
+ * InvertedTetrahedra, NumberOfSteinerPoints, TetGenSwitches, TetrahedraAboveRadiusEdgeBound,
+ * ShareAboveRadiusEdgeBound, SurfaceRemeshed, RemeshEdgeLength, FirstPassShareAboveBound
+ * and, with a fibre field, FiberLength.
+ * AutoRemesh (default on): when TargetEdgeLength is 0 and more than MaxShareAboveBound of the
+ * tetrahedra exceed MaxRadiusEdgeRatio, the surface is remeshed at half the thickness (field
+ * data Thickness, else 2 x volume / area; labelled vertices kept) and tetrahedralized again
+ * with -Y (Tetrahedralize.h). Cell array FiberDirection: the unit fibre direction of every
+ * tetrahedron from the bone-A to the bone-B contact line (ligament::fiberField), when the
+ * labels mark both contact walls.
  * The algorithm is ligament::tetrahedralizeSurface (Filters/Core/Tetrahedralize.h).
  */
 #pragma once
@@ -50,6 +58,21 @@ public:
   vtkSetMacro(TargetEdgeLength, double);
   vtkGetMacro(TargetEdgeLength, double);
 
+  /// Remesh and tetrahedralize again when too many tetrahedra exceed the bound (default on).
+  vtkSetMacro(AutoRemesh, bool);
+  vtkGetMacro(AutoRemesh, bool);
+  vtkBooleanMacro(AutoRemesh, bool);
+
+  /// The share (0..1) of tetrahedra above MaxRadiusEdgeRatio accepted without remeshing
+  /// (default 0.01).
+  vtkSetMacro(MaxShareAboveBound, double);
+  vtkGetMacro(MaxShareAboveBound, double);
+
+  /// Compute the cell array FiberDirection (default on; needs contact labels 1 and 2).
+  vtkSetMacro(ComputeFiberDirection, bool);
+  vtkGetMacro(ComputeFiberDirection, bool);
+  vtkBooleanMacro(ComputeFiberDirection, bool);
+
   /// The integer point array whose nonzero vertices stay fixed when remeshing (default
   /// "BoneContact"); missing arrays are fine (nothing is fixed).
   vtkSetStdStringFromCharMacro(LabelArrayName);
@@ -67,6 +90,9 @@ protected:
   double MaxVolume = 0.0;
   bool PreserveBoundary = false;
   double TargetEdgeLength = 0.0;
+  bool AutoRemesh = true;
+  double MaxShareAboveBound = 0.01;
+  bool ComputeFiberDirection = true;
   std::string LabelArrayName = "BoneContact";
 
 private:

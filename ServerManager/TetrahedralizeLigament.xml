@@ -15,7 +15,15 @@
         array SurfacePointId gives each node's input point id (-1 for new points). Field
         data: MinRadiusEdgeRatio, MaxRadiusEdgeRatio, MinDihedralAngle, MaxDihedralAngle,
         Volume, SurfaceVolume, NumberOfTetrahedra, InvertedTetrahedra,
-        NumberOfSteinerPoints and TetGenSwitches.
+        NumberOfSteinerPoints, TetGenSwitches, TetrahedraAboveRadiusEdgeBound,
+        ShareAboveRadiusEdgeBound, SurfaceRemeshed, RemeshEdgeLength,
+        FirstPassShareAboveBound and FiberLength. With Auto Remesh on (default), a mesh that
+        leaves more than Max Share Above Bound of its tetrahedra above the radius-edge bound
+        (curved sheets over real bones) is made again from the surface remeshed at half the
+        thickness (contact vertices kept) with Preserve Boundary. The cell array
+        FiberDirection holds the unit fibre direction of every tetrahedron, along the
+        ligament from the bone-A contact line to the bone-B contact line (the rulings of the
+        sheet).
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -71,6 +79,35 @@
           nodes) and sharp edges. 0: no remeshing. About the ligament thickness or less.
         </Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="AutoRemesh" command="SetAutoRemesh" number_of_elements="1"
+        default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          When Target Edge Length is 0 and more than Max Share Above Bound of the tetrahedra
+          exceed Maximum Radius-Edge Ratio (TetGen cannot refine next to the small angles of
+          a curved sheet's triangles), remesh the surface isotropically at half the thickness
+          (field data Thickness of Extrude Ligament, else 2 x volume / area), keeping the
+          contact vertices, and tetrahedralize it again with Preserve Boundary; the mesh with
+          fewer tetrahedra above the bound is kept (field data SurfaceRemeshed).
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MaxShareAboveBound" command="SetMaxShareAboveBound"
+        number_of_elements="1" default_values="0.01" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>
+          The share (0 to 1) of tetrahedra above Maximum Radius-Edge Ratio accepted without
+          quality remeshing (default 0.01 = 1 %).
+        </Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="ComputeFiberDirection" command="SetComputeFiberDirection"
+        number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Add the cell array FiberDirection: per tetrahedron, the unit direction of the
+          straight fibre (ruling) from the bone-A contact line to the bone-B contact line
+          through it. Needs nodes labelled 1 and 2; the FE writers and the renders use it.
+        </Documentation>
+      </IntVectorProperty>
       <StringVectorProperty name="LabelArrayName" command="SetLabelArrayName"
         number_of_elements="1" default_values="BoneContact" panel_visibility="advanced">
         <Documentation>
@@ -82,11 +119,14 @@
         <Property name="MaxRadiusEdgeRatio" />
         <Property name="MinDihedralAngle" />
         <Property name="MaxVolume" />
+        <Property name="AutoRemesh" />
+        <Property name="MaxShareAboveBound" />
       </PropertyGroup>
       <PropertyGroup label="Surface">
         <Property name="PreserveBoundary" />
         <Property name="TargetEdgeLength" />
         <Property name="LabelArrayName" />
+        <Property name="ComputeFiberDirection" />
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="Ligament Modeling" />

@@ -275,9 +275,11 @@ double radiusEdgeRatio(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec
   return R / std::sqrt(lmin2);
 }
 
-TetQuality tetQuality(const TetMesh& mesh)
+TetQuality tetQuality(const TetMesh& mesh, double ratioBound)
 {
   TetQuality q;
+  q.ratioBound = ratioBound;
+  q.count = mesh.tets.size();
   if (mesh.tets.empty())
     return q;
   q.minRadiusEdgeRatio = q.minDihedralAngle = std::numeric_limits<double>::infinity();
@@ -295,6 +297,8 @@ TetQuality tetQuality(const TetMesh& mesh)
     const double r = radiusEdgeRatio(*p[0], *p[1], *p[2], *p[3]);
     q.minRadiusEdgeRatio = std::min(q.minRadiusEdgeRatio, r);
     q.maxRadiusEdgeRatio = std::max(q.maxRadiusEdgeRatio, r);
+    if (ratioBound > 0 && !(r <= ratioBound * (1 + 1e-9)))
+      ++q.aboveBound;
     // Unit normals of the faces opposite each vertex, pointing away from that vertex.
     Vec3 n[4];
     for (int k = 0; k < 4; ++k)
@@ -349,7 +353,81 @@ std::vector<int> carryValues(
   return out;
 }
 
+namespace
+{
+TetrahedralizeResult tetrahedralizeOnce(const TriMesh& input, const std::vector<int>& labels,
+  const TetrahedralizeOptions& options, const ProgressFn& progress);
+}
+
 TetrahedralizeResult tetrahedralizeSurface(const TriMesh& input, const std::vector<int>& labels,
+  const TetrahedralizeOptions& options, const ProgressFn& progress)
+{
+  validateOptions(options);
+  if (!std::isfinite(options.maxShareAboveBound) || options.maxShareAboveBound < 0 ||
+    options.maxShareAboveBound > 1)
+    throw InputError("TetrahedralizeLigament: Maximum Share Above Bound is " +
+      num(options.maxShareAboveBound) + "; it must lie in [0, 1] (0.01 = 1 %)");
+  if (!std::isfinite(options.thickness) || options.thickness < 0)
+    throw InputError("TetrahedralizeLigament: the thickness is " + num(options.thickness) +
+      " mm; it must be 0 (estimated) or positive");
+  // Not with Preserve Boundary: the user asked for the input triangles as they are.
+  const bool may = options.autoRemesh && options.targetEdgeLength == 0 &&
+    options.maxRadiusEdgeRatio > 0 && !options.preserveBoundary;
+  auto scaled = [&](double a, double b) -> ProgressFn {
+    if (!progress)
+      return {};
+    return [=](double f) { progress(a + (b - a) * f); };
+  };
+  TetrahedralizeResult first = tetrahedralizeOnce(input, labels, options, scaled(0, may ? 0.5 : 1));
+  if (!may || !(first.quality.shareAboveBound() > options.maxShareAboveBound))
+  {
+    if (progress)
+      progress(1.0);
+    return first;
+  }
+  first.remeshing.tried = true;
+  first.remeshing.firstShare = first.quality.shareAboveBound();
+  double thickness = options.thickness;
+  if (!(thickness > 0))
+  {
+    const SurfaceReport rep = analyseSurface(input);
+    thickness = rep.area > 0 ? 2.0 * std::abs(rep.signedVolume) / rep.area : 0.0;
+  }
+  first.remeshing.edgeLength = 0.5 * thickness;
+  if (!(thickness > 0))
+  {
+    first.remeshing.note = "the thickness could not be estimated";
+    return first;
+  }
+  TetrahedralizeOptions again = options;
+  again.autoRemesh = false;
+  again.targetEdgeLength = 0.5 * thickness;
+  again.preserveBoundary = true;
+  try
+  {
+    TetrahedralizeResult second = tetrahedralizeOnce(input, labels, again, scaled(0.5, 1));
+    second.remeshing = first.remeshing;
+    if (second.quality.shareAboveBound() < first.quality.shareAboveBound() &&
+      second.quality.inverted == 0)
+    {
+      second.remeshing.used = true;
+      return second;
+    }
+    first.remeshing.note = "the remeshed mesh was not better (" +
+      num(100 * second.quality.shareAboveBound()) + " % above the bound)";
+  }
+  catch (const std::exception& e)
+  {
+    first.remeshing.note = std::string("remeshing failed: ") + e.what();
+  }
+  if (progress)
+    progress(1.0);
+  return first;
+}
+
+namespace
+{
+TetrahedralizeResult tetrahedralizeOnce(const TriMesh& input, const std::vector<int>& labels,
   const TetrahedralizeOptions& options, const ProgressFn& progress)
 {
   const std::string what = "TetrahedralizeLigament input surface";
@@ -637,11 +715,13 @@ TetrahedralizeResult tetrahedralizeSurface(const TriMesh& input, const std::vect
   res.labels = carryValues(res.origin, labels, 0);
   seconds.labels = since(t0);
   t0 = Clock::now();
-  res.quality = tetQuality(res.mesh);
+  res.quality = tetQuality(res.mesh, options.maxRadiusEdgeRatio);
   seconds.quality = since(t0);
   res.seconds = seconds;
   report(1.0);
   return res;
 }
+
+} // namespace
 
 } // namespace ligament

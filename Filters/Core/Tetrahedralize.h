@@ -32,6 +32,16 @@ struct TetrahedralizeOptions
   /// Run CGAL's self-intersection test before TetGen (only tests switch it off, to reach
   /// TetGen's own self-intersection error).
   bool checkSelfIntersection = true;
+  /// Quality remeshing: when targetEdgeLength is 0, preserveBoundary is off (the user did
+  /// not ask for the input triangles as they are), maxRadiusEdgeRatio > 0 and more than
+  /// maxShareAboveBound of the tetrahedra exceed the bound (TetGen cannot refine next to the
+  /// small angles of a curved sheet's triangles), the surface is remeshed isotropically at
+  /// half the thickness (labelled vertices kept) and tetrahedralized again with -Y; the mesh
+  /// with the smaller share above the bound is returned.
+  bool autoRemesh = true;
+  double maxShareAboveBound = 0.01;
+  /// The solid's thickness (mm) for that edge length; 0: estimated as 2 x volume / area.
+  double thickness = 0.0;
 };
 
 /// Shape statistics of a tetrahedral mesh. Radius-edge ratio = circumradius / shortest edge
@@ -44,6 +54,11 @@ struct TetQuality
   double maxDihedralAngle = 0;
   double volume = 0;        ///< sum of the signed volumes
   std::size_t inverted = 0; ///< tetrahedra of non-positive signed volume
+  double ratioBound = 0;    ///< the radius-edge bound counted against (0: none)
+  std::size_t aboveBound = 0; ///< tetrahedra whose ratio exceeds ratioBound (by > 1e-9 relative)
+  std::size_t count = 0;    ///< tetrahedra
+  /// Share (0..1) of the tetrahedra above the bound.
+  double shareAboveBound() const { return count ? double(aboveBound) / double(count) : 0.0; }
 };
 
 /// Where a node of the tetrahedral mesh comes from.
@@ -65,6 +80,15 @@ struct TetrahedralizeResult
   double surfaceVolume = 0;   ///< enclosed volume of the surface given to TetGen
   std::string switches;       ///< the TetGen switches used
   std::size_t steinerPoints = 0; ///< nodes that are not input vertices
+  /// The quality remeshing (TetrahedralizeOptions::autoRemesh).
+  struct Remeshing
+  {
+    bool tried = false;       ///< the first mesh had too many tetrahedra above the bound
+    bool used = false;        ///< the remeshed result is the one returned
+    double edgeLength = 0;    ///< the edge length it remeshed to (mm)
+    double firstShare = 0;    ///< share above the bound of the first (plain TetGen) mesh
+    std::string note;         ///< why the remeshed mesh was not used, if it was not
+  } remeshing;
   /// Wall-clock seconds of the steps: checks (validation + self-intersection), remeshing,
   /// TetGen, labels (node origins), quality.
   struct Timings
@@ -89,8 +113,8 @@ TetrahedralizeResult tetrahedralizeSurface(const TriMesh& surface, const std::ve
 std::vector<int> carryValues(const std::vector<NodeOrigin>& origin,
   const std::vector<int>& values, int fill);
 
-/// Quality statistics (see TetQuality).
-TetQuality tetQuality(const TetMesh& mesh);
+/// Quality statistics (see TetQuality); tetrahedra above `ratioBound` counted when it is > 0.
+TetQuality tetQuality(const TetMesh& mesh, double ratioBound = 0);
 
 /// Circumradius / shortest edge of one tetrahedron (infinite for degenerate ones).
 double radiusEdgeRatio(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
