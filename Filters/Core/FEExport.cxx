@@ -636,10 +636,10 @@ void writeAbaqus(const std::string& path, const TetMesh& mesh, const std::vector
     std::fprintf(f, "*ORIENTATION, NAME=%s\n%s\n", ori.c_str(), dist.c_str());
     std::fprintf(f, "*SOLID SECTION, ELSET=%s, MATERIAL=%s, ORIENTATION=%s\n", part.c_str(),
       mat.c_str(), ori.c_str());
-    std::fprintf(f, "** %s contact nodes fixed\n*BOUNDARY\n%s, 1, 3\n", fixed.c_str(),
+    std::fprintf(f, "** %s: fixed\n*BOUNDARY\n%s, 1, 3\n", fixed.c_str(),
       fixed.c_str());
     std::fputs("*STEP\n*STATIC\n", f);
-    std::fprintf(f, "** %s contact nodes displaced: strain x their fibre vector\n*BOUNDARY\n",
+    std::fprintf(f, "** %s: displaced by strain x their fibre vector\n*BOUNDARY\n",
       moving.c_str());
     for (int v : sets[model->movingSet].nodes)
     {

@@ -1,5 +1,6 @@
 #include "FiberField.h"
 
+#include "FEExport.h"
 #include "MeshChecks.h"
 
 #include <Eigen/Dense>
@@ -20,39 +21,90 @@ std::string num(double v)
   return buf;
 }
 
-/// Least-squares centre line of a contact wall (see FiberField.h).
-ContactCurve fitCurve(const std::vector<Vec3>& pts)
+/// Weighted sample points of a contact wall: the wall's boundary triangles (all three corners
+/// carry the wall's label) sampled by a 6-point rule exact to degree 4 and weighted by area, so
+/// that the fit does not depend on how TetGen spread its Steiner points over the wall; the
+/// wall's nodes with equal weights when it has no triangles.
+struct Samples
+{
+  std::vector<Vec3> p;
+  std::vector<double> w;
+};
+
+Samples wallSamples(const TetMesh& mesh, const std::vector<BoundaryFace>& faces,
+  const std::vector<int>& labels, int label, const std::vector<Vec3>& nodes)
+{
+  static const double a = 0.445948490915965, wa = 0.223381589678011;
+  static const double b = 0.091576213509771, wb = 0.109951743655322;
+  static const double bary[6][3] = { { a, a, 1 - 2 * a }, { a, 1 - 2 * a, a }, { 1 - 2 * a, a, a },
+    { b, b, 1 - 2 * b }, { b, 1 - 2 * b, b }, { 1 - 2 * b, b, b } };
+  static const double weight[6] = { wa, wa, wa, wb, wb, wb };
+  Samples s;
+  for (const BoundaryFace& f : faces)
+  {
+    if (labels[static_cast<std::size_t>(f.nodes[0])] != label ||
+      labels[static_cast<std::size_t>(f.nodes[1])] != label ||
+      labels[static_cast<std::size_t>(f.nodes[2])] != label)
+      continue;
+    const Vec3& p0 = mesh.points[static_cast<std::size_t>(f.nodes[0])];
+    const Vec3& p1 = mesh.points[static_cast<std::size_t>(f.nodes[1])];
+    const Vec3& p2 = mesh.points[static_cast<std::size_t>(f.nodes[2])];
+    const double area = 0.5 * (p1 - p0).cross(p2 - p0).norm();
+    if (!(area > 0))
+      continue;
+    for (int k = 0; k < 6; ++k)
+    {
+      s.p.push_back(bary[k][0] * p0 + bary[k][1] * p1 + bary[k][2] * p2);
+      s.w.push_back(weight[k] * area);
+    }
+  }
+  if (s.p.empty())
+  {
+    s.p = nodes;
+    s.w.assign(nodes.size(), 1.0);
+  }
+  return s;
+}
+
+/// Least-squares centre line of a contact wall (see FiberField.h): the main axis and the
+/// quadratic from the weighted samples, the parameter range from the wall's nodes.
+ContactCurve fitCurve(const Samples& smp, const std::vector<Vec3>& nodes)
 {
   ContactCurve cv;
+  double W = 0;
   Vec3 c = Vec3::Zero();
-  for (const Vec3& p : pts)
-    c += p;
-  c /= static_cast<double>(pts.size());
+  for (std::size_t i = 0; i < smp.p.size(); ++i)
+  {
+    c += smp.w[i] * smp.p[i];
+    W += smp.w[i];
+  }
+  c /= W;
   cv.origin = c;
   cv.c[0] = c;
-  if (pts.size() < 2)
+  if (nodes.size() < 2)
     return cv;
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Vec3& p : pts)
-    cov += (p - c) * (p - c).transpose();
+  for (std::size_t i = 0; i < smp.p.size(); ++i)
+    cov += smp.w[i] * (smp.p[i] - c) * (smp.p[i] - c).transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
   const Vec3 axis = es.eigenvectors().col(2).normalized();
-  std::vector<double> s(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i)
-    s[i] = (pts[i] - c).dot(axis);
-  const auto [lo, hi] = std::minmax_element(s.begin(), s.end());
-  double extent = 0;
-  for (const Vec3& p : pts)
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo, extent = 0;
+  for (const Vec3& p : nodes)
+  {
+    const double s = (p - c).dot(axis);
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
     extent = std::max(extent, (p - c).norm());
-  if (!(*hi - *lo > 1e-9 * std::max(extent, 1e-300)))
+  }
+  if (!(hi - lo > 1e-9 * std::max(extent, 1e-300)))
     return cv; // a point-like wall: constant curve
   cv.axis = axis;
-  cv.sMin = *lo;
-  cv.sMax = *hi;
-  // Degree: quadratic with at least 3 distinct parameters, else linear.
-  std::vector<double> t(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i)
-    t[i] = (s[i] - cv.sMin) / (cv.sMax - cv.sMin);
+  cv.sMin = lo;
+  cv.sMax = hi;
+  // Degree: quadratic when the samples have at least 3 distinct parameters, else linear.
+  std::vector<double> t(smp.p.size());
+  for (std::size_t i = 0; i < smp.p.size(); ++i)
+    t[i] = ((smp.p[i] - c).dot(axis) - cv.sMin) / (cv.sMax - cv.sMin);
   std::vector<double> sorted = t;
   std::sort(sorted.begin(), sorted.end());
   int distinct = 1;
@@ -60,16 +112,17 @@ ContactCurve fitCurve(const std::vector<Vec3>& pts)
     if (sorted[i] - sorted[i - 1] > 1e-6)
       ++distinct;
   const int degree = distinct >= 3 ? 2 : 1;
-  Eigen::MatrixXd A(static_cast<Eigen::Index>(pts.size()), degree + 1);
-  Eigen::MatrixXd B(static_cast<Eigen::Index>(pts.size()), 3);
-  for (std::size_t i = 0; i < pts.size(); ++i)
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(smp.p.size()), degree + 1);
+  Eigen::MatrixXd B(static_cast<Eigen::Index>(smp.p.size()), 3);
+  for (std::size_t i = 0; i < smp.p.size(); ++i)
   {
     const auto r = static_cast<Eigen::Index>(i);
-    A(r, 0) = 1;
-    A(r, 1) = t[i];
+    const double sw = std::sqrt(smp.w[i]);
+    A(r, 0) = sw;
+    A(r, 1) = sw * t[i];
     if (degree == 2)
-      A(r, 2) = t[i] * t[i];
-    B.row(r) = pts[i].transpose();
+      A(r, 2) = sw * t[i] * t[i];
+    B.row(r) = sw * smp.p[i].transpose();
   }
   const Eigen::MatrixXd X = A.colPivHouseholderQr().solve(B);
   for (int k = 0; k <= degree; ++k)
@@ -136,8 +189,9 @@ FiberField fiberField(const TetMesh& mesh, const std::vector<int>& labels,
   FiberField f;
   f.nodesA = pa.size();
   f.nodesB = pb.size();
-  f.lineA = fitCurve(pa);
-  ContactCurve lb = fitCurve(pb);
+  const std::vector<BoundaryFace> faces = boundaryFaces(mesh);
+  f.lineA = fitCurve(wallSamples(mesh, faces, labels, 1, pa), pa);
+  ContactCurve lb = fitCurve(wallSamples(mesh, faces, labels, 2, pb), pb);
   // Pair the lines end to end: the orientation of B with the smaller summed squared ruling.
   {
     const ContactCurve flipped = reversed(lb);
@@ -171,9 +225,9 @@ FiberField fiberField(const TetMesh& mesh, const std::vector<int>& labels,
     sum += l;
   }
   f.meanLength = sum / (kSamples + 1);
-  if (!(f.minLength > 1e-6 * diag) || !(diag > 0))
+  if (!(f.minLength > 1e-2 * diag) || !(diag > 0))
     throw InputError(what + ": the bone-A and bone-B contact lines (nearly) coincide (shortest "
-      "fibre " + num(f.minLength) + " mm in a mesh " + num(diag) + " mm across): the fibre "
+      "fibre " + num(f.minLength) + " mm, under 1 % of the mesh's " + num(diag) + " mm): the fibre "
       "direction from bone A to bone B cannot be defined; check the BoneContact labels (1 on "
       "the bone-A wall, 2 on the bone-B wall) or export the mesh only");
 
