@@ -399,27 +399,51 @@ TetrahedralizeResult tetrahedralizeSurface(const TriMesh& input, const std::vect
     first.remeshing.note = "the thickness could not be estimated";
     return first;
   }
-  TetrahedralizeOptions again = options;
-  again.autoRemesh = false;
-  again.targetEdgeLength = 0.5 * thickness;
-  again.preserveBoundary = true;
-  try
+  // Edge lengths tried in turn until the share is met: half, 0.4 and a third of the thickness
+  // (the share is not monotonic in the edge length: each try is a new mesh). The best mesh
+  // wins; the first (plain TetGen) one too if no remeshed mesh is better.
+  const double factors[] = { 0.5, 0.4, 1.0 / 3.0 };
+  const int n = static_cast<int>(sizeof factors / sizeof factors[0]);
+  TetrahedralizeResult best;
+  bool have = false;
+  std::string failures;
+  for (int k = 0; k < n; ++k)
   {
-    TetrahedralizeResult second = tetrahedralizeOnce(input, labels, again, scaled(0.5, 1));
-    second.remeshing = first.remeshing;
-    if (second.quality.shareAboveBound() < first.quality.shareAboveBound() &&
-      second.quality.inverted == 0)
+    TetrahedralizeOptions again = options;
+    again.autoRemesh = false;
+    again.targetEdgeLength = factors[k] * thickness;
+    again.preserveBoundary = true;
+    try
     {
-      second.remeshing.used = true;
-      return second;
+      TetrahedralizeResult r = tetrahedralizeOnce(input, labels, again,
+        scaled(0.5 + 0.5 * k / n, 0.5 + 0.5 * (k + 1) / n));
+      if (r.quality.inverted == 0 &&
+        (!have || r.quality.shareAboveBound() < best.quality.shareAboveBound()))
+      {
+        r.remeshing = first.remeshing;
+        r.remeshing.edgeLength = again.targetEdgeLength;
+        best = std::move(r);
+        have = true;
+      }
     }
-    first.remeshing.note = "the remeshed mesh was not better (" +
-      num(100 * second.quality.shareAboveBound()) + " % above the bound)";
+    catch (const std::exception& e)
+    {
+      failures += std::string(failures.empty() ? "" : "; ") + num(again.targetEdgeLength) +
+        " mm: " + e.what();
+    }
+    if (have && !(best.quality.shareAboveBound() > options.maxShareAboveBound))
+      break;
   }
-  catch (const std::exception& e)
+  if (have && best.quality.shareAboveBound() < first.quality.shareAboveBound())
   {
-    first.remeshing.note = std::string("remeshing failed: ") + e.what();
+    best.remeshing.used = true;
+    if (progress)
+      progress(1.0);
+    return best;
   }
+  first.remeshing.note = have ? "no remeshed mesh was better (best " +
+      num(100 * best.quality.shareAboveBound()) + " % above the bound)"
+                              : "remeshing failed: " + failures;
   if (progress)
     progress(1.0);
   return first;

@@ -35,9 +35,10 @@ struct TetrahedralizeOptions
   /// Quality remeshing: when targetEdgeLength is 0, preserveBoundary is off (the user did
   /// not ask for the input triangles as they are), maxRadiusEdgeRatio > 0 and more than
   /// maxShareAboveBound of the tetrahedra exceed the bound (TetGen cannot refine next to the
-  /// small angles of a curved sheet's triangles), the surface is remeshed isotropically at
-  /// half the thickness (labelled vertices kept) and tetrahedralized again with -Y; the mesh
-  /// with the smaller share above the bound is returned.
+  /// small angles of a curved sheet's triangles), the surface is remeshed isotropically
+  /// (labelled vertices kept) and tetrahedralized again with -Y, at edge lengths of 1/2, 0.4
+  /// and 1/3 of the thickness in turn until the share is met; the mesh with the smallest
+  /// share above the bound (the first one included) is returned.
   bool autoRemesh = true;
   double maxShareAboveBound = 0.01;
   /// The solid's thickness (mm) for that edge length; 0: estimated as 2 x volume / area.
@@ -85,7 +86,7 @@ struct TetrahedralizeResult
   {
     bool tried = false;       ///< the first mesh had too many tetrahedra above the bound
     bool used = false;        ///< the remeshed result is the one returned
-    double edgeLength = 0;    ///< the edge length it remeshed to (mm)
+    double edgeLength = 0;    ///< the edge length of the returned (or first tried) remeshing (mm)
     double firstShare = 0;    ///< share above the bound of the first (plain TetGen) mesh
     std::string note;         ///< why the remeshed mesh was not used, if it was not
   } remeshing;

@@ -26,7 +26,7 @@ from vtkmodules.vtkFiltersCore import vtkFeatureEdges
 
 import ligament_modeling as lm
 from ligament_testing import (FOREARM, check, points_of, polydata, producer, run_main, setup,
-                              triangles_of)
+                              tet_quality, triangles_of)
 
 
 def field(data, name):
@@ -259,12 +259,22 @@ def check_pair(simple, name, radius, ulna, partial, head_to_toe=False):
             check(0.25 * width < field(s, wname) < 2.0 * width + 2.0, "%s: %s %.2f for %.2f mm"
                   % (name, wname, field(s, wname), width))
         what += ", realised widths %.2f and %.2f mm" % (field(s, "WidthA"), field(s, "WidthB"))
-    solid = lm.fetch(simple.ExtrudeLigament(Input=sheet, Thickness=0.3 if partial else 1.3),
-                     "ExtrudeLigament on prepared %s" % name)
+    solid_proxy = simple.ExtrudeLigament(Input=sheet, Thickness=0.3 if partial else 1.3)
+    solid = lm.fetch(solid_proxy, "ExtrudeLigament on prepared %s" % name)
     check(boundary_edges(solid) == 0, "%s: solid not closed" % name)
     check(field(solid, "Volume") > 0, "%s: solid volume" % name)
-    print("%s: %s; sheet %d points, solid volume %.1f mm^3" % (
-        name, what, s.GetNumberOfPoints(), field(solid, "Volume")))
+    # Tetrahedra: at least 99 % within the radius-edge bound (1.5), none inverted (issue 12).
+    tets = lm.fetch(simple.TetrahedralizeLigament(Input=solid_proxy),
+                    "TetrahedralizeLigament on prepared %s" % name)
+    vol, rer = tet_quality(tets)
+    above = float((rer > 1.5 * (1 + 1e-9)).mean())
+    check(vol.min() > 0 and field(tets, "InvertedTetrahedra") == 0, "%s: inverted tets" % name)
+    check(above <= 0.01, "%s: %.2f %% of the tets above the bound 1.5" % (name, 100 * above))
+    print("%s: %s; sheet %d points, solid volume %.1f mm^3; %d tets, %.2f %% above the "
+          "radius-edge bound (%.1f %% before the quality remeshing, edge %.3f mm), min dihedral "
+          "%.1f deg" % (name, what, s.GetNumberOfPoints(), field(solid, "Volume"), len(vol),
+                        100 * above, 100 * field(tets, "FirstPassShareAboveBound"),
+                        field(tets, "RemeshEdgeLength"), field(tets, "MinDihedralAngle")))
 
 
 def touching_segments_refused(simple, radius, ulna):

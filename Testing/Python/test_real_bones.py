@@ -130,25 +130,41 @@ def check_case(simple, name, ra, ul, scale, sub, closed, axis):
         close(mp.GetVolume() / (area * t), 1.0, 0.02, "%s: volume / (area x %g)" % (name, t))
         check(solid.GetFieldData().GetArray("Volume").GetValue(0) > 0, "outward orientation")
 
-    # Tetrahedra (TetGen, ratio bound 1.5): none inverted, volume kept, contact nodes carried.
-    # On these curved, snapped sheets TetGen leaves boundary tetrahedra above the bound (see
-    # README, Limits): the statistics are reported and checked against our own computation.
+    # Tetrahedra (TetGen, ratio bound 1.5): none inverted, volume kept, contact nodes carried,
+    # at least 99 % of the tetrahedra within the bound. On these curved, snapped sheets plain
+    # TetGen leaves 10-18 % of the (boundary) tetrahedra above it; the filter's quality
+    # remeshing (AutoRemesh: the surface at half the thickness, contact vertices kept, -Y)
+    # brings that under 1 % (README, Limits).
     solid = simple.ExtrudeLigament(Input=sheet, Thickness=thicknesses[0])
     tets = lm.fetch(simple.TetrahedralizeLigament(Input=solid, MaxRadiusEdgeRatio=1.5),
                     "TetrahedralizeLigament on %s" % name)
     vol, rer = tet_quality(tets)
     check(vol.min() > 0, "%s: inverted tetrahedra" % name)
-    close(vol.sum(), lm.fetch(solid).GetFieldData().GetArray("Volume").GetValue(0),
-          1e-5 * vol.sum(), "%s: tet volume" % name)
     tfd = tets.GetFieldData()
+    # The tets fill the surface TetGen got exactly; remeshing that surface moved it off the
+    # curved solid by a little (0.1 % of the volume at most).
+    close(vol.sum(), tfd.GetArray("SurfaceVolume").GetValue(0), 1e-5 * vol.sum(),
+          "%s: tet volume" % name)
+    close(vol.sum(), lm.fetch(solid).GetFieldData().GetArray("Volume").GetValue(0),
+          1e-3 * vol.sum(), "%s: tet volume against the solid's" % name)
     close(tfd.GetArray("MaxRadiusEdgeRatio").GetValue(0), rer.max(), 1e-9, "reported max ratio")
+    above = float((rer > 1.5 * (1 + 1e-9)).mean())
+    check(above <= 0.01, "%s: %.2f %% of the tetrahedra above the bound 1.5" % (name, 100 * above))
+    close(tfd.GetArray("ShareAboveRadiusEdgeBound").GetValue(0), above, 1e-12,
+          "%s: reported share above the bound" % name)
+    check(tfd.GetArray("FirstPassShareAboveBound").GetValue(0) > 0.01 and
+          tfd.GetArray("SurfaceRemeshed").GetValue(0) == 1,
+          "%s: plain TetGen met the bound here: the note above is out of date" % name)
     tc = tets.GetPointData().GetArray("BoneContact")
     tp = points_of(tets)
     nodes = {tuple(tp[i]) for i in range(len(tp)) if tc.GetValue(i) == 1}
     for i in np.where(contact == 1)[0]:
         check(tuple(pts[i]) in nodes, "%s: contact vertex lost by TetGen" % name)
-    print("%s: %d tets, radius-edge ratio max %.2f, %.1f %% within 1.5" % (
-        name, len(vol), rer.max(), 100.0 * (rer <= 1.5).mean()))
+    print("%s: %d tets, radius-edge ratio max %.2f, %.2f %% above 1.5 (%.1f %% before the "
+          "quality remeshing), min dihedral %.1f deg" % (
+              name, len(vol), rer.max(), 100.0 * above,
+              100.0 * tfd.GetArray("FirstPassShareAboveBound").GetValue(0),
+              tfd.GetArray("MinDihedralAngle").GetValue(0)))
 
     # Mid-point mode along the main axis (an AB-like 7 mm attachment; 3 mm on the short
     # manske segments).
