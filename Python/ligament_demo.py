@@ -79,6 +79,9 @@ def parse_args(argv):
                          "atlases); off")
     ap.add_argument("--no-tets", action="store_true",
                     help="no tetrahedral meshes / FE files for the held-out subjects")
+    ap.add_argument("--fe-model", choices=("mesh", "static"), default="static",
+                    help="FE files of the held-out subjects: static = ready-to-run static "
+                         "models (CalculiX / FEBio run them as they are), mesh = the mesh only")
     ap.add_argument("--no-report", action="store_true", help="skip the renders and plots")
     ap.add_argument("--threads", type=int, default=2, help="MeshSimilarity threads")
     return ap.parse_args(argv)
@@ -160,6 +163,7 @@ class Job:
             os.makedirs(os.path.dirname(out), exist_ok=True)
             res = pipeline.model_patient(atlas, self.bone_paths(s), s["side"], out,
                                          self.definition, tetrahedralize=not a.no_tets,
+                                         fe_model=a.fe_model,
                                          progress=sublog("%s: " % s["subject"]),
                                          subject=s["subject"])
             self.transferred[s["subject"]] = res
@@ -171,7 +175,7 @@ class Job:
             rows, failed = protocol.known_site_ligaments(
                 self.simple, self.bone_paths(s), self.truth_landmarks(s), self.definition,
                 os.path.join(patients, s["subject"], "known"),
-                progress=sublog("%s known: " % s["subject"]))
+                progress=sublog("%s known: " % s["subject"]), fe_model=a.fe_model)
             if failed:
                 raise lm.LigamentError("%s: ligaments from the true landmarks failed: %s"
                                        % (s["subject"], ", ".join(failed)))
@@ -308,6 +312,10 @@ class Job:
                 "transferred_landmark_error_mm": self.summary["landmarks"].get("transferred"),
                 "loo": protocol.loo_summary(self.loo_rows) if self.loo_rows else None,
                 "loo_method": getattr(self, "loo_method", None),
+                "fe_model": self.args.fe_model,
+                "tet_quality": {subject: {lig: v["tet_quality"] for lig, v in
+                                          res.get("ligaments", {}).items() if "tet_quality" in v}
+                                for subject, res in getattr(self, "transferred", {}).items()},
                 "paper": ev.PAPER}
         write_text(os.path.join(self.out, "run.json"), json.dumps(info, indent=1) + "\n")
         for line in self.protocol_table()[4:]:

@@ -7,7 +7,8 @@
 
 One patient: TransferLandmarks (the atlas model of each bone and side) -> every ligament of the
 definition (LigamentSheet -> ExtrudeLigament -> TetrahedralizeLigament -> .feb/.inp) into
---output: <LIG>_sheet.vtp, <LIG>_solid.vtp, <LIG>_tets.vtu, <LIG>.feb, <LIG>.inp,
+--output: <LIG>_sheet.vtp, <LIG>_solid.vtp, <LIG>_tets.vtu, <LIG>.feb, <LIG>.inp (static FE
+models unless --fe-model mesh),
 landmarks.csv, landmarks.mrk.json, metrics.csv, metrics.md, run.json (written as a hidden
 partial folder, renamed into place when complete).
 
@@ -57,6 +58,12 @@ def parse_args(argv):
     ap.add_argument("--no-tets", action="store_true", help="no tetrahedral meshes / FE files")
     ap.add_argument("--fe-formats", default="feb,inp",
                     help="FE files written from the tetrahedra: feb, inp, both, or none")
+    ap.add_argument("--fe-model", choices=("mesh", "static"), default="static",
+                    help="FE files: static = ready-to-run static models (material with the "
+                         "fibre direction per element, the radius contact nodes fixed, the ulna "
+                         "contact nodes pulled along the fibres, a step, output requests; "
+                         "CalculiX / FEBio run them as they are), mesh = the mesh, node sets "
+                         "and surface only")
     ap.add_argument("--mirror", choices=("on", "off"),
                     help="force TransferLandmarks' mirroring of the model (skips the side check)")
     ap.add_argument("--no-bone-check", action="store_true",
@@ -127,7 +134,7 @@ def main(argv=None):
             raise InputError("--fe-formats: unknown %s (feb, inp, both or none)" % ", ".join(bad))
         opts = options_of(args)
         common = dict(definition=args.definition, ligaments=args.ligaments,
-                      tetrahedralize=not args.no_tets, fe_formats=fe)
+                      tetrahedralize=not args.no_tets, fe_formats=fe, fe_model=args.fe_model)
         if args.patients:
             if args.bone:
                 raise InputError("give either --bone (one patient) or --patients (a cohort)")

@@ -82,6 +82,9 @@ def parse_args(argv):
     ap.add_argument("--max-radius-edge-ratio", type=float, default=None,
                     help="TetGen quality bound passed to TetrahedralizeLigament; None = the "
                          "filter's own default")
+    ap.add_argument("--fe-model", choices=("mesh", "static"), default="static",
+                    help="FE files: static = ready-to-run static models (CalculiX / FEBio run "
+                         "them as they are), mesh = the mesh, node sets and surface only")
     ap.add_argument("--snap", choices=("on", "off"), default="on",
                     help="LigamentSheet SnapToBoneVertices: contact points on bone vertices "
                          "(on, for FE boundary conditions) or projected onto the bone surface")
@@ -205,7 +208,7 @@ class Job:
         self.builder = LigamentBuilder(
             simple, self.bone_proxies, self.landmarks, self.definition, self.out,
             snap=args.snap == "on", tetrahedralize=self.has_tets,
-            max_radius_edge_ratio=args.max_radius_edge_ratio, log=log)
+            max_radius_edge_ratio=args.max_radius_edge_ratio, log=log, fe_model=args.fe_model)
         self.perturbed_proxy = None
         if self.has_similarity:
             moved = perturb_landmarks(self.bone_data, self.landmark_points, self.definition,
@@ -291,7 +294,9 @@ class Job:
         info = {"definition": self.definition.path, "inputs": self.paths,
                 "options": vars(self.args), "plugin": lm.plugin_path(),
                 "tetrahedralize": self.has_tets, "similarity": self.has_similarity,
-                "failed": failed, "seconds": round(time.time() - t0, 2)}
+                "failed": failed, "seconds": round(time.time() - t0, 2),
+                "fe_model": self.args.fe_model,
+                "tet_quality": {r["ligament"]: r["quality"] for r in rows if r.get("quality")}}
         write_text(os.path.join(self.out, "run.json"), json.dumps(info, indent=2) + "\n")
         log("wrote metrics.csv, metrics.md, run.json in %s (%.1f s)"
             % (self.out, time.time() - t0))

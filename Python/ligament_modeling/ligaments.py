@@ -31,7 +31,8 @@ from . import LigamentError, fetch, update, _strip_vtk_prefix
 from . import landmarks as lmio
 from .files import save_data, write_text, writer_for
 
-__all__ = ["InputError", "Interrupted", "MESH_EXTENSIONS", "METRIC_COLUMNS", "read_polydata",
+__all__ = ["InputError", "Interrupted", "MESH_EXTENSIONS", "METRIC_COLUMNS", "FE_MODELS",
+           "fe_model_value", "read_polydata",
            "landmark_polydata", "producer", "read_landmarks", "field", "radius_edge_ratios",
            "fetch_with_warnings", "fmt", "LigamentBuilder", "write_metrics", "select_ligaments"]
 
@@ -52,12 +53,28 @@ METRIC_COLUMNS = [
     ("tetrahedra", "tetrahedra", ""),
     ("min_radius_edge_ratio", "min radius-edge", ""),
     ("max_radius_edge_ratio", "max radius-edge", ""),
+    ("share_above_bound_pct", "tets above the radius-edge bound", "%"),
+    ("min_dihedral_deg", "min dihedral", "deg"),
+    ("fiber_length_mm", "fibre length", "mm"),
     ("hausdorff_mm", "Hausdorff", "mm"),
     ("mean_euclidean_mm", "mean Euclidean", "mm"),
     ("assd_mm", "ASSD", "mm"),
     ("rmssd_mm", "RMS SSD", "mm"),
     ("note", "note", ""),
 ]
+
+
+# --fe-model of the command-line tools: the FE writers' FEModel property.
+FE_MODELS = ("mesh", "static")
+DEFAULT_FE_MODEL = "static"
+
+
+def fe_model_value(fe_model):
+    """"mesh" / "static" (None: DEFAULT_FE_MODEL) -> the writers' FEModel value (0 / 1)."""
+    m = (fe_model or DEFAULT_FE_MODEL).strip().lower()
+    if m not in FE_MODELS:
+        raise InputError("--fe-model: unknown %r (mesh or static)" % fe_model)
+    return FE_MODELS.index(m)
 
 
 class InputError(LigamentError):
@@ -286,12 +303,14 @@ class LigamentBuilder:
     landmark proxy (string point array Label) and writes their files into `out`.
 
     snap: LigamentSheet SnapToBoneVertices; tetrahedralize: run TetrahedralizeLigament (and
-    the FE writers in fe_formats, e.g. ("feb", "inp")); max_radius_edge_ratio: TetGen bound
+    the FE writers in fe_formats, e.g. ("feb", "inp")); fe_model: "static" (default: complete
+    static models, the writers' FEModel Static) or "mesh" (the mesh only); fe_options: other
+    writer properties (Strain, FiberModulus, ...); max_radius_edge_ratio: TetGen bound
     (None = the filter's default); log: a function of one string (progress lines)."""
 
     def __init__(self, simple, bone_proxies, landmarks, definition, out, snap=True,
                  tetrahedralize=True, fe_formats=("feb", "inp"), max_radius_edge_ratio=None,
-                 log=print):
+                 log=print, fe_model=None, fe_options=None):
         self.simple = simple
         self.bone_proxies = bone_proxies
         self.landmarks = landmarks
@@ -302,6 +321,8 @@ class LigamentBuilder:
         self.fe_formats = tuple(fe_formats or ())
         self.max_radius_edge_ratio = max_radius_edge_ratio
         self.log = log
+        self.fe_model = FE_MODELS[fe_model_value(fe_model)]
+        self.fe_options = dict(fe_options or {})
 
     def sheet(self, lig, landmarks=None, snap=None):
         """The LigamentSheet proxy of one ligament (landmarks: default the builder's)."""
@@ -324,6 +345,13 @@ class LigamentBuilder:
                 raise InputError("TetrahedralizeLigament has no radius-edge ratio property "
                                  "(properties: %s)" % ", ".join(names))
         return tets
+
+    @staticmethod
+    def radius_edge_bound(tets):
+        for cand in ("MaxRadiusEdgeRatio",):
+            if cand in tets.ListProperties():
+                return float(tets.GetPropertyValue(cand))
+        return None
 
     def path(self, name):
         return os.path.join(self.out, name)
@@ -370,8 +398,21 @@ class LigamentBuilder:
                 if len(ratios):
                     rmin = float(ratios.min()) if rmin is None else rmin
                     rmax = float(ratios.max()) if rmax is None else rmax
+            share = field(td, "ShareAboveRadiusEdgeBound")
             row.update(tetrahedra=int(ntet), min_radius_edge_ratio=rmin,
-                       max_radius_edge_ratio=rmax)
+                       max_radius_edge_ratio=rmax,
+                       share_above_bound_pct=None if share is None else 100.0 * share,
+                       min_dihedral_deg=field(td, "MinDihedralAngle"),
+                       fiber_length_mm=field(td, "FiberLength"))
+            row["quality"] = {
+                "tetrahedra": int(ntet), "radius_edge_bound": self.radius_edge_bound(tets),
+                "above_bound": field(td, "TetrahedraAboveRadiusEdgeBound"),
+                "share_above_bound": share, "max_radius_edge_ratio": rmax,
+                "min_dihedral_deg": field(td, "MinDihedralAngle"),
+                "inverted": field(td, "InvertedTetrahedra"),
+                "surface_remeshed": bool(field(td, "SurfaceRemeshed") or 0),
+                "remesh_edge_length_mm": field(td, "RemeshEdgeLength"),
+                "first_pass_share_above_bound": field(td, "FirstPassShareAboveBound")}
             save_data(s, self.path("%s_tets.vtu" % lig.name), tets)
             written = ["%s_tets.vtu" % lig.name]
             for ext in self.fe_formats:
@@ -379,10 +420,15 @@ class LigamentBuilder:
                 if writer_for(tets, path):
                     save_data(s, path, tets, xml=False,
                               BoneAName=self.definition.bones["BoneA"],
-                              BoneBName=self.definition.bones["BoneB"], PartName=lig.name)
+                              BoneBName=self.definition.bones["BoneB"], PartName=lig.name,
+                              FEModel=fe_model_value(self.fe_model), **self.fe_options)
                     written.append(os.path.basename(path))
-            log("%s: %d tetrahedra, radius-edge ratio %s..%s -> %s"
-                % (lig.name, int(ntet), fmt(rmin), fmt(rmax), ", ".join(written)))
+            log("%s: %d tetrahedra, radius-edge ratio %s..%s (%s %% above the bound%s), min "
+                "dihedral %s deg -> %s%s"
+                % (lig.name, int(ntet), fmt(rmin), fmt(rmax), fmt(row["share_above_bound_pct"], 2),
+                   ", surface remeshed" if row["quality"]["surface_remeshed"] else "",
+                   fmt(row["min_dihedral_deg"], 1), ", ".join(written),
+                   " (%s models)" % self.fe_model if len(written) > 1 else ""))
         if extra is not None:
             extra(lig, solid, row)
         log("%s: done in %.1f s" % (lig.name, time.time() - t0))

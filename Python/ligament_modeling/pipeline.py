@@ -46,7 +46,8 @@ from . import LigamentError, fetch, load_plugin, local_pipelines, plugin_path, p
 from . import landmarks as lmio
 from .definition import DefinitionError, load_definition
 from .files import write_text
-from .ligaments import (InputError, Interrupted, LigamentBuilder, MESH_EXTENSIONS,
+from .ligaments import (FE_MODELS, InputError, Interrupted, LigamentBuilder, MESH_EXTENSIONS,
+                        fe_model_value,
                         check_bone, landmark_polydata, producer, read_landmarks, read_polydata,
                         select_ligaments, write_metrics, fmt)
 
@@ -722,7 +723,8 @@ def _check_swapped(simple, names, given, data, bones, readers, log):
 
 
 def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligaments=None,
-                  tetrahedralize=True, fe_formats=("feb", "inp"), progress=None, **options):
+                  tetrahedralize=True, fe_formats=("feb", "inp"), progress=None, fe_model=None,
+                  **options):
     """Transfer the atlas landmarks to a patient's bones and build every ligament.
 
     bone_paths: {bone name: mesh path} for the definition's two bones; side: the patient's
@@ -730,8 +732,9 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     TransferLandmarks Mirror and skip the side check), check_side (True: the side check, two
     quick extra fits; False skips it), check_bones (True: refuse swapped bones), subject (name for the tables), snap (True), max_radius_edge_ratio, and
     TransferLandmarks properties (iteration_counts, observation_noise, number_of_threads,
-    pose_estimation, ...). Returns the run.json content (a dict, plus "output").
-    Raises InputError (bad input, nothing written) or LigamentError (a step failed; if some
+    pose_estimation, ...). fe_model: "static" (default, ligaments.DEFAULT_FE_MODEL: complete
+    static FE models) or "mesh" (the mesh only). Returns the run.json content (a dict, plus
+    "output"). Raises InputError (bad input, nothing written) or LigamentError (a step failed; if some
     ligaments failed, the folder is still written, run.json says which, and the error has
     .result)."""
     log = progress or _default_progress("patient")
@@ -748,6 +751,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     subject = opts.pop("subject", None) or os.path.basename(os.path.abspath(output_dir))
     snap = opts.pop("snap", True)
     max_rer = opts.pop("max_radius_edge_ratio", None)
+    fe_model = FE_MODELS[fe_model_value(fe_model)]
     # inputs named as the definition's bones
     # bone names are compared in lower case (training file names are lower-cased too)
     roles = {r: n.lower() for r, n in definition.bones.items()}
@@ -854,7 +858,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
         builder = LigamentBuilder(
             simple, {"BoneA": bones[roles["BoneA"]], "BoneB": bones[roles["BoneB"]]}, lm_proxy,
             definition, partial, snap=snap, tetrahedralize=tetrahedralize,
-            fe_formats=fe_formats, max_radius_edge_ratio=max_rer, log=log)
+            fe_formats=fe_formats, max_radius_edge_ratio=max_rer, log=log, fe_model=fe_model)
         per_lig = {}
         rows, failed = [], []
         for lig in ligs:
@@ -878,12 +882,15 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
             "inputs": {"atlas": atlas.path, "bones": {n: os.path.abspath(given[n]) for n in names},
                        "definition": os.path.abspath(definition.path)},
             "options": {"ligaments": [l.name for l in ligs], "tetrahedralize": bool(tetrahedralize),
-                        "fe_formats": list(fe_formats or ()), "snap": bool(snap),
+                        "fe_formats": list(fe_formats or ()), "fe_model": fe_model,
+                        "snap": bool(snap),
                         "max_radius_edge_ratio": max_rer, "mirror": mirror_override,
                         "check_bones": bool(check_bones), "check_side": bool(check_side),
                         "transfer_landmarks": fit_props},
             "fits": fits, "timings_s": timings,
-            "ligaments": {r["ligament"]: {"status": r["status"], "note": r.get("note", "")}
+            "ligaments": {r["ligament"]: dict({"status": r["status"], "note": r.get("note", "")},
+                                              **({"tet_quality": r["quality"]}
+                                                 if r.get("quality") else {}))
                           for r in rows},
             "failed": failed, "plugin": plugin_path(),
         }
@@ -1079,7 +1086,8 @@ def _cohort_tables(output_dir, rows, atlas):
 
 
 def _cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names, definition,
-                    definition_obj, ligaments, tetrahedralize, fe_formats, options):
+                    definition_obj, ligaments, tetrahedralize, fe_formats, options,
+                    fe_model=None):
     """Run one subject of a cohort; returns its row of cohort.csv."""
     t0 = time.time()
     folder = os.path.join(out, s["subject"])
@@ -1096,7 +1104,7 @@ def _cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names, defi
         for b in bone_names:
             cmd += ["--bone", "%s=%s" % (b, s["bones"][b])]
         cmd += _child_common_args(definition, definition_obj, ligaments, tetrahedralize,
-                                  fe_formats, options)
+                                  fe_formats, options, fe_model)
         log("%s%s: in a child process (%s)" % (prefix, s["subject"], os.path.basename(cmd[0])))
         rc, message = _run_child(cmd, log, "%s%s: " % (prefix, s["subject"]))
         if rc in (130, 143, -signal.SIGTERM, -signal.SIGINT):
@@ -1107,7 +1115,7 @@ def _cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names, defi
         try:
             model_patient(atlas, s["bones"], s["side"], folder, definition=definition,
                           ligaments=ligaments, tetrahedralize=tetrahedralize,
-                          fe_formats=fe_formats, subject=s["subject"],
+                          fe_formats=fe_formats, subject=s["subject"], fe_model=fe_model,
                           progress=lambda m, p="%s%s: " % (prefix, s["subject"]): log(p + m),
                           **options)
             row["status"] = "ok"
@@ -1124,7 +1132,7 @@ def _cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names, defi
 
 
 def _child_common_args(definition, definition_obj, ligaments, tetrahedralize, fe_formats,
-                       options):
+                       options, fe_model=None):
     cmd = []
     if definition:
         cmd += ["--definition", definition_obj.path]
@@ -1134,6 +1142,7 @@ def _child_common_args(definition, definition_obj, ligaments, tetrahedralize, fe
     if not tetrahedralize:
         cmd += ["--no-tets"]
     return cmd + ["--fe-formats", ",".join(fe_formats or ()) or "none",
+                  "--fe-model", FE_MODELS[fe_model_value(fe_model)],
                   "--options-json", json.dumps(options)]
 
 
@@ -1143,7 +1152,7 @@ def _pvpython():
 
 def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, ligaments=None,
                  tetrahedralize=True, fe_formats=("feb", "inp"), progress=None, force=False,
-                 isolate=False, only=None, **options):
+                 isolate=False, only=None, fe_model=None, **options):
     """model_patient for every subject of patients_dir (see scan_patients) into
     output_dir/<subject>/, then cohort.csv and cohort.md (status and message per subject).
 
@@ -1192,7 +1201,7 @@ def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, li
             for s in mine:
                 rows.append(_cohort_subject(s, atlas, out, prefix, log, force, isolate,
                                             bone_names, definition, definition_obj, ligaments,
-                                            tetrahedralize, fe_formats, options))
+                                            tetrahedralize, fe_formats, options, fe_model))
     finally:
         _restore_signal_handlers(old_handlers)
 

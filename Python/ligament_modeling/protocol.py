@@ -140,7 +140,7 @@ def loo_full(training_dir, work_dir, definition, model_options=None, progress=pr
 
 
 def known_site_ligaments(simple, bone_paths, truth_landmarks, definition, out, ligaments=None,
-                         progress=print, tetrahedralize=False):
+                         progress=print, tetrahedralize=False, fe_model=None):
     """Build the ligaments from the true landmarks ({label: xyz}) between the bones
     ({"radius": path, "ulna": path}, the definition's bone names) into `out` (created), with
     the true landmarks as landmarks.csv. Returns (metrics rows, failed names)."""
@@ -154,7 +154,7 @@ def known_site_ligaments(simple, bone_paths, truth_landmarks, definition, out, l
     lms = producer(simple, landmark_polydata(labels, [truth_landmarks[l] for l in labels]))
     ligs = [l for l in definition.ligaments if ligaments is None or l.name in ligaments]
     builder = LigamentBuilder(simple, proxies, lms, definition, out,
-                              tetrahedralize=tetrahedralize, log=progress)
+                              tetrahedralize=tetrahedralize, log=progress, fe_model=fe_model)
     rows, failed = builder.build_all(ligs)
     write_metrics(out, rows, definition, "Ligament metrics: known insertion sites",
                   ["Ligaments built from the true landmarks (the paper's known insertion "

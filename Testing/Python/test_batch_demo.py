@@ -25,6 +25,7 @@ Bounds (the data are synthetic, so they are the construction's own limits, not t
 """
 
 import csv
+import glob
 import json
 import os
 import sys
@@ -38,6 +39,7 @@ sys.path.insert(0, os.path.join(SRC, "Python"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from ligament_testing import check, run_tool, run_main  # noqa: E402
+from fe_testing import check_feb, solve_static  # noqa: E402
 import ligament_modeling as lm  # noqa: E402
 import ligament_demo  # noqa: E402
 from ligament_modeling import report  # noqa: E402
@@ -106,6 +108,39 @@ def main():
                             check(os.path.isfile(os.path.join(folder, lig + suffix)),
                                   "%s %s%s missing" % (s, lig, suffix))
                 check(os.path.isfile(os.path.join(folder, "landmarks.csv")), "landmarks.csv")
+
+        # FE models (--fe-model static, the default): CalculiX solves every .inp the main job
+        # wrote, wherever it wrote them (found, not named): it converges, the two contact sets'
+        # reactions balance, the ligament is in tension, and |F| lies within 25 % of
+        # E1 x (V / L) x strain (V / L the mean cross-section; short, wide bands clamped at both
+        # walls are stiffer: the CB's ratio is 1.1-1.2); every .feb passes the FEBio 4.0
+        # structure check.
+        from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+        inps = sorted(glob.glob(os.path.join(out, "patients", "*", "*", "*.inp")))
+        check(len(inps) >= len(held) * len(names), "only %d .inp files" % len(inps))
+        for inp in inps:
+            r = vtkXMLUnstructuredGridReader()
+            r.SetFileName(inp[:-4] + "_tets.vtu")
+            r.Update()
+            tets = r.GetOutput()
+            check(tets.GetCellData().GetArray("FiberDirection") is not None,
+                  "%s_tets.vtu has no FiberDirection" % inp[:-4])
+            res = solve_static(inp, 0.25, volume=tets.GetFieldData().GetArray("Volume").GetValue(0))
+            print("ccx %s: %d tets, |F| %.2f N, E1 V/L strain %.2f N (ratio %.3f)"
+                  % (os.path.relpath(inp, out), tets.GetNumberOfCells(), res["force"],
+                     res["expected"], res["ratio"]))
+        febs = sorted(glob.glob(os.path.join(out, "patients", "*", "*", "*.feb")))
+        check(len(febs) == len(inps), "%d .feb for %d .inp" % (len(febs), len(inps)))
+        for feb in febs:
+            check_feb(feb)
+        run_info = json.load(open(os.path.join(out, "run.json")))
+        check(run_info["fe_model"] == "static", "run.json fe_model %s" % run_info.get("fe_model"))
+        for s in held:
+            q = run_info["tet_quality"][s]
+            check(sorted(q) == sorted(names), "run.json tet_quality of %s: %s" % (s, sorted(q)))
+            for lig, v in q.items():
+                check(v["inverted"] == 0 and 0 <= v["share_above_bound"] <= 0.02 and
+                      v["min_dihedral_deg"] > 0, "%s %s tet quality %s" % (s, lig, v))
 
         # 4. leave-one-out over the 12 training subjects x 12 landmarks
         loo = rows(os.path.join(out, "loo", "loo_landmarks.csv"))
