@@ -1,6 +1,7 @@
 """Writes Data/iom_demo.pvsm, the ParaView state of the demo: the demo radius and ulna
-(bone-coloured), the landmarks (red spheres) and IOM Ligaments (one colour per ligament,
-tetrahedral meshes) with a front view. File names in the state are relative to Data/
+(bone-coloured), the landmarks (red spheres), IOM Ligaments (tetrahedral meshes, blue) and
+their fibre direction (the cell array FiberDirection as magenta arrows: FiberGlyphs) with a
+front view. File names in the state are relative to Data/
 (demo/demo01_radius.vtp, ...); open it with the data directory set to the Data folder:
 
     GUI:      File > Load State > Data/iom_demo.pvsm, Load State Data File Options:
@@ -15,7 +16,7 @@ import os
 import sys
 
 import ligament_modeling as lm
-from ligament_modeling.display import show_demo
+from ligament_modeling.display import show_demo, show_fibres
 
 
 def build(simple):
@@ -27,8 +28,10 @@ def build(simple):
                               Landmarks=marks)
     lm.update(iom, "IOMLigaments")
     view = simple.GetActiveViewOrCreate("RenderView")
-    show_demo(simple, view, (radius, ulna), marks, iom, bone_opacity=0.6,
-              ligament_representation="Surface With Edges")
+    lig = show_demo(simple, view, (radius, ulna), marks, iom, bone_opacity=0.6,
+                    ligament_representation="Surface With Edges")
+    lig.Opacity = 0.5   # the fibre arrows inside stay visible
+    show_fibres(simple, view, iom, name="FiberGlyphs")
     return data
 
 

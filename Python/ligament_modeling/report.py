@@ -9,14 +9,18 @@ Input: an evaluation folder written by ligament_evaluate.py / evaluation.write_t
 * `<subject>[_<condition>]_render.png`: the subject's bones (grey), the generated landmarks
   (red spheres, labelled) and the truth landmarks (green), and the generated ligaments
   coloured by their distance to the truth (MeshSimilarity's per-vertex Distance; one colour
-  range over the whole report, [0, the largest distance], shown by a colour bar). Rendered with
+  range over the whole report, [0, the largest distance], shown by a colour bar), and the
+  fibre direction of the generated tetrahedral meshes (`<LIG>_tets.vtu`, cell array
+  FiberDirection) as magenta arrows. Rendered with
   ParaView (pvbatch; an X display is needed: ligament_report.py runs itself under a private Xvfb, ligament_modeling.xvfb
   when DISPLAY is not set).
 * `distances_boxplot.png`: per ligament and condition, box plots of the per-vertex distances
   of the generated meshes to the truth; `landmark_errors.png`: histogram of the landmark
   errors (held-out subjects, and the leave-one-out errors when given). matplotlib, Agg.
-* `report.md` and `report.html`: the images, the tables of evaluation.md (ours beside the
-  paper's values) and the notes (the data is SYNTHETIC when it comes from the demo cohort).
+* `report.md` and `report.html`: the images, the FE-mesh table (per subject and ligament from
+  its metrics.csv: tetrahedra, share above the radius-edge bound, minimum dihedral angle,
+  fibre length), the tables of evaluation.md (ours beside the paper's values) and the notes
+  (the data is SYNTHETIC when it comes from the demo cohort).
 """
 
 import csv
@@ -89,11 +93,13 @@ def distance_range(distance_files):
 
 
 def render_subject(path, bones, distance_files, landmarks=None, truth_landmarks=None,
-                   size=(1200, 900), value_range=None, title=""):
+                   size=(1200, 900), value_range=None, title="", fibre_files=None, shown=None):
     """Render one subject into the PNG `path`; returns the colour range used for Distance.
     bones: {name: .vtp path}; distance_files: {ligament: .vtp with a Distance array};
-    landmarks / truth_landmarks: {label: xyz}. View from anterior (+y towards the viewer is
-    away: the camera looks along +y), length axis up."""
+    landmarks / truth_landmarks: {label: xyz}; fibre_files: {ligament: tetrahedral .vtu}
+    whose cell array FiberDirection is drawn as arrows (files without it are skipped; the
+    ligaments drawn are appended to the list `shown`). View from anterior (+y towards the
+    viewer is away: the camera looks along +y), length axis up."""
     from . import load_plugin
     load_plugin()
     from paraview import simple
@@ -129,6 +135,21 @@ def render_subject(path, bones, distance_files, landmarks=None, truth_landmarks=
             simple.ColorBy(d, ("POINTS", "Distance"))
             d.LookupTable = lut
             d.SetScalarBarVisibility(view, True)
+        from .display import show_fibres
+        from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+        for name, p in (fibre_files or {}).items():
+            if not os.path.isfile(p):
+                continue
+            probe = vtkXMLUnstructuredGridReader()
+            probe.SetFileName(p)
+            probe.Update()
+            if probe.GetOutput().GetCellData().GetArray("FiberDirection") is None:
+                continue
+            r = simple.XMLUnstructuredGridReader(FileName=[p])
+            made.append(r)
+            made += show_fibres(simple, view, r)
+            if shown is not None:
+                shown.append(name)
         # ColorBy rescales the shared colour map to each mesh's own range: set it last
         lut.RescaleTransferFunction(float(lo), float(hi))
         simple.GetOpacityTransferFunction("Distance").RescaleTransferFunction(float(lo),
@@ -305,6 +326,33 @@ def _md_to_html(md):
             "</style></head><body>\n" + "\n".join(out) + "\n</body></html>\n")
 
 
+def fe_section(results):
+    """Markdown lines of the FE-mesh table: per subject, condition and ligament the tetrahedra,
+    the share above the radius-edge bound, the minimum dihedral angle and the fibre length,
+    from the generated folder's metrics.csv (the columns LigamentBuilder writes); [] when no
+    folder has them."""
+    rows = []
+    for r in results:
+        path = os.path.join(r.get("generated") or "", "metrics.csv")
+        if not r.get("generated") or not os.path.isfile(path):
+            continue
+        for m in _read_csv(path):
+            if m.get("tetrahedra") and m.get("share_above_bound_pct") not in (None, ""):
+                rows.append("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
+                    r["subject"], r["condition"], m["ligament"], m["tetrahedra"],
+                    m["share_above_bound_pct"], m.get("max_radius_edge_ratio", ""),
+                    m.get("min_dihedral_deg", ""), m.get("fiber_length_mm", "")))
+    if not rows:
+        return []
+    return ["## FE meshes", "",
+            "Tetrahedral meshes of the generated ligaments (TetrahedralizeLigament, radius-edge "
+            "bound 1.5 unless set otherwise; the fibres drawn in the renders are their "
+            "FiberDirection).", "",
+            "| subject | condition | ligament | tetrahedra | above the bound (%) | max "
+            "radius-edge | min dihedral (deg) | fibre length (mm) |",
+            "|---|---|---|---|---|---|---|---|"] + rows + [""]
+
+
 def make_report(evaluation_dir, output, loo_csv=None, title="Ligament modelling report",
                 notes=(), size=(1200, 900), render=True, extra_sections=(), progress=None):
     """Write the report of an evaluation folder into `output`; returns a dict with the
@@ -327,6 +375,7 @@ def make_report(evaluation_dir, output, loo_csv=None, title="Ligament modelling 
                                                           "none listed in results.json"))
     crange = distance_range(dfiles)
     images = []
+    fibre_renders = {}
     if render:
         from .evaluation import read_generated_landmarks
         for r in results:
@@ -341,11 +390,18 @@ def make_report(evaluation_dir, output, loo_csv=None, title="Ligament modelling 
             name = "%s%s_render.png" % (r["subject"], "_" + r["condition"] if r["condition"]
                                         else "")
             path = os.path.join(output, name)
+            fibres = {x["ligament"]: os.path.join(r["generated"], "%s_tets.vtu" % x["ligament"])
+                      for x in r["ligaments"]} if r.get("generated") else {}
+            drawn = []
             used = render_subject(path, r["bones"], {x["ligament"]: x["distance_file"]
                                               for x in r["ligaments"]},
                            lms, truth, size, crange,
-                           title="%s %s: ligaments coloured by distance to truth"
-                           % (r["subject"], r["condition"]))
+                           title="%s %s: ligaments coloured by distance to truth%s"
+                           % (r["subject"], r["condition"],
+                              ", fibres magenta" if any(os.path.isfile(f)
+                                                        for f in fibres.values()) else ""),
+                           fibre_files=fibres, shown=drawn)
+            fibre_renders[name] = drawn
             if abs(used[0] - crange[0]) > 1e-9 or abs(used[1] - crange[1]) > 1e-9:
                 raise ReportError("render %s: colour range %s, distances %s" % (name, used, crange))
             images.append((r["subject"], r["condition"], name))
@@ -387,6 +443,7 @@ def make_report(evaluation_dir, output, loo_csv=None, title="Ligament modelling 
            "(0 to %.2f mm, one range for every render)." % crange[1], ""]
     for subject, cond, name in images:
         md += ["![%s %s](%s)" % (subject, cond, name), ""]
+    md += fe_section(results)
     md += ["## Distributions", "", "![distances](distances_boxplot.png)", ""]
     if "landmark_errors.png" in written:
         md += ["![landmark errors](landmark_errors.png)", ""]
@@ -401,6 +458,6 @@ def make_report(evaluation_dir, output, loo_csv=None, title="Ligament modelling 
     written["report.json"] = os.path.join(output, "report.json")
     write_text(written["report.json"], json.dumps(
         {"color_range": list(crange), "distance_files": dfiles, "size": list(size),
-         "images": [n for _, _, n in images],
+         "images": [n for _, _, n in images], "fibres": fibre_renders,
          "files": sorted(os.path.basename(p) for p in written.values())}, indent=1) + "\n")
     return {"files": written, "color_range": crange}

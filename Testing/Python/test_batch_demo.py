@@ -202,6 +202,13 @@ def main():
         rmd = open(os.path.join(rep, "report.md")).read()
         check("SYNTHETIC" in rmd and "ours: known insertion sites" in rmd and "6.97" in rmd,
               "report.md: ours beside the paper's")
+        # the fibre glyphs of every transferred ligament in its subject's render, the FE table
+        rinfo = json.load(open(os.path.join(rep, "report.json")))
+        for s in held:
+            drawn = rinfo["fibres"]["%s_transferred_render.png" % s]
+            check(sorted(drawn) == sorted(names), "%s: fibres drawn for %s" % (s, drawn))
+        check("## FE meshes" in rmd and rmd.count("| transferred |") >= len(held) * len(names),
+              "report.md: the FE mesh table")
     print("test_batch_demo: OK")
 
 

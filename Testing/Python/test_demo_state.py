@@ -1,6 +1,7 @@
 """Data/iom_demo.pvsm loads in pvpython from this checkout (data directory = Data/) and
-produces the expected sources: the three demo readers reading this checkout's files, and
-IOM Ligaments with the five named ligaments equal to a fresh IOM Ligaments on the demo."""
+produces the expected sources: the three demo readers reading this checkout's files, IOM
+Ligaments with the five named ligaments equal to a fresh IOM Ligaments on the demo, and the
+glyphs of their fibre direction (cell array FiberDirection: FiberGlyphs)."""
 
 import os
 
@@ -21,7 +22,8 @@ def main():
     simple.LoadState(state, data_directory=DATA)
     sources = {k[0]: v for k, v in simple.GetSources().items()}
     check(sorted(sources) == sorted(["demo01_radius.vtp", "demo01_ulna.vtp", "demo01_landmarks.vtp",
-                                     "IOMLigaments"]), "sources: %s" % sorted(sources))
+                                     "IOMLigaments", "FiberGlyphsCentres", "FiberGlyphs"]),
+          "sources: %s" % sorted(sources))
     for name in ("demo01_radius.vtp", "demo01_ulna.vtp", "demo01_landmarks.vtp"):
         fn = sources[name].FileName[0]
         check(os.path.realpath(fn) == os.path.realpath(os.path.join(DATA, "demo", name)),
@@ -42,6 +44,19 @@ def main():
     iom_rep = simple.GetDisplayProperties(sources["IOMLigaments"], view)
     check(list(iom_rep.DiffuseColor) == [0.1, 0.35, 0.9] and iom_rep.Representation == "Surface With Edges",
           "ligaments shown as %s in %s" % (iom_rep.Representation, list(iom_rep.DiffuseColor)))
+    # The fibres: every tetrahedron of every ligament has a unit FiberDirection; the glyphs
+    # are oriented by it and shown.
+    for i, n in enumerate(names):
+        fib = data.GetBlock(i).GetCellData().GetArray("FiberDirection")
+        check(fib is not None and fib.GetNumberOfTuples() == data.GetBlock(i).GetNumberOfCells(),
+              "%s: no FiberDirection per tetrahedron" % n)
+        v = np.array([fib.GetTuple3(k) for k in range(fib.GetNumberOfTuples())])
+        check(np.allclose(np.linalg.norm(v, axis=1), 1.0), "%s: FiberDirection not unit" % n)
+    glyphs = sources["FiberGlyphs"]
+    check(list(glyphs.OrientationArray) == ["POINTS", "FiberDirection"],
+          "glyphs oriented by %s" % list(glyphs.OrientationArray))
+    check(lm.fetch(glyphs).GetNumberOfPoints() > 0, "no fibre glyphs")
+    check(simple.GetDisplayProperties(glyphs, view).Visibility == 1, "fibre glyphs hidden")
     print("state loaded: %s; ligaments %s" % (sorted(sources), names))
 
 

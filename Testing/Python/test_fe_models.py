@@ -86,6 +86,8 @@ def check_slab(simple, tmp):
     inp2 = write(simple, tet, os.path.join(tmp, "slab2.inp"), FEModel=1, PartName="SLAB",
                  FiberModulus=300.0, Strain=0.01)
     r2 = solve_static(inp2, 0.10, area=W * T)
+    print("slab, E1 300 MPa, strain 0.01: |F| %.3f N, E1 A strain = %.3f N (ratio %.4f)"
+          % (r2["force"], r2["expected"], r2["ratio"]))
     check(abs(r2["force"] / r["force"] - (300.0 * 0.01) / (E1 * 0.02)) < 0.01,
           "force does not scale with E1 x strain: %g vs %g" % (r2["force"], r["force"]))
     # Fibres across the slab (y): the stiff axis no longer runs along the pull.
