@@ -713,7 +713,7 @@ def write_with(name, proxy, path, **props):
     by the extension; the others by name: .csv and .h5 have other ParaView writers too)."""
     from paraview import servermanager as sm
     if name in ("FEBioWriter", "AbaqusWriter"):
-        writer = simple().CreateWriter(path, proxy)
+        writer = simple().CreateWriter(path, proxy, **props)
         assert writer.GetXMLName() == name, writer.GetXMLName()
     else:
         writer = getattr(sm.writers, name)(FileName=path, Input=proxy, **props)
@@ -751,6 +751,48 @@ def abaqus_writer_empty_mesh(tmp):
     from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
     return write_with("AbaqusWriter", lt().producer(vtkUnstructuredGrid()),
                       os.path.join(out_dir(tmp), "m.inp"))
+
+
+def unlabelled_tets(labels=None):
+    """Tets of an extruded 10 x 5 mm plate: without a BoneContact array, or with the
+    Calculator expression `labels` as BoneContact."""
+    s = simple()
+    plate = s.Triangulate(Input=s.Plane(Origin=[0, 0, 0], Point1=[10, 0, 0], Point2=[0, 5, 0],
+                                        XResolution=5, YResolution=3))
+    if labels:
+        plate = s.Calculator(Input=plate, ResultArrayName="BoneContact", ResultArrayType="Int",
+                             Function=labels)
+    return s.TetrahedralizeLigament(Input=s.ExtrudeLigament(Input=plate, Thickness=1.0))
+
+
+@case("error", r"no point array 'BoneContact'.*set FEModel to Mesh")
+def febio_static_model_without_contact_labels(tmp):
+    return write_with("FEBioWriter", unlabelled_tets(), os.path.join(out_dir(tmp), "m.feb"),
+                      FEModel=1)
+
+
+@case("error", r"no nodes in contact with bone B.*export the mesh only")
+def abaqus_static_model_with_one_contact_set(tmp):
+    return write_with("AbaqusWriter", unlabelled_tets("(coordsX < 0.001)"),
+                      os.path.join(out_dir(tmp), "m.inp"), FEModel=1)
+
+
+@case("error", r"FiberModulus .* must exceed TransverseModulus")
+def abaqus_static_model_fibres_softer_than_matrix(tmp):
+    return write_with("AbaqusWriter", tets_proxy(), os.path.join(out_dir(tmp), "m.inp"),
+                      FEModel=1, FiberModulus=5.0)
+
+
+@case("error", r"TransversePoissonRatio is 0.5")
+def febio_static_model_incompressible_matrix(tmp):
+    return write_with("FEBioWriter", tets_proxy(), os.path.join(out_dir(tmp), "m.feb"),
+                      FEModel=1, TransversePoissonRatio=0.5)
+
+
+@case("error", r"Strain is 0; give a fibre strain")
+def abaqus_static_model_zero_strain(tmp):
+    return write_with("AbaqusWriter", tets_proxy(), os.path.join(out_dir(tmp), "m.inp"),
+                      FEModel=1, Strain=0.0)
 
 
 def model_proxy():
