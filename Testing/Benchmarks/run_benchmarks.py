@@ -440,7 +440,9 @@ def bench_tetgen(ctx, label, samples):
     row = dict(level=label, n=n)
 
     def ours():
-        tets = simple.TetrahedralizeLigament(Input=solid, MaxRadiusEdgeRatio=1.5)
+        # AutoRemesh off: the same surface and switches as the direct TetGen call (the quality
+        # remeshing would mesh a remeshed surface a second time).
+        tets = simple.TetrahedralizeLigament(Input=solid, MaxRadiusEdgeRatio=1.5, AutoRemesh=0)
         lm.update(tets, "TetrahedralizeLigament")
         run, algo = bare_update(tets)
         t = T.time(run, max_repeats=min(T.max_repeats, 3))
@@ -706,7 +708,7 @@ def write_report(ctx, res, out_dir):
     if tg:
         w("## TetGen meshing: TetrahedralizeLigament vs the TetGen library")
         w("")
-        w("TetrahedralizeLigament (`MaxRadiusEdgeRatio` 1.5: validation, CGAL self-intersection "
+        w("TetrahedralizeLigament (`MaxRadiusEdgeRatio` 1.5, `AutoRemesh` off: validation, CGAL self-intersection "
           "test, TetGen, node labels, quality statistics, VTK output) against TetGen 1.5's own "
           "`tetrahedralize(switches, in, out)` called directly on the same closed surface with "
           "the same switches (in `ligament_bench_core`). The tet counts must be equal.")
