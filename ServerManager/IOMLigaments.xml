@@ -95,7 +95,7 @@
       <IntVectorProperty name="Tetrahedralize" command="SetTetrahedralize"
         number_of_elements="1" default_values="1">
         <BooleanDomain name="bool" />
-        <Documentation>Fill every solid with tetrahedra (Tetrahedralize Ligament); off: the closed surfaces only.</Documentation>
+        <Documentation>Fill every solid with tetrahedra (Tetrahedralize Ligament, with its quality remeshing and the cell array FiberDirection: the fibre direction of every tetrahedron); off: the closed surfaces only.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="MaxRadiusEdgeRatio" command="SetMaxRadiusEdgeRatio"
         number_of_elements="1" default_values="1.5" panel_visibility="advanced">
