@@ -5,7 +5,10 @@
 //   - bad meshes end in InputError only (no crash, no sanitizer report, no other exception);
 //   - a refused write leaves no file (and no temporary file) behind;
 //   - a written file exists, and the boundary faces are consistent: each is a face of its
-//     tetrahedron, and 4 x tetrahedra - boundary faces is even (interior faces pair up).
+//     tetrahedron, and 4 x tetrahedra - boundary faces is even (interior faces pair up);
+//   - static models (makeStaticModel: the fibre field of the labels, fuzzed material values
+//     and strain) end in InputError or give unit fibres and finite displacements, and their
+//     files are written under the same rules.
 #include "FEExport.h"
 #include "fuzz_common.h"
 
@@ -110,6 +113,40 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   catch (const std::exception& e)
   {
     fuzz::finding(std::string("boundaryFaces threw a non-InputError exception: ") + e.what());
+  }
+
+  FEStaticModel model;
+  if (fdp.ConsumeBool())
+  {
+    FEMaterial mat;
+    auto value = [&](double typical) {
+      return fdp.ConsumeBool() ? typical : coordinate(fdp) * typical;
+    };
+    mat.fiberModulus = value(166.0);
+    mat.transverseModulus = value(11.0);
+    mat.axialPoissonRatio = value(0.4);
+    mat.transversePoissonRatio = value(0.4);
+    mat.axialShearModulus = value(3.9);
+    const double strain = fdp.ConsumeBool() ? 0.02 : coordinate(fdp) * 0.02;
+    try
+    {
+      model = makeStaticModel(mesh, labels, mat, strain, {}, "fuzz");
+      for (const Vec3& f : model.fiber)
+        if (!(std::abs(f.norm() - 1.0) < 1e-9))
+          fuzz::finding("makeStaticModel: a fibre direction is not a unit vector");
+      for (const Vec3& u : model.displacement)
+        if (!u.allFinite())
+          fuzz::finding("makeStaticModel: a displacement is not finite");
+      options.model = &model;
+      sets = labelNodeSets(labels, { "A_contact", "B_contact" });
+    }
+    catch (const InputError&)
+    {
+    }
+    catch (const std::exception& e)
+    {
+      fuzz::finding(std::string("makeStaticModel threw a non-InputError exception: ") + e.what());
+    }
   }
 
   const std::string dir = fuzz::workDir().string();
