@@ -89,6 +89,7 @@ void vtkLigamentFEWriter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AxialShearModulus: " << this->AxialShearModulus << " MPa\n";
   os << indent << "FiberToeStretch: " << this->FiberToeStretch << "\n";
   os << indent << "FiberToeExponent: " << this->FiberToeExponent << "\n";
+  os << indent << "BulkModulus: " << this->BulkModulus << " MPa\n";
 }
 
 int vtkLigamentFEWriter::FillInputPortInformation(int, vtkInformation* info)
@@ -155,6 +156,7 @@ void vtkLigamentFEWriter::WriteData()
       mat.axialShearModulus = this->AxialShearModulus;
       mat.fiberToeStretch = this->FiberToeStretch;
       mat.fiberToeExponent = this->FiberToeExponent;
+      mat.bulkModulus = this->BulkModulus;
       std::vector<ligament::Vec3> fibers;
       vtkDataArray* fa = input->GetCellData()->GetArray("FiberDirection");
       if (fa && fa->GetNumberOfComponents() == 3 &&

@@ -67,6 +67,9 @@ public:
   vtkGetMacro(FiberToeStretch, double);
   vtkSetMacro(FiberToeExponent, double);
   vtkGetMacro(FiberToeExponent, double);
+  /// FEBio's bulk modulus k (MPa); 0 (default): 50 x the matrix shear modulus.
+  vtkSetMacro(BulkModulus, double);
+  vtkGetMacro(BulkModulus, double);
 
 protected:
   vtkLigamentFEWriter();
@@ -92,6 +95,7 @@ protected:
   double AxialShearModulus = 11.0 / 2.8;
   double FiberToeStretch = 1.03;
   double FiberToeExponent = 61.44;
+  double BulkModulus = 0.0;
 
 private:
   vtkLigamentFEWriter(const vtkLigamentFEWriter&) = delete;

@@ -95,8 +95,8 @@
       </DoubleVectorProperty>
       <DoubleVectorProperty name="TransversePoissonRatio" command="SetTransversePoissonRatio"
         number_of_elements="1" default_values="0.4" panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="-1" max="0.5" />
-        <Documentation>nu23 (default 0.4); FEBio's matrix: mu = E2/(2(1+nu23)), k = E2/(3(1-2 nu23)).</Documentation>
+        <DoubleRangeDomain name="range" min="-1" max="1" />
+        <Documentation>nu23 (default 0.4).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="AxialShearModulus" command="SetAxialShearModulus"
         number_of_elements="1" default_values="3.9285714285714284" panel_visibility="advanced">

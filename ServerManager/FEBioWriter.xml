@@ -95,8 +95,8 @@
       </DoubleVectorProperty>
       <DoubleVectorProperty name="TransversePoissonRatio" command="SetTransversePoissonRatio"
         number_of_elements="1" default_values="0.4" panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="-1" max="0.5" />
-        <Documentation>nu23 (default 0.4); FEBio's matrix: mu = E2/(2(1+nu23)), k = E2/(3(1-2 nu23)).</Documentation>
+        <DoubleRangeDomain name="range" min="-1" max="1" />
+        <Documentation>nu23 (default 0.4); FEBio's matrix: mu = E2/(2(1+nu23)).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="AxialShearModulus" command="SetAxialShearModulus"
         number_of_elements="1" default_values="3.9285714285714284" panel_visibility="advanced">
@@ -113,6 +113,11 @@
         <DoubleRangeDomain name="range" min="0" max="1000" />
         <Documentation>FEBio c4: the exponent of the toe region (default 61.44).</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="BulkModulus" command="SetBulkModulus"
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="100000" />
+        <Documentation>FEBio k in MPa; 0 (default): 50 x the matrix shear modulus E2/(2(1+nu23)), nearly incompressible as the uncoupled material intends, without locking the linear tetrahedra.</Documentation>
+      </DoubleVectorProperty>
       <PropertyGroup label="Model">
         <Property name="FEModel" />
         <Property name="Strain" />
@@ -123,6 +128,7 @@
         <Property name="AxialShearModulus" />
         <Property name="FiberToeStretch" />
         <Property name="FiberToeExponent" />
+        <Property name="BulkModulus" />
       </PropertyGroup>
       <PropertyGroup label="Names">
         <Property name="BoneAName" />

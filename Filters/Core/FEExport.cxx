@@ -220,7 +220,7 @@ void validateMaterial(const FEMaterial& m, const std::string& what)
     { "TransverseModulus", m.transverseModulus }, { "AxialPoissonRatio", m.axialPoissonRatio },
     { "TransversePoissonRatio", m.transversePoissonRatio },
     { "AxialShearModulus", m.axialShearModulus }, { "FiberToeStretch", m.fiberToeStretch },
-    { "FiberToeExponent", m.fiberToeExponent } };
+    { "FiberToeExponent", m.fiberToeExponent }, { "BulkModulus", m.bulkModulus } };
   for (const auto& [name, v] : values)
     if (!std::isfinite(v))
       bad(std::string(name) + " is not a number; set a finite value");
@@ -233,9 +233,13 @@ void validateMaterial(const FEMaterial& m, const std::string& what)
     bad("FiberModulus (" + feNumber(m.fiberModulus) + " MPa) must exceed TransverseModulus (" +
       feNumber(m.transverseModulus) + " MPa): the material is stiff along its fibres and soft "
       "across them");
-  if (!(m.transversePoissonRatio > -1 && m.transversePoissonRatio < 0.5))
+  if (!(m.transversePoissonRatio > -1 && m.transversePoissonRatio < 1))
     bad("TransversePoissonRatio is " + feNumber(m.transversePoissonRatio) + "; it must lie in "
-      "(-1, 0.5) (the matrix bulk modulus E2 / (3 (1 - 2 nu23)) must be finite and positive)");
+      "(-1, 1) (transverse isotropy: G23 = E2 / (2 (1 + nu23)) > 0 and a positive definite "
+      "compliance)");
+  if (m.bulkModulus < 0)
+    bad("BulkModulus is " + feNumber(m.bulkModulus) + " MPa; give 0 (50 x the matrix shear "
+      "modulus) or a positive value");
   // Positive definite normal compliance of the transversely isotropic material.
   const double e1 = m.fiberModulus, e2 = m.transverseModulus;
   const double n12 = m.axialPoissonRatio, n23 = m.transversePoissonRatio;
@@ -409,7 +413,7 @@ struct MooneyRivlin
 MooneyRivlin mooneyRivlin(const FEMaterial& m)
 {
   return { 0.5 * m.matrixShearModulus(), 0.0, 0.0, m.fiberToeExponent,
-    m.fiberModulus - m.transverseModulus, m.fiberToeStretch, m.bulkModulus() };
+    m.fiberModulus - m.transverseModulus, m.fiberToeStretch, m.febioBulkModulus() };
 }
 
 void writeIds(std::FILE* f, const std::vector<int>& nodes)
@@ -526,7 +530,7 @@ void writeFEBio(const std::string& path, const TetMesh& mesh, const std::vector<
                  "      <points>\n        <pt>0,0</pt>\n        <pt>1,1</pt>\n      </points>\n"
                  "    </load_controller>\n  </LoadData>\n", f);
       std::fputs("  <Step>\n    <step id=\"1\" name=\"pull\">\n      <Control>\n"
-                 "        <analysis>STATIC</analysis>\n", f);
+                 "        <analysis>STATIC</analysis>\n        <solver type=\"solid\"/>\n", f);
       std::fprintf(f, "        <time_steps>%d</time_steps>\n        <step_size>%s</step_size>\n",
         model->timeSteps, Num(1.0 / model->timeSteps).buf);
       std::fprintf(f,

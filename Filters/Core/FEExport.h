@@ -35,7 +35,8 @@ struct BoundaryFace
 ///   axialPoissonRatio, nu23 = transversePoissonRatio, G12 = G13 = axialShearModulus,
 ///   G23 = E2 / (2 (1 + nu23));
 /// - FEBio: "trans iso Mooney-Rivlin" whose isotropic matrix has the transverse properties
-///   (mu = E2 / (2 (1 + nu23)), c1 = mu / 2, c2 = 0, k = E2 / (3 (1 - 2 nu23))) and whose
+///   (mu = E2 / (2 (1 + nu23)), c1 = mu / 2, c2 = 0; bulk modulus k = bulkModulus, by default
+///   50 mu = 100 c1: nearly incompressible, as the uncoupled formulation intends) and whose
 ///   fibre, beyond the toe region (stretch > fiberToeStretch), adds c5 = E1 - E2, so that the
 ///   tangent along the fibres is about E1 there; toe exponent c4 = fiberToeExponent, c3 = 0
 ///   (FEBio derives it for a continuous slope).
@@ -48,9 +49,10 @@ struct FEMaterial
   double axialShearModulus = 11.0 / 2.8; ///< G12 = G13 (default E2 / (2 (1 + nu23)))
   double fiberToeStretch = 1.03;        ///< FEBio lam_max
   double fiberToeExponent = 61.44;      ///< FEBio c4
+  double bulkModulus = 0;               ///< FEBio k; 0: 50 x the matrix shear modulus (100 c1)
 
   double matrixShearModulus() const { return transverseModulus / (2.0 * (1.0 + transversePoissonRatio)); }
-  double bulkModulus() const { return transverseModulus / (3.0 * (1.0 - 2.0 * transversePoissonRatio)); }
+  double febioBulkModulus() const { return bulkModulus > 0 ? bulkModulus : 50.0 * matrixShearModulus(); }
 };
 
 /// What makes a mesh a ready-to-run static model: the material, the fibre direction per
@@ -78,7 +80,7 @@ struct FEExportOptions
 
 /// Throws InputError naming `what` when a material value is not finite, not positive where it
 /// must be, or the elastic constants are not positive definite (or not fibre-reinforced:
-/// E1 > E2; nu23 < 0.5 for FEBio's bulk modulus).
+/// E1 > E2).
 void validateMaterial(const FEMaterial& material, const std::string& what);
 
 /// The static model of a tetrahedral ligament mesh with contact labels (1 bone A, 2 bone B):

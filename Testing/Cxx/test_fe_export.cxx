@@ -656,17 +656,17 @@ TEST(FEExport, StaticFEBioModelReferencesWhatItDefines)
          "<NodeSet name=\"Radius_contact\">", "<NodeSet name=\"Ulna_contact\">",
          "<NodeData name=\"Ulna_contact_ux\" node_set=\"Ulna_contact\">",
          "<value lc=\"1\" type=\"map\">Ulna_contact_ux</value>", "<load_controller id=\"1\"",
-         "<step id=\"1\" name=\"pull\">", "<analysis>STATIC</analysis>",
+         "<step id=\"1\" name=\"pull\">", "<analysis>STATIC</analysis>", "<solver type=\"solid\"/>",
          "<node_data data=\"Rx;Ry;Rz\" node_set=\"Radius_contact\"" })
     EXPECT_NE(t.find(needle), std::string::npos) << needle;
-  // Material: c1 = mu / 2 with mu = E2 / (2 (1 + nu23)), c5 = E1 - E2, k = E2 / (3 (1 - 2 nu23)).
+  // Material: c1 = mu / 2 with mu = E2 / (2 (1 + nu23)), c5 = E1 - E2, k = 50 mu.
   auto value = [&](const std::string& tag) {
     const auto a = t.find("<" + tag + ">");
     return std::strtod(t.c_str() + a + tag.size() + 2, nullptr);
   };
   EXPECT_NEAR(value("c1"), 11.0 / 2.8 / 2.0, 1e-14);
   EXPECT_EQ(value("c5"), 155.0);
-  EXPECT_NEAR(value("k"), 11.0 / 0.6, 1e-13);
+  EXPECT_NEAR(value("k"), 50 * 11.0 / 2.8, 1e-12);
   EXPECT_EQ(value("lam_max"), 1.03);
   EXPECT_EQ(value("c4"), 61.44);
   // One fibre row per element, lid 1..n in order; one displacement row per bone-B node.
@@ -709,9 +709,13 @@ TEST(FEExport, StaticModelRefusesWhatCannotBeAModel)
   m = messageOf([&] { makeStaticModel(s.mesh, s.labels, bad, 0.02, {}, "w"); });
   EXPECT_TRUE(contains(m, "must exceed TransverseModulus")) << m;
   bad = {};
-  bad.transversePoissonRatio = 0.5;
+  bad.transversePoissonRatio = 1.0;
   EXPECT_TRUE(contains(messageOf([&] { makeStaticModel(s.mesh, s.labels, bad, 0.02, {}, "w"); }),
     "TransversePoissonRatio"));
+  bad = {};
+  bad.bulkModulus = -1;
+  EXPECT_TRUE(contains(messageOf([&] { makeStaticModel(s.mesh, s.labels, bad, 0.02, {}, "w"); }),
+    "BulkModulus"));
   bad = {};
   bad.axialPoissonRatio = 3.0; // nu12^2 > (1 - nu23) E1 / (2 E2) = 4.5
   EXPECT_TRUE(contains(messageOf([&] { makeStaticModel(s.mesh, s.labels, bad, 0.02, {}, "w"); }),

@@ -256,6 +256,7 @@ def check_feb(path, static=True):
     for s in steps:
         c = s.find("Control")
         _check(c is not None and c.findtext("analysis") == "STATIC" and
+               c.find("solver") is not None and
                int(c.findtext("time_steps")) >= 1 and float(c.findtext("step_size")) > 0,
                "%s: step %s lacks a static Control" % (path, s.get("id")))
     for nd in root.findall("Output/logfile/node_data"):

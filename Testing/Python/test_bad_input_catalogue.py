@@ -783,10 +783,10 @@ def abaqus_static_model_fibres_softer_than_matrix(tmp):
                       FEModel=1, FiberModulus=5.0)
 
 
-@case("error", r"TransversePoissonRatio is 0.5")
-def febio_static_model_incompressible_matrix(tmp):
+@case("error", r"TransversePoissonRatio is 1; it must lie in \(-1, 1\)")
+def febio_static_model_transverse_poisson_ratio_one(tmp):
     return write_with("FEBioWriter", tets_proxy(), os.path.join(out_dir(tmp), "m.feb"),
-                      FEModel=1, TransversePoissonRatio=0.5)
+                      FEModel=1, TransversePoissonRatio=1.0)
 
 
 @case("error", r"Strain is 0; give a fibre strain")
