@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -742,4 +743,118 @@ TEST(FEExport, StaticModelRefusesWhatCannotBeAModel)
   for (std::size_t i = 0; i < s.labels.size(); ++i)
     if (s.labels[i] == 2)
       EXPECT_LT((given.displacement[i] - Vec3(0.6, 0, 0)).norm(), 1e-12);
+}
+
+namespace
+{
+/// The text between <tag> and </tag> of the first such element of a .feb, as a number.
+double febValue(const std::string& t, const std::string& tag)
+{
+  const auto a = t.find("<" + tag + ">");
+  EXPECT_NE(a, std::string::npos) << tag;
+  return a == std::string::npos ? std::nan("") : std::strtod(t.c_str() + a + tag.size() + 2, nullptr);
+}
+
+std::string febText(const Slab& s, const FEMaterial& mat, const fs::path& file)
+{
+  const FEStaticModel model = makeStaticModel(s.mesh, s.labels, mat, 0.02, {}, "test");
+  FEExportOptions opt;
+  opt.partName = "CB";
+  opt.model = &model;
+  writeFEBio(file.string(), s.mesh, labelNodeSets(s.labels, { "Radius_contact", "Ulna_contact" }), opt);
+  return slurp(file);
+}
+} // namespace
+
+TEST(FEExport, BulkModulusIsWrittenAndDefaultsToFiftyShearModuli)
+{
+  TempDir dir;
+  const Slab s = awkwardSlab();
+  // A given bulk modulus goes into <k> as it is; the matrix (c1) does not change.
+  FEMaterial mat;
+  mat.bulkModulus = 512.25;
+  std::string t = febText(s, mat, dir.path / "k.feb");
+  EXPECT_EQ(febValue(t, "k"), 512.25);
+  EXPECT_NEAR(febValue(t, "c1"), 11.0 / 2.8 / 2.0, 1e-14);
+  EXPECT_EQ(mat.febioBulkModulus(), 512.25);
+  // 0 (the default): 50 x the matrix shear modulus mu = E2 / (2 (1 + nu23)), here with a
+  // nu23 above 0.5 (legal for a transversely isotropic matrix) and another E2.
+  mat = {};
+  mat.transverseModulus = 8.0;
+  mat.transversePoissonRatio = 0.7;
+  mat.axialShearModulus = 3.0;
+  t = febText(s, mat, dir.path / "default.feb");
+  const double mu = 8.0 / (2.0 * 1.7);
+  EXPECT_NEAR(febValue(t, "c1"), mu / 2.0, 1e-14);
+  EXPECT_NEAR(febValue(t, "k"), 50.0 * mu, 1e-12);
+  EXPECT_NEAR(febValue(t, "c5"), 166.0 - 8.0, 1e-12);
+  // A negative nu23 is accepted as well: mu = 11 / (2 x 0.5) = 11, k = 550.
+  mat = {};
+  mat.transversePoissonRatio = -0.5;
+  mat.axialShearModulus = 11.0;
+  t = febText(s, mat, dir.path / "auxetic.feb");
+  EXPECT_NEAR(febValue(t, "k"), 550.0, 1e-12);
+}
+
+TEST(FEExport, TransversePoissonRatioInsideMinusOneToOneIsWritten)
+{
+  TempDir dir;
+  const Slab s = awkwardSlab();
+  for (double nu23 : { -0.9, 0.0, 0.45, 0.6, 0.9 })
+  {
+    FEMaterial mat;
+    mat.transversePoissonRatio = nu23;
+    const FEStaticModel model = makeStaticModel(s.mesh, s.labels, mat, 0.02, {}, "test");
+    FEExportOptions opt;
+    opt.partName = "CB";
+    opt.model = &model;
+    const fs::path file = dir.path / "cb.inp";
+    writeAbaqus(file.string(), s.mesh, labelNodeSets(s.labels, { "Radius_contact", "Ulna_contact" }), opt);
+    // The constants after *ELASTIC: E1 E2 E3 nu12 nu13 nu23 G12 G13 / G23 T.
+    std::ifstream in(file);
+    std::string line;
+    while (std::getline(in, line) && line != "*ELASTIC, TYPE=ENGINEERING CONSTANTS")
+      ;
+    std::string first, second;
+    ASSERT_TRUE(std::getline(in, first) && std::getline(in, second)) << nu23;
+    const auto c = numbers(first);
+    ASSERT_EQ(c.size(), 8u);
+    EXPECT_EQ(c[5], nu23);
+    EXPECT_NEAR(numbers(second)[0], 11.0 / (2.0 * (1.0 + nu23)), 1e-14) << nu23; // G23
+  }
+}
+
+TEST(FEExport, RefusedBulkModulusAndTransversePoissonRatioSayWhy)
+{
+  const Slab s = awkwardSlab();
+  using ligament::testing::contains;
+  using ligament::testing::messageOf;
+  auto refusal = [&](const FEMaterial& m) {
+    return messageOf([&] { makeStaticModel(s.mesh, s.labels, m, 0.02, {}, "FEBio writer (CB)"); });
+  };
+  FEMaterial bad;
+  bad.bulkModulus = -2.5;
+  std::string m = refusal(bad);
+  EXPECT_TRUE(contains(m, "FEBio writer (CB)") &&
+    contains(m, "BulkModulus is -2.5 MPa; give 0 (50 x the matrix shear modulus) or a positive value"))
+    << m;
+  for (double k : { std::nan(""), HUGE_VAL, -HUGE_VAL })
+  {
+    bad.bulkModulus = k;
+    m = refusal(bad);
+    EXPECT_TRUE(contains(m, "BulkModulus is not a number; set a finite value")) << m;
+  }
+  bad = {};
+  for (double nu23 : { -1.0, 1.0, 1.5, -3.0 })
+  {
+    bad.transversePoissonRatio = nu23;
+    m = refusal(bad);
+    EXPECT_TRUE(contains(m, "TransversePoissonRatio is " + feNumber(nu23) + "; it must lie in (-1, 1)"))
+      << m;
+  }
+  // Inside (-1, 1) but with nu12 = 0.4 no longer positive definite:
+  // nu12^2 = 0.16 > (1 - 0.99) x 166 / 22 = 0.075.
+  bad.transversePoissonRatio = 0.99;
+  m = refusal(bad);
+  EXPECT_TRUE(contains(m, "not positive definite") && contains(m, "AxialPoissonRatio")) << m;
 }
