@@ -78,7 +78,8 @@ def inp_static_info(inp):
     pull = np.zeros(3)
     for node, dof, _, value in re.findall(r"^(\d+), (\d), (\d), (\S+)$", step, re.M):
         pull[int(dof) - 1] += float(value)
-    return {"E1": constants[0], "E2": constants[1], "strain": float(s.group(1)),
+    return {"E1": constants[0], "E2": constants[1], "constants": constants,
+            "strain": float(s.group(1)),
             "fiber_length": float(s.group(2)), "fixed": fixed.group(1) if fixed else None,
             "printed": prints, "pull": pull}
 
@@ -153,7 +154,7 @@ def check_feb(path, static=True):
     Module section"), node / element / facet ids contiguous from 1, element nodes inside the
     mesh, and (static) every referenced node set, element set, material, domain, map and load
     controller defined, one unit fibre per element of its set, one value per node of its set.
-    Returns a summary dict."""
+    Returns a summary dict (with the static model's materials: {name: {c1, ..., k}})."""
     try:
         root = ET.parse(path).getroot()
     except ET.ParseError as e:
@@ -201,11 +202,18 @@ def check_feb(path, static=True):
     _check([int(m.get("id")) for m in mats] == list(range(1, len(mats) + 1)),
            "%s: material ids not contiguous" % path)
     mat_names = {m.get("name") for m in mats}
+    materials = {}
     for m in mats:
+        params = {}
         for p in ("c1", "c2", "c3", "c4", "c5", "lam_max", "k"):
             v = m.find(p)
             _check(v is not None and np.isfinite(float(v.text)), "%s: material %s lacks %s"
                    % (path, m.get("name"), p))
+            params[p] = float(v.text)
+        _check(params["c1"] > 0 and params["k"] > 0, "%s: material %s has c1 %g and k %g; both "
+               "must be positive" % (path, m.get("name"), params["c1"], params["k"]))
+        materials[m.get("name")] = params
+    summary["materials"] = materials
     domains = root.findall("MeshDomains/SolidDomain")
     _check(domains, "%s: no SolidDomain" % path)
     for d in domains:

@@ -3,9 +3,11 @@
 
 * a straight slab ligament (30 x 9.7 x 1.3 mm, bone A at x = 0, bone B at x = 30): the
   reaction force on the fixed nodes matches E1 * A * strain within 10 % (small strain, linear
-  material, fibres along the slab), and scales with the modulus and the strain; with the
-  fibres turned across the slab (a FiberDirection cell array of the input) it falls towards
-  E2 * A * strain: the per-element orientation is used;
+  material, fibres along the slab), also with nu23 = 0.7 (inside -1 < nu23 < 1), and scales
+  with the modulus and the strain; with the fibres turned across the slab (a FiberDirection
+  cell array of the input) it falls towards E2 * A * strain: the per-element orientation is
+  used; the FEBio model's bulk modulus k is 50 x the matrix shear modulus by default (also
+  with nu23 = 0.7), or BulkModulus as given;
 * real pairs (../shared/data/forearm): the central band on the openforge, OpenSim *_lv and
   manske CS1 pairs (as test_real_bones), AB and DOB between the OpenSim *_lv bones with the
   landmarks of PlaceLandmarksByPercentage (as test_pipeline_real; the other three IOM
@@ -103,10 +105,44 @@ def check_slab(simple, tmp):
     check(np.abs(s["fibers"] - [1, 0, 0]).max() < 1e-9, "FEBio fibres of the slab")
     check(np.allclose(s["maps"]["Ulna_contact_ux"], 0.02 * L, atol=1e-12) and
           np.allclose(s["maps"]["Ulna_contact_uy"], 0.0), "FEBio displacements of the slab")
+    check_febio_bulk_modulus(simple, tet, tmp, s)
+    # nu23 above 0.5 is a legal transversely isotropic matrix (-1 < nu23 < 1): it reaches the
+    # deck (with G23 = E2 / (2 (1 + nu23))), ccx solves it, and the fibres still carry the load.
+    inp4 = write(simple, tet, os.path.join(tmp, "slab_nu23.inp"), FEModel=1, PartName="SLAB",
+                 TransversePoissonRatio=0.7)
+    r4 = solve_static(inp4, 0.10, area=W * T)
+    c = r4["info"]["constants"]
+    print("slab, nu23 0.7: constants %s; |F| %.3f N, E1 A strain = %.3f N (ratio %.4f)"
+          % (c, r4["force"], r4["expected"], r4["ratio"]))
+    check(c[5] == 0.7, "nu23 of the deck: %s" % c)
+    g23 = float(open(inp4).read().split("*ELASTIC, TYPE=ENGINEERING CONSTANTS\n")[1]
+                .splitlines()[1].split(",")[0])
+    check(abs(g23 - E2 / (2 * 1.7)) < 1e-12, "G23 of the deck with nu23 0.7: %r" % g23)
     # The mesh-only default is unchanged: no material, no step.
     mesh_only = write(simple, tet, os.path.join(tmp, "slab_mesh.inp"), PartName="SLAB")
     check("*STEP" not in open(mesh_only).read(), "the default export is not mesh-only")
     return r
+
+
+def check_febio_bulk_modulus(simple, tet, tmp, s):
+    """FEBio's k: by default 50 x the matrix shear modulus mu = E2 / (2 (1 + nu23)) (k from nu23,
+    E2 / (3 (1 - 2 nu23)) = 18.3 MPa, made the uncoupled fibre 34 % too soft, docs/FEExport.md),
+    else BulkModulus as given; the matrix (c1 = mu / 2) follows nu23."""
+    mu = E2 / (2 * (1 + 0.4))
+    mat = s["materials"]["SLAB_material"]
+    print("slab.feb: c1 %r, k %r (50 mu = %r)" % (mat["c1"], mat["k"], 50 * mu))
+    check(abs(mat["c1"] - mu / 2) < 1e-12 and abs(mat["k"] - 50 * mu) < 1e-10,
+          "default FEBio material: c1 %r, k %r; expected %r, %r" % (mat["c1"], mat["k"], mu / 2,
+                                                                    50 * mu))
+    given = check_feb(write(simple, tet, os.path.join(tmp, "slab_k.feb"), FEModel=1,
+                            PartName="SLAB", BulkModulus=333.5))["materials"]["SLAB_material"]
+    check(given["k"] == 333.5 and abs(given["c1"] - mu / 2) < 1e-12,
+          "BulkModulus 333.5: k %r, c1 %r" % (given["k"], given["c1"]))
+    mu7 = E2 / (2 * (1 + 0.7))
+    nu = check_feb(write(simple, tet, os.path.join(tmp, "slab_nu23.feb"), FEModel=1,
+                         PartName="SLAB", TransversePoissonRatio=0.7))["materials"]["SLAB_material"]
+    check(abs(nu["c1"] - mu7 / 2) < 1e-12 and abs(nu["k"] - 50 * mu7) < 1e-10,
+          "nu23 0.7: c1 %r, k %r; expected %r, %r" % (nu["c1"], nu["k"], mu7 / 2, 50 * mu7))
 
 
 def real_cases(simple):
