@@ -789,6 +789,24 @@ def febio_static_model_transverse_poisson_ratio_one(tmp):
                       FEModel=1, TransversePoissonRatio=1.0)
 
 
+@case("error", r"TransversePoissonRatio is -1; it must lie in \(-1, 1\)")
+def abaqus_static_model_transverse_poisson_ratio_minus_one(tmp):
+    return write_with("AbaqusWriter", tets_proxy(), os.path.join(out_dir(tmp), "m.inp"),
+                      FEModel=1, TransversePoissonRatio=-1.0)
+
+
+@case("error", r"BulkModulus is -5 MPa; give 0 \(50 x the matrix shear modulus\) or a positive value")
+def febio_static_model_negative_bulk_modulus(tmp):
+    return write_with("FEBioWriter", tets_proxy(), os.path.join(out_dir(tmp), "m.feb"),
+                      FEModel=1, BulkModulus=-5.0)
+
+
+@case("error", r"BulkModulus is not a number; set a finite value")
+def febio_static_model_nan_bulk_modulus(tmp):
+    return write_with("FEBioWriter", tets_proxy(), os.path.join(out_dir(tmp), "m.feb"),
+                      FEModel=1, BulkModulus=float("nan"))
+
+
 @case("error", r"Strain is 0; give a fibre strain")
 def abaqus_static_model_zero_strain(tmp):
     return write_with("AbaqusWriter", tets_proxy(), os.path.join(out_dir(tmp), "m.inp"),
