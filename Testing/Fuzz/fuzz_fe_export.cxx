@@ -6,9 +6,10 @@
 //   - a refused write leaves no file (and no temporary file) behind;
 //   - a written file exists, and the boundary faces are consistent: each is a face of its
 //     tetrahedron, and 4 x tetrahedra - boundary faces is even (interior faces pair up);
-//   - static models (makeStaticModel: the fibre field of the labels, fuzzed material values
-//     and strain) end in InputError or give unit fibres and finite displacements, and their
-//     files are written under the same rules.
+//   - static models (makeStaticModel: the fibre field of the labels, fuzzed material values,
+//     bulk modulus included, and strain) end in InputError or give unit fibres, finite
+//     displacements and a finite positive FEBio bulk modulus, and their files are written
+//     under the same rules.
 #include "FEExport.h"
 #include "fuzz_common.h"
 
@@ -127,6 +128,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     mat.axialPoissonRatio = value(0.4);
     mat.transversePoissonRatio = value(0.4);
     mat.axialShearModulus = value(3.9);
+    mat.bulkModulus = fdp.ConsumeBool() ? 0.0 : coordinate(fdp) * 200.0;
     const double strain = fdp.ConsumeBool() ? 0.02 : coordinate(fdp) * 0.02;
     try
     {
@@ -137,6 +139,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (const Vec3& u : model.displacement)
         if (!u.allFinite())
           fuzz::finding("makeStaticModel: a displacement is not finite");
+      const double k = model.material.febioBulkModulus();
+      if (!(std::isfinite(k) && k > 0))
+        fuzz::finding("makeStaticModel: FEBio's bulk modulus is not finite and positive");
       options.model = &model;
       sets = labelNodeSets(labels, { "A_contact", "B_contact" });
     }
