@@ -48,7 +48,8 @@ from . import LigamentError, fetch, load_plugin, local_pipelines, plugin_path, p
 from . import landmarks as lmio
 from .definition import DefinitionError, load_definition
 from .files import write_text
-from .ligaments import (InputError, Interrupted, LigamentBuilder, MESH_EXTENSIONS,
+from .ligaments import (FE_MODELS, InputError, Interrupted, LigamentBuilder, MESH_EXTENSIONS,
+                        fe_model_value,
                         check_bone, landmark_polydata, producer, read_landmarks, read_polydata,
                         select_ligaments, write_metrics, fmt)
 
@@ -771,7 +772,8 @@ def _landmarks_onto_crest(simple, names, bones, transferred, log):
 
 
 def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligaments=None,
-                  tetrahedralize=True, fe_formats=("feb", "inp"), progress=None, **options):
+                  tetrahedralize=True, fe_formats=("feb", "inp"), progress=None, fe_model=None,
+                  **options):
     """Transfer the atlas landmarks to a patient's bones and build every ligament.
 
     bone_paths: {bone name: mesh path} for the definition's two bones; side: the patient's
@@ -782,8 +784,9 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     crest facing the other bone at its transferred height, placement.onto_crest; "none": the
     paper's nearest bone vertex only), and
     TransferLandmarks properties (iteration_counts, observation_noise, number_of_threads,
-    pose_estimation, ...). Returns the run.json content (a dict, plus "output").
-    Raises InputError (bad input, nothing written) or LigamentError (a step failed; if some
+    pose_estimation, ...). fe_model: "static" (default, ligaments.DEFAULT_FE_MODEL: complete
+    static FE models) or "mesh" (the mesh only). Returns the run.json content (a dict, plus
+    "output"). Raises InputError (bad input, nothing written) or LigamentError (a step failed; if some
     ligaments failed, the folder is still written, run.json says which, and the error has
     .result)."""
     log = progress or _default_progress("patient")
@@ -803,6 +806,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     refine = opts.pop("refine_landmarks", "crest")
     if refine not in ("crest", "none"):
         raise InputError("refine_landmarks: 'crest' or 'none', got %r" % (refine,))
+    fe_model = FE_MODELS[fe_model_value(fe_model)]
     # inputs named as the definition's bones
     # bone names are compared in lower case (training file names are lower-cased too)
     roles = {r: n.lower() for r, n in definition.bones.items()}
@@ -915,7 +919,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
         builder = LigamentBuilder(
             simple, {"BoneA": bones[roles["BoneA"]], "BoneB": bones[roles["BoneB"]]}, lm_proxy,
             definition, partial, contact=contact, tetrahedralize=tetrahedralize,
-            fe_formats=fe_formats, max_radius_edge_ratio=max_rer, log=log)
+            fe_formats=fe_formats, max_radius_edge_ratio=max_rer, log=log, fe_model=fe_model)
         per_lig = {}
         rows, failed = [], []
         for lig in ligs:
@@ -942,12 +946,15 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
             "inputs": {"atlas": atlas.path, "bones": {n: os.path.abspath(given[n]) for n in names},
                        "definition": os.path.abspath(definition.path)},
             "options": {"ligaments": [l.name for l in ligs], "tetrahedralize": bool(tetrahedralize),
-                        "fe_formats": list(fe_formats or ()), "contact": contact,
+                        "fe_formats": list(fe_formats or ()), "fe_model": fe_model,
+                        "contact": contact, "refine_landmarks": refine,
                         "max_radius_edge_ratio": max_rer, "mirror": mirror_override,
                         "check_bones": bool(check_bones), "check_side": bool(check_side),
                         "transfer_landmarks": fit_props},
             "fits": fits, "timings_s": timings,
-            "ligaments": {r["ligament"]: {"status": r["status"], "note": r.get("note", "")}
+            "ligaments": {r["ligament"]: dict({"status": r["status"], "note": r.get("note", "")},
+                                              **({"tet_quality": r["quality"]}
+                                                 if r.get("quality") else {}))
                           for r in rows},
             "failed": failed, "plugin": plugin_path(),
         }
@@ -1143,7 +1150,8 @@ def _cohort_tables(output_dir, rows, atlas):
 
 
 def _cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names, definition,
-                    definition_obj, ligaments, tetrahedralize, fe_formats, options):
+                    definition_obj, ligaments, tetrahedralize, fe_formats, options,
+                    fe_model=None):
     """Run one subject of a cohort; returns its row of cohort.csv."""
     t0 = time.time()
     folder = os.path.join(out, s["subject"])
@@ -1160,7 +1168,7 @@ def _cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names, defi
         for b in bone_names:
             cmd += ["--bone", "%s=%s" % (b, s["bones"][b])]
         cmd += _child_common_args(definition, definition_obj, ligaments, tetrahedralize,
-                                  fe_formats, options)
+                                  fe_formats, options, fe_model)
         log("%s%s: in a child process (%s)" % (prefix, s["subject"], os.path.basename(cmd[0])))
         rc, message = _run_child(cmd, log, "%s%s: " % (prefix, s["subject"]))
         if rc in (130, 143, -signal.SIGTERM, -signal.SIGINT):
@@ -1171,7 +1179,7 @@ def _cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names, defi
         try:
             model_patient(atlas, s["bones"], s["side"], folder, definition=definition,
                           ligaments=ligaments, tetrahedralize=tetrahedralize,
-                          fe_formats=fe_formats, subject=s["subject"],
+                          fe_formats=fe_formats, subject=s["subject"], fe_model=fe_model,
                           progress=lambda m, p="%s%s: " % (prefix, s["subject"]): log(p + m),
                           **options)
             row["status"] = "ok"
@@ -1188,7 +1196,7 @@ def _cohort_subject(s, atlas, out, prefix, log, force, isolate, bone_names, defi
 
 
 def _child_common_args(definition, definition_obj, ligaments, tetrahedralize, fe_formats,
-                       options):
+                       options, fe_model=None):
     cmd = []
     if definition:
         cmd += ["--definition", definition_obj.path]
@@ -1198,6 +1206,7 @@ def _child_common_args(definition, definition_obj, ligaments, tetrahedralize, fe
     if not tetrahedralize:
         cmd += ["--no-tets"]
     return cmd + ["--fe-formats", ",".join(fe_formats or ()) or "none",
+                  "--fe-model", FE_MODELS[fe_model_value(fe_model)],
                   "--options-json", json.dumps(options)]
 
 
@@ -1207,7 +1216,7 @@ def _pvpython():
 
 def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, ligaments=None,
                  tetrahedralize=True, fe_formats=("feb", "inp"), progress=None, force=False,
-                 isolate=False, only=None, **options):
+                 isolate=False, only=None, fe_model=None, **options):
     """model_patient for every subject of patients_dir (see scan_patients) into
     output_dir/<subject>/, then cohort.csv and cohort.md (status and message per subject).
 
@@ -1256,7 +1265,7 @@ def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, li
             for s in mine:
                 rows.append(_cohort_subject(s, atlas, out, prefix, log, force, isolate,
                                             bone_names, definition, definition_obj, ligaments,
-                                            tetrahedralize, fe_formats, options))
+                                            tetrahedralize, fe_formats, options, fe_model))
     finally:
         _restore_signal_handlers(old_handlers)
 
