@@ -92,14 +92,32 @@ def distance_range(distance_files):
     return 0.0, hi
 
 
+def view_direction(points):
+    """The direction the camera looks along to see a membrane between two bones face on: the
+    normal of the plane fitted to its insertion landmarks (`points`, xyz; least-squares), made
+    perpendicular to the length axis z and pointing along +y (the camera on the anterior,
+    -y, side). Fewer than 3 points or a degenerate plane: +y (from anterior)."""
+    import numpy as np
+    p = np.asarray(points, float).reshape(-1, 3)
+    d = np.array([0.0, 1.0, 0.0])
+    if len(p) >= 3:
+        _, sv, vt = np.linalg.svd(p - p.mean(axis=0), full_matrices=False)
+        n = vt[2].copy()
+        n[2] = 0.0
+        if sv[1] > 1e-6 and np.linalg.norm(n) > 1e-3:
+            d = n / np.linalg.norm(n)
+    return d if d[1] >= 0 else -d
+
+
 def render_subject(path, bones, distance_files, landmarks=None, truth_landmarks=None,
                    size=(1200, 900), value_range=None, title="", fibre_files=None, shown=None):
     """Render one subject into the PNG `path`; returns the colour range used for Distance.
     bones: {name: .vtp path}; distance_files: {ligament: .vtp with a Distance array};
     landmarks / truth_landmarks: {label: xyz}; fibre_files: {ligament: tetrahedral .vtu}
     whose cell array FiberDirection is drawn as arrows (files without it are skipped; the
-    ligaments drawn are appended to the list `shown`). View from anterior (+y towards the
-    viewer is away: the camera looks along +y), length axis up."""
+    ligaments drawn are appended to the list `shown`). The camera looks at the membrane face
+    on (view_direction: across the plane of the landmarks, from the anterior side), length
+    axis (z) up."""
     from . import load_plugin
     load_plugin()
     from paraview import simple
@@ -196,8 +214,10 @@ def render_subject(path, bones, distance_files, landmarks=None, truth_landmarks=
             d.Color = [0.0, 0.0, 0.0]
             d.FontSize = 14
             d.WindowLocation = "Upper Left Corner"
+        look = view_direction(list((landmarks or {}).values()) +
+                              list((truth_landmarks or {}).values()))
         view.CameraFocalPoint = [0.0, 0.0, 0.0]
-        view.CameraPosition = [0.0, -1.0, 0.0]
+        view.CameraPosition = [float(-c) for c in look]
         view.CameraViewUp = [0.0, 0.0, 1.0]
         view.ResetCamera(False)
         view.CameraParallelProjection = 1

@@ -60,7 +60,21 @@ def check_png(path, size, what):
     return img
 
 
+def check_view_direction():
+    # landmarks on two crests in the plane x = y (tilted 45 degrees about z): the camera looks
+    # across that plane, from the anterior (-y) side; a plane containing z gives a horizontal
+    # direction; too few points: from anterior
+    rng = np.random.default_rng(3)
+    z = rng.uniform(20, 200, 12)
+    off = np.where(np.arange(12) % 2 == 0, 0.0, 15.0)
+    pts = np.column_stack([off, off, z])
+    d = report.view_direction(pts)
+    check(np.allclose(d, np.array([-1.0, 1.0, 0.0]) / np.sqrt(2), atol=1e-9), "view %s" % d)
+    check(np.allclose(report.view_direction(pts[:2]), [0, 1, 0]), "view of 2 points")
+
+
 def main():
+    check_view_direction()
     check(os.environ.get("DISPLAY"), "run under xvfb-run (DISPLAY is not set)")
     setup()
     tmp = tempfile.mkdtemp(prefix="report_render-")
