@@ -88,7 +88,11 @@ def read_polydata(simple, path, what, extensions=(".vtp",)):
     if low.endswith(".vtp"):
         reader = simple.XMLPolyDataReader(FileName=[path])
     else:
-        src = simple.OpenDataFile(path)
+        try:
+            src = simple.OpenDataFile(path)
+        except RuntimeError as e:  # paraview.simple: "File not readable. No reader found ..."
+            raise InputError("%s: ParaView cannot read %s (%s); give a complete, readable mesh "
+                             "file in its place" % (what, path, str(e).strip()))
         if src is None:
             raise InputError("%s: ParaView has no reader for %s" % (what, path))
         reader = simple.Triangulate(Input=simple.ExtractSurface(Input=src))
