@@ -9,7 +9,9 @@ One patient: TransferLandmarks (the atlas model of each bone and side) -> every 
 definition (LigamentSheet -> ExtrudeLigament -> TetrahedralizeLigament -> .feb/.inp) into
 --output: <LIG>_sheet.vtp, <LIG>_solid.vtp, <LIG>_tets.vtu, <LIG>.feb, <LIG>.inp,
 landmarks.csv, landmarks.mrk.json, metrics.csv, metrics.md, run.json (written as a hidden
-partial folder, renamed into place when complete).
+partial folder, renamed into place when complete). With --prepare the bones are raw meshes (any
+readable format and units): each is run through PrepareBone first (BoneType from its name, Side
+from --side), written as prepared/<bone>.vtp in the output folder and used.
 
 Cohort (--patients): files <subject>_[<side>_]<bone>.<ext> or <subject>/[<side>_]<bone>.<ext>;
 one folder per subject in --output plus cohort.csv / cohort.md; finished subjects are skipped
@@ -28,7 +30,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 if HERE not in sys.path:
     sys.path.insert(0, HERE)
 
-from ligament_modeling import cli, pipeline  # noqa: E402
+from ligament_modeling import cli, pipeline, preparation  # noqa: E402
 from ligament_modeling.ligaments import InputError  # noqa: E402
 
 
@@ -86,6 +88,15 @@ def parse_args(argv):
     ap.add_argument("--options-json", default=None, help=argparse.SUPPRESS)
     ap.add_argument("--only", default=None, metavar="S1,S2",
                     help="cohort: run only these subjects (comma-separated names)")
+    prep = ap.add_argument_group(
+        "raw bones", "--prepare runs PrepareBone on each bone first (as ligament_prepare.py "
+        "does; BoneType from the bone's name, Side from --side) and writes the prepared bones as "
+        "OUTPUT/prepared/<bone>.vtp (cohort: in each subject's folder); the --prepare-* options "
+        "are PrepareBone's (defaults: the filter's)")
+    prep.add_argument("--prepare", action="store_true",
+                      help="the bone files are raw meshes (any readable format, mm/cm/m/um): "
+                           "prepare them first")
+    preparation.add_arguments(prep, only=preparation.PATIENT_OPTIONS, prefix="prepare-")
     return ap.parse_args(argv)
 
 
@@ -109,6 +120,12 @@ def options_of(args):
         opts["check_bones"] = False
     if args.no_side_check:
         opts["check_side"] = False
+    props = preparation.properties(args, prefix="prepare-")
+    if args.prepare:
+        opts["prepare"] = props
+    elif props:
+        raise InputError("the --prepare-* options need --prepare (they set PrepareBone for raw "
+                         "bones)")
     return opts
 
 

@@ -23,6 +23,8 @@ Patient output folder (exactly these names; evaluation tools read them):
     <LIG>_sheet.vtp  <LIG>_solid.vtp  <LIG>_tets.vtu  <LIG>.feb  <LIG>.inp   per ligament
     <bone>_refined.vtp   each bone with every ligament's contact vertices inserted (the
                          conforming bone an FE model shares nodes with; contact "insert")
+    prepared/<bone>.vtp  with the option prepare (raw bones): each bone as PrepareBone made it
+                         (mm, about 3,000 vertices, its field data), the bone the run used
     landmarks.csv (label,x,y,z,bone,sd_mm)  landmarks.mrk.json (3D Slicer)
     metrics.csv  metrics.md  run.json (inputs, options, timings, status per ligament)
 The folder is written as a hidden sibling ``.<name>.partial-<pid>`` and renamed into place
@@ -756,7 +758,12 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     pose_estimation, ...). Returns the run.json content (a dict, plus "output").
     Raises InputError (bad input, nothing written) or LigamentError (a step failed; if some
     ligaments failed, the folder is still written, run.json says which, and the error has
-    .result)."""
+    .result).
+
+    Raw bones: option prepare, None (the bones are used as read: millimetres, model-ready) or
+    a dict of PrepareBone properties (preparation.properties(); {} for the filter's defaults):
+    each bone is run through PrepareBone first (BoneType from its name, Side the patient's),
+    written as prepared/<bone>.vtp into the output folder and used."""
     log = progress or _default_progress("patient")
     t_start = time.time()
     timings = {}
@@ -765,6 +772,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
     ligs = select_ligaments(definition, ligaments)
     side = normalise_side(side) if side else None
     opts = dict(options)
+    prepare = opts.pop("prepare", None)     # raw bones: PrepareBone options, or None
     mirror_override = opts.pop("mirror", None)
     check_bones = opts.pop("check_bones", True)
     check_side = opts.pop("check_side", True) and mirror_override is None
@@ -816,9 +824,21 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
         t0 = time.time()
         bones, data = {}, {}
         for n in names:
-            bones[n], data[n] = read_polydata(simple, given[n], "%s mesh" % n, MESH_EXTENSIONS)
+            if prepare is not None:   # raw bones: PrepareBone, written to prepared/<n>.vtp
+                from .preparation import bone_type_of, prepare_bone
+                os.makedirs(os.path.join(partial, "prepared"), exist_ok=True)
+                bones[n], data[n], _ = prepare_bone(
+                    simple, given[n], n, bone_type=bone_type_of(n), side=side, props=prepare,
+                    output=os.path.join(partial, "prepared", "%s.vtp" % n), log=log,
+                    option_prefix="prepare-")
+            else:
+                bones[n], data[n] = read_polydata(simple, given[n], "%s mesh" % n,
+                                                  MESH_EXTENSIONS)
             check_units(data[n], given[n], "%s mesh" % n)
-            log("%s: %s (%d vertices)" % (n, given[n], data[n].GetNumberOfPoints()))
+            if prepare is None:
+                log("%s: %s (%d vertices)" % (n, given[n], data[n].GetNumberOfPoints()))
+        if prepare is not None:
+            timings["prepare"] = round(time.time() - t0, 3)
         readers = {}
         for n in names:
             readers[n] = simple.ShapeModelReader(FileName=models[n][0])
@@ -903,9 +923,12 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
             "time": _now(),
             "inputs": {"atlas": atlas.path, "bones": {n: os.path.abspath(given[n]) for n in names},
                        "definition": os.path.abspath(definition.path)},
+            "prepared": ({n: "prepared/%s.vtp" % n for n in names}
+                         if prepare is not None else None),
             "options": {"ligaments": [l.name for l in ligs], "tetrahedralize": bool(tetrahedralize),
                         "fe_formats": list(fe_formats or ()), "contact": contact,
                         "max_radius_edge_ratio": max_rer, "mirror": mirror_override,
+                        "prepare": prepare,
                         "check_bones": bool(check_bones), "check_side": bool(check_side),
                         "transfer_landmarks": fit_props},
             "fits": fits, "timings_s": timings,
