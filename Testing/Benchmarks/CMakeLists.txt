@@ -27,6 +27,8 @@ ligament_add_benchmark(prepare_bone
 
 ligament_add_benchmark(patient_pipeline
   "ligament_model_patient.py: one patient (2 bones, 5 ligaments, tets) and a 4-patient cohort on 1 and 2 MPI ranks")
+ligament_add_benchmark(patient_prepare
+  "ligament_model_patient.py --prepare: a real patient from raw bone files (PrepareBone x2, transfer, 5 ligaments, tets, FE files)")
 
 # The C++ side of the benchmarks: CGAL's approximate_Hausdorff_distance and TetGen's own
 # tetrahedralize() as peers, and ligament::computeSimilarity alone for profiling (callgrind).

@@ -35,6 +35,32 @@ def decimated(data, divisions):
     return q.GetOutput()
 
 
+CPU = []   # user + system CPU seconds of each command timed by timed() (children included)
+
+
+def timed(cmd, env=None, ok=(0,)):
+    """Wall time and stdout of a command run as a child process (the environment without
+    pvpython's MPI singleton variables, plus env); its CPU time (user + system) is appended to
+    CPU: on a machine loaded by other work the CPU time is what the run itself costs. An exit
+    status not in `ok` stops the benchmark with the command's output."""
+    import resource
+    import sys
+    import time
+    from ligament_modeling.pipeline import child_environment
+    full = child_environment()
+    full.update(env or {})
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, capture_output=True, text=True, env=full)
+    dt = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    CPU.append((r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime))
+    if p.returncode not in ok:
+        sys.stdout.write(p.stdout + p.stderr)
+        raise SystemExit("benchmark command failed (%d): %s" % (p.returncode, " ".join(cmd)))
+    return dt, p.stdout
+
+
 def machine():
     """CPU model, logical CPUs, OS, Python, ParaView and the load average."""
     from paraview import simple

@@ -19,41 +19,17 @@ import csv
 import json
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
-import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "Python"))
 
 import ligament_modeling as lm  # noqa: E402
 from ligament_modeling import demo_bones  # noqa: E402
-from ligament_modeling.pipeline import child_environment  # noqa: E402
-from bench_common import machine  # noqa: E402
+from bench_common import CPU, machine, timed  # noqa: E402
 from pipeline_testing import (FAST_ATLAS, TOOLS, executable, write_patient,  # noqa: E402
                               write_training)
-
-
-CPU = []   # user + system CPU seconds of each timed command (children included)
-
-
-def timed(cmd, env=None):
-    """Wall time of a command; its CPU time (user + system) is appended to CPU: on a machine
-    loaded by other work the CPU time is what the run itself costs."""
-    import resource
-    full = child_environment()
-    full.update(env or {})
-    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    t0 = time.perf_counter()
-    p = subprocess.run(cmd, capture_output=True, text=True, env=full)
-    dt = time.perf_counter() - t0
-    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    CPU.append((r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime))
-    if p.returncode != 0:
-        sys.stdout.write(p.stdout + p.stderr)
-        raise SystemExit("benchmark command failed (%d): %s" % (p.returncode, " ".join(cmd)))
-    return dt, p.stdout
 
 
 COHORT = 16
