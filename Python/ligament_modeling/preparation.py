@@ -197,6 +197,8 @@ def properties(args=None, prefix="", **values):
         elif dest in ("keep_small_components", "keep_spikes"):
             v = 0 if v else 1
         props[prop] = v
+    if props.get("DistalEnd") == DISTAL_END["hint"] and "DistalHint" not in props:
+        raise InputError("%s hint needs %s X,Y,Z" % (flag("distal_end"), flag("distal_hint")))
     for dest, prop, mode in (("distal_hint", "DistalHint", "hint"),
                              ("distal_landmark", "DistalLandmark", "landmark")):
         if prop in props and props.setdefault("DistalEnd", DISTAL_END[mode]) != DISTAL_END[mode]:
@@ -263,7 +265,11 @@ def describe(props, bone_type, side):
            "ReferenceSide": {v: k for k, v in REFERENCE_SIDE.items()}}
     parts = ["BoneType %s" % bone_type, "Side %s" % (side or "auto")]
     for k, v in props.items():
-        parts.append("%s %s" % (k, inv.get(k, {}).get(v, v)))
+        if k in inv:
+            v = inv[k].get(v, v)
+        elif isinstance(v, (list, tuple)):
+            v = ",".join("%g" % x for x in v)
+        parts.append("%s %s" % (k, v))
     if "Units" not in props:
         parts.append("Units auto")
     return ", ".join(parts)

@@ -13,6 +13,8 @@ process (pvpython) as a user runs it, on real meshes of Data/bones:
   and units: the openforge pair (binary .stl, arbitrary units) with --scale-factor 50, and the
   same bones written here as .obj in metres and .ply in centimetres with --units auto (found:
   m and cm); each DIR/<name>.vtp has its BoneType and Side;
+- --side auto with --reference (the OpenSim r radius, right): Side right, SideMethod reference;
+  the option words mapped to PrepareBone properties, and contradicting options refused;
 - bad input, each exit status 2 with a message naming the input and what to do, and nothing
   written: a missing file, a web page saved as .stl, a text file as .ply, a truncated .vtp, a bad --bone-type, a file
   name that says no bone type, the openforge radius with --units auto (no unit fits), the
@@ -33,6 +35,7 @@ from vtkmodules.vtkIOGeometry import vtkOBJWriter, vtkSTLReader
 from vtkmodules.vtkIOPLY import vtkPLYWriter
 
 import ligament_modeling as lm
+from ligament_modeling import preparation
 from ligament_testing import BONE_DATA, check, points_of, read_xml, run_main, setup, triangles_of
 from pipeline_testing import leftovers, run_tool
 
@@ -188,6 +191,35 @@ def main():
     check(rc == 0, ".obj / .ply: exit %s\n%s" % (rc, err))
     check_prepared(os.path.join(folder, "radius.vtp"), "radius", "right", "m", (190, 290))
     check_prepared(os.path.join(folder, "ulna.vtp"), "ulna", "right", "cm", (210, 320))
+
+    # ... the side told by a reference bone of known side (--side auto, the default).
+    out = os.path.join(tmp, "side_from_reference.vtp")
+    ref = os.path.join(BONE_DATA, "opensim", "r_radius.vtp")
+    rc, text, err = run_tool(TOOL, [RADIUS, "--reference", ref, "--reference-side", "right",
+                                    "--output", out])
+    check(rc == 0, "--reference: exit %s\n%s" % (rc, err))
+    _, f = check_prepared(out, "radius", "right", "m", (190, 290))
+    check(f["SideMethod"].startswith("reference") and f["ReferenceSide"] == "right",
+          "SideMethod %s" % f["SideMethod"])
+
+    # The option words -> PrepareBone properties (no filter run).
+    props = preparation.properties
+    check(props(units="um") == {"Units": 4, "ScaleFactor": 0.001}, "um")
+    check(props(units="m", target_vertices=4000) == {"Units": 3, "TargetVertices": 4000}, "m")
+    check(props(scale_factor=50.0) == {"Units": 4, "ScaleFactor": 50.0}, "scale")
+    check(props(distal_hint=[1, 2, 3]) == {"DistalHint": [1, 2, 3], "DistalEnd": 3}, "hint")
+    check(props(keep_spikes=True, fill_holes="holes-and-cuts", resolution="decimate") ==
+          {"RemoveSpikes": 0, "FillHoles": 2, "ResolutionMethod": 2}, "enums")
+    for bad, words in ((dict(units="m", scale_factor=2.0), "either --units m or --scale-factor"),
+                       (dict(distal_end="hint"), "--distal-end hint needs --distal-hint"),
+                       (dict(distal_end="minus", distal_landmark="X"), "--distal-landmark needs"),
+                       (dict(units="inch"), "--units must be auto, mm, cm, m, um or normalise"),
+                       (dict(colour="red"), "unknown preparation option")):
+        try:
+            props(**bad)
+            check(False, "%s accepted" % bad)
+        except preparation.InputError as e:
+            check(words in str(e), "%s: %s" % (bad, e))
 
     # 3. Bad input: exit 2, a message naming the input and what to do, nothing written.
     bad = os.path.join(tmp, "bad")
