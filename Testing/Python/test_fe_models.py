@@ -8,7 +8,7 @@
   cell array of the input) it falls towards E2 * A * strain: the per-element orientation is
   used; the FEBio model's bulk modulus k is 50 x the matrix shear modulus by default (also
   with nu23 = 0.7), or BulkModulus as given;
-* real pairs (../shared/data/forearm): the central band on the openforge, OpenSim *_lv and
+* real pairs (Data/bones): the central band on the openforge, OpenSim *_lv and
   manske CS1 pairs (as test_real_bones), AB and DOB between the OpenSim *_lv bones with the
   landmarks of PlaceLandmarksByPercentage (as test_pipeline_real; the other three IOM
   ligaments are refused there, README Limits): at least 99 % of the tetrahedra within the
@@ -151,8 +151,8 @@ def real_cases(simple):
     for name, ra, ul, scale, sub, axis in (
             ("openforge", "openforge/left_radius.stl", "openforge/left_ulna.stl", 50.0, 3, None),
             ("opensim_lv", "opensim/radius_lv.vtp", "opensim/ulna_lv.vtp", 1000.0, 3, None),
-            ("manske_CS1", "manske/ControlSample1_R_Radius_Mesh.vtk",
-             "manske/ControlSample1_R_Ulna_Mesh.vtk", 1.0, 0, (0.0, 0.0, 1.0))):
+            ("manske_CS1", "manske/ControlSample1_R_Radius_Mesh.vtp",
+             "manske/ControlSample1_R_Ulna_Mesh.vtp", 1.0, 0, (0.0, 0.0, 1.0))):
         radius, ulna = read_bone(ra, scale, sub), read_bone(ul, scale, sub)
         span = {"P": 0.55, "D": 0.45} if axis is None else {"P": 0.85, "D": 0.7}
         lms, _ = facing_landmarks(radius, ulna, span, "R_", "U_", axis)
