@@ -92,21 +92,41 @@ def distance_range(distance_files):
     return 0.0, hi
 
 
-def view_direction(points):
-    """The direction the camera looks along to see a membrane between two bones face on: the
-    normal of the plane fitted to its insertion landmarks (`points`, xyz; least-squares), made
-    perpendicular to the length axis z and pointing along +y (the camera on the anterior,
-    -y, side). Fewer than 3 points or a degenerate plane: +y (from anterior)."""
+def view_direction(sheets, centroids=()):
+    """The direction the camera looks along to see ligaments between two bones face on:
+    perpendicular to the length axis z and to the direction the ligaments span from bone to
+    bone, which is their largest spread across z (`sheets`: one point array per ligament; the
+    principal direction of its points projected along z, sign-aligned, weighted by that
+    spread), pointing along +y (the camera on the anterior, -y, side). A narrow oblique band
+    is thinner across its fibres than through its thickness, so its own plane normal would
+    not do. Without ligaments: across the line joining the first and last bone centroids
+    (`centroids`); else +y (from anterior)."""
     import numpy as np
-    p = np.asarray(points, float).reshape(-1, 3)
+    span = np.zeros(2)
+    for pts in sheets:
+        q = np.asarray(pts, float).reshape(-1, 3)[:, :2]
+        if len(q) < 2:
+            continue
+        _, sv, vt = np.linalg.svd(q - q.mean(axis=0), full_matrices=False)
+        e = vt[0] * sv[0]
+        span += e if e @ span >= 0 else -e
+    c = np.asarray(centroids, float).reshape(-1, 3)
+    if np.linalg.norm(span) < 1e-9 and len(c) >= 2:
+        span = (c[-1] - c[0])[:2]
     d = np.array([0.0, 1.0, 0.0])
-    if len(p) >= 3:
-        _, sv, vt = np.linalg.svd(p - p.mean(axis=0), full_matrices=False)
-        n = vt[2].copy()
-        n[2] = 0.0
-        if sv[1] > 1e-6 and np.linalg.norm(n) > 1e-3:
-            d = n / np.linalg.norm(n)
+    if np.linalg.norm(span) > 1e-9:
+        d = np.array([-span[1], span[0], 0.0]) / np.linalg.norm(span)
     return d if d[1] >= 0 else -d
+
+
+def _mesh_points(path):
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    pts = r.GetOutput().GetPoints()
+    return vtk_to_numpy(pts.GetData()).astype(float) if pts is not None else []
 
 
 def render_subject(path, bones, distance_files, landmarks=None, truth_landmarks=None,
@@ -116,8 +136,8 @@ def render_subject(path, bones, distance_files, landmarks=None, truth_landmarks=
     landmarks / truth_landmarks: {label: xyz}; fibre_files: {ligament: tetrahedral .vtu}
     whose cell array FiberDirection is drawn as arrows (files without it are skipped; the
     ligaments drawn are appended to the list `shown`). The camera looks at the membrane face
-    on (view_direction: across the plane of the landmarks, from the anterior side), length
-    axis (z) up."""
+    on (view_direction: across z and across the direction the ligaments span from bone to
+    bone, from the anterior side), length axis (z) up."""
     from . import load_plugin
     load_plugin()
     from paraview import simple
@@ -130,11 +150,14 @@ def render_subject(path, bones, distance_files, landmarks=None, truth_landmarks=
         if "UseColorPaletteForBackground" in view.ListProperties():
             view.UseColorPaletteForBackground = 0
         view.Background = [1.0, 1.0, 1.0]
+        centroids = []
         for name, p in bones.items():
             if not os.path.isfile(p):
                 raise ReportError("bone mesh not found: %s" % p)
             r = simple.XMLPolyDataReader(FileName=[p])
             made.append(r)
+            b = r.GetDataInformation().GetBounds()
+            centroids.append([0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])])
             d = simple.Show(r, view)
             d.ColorArrayName = ["POINTS", ""]
             d.AmbientColor = d.DiffuseColor = BONE_COLOUR
@@ -214,8 +237,7 @@ def render_subject(path, bones, distance_files, landmarks=None, truth_landmarks=
             d.Color = [0.0, 0.0, 0.0]
             d.FontSize = 14
             d.WindowLocation = "Upper Left Corner"
-        look = view_direction(list((landmarks or {}).values()) +
-                              list((truth_landmarks or {}).values()))
+        look = view_direction([_mesh_points(f) for f in distance_files.values()], centroids)
         view.CameraFocalPoint = [0.0, 0.0, 0.0]
         view.CameraPosition = [float(-c) for c in look]
         view.CameraViewUp = [0.0, 0.0, 1.0]

@@ -61,16 +61,19 @@ def check_png(path, size, what):
 
 
 def check_view_direction():
-    # landmarks on two crests in the plane x = y (tilted 45 degrees about z): the camera looks
-    # across that plane, from the anterior (-y) side; a plane containing z gives a horizontal
-    # direction; too few points: from anterior
-    rng = np.random.default_rng(3)
-    z = rng.uniform(20, 200, 12)
-    off = np.where(np.arange(12) % 2 == 0, 0.0, 15.0)
-    pts = np.column_stack([off, off, z])
-    d = report.view_direction(pts)
+    # two bands spanning from bone to bone along (1, 1, 0) (a forearm turned 45 degrees about
+    # z), one a narrow oblique ribbon thinner across its fibres than through its thickness: the
+    # camera looks across (1, 1, 0) from the anterior (-y) side; no band: across the line
+    # between the bone centres; nothing: from anterior
+    u, v = np.meshgrid(np.linspace(0, 14, 8), np.linspace(0, 80, 9))
+    band = np.column_stack([u.ravel(), u.ravel(), v.ravel()])
+    ribbon = np.column_stack([u.ravel() * 0.5, u.ravel() * 0.5, v.ravel() + 3 * u.ravel()])
+    ribbon[(np.arange(len(ribbon)) // 8) % 2 == 0] += [0.9, -0.9, 0.0]  # its 1.3 mm thickness
+    d = report.view_direction([band, ribbon])
     check(np.allclose(d, np.array([-1.0, 1.0, 0.0]) / np.sqrt(2), atol=1e-9), "view %s" % d)
-    check(np.allclose(report.view_direction(pts[:2]), [0, 1, 0]), "view of 2 points")
+    d = report.view_direction([], [[0.0, 0.0, 0.0], [-20.0, 0.0, 5.0]])   # bones side by side in x
+    check(np.allclose(d, [0.0, 1.0, 0.0], atol=1e-12), "view %s" % d)
+    check(np.allclose(report.view_direction([], [[1.0, 2.0, 3.0]]), [0, 1, 0]), "view of 1 bone")
 
 
 def main():
