@@ -24,6 +24,8 @@ landmarks on target vertices).
 
 import numpy as np
 
+from .ligaments import landmark_polydata
+
 from . import deformation
 
 __all__ = ["reference_pair", "deformed_case", "register", "summary"]
@@ -54,24 +56,6 @@ def _with_points(data, points):
     pts.SetData(numpy_to_vtk(np.ascontiguousarray(points, dtype=float), deep=True))
     out.SetPoints(pts)
     return out
-
-
-def _landmark_polydata(labels, points):
-    from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray
-    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
-    pd = vtkPolyData()
-    pts = vtkPoints()
-    arr = vtkStringArray()
-    arr.SetName("Label")
-    verts = vtkCellArray()
-    for i, (lab, p) in enumerate(zip(labels, points)):
-        pts.InsertNextPoint(*[float(v) for v in p])
-        arr.InsertNextValue(lab)
-        verts.InsertNextCell(1, [i])
-    pd.SetPoints(pts)
-    pd.SetVerts(verts)
-    pd.GetPointData().AddArray(arr)
-    return pd
 
 
 def reference_pair(name, simple=None):
@@ -108,7 +92,7 @@ def deformed_case(ref, bone, length_scale, seed):
     target_points = deformation.apply(d, frame, _points(ref[bone]), bone)
     truth = deformation.apply(d, frame, lm, bone)
     return {"pair": ref["name"], "bone": bone, "length_scale": float(length_scale), "seed": seed,
-            "reference": ref[bone], "reference_landmarks": _landmark_polydata(labels, lm),
+            "reference": ref[bone], "reference_landmarks": landmark_polydata(labels, lm),
             "target": _with_points(ref[bone], target_points), "target_points": target_points,
             "labels": labels, "truth": truth, "deformation": d.as_dict()}
 

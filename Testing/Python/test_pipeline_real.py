@@ -108,7 +108,10 @@ def main():
     # All five IOM ligaments with tetrahedra (once LigamentSheet refused three on this pair with
     # the landmarks of the support-point rule that PlaceLandmarksByPercentage used before the
     # crest finder).
-    res = pipeline.model_patient(atlas, patient, "left", os.path.join(tmp, "out"))
+    # The correspondence of the transfer itself (refine_landmarks none: the paper's nearest
+    # vertices; the crest step is checked below).
+    res = pipeline.model_patient(atlas, patient, "left", os.path.join(tmp, "out"),
+                                 refine_landmarks="none")
     check(res["status"] == "ok", "patient run: %s" % res["ligaments"])
     got = read_csv_landmarks(os.path.join(res["output"], "landmarks.csv"))
     err = {l: float(np.linalg.norm(got[l][0] - truth[l])) for l in truth}
@@ -118,6 +121,19 @@ def main():
         res["fits"]["ulna"]["rms_mm"], res["timings_s"]["total"]))
     check(sorted(got) == sorted(truth), "labels %s" % sorted(got))
     check(max(err.values()) < MAX_ERROR_MM, "every transferred landmark within 2 mm: %s" % err)
+    # The crest step (the default of model_patient) on the same landmarks: the deformed bone's
+    # own crest at each landmark's height; the labelled vertices lie within a vertex spacing of
+    # the undeformed crest, so it moves them by at most 3 mm and keeps them within 3 mm.
+    from ligament_modeling.placement import onto_crest
+    readers = {b: simple.XMLPolyDataReader(FileName=[patient[b]]) for b in ("radius", "ulna")}
+    for b, other, suffix in (("radius", "ulna", "_R"), ("ulna", "radius", "_U")):
+        own = [(l, got[l][0]) for l in sorted(got) if l.endswith(suffix)]
+        moved = onto_crest(readers[b], readers[other], own)
+        for l, (q, _, d) in moved.items():
+            e = float(np.linalg.norm(np.asarray(q) - truth[l]))
+            check(d < 3.0 and e < 3.0, "%s onto the crest: moved %.2f mm, %.2f mm from its "
+                  "vertex" % (l, d, e))
+        print("%s: onto the crest, moved at most %.2f mm" % (b, max(v[2] for v in moved.values())))
     for lig in ("CB", "AB", "DOAC", "DOB", "POC"):
         check(os.path.getsize(os.path.join(res["output"], "%s_tets.vtu" % lig)) > 0, lig)
     for bone in ("radius", "ulna"):
