@@ -14,13 +14,11 @@ Asserted, for every left-out source:
 * the transferred landmarks' mean distance from the reference is at most LANDMARK_MEAN_MM.
 
 r and arm_r are one anatomy (0.08 mm RMS apart): leaving one out leaves its twin in the atlas.
-openforge and lv are the independent ones. Measured (2026-12-16, recorded in the README):
-arm_r 0.86 mm, r 0.71 mm, openforge 1.20 mm (5 of 5 ligaments each); lv 8.27 mm, 5 of 5
-ligaments: its radius landmarks are within 4.2 mm (mean 1.7), but the ulna fit puts the
-ulnar landmarks 5-9 % of the length too proximal (15-24 mm at 15-44 %, 3.6 mm at 80 %) with a
-fit RMS of 1.06 mm; neither the scale estimate nor more iterations change it. That case does
-not meet the issue's 2 mm: it is asserted below its measured value (KNOWN_SHORTFALL) so that a
-regression still fails, and reported as open on the issue.
+openforge and lv are the independent ones. Measured (2026-12-16, recorded in the README), with
+the pipeline's pose estimation (Alternating): arm_r 0.86 mm, r 0.80 mm, lv 1.47 mm, openforge
+1.15 mm, 5 of 5 ligaments each. With the joint pose fit (TransferLandmarks' own default) lv
+failed: 8.27 mm, its ulnar landmarks 5-9 % of the length too proximal (the model slid along the
+shaft); with the pose Off r failed (4.30 mm).
 """
 
 import contextlib
@@ -39,7 +37,6 @@ from ligament_modeling.placement import place_iom_landmarks
 from ligament_testing import check, run_main, setup
 
 LANDMARK_MEAN_MM = 2.0     # the issue's bound
-KNOWN_SHORTFALL = {"lv": 9.0}  # mm: measured 8.27 (see above); the goal is not met there
 N_TRAINING = 8
 
 
@@ -97,12 +94,8 @@ def main():
     for left_out, (built, mean, worst) in results.items():
         check(len(built) == len(names), "left out %s: %d of %d ligaments built"
               % (left_out, len(built), len(names)))
-        bound = KNOWN_SHORTFALL.get(left_out, LANDMARK_MEAN_MM)
-        check(mean <= bound, "left out %s: transferred landmarks %.2f mm from the crest "
-              "landmarks on average (bound %.1f mm)" % (left_out, mean, bound))
-        if left_out in KNOWN_SHORTFALL:
-            print("left out %s: %.2f mm, above the goal of %.1f mm (known, see the docstring)"
-                  % (left_out, mean, LANDMARK_MEAN_MM))
+        check(mean <= LANDMARK_MEAN_MM, "left out %s: transferred landmarks %.2f mm from the "
+              "crest landmarks on average (bound %.1f mm)" % (left_out, mean, LANDMARK_MEAN_MM))
 
 
 if __name__ == "__main__":
