@@ -26,6 +26,7 @@ Input: an evaluation folder written by ligament_evaluate.py / evaluation.write_t
 import csv
 import html
 import json
+import math
 import os
 
 import numpy as np
@@ -162,6 +163,7 @@ def render_subject(path, bones, distance_files, landmarks=None, truth_landmarks=
             d.ColorArrayName = ["POINTS", ""]
             d.AmbientColor = d.DiffuseColor = BONE_COLOUR
             d.Opacity = 0.55
+        look = view_direction([_mesh_points(f) for f in distance_files.values()], centroids)
         lo, hi = value_range if value_range is not None else distance_range(
             distance_files.values())
         hi = max(hi, lo + 1e-6)
@@ -222,9 +224,13 @@ def render_subject(path, bones, distance_files, landmarks=None, truth_landmarks=
                 for label, p in pts.items():
                     t = simple.a3DText(Text=label)
                     tr = simple.Transform(Input=t)
-                    tr.Transform.Translate = [float(p[0]) + 3.0, float(p[1]) - 4.0,
+                    # facing the camera: beside the point (3 mm to the right on screen, 4 mm
+                    # towards the viewer), in the plane normal to the view direction
+                    tr.Transform.Translate = [float(p[0]) + 3.0 * look[1] - 4.0 * look[0],
+                                              float(p[1]) - 3.0 * look[0] - 4.0 * look[1],
                                               float(p[2])]
-                    tr.Transform.Rotate = [90.0, 0.0, 0.0]   # text in the x-z plane
+                    tr.Transform.Rotate = [90.0, 0.0,
+                                           math.degrees(math.atan2(-look[0], look[1]))]
                     tr.Transform.Scale = [3.0, 3.0, 3.0]
                     made += [t, tr]
                     d = simple.Show(tr, view)
@@ -237,7 +243,6 @@ def render_subject(path, bones, distance_files, landmarks=None, truth_landmarks=
             d.Color = [0.0, 0.0, 0.0]
             d.FontSize = 14
             d.WindowLocation = "Upper Left Corner"
-        look = view_direction([_mesh_points(f) for f in distance_files.values()], centroids)
         view.CameraFocalPoint = [0.0, 0.0, 0.0]
         view.CameraPosition = [float(-c) for c in look]
         view.CameraViewUp = [0.0, 0.0, 1.0]

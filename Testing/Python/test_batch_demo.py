@@ -17,12 +17,12 @@ another method):
   largest where the truth is laid onto a bone); realised widths within 0.5 mm of the subject's
   true widths (mid-point ligaments);
 * shape-model landmarks with population widths: worse than the known sites (the paper's
-  finding: mean Hausdorff 10.06 vs 1.84 mm) but not absurd (mean Hausdorff under 20 mm);
+  finding: mean Hausdorff 10.76 vs 1.84 mm) but not absurd (mean Hausdorff under 20 mm);
 * leave-one-out (full: an atlas without the subject, its bones alone): 16 x 12 rows, mean
-  between 2 and 12 mm (7.65). The lower bound catches a leak: each subject's sites are drawn
+  between 2 and 12 mm (8.00). The lower bound catches a leak: each subject's sites are drawn
   2 % of the length (about 5 mm) from the population sites, which no shape model can predict,
   so an error below 2 mm means the answer was used;
-* held-out transferred landmarks: mean between 2 and 12 mm (8.52), with a posterior SD each.
+* held-out transferred landmarks: mean between 2 and 12 mm (8.62), with a posterior SD each.
 """
 
 import csv

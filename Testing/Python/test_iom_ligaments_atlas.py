@@ -67,7 +67,7 @@ def main():
     pair = {"radius": (radius, ulna), "ulna": (ulna, radius)}
     for name in ("radius", "ulna"):
         bone, other = pair[name]
-        tl = simple.TransferLandmarks(Model=models[name], Bone=bone)
+        tl = simple.TransferLandmarks(Model=models[name], Bone=bone, PoseEstimation=1)
         transferred.update(labelled(lm.fetch(tl, "TransferLandmarks %s" % name)))
         expected.update(labelled(lm.fetch(simple.PlaceLandmarksByPercentage(
             Bone=bone, OtherBone=other, AtHeightsOf=tl), "onto the crest %s" % name)))
