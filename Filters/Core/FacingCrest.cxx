@@ -1,4 +1,5 @@
 #include "FacingCrest.h"
+#include "TextFormat.h"
 
 #include <Eigen/Geometry>
 
@@ -23,14 +24,6 @@ double degrees(double radians)
   return radians * 180.0 / kPi;
 }
 
-std::string fmt(double v, int precision = 1)
-{
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(precision);
-  os << v;
-  return os.str();
-}
 
 /// Unit vectors e1, e2 with e1 x e2 = axis.
 void planeBasis(const Vec3& axis, Vec3& e1, Vec3& e2)
@@ -220,7 +213,7 @@ bool analyseSection(const TriMesh& bone, const TriMesh& partner, const CrestFram
   if (!(f.norm() > 1e-6))
   {
     throw InputError("the partner bone's section centroid lies on the length axis of " + what +
-      " at " + fmt(height) + " mm from its distal end, so no side of " + what +
+      " at " + fixedText(height) + " mm from its distal end, so no side of " + what +
       " faces it: are the two inputs the two different bones of the pair?");
   }
   s.facing = f.normalized();
@@ -443,7 +436,7 @@ Crest findFacingCrest(const TriMesh& bone, const TriMesh& partner, const CrestFr
   if (sections.empty())
   {
     throw InputError("crest of " + what + ": no cross-section of the bone between " +
-      fmt(from) + " and " + fmt(to) + " mm from its distal end; is the length axis the bone's?");
+      fixedText(from) + " and " + fixedText(to) + " mm from its distal end; is the length axis the bone's?");
   }
   // Viterbi over the sections: best[k][c] = best total score of a curve ending at candidate c
   // of section k.
@@ -515,13 +508,13 @@ CrestPoint crestPointAt(const TriMesh& bone, const TriMesh& partner, const Crest
   const double first = crest.points.front().height, last = crest.points.back().height;
   if (height < first - opt.step || height > last + opt.step)
   {
-    throw InputError("the height " + fmt(height) + " mm from the distal end of " + what +
-      " is outside its crest, found from " + fmt(first) + " to " + fmt(last) + " mm");
+    throw InputError("the height " + fixedText(height) + " mm from the distal end of " + what +
+      " is outside its crest, found from " + fixedText(first) + " to " + fixedText(last) + " mm");
   }
   Section s;
   if (!analyseSection(bone, partner, crest.frame, opt, height, s, what))
   {
-    throw InputError(what + " has no cross-section at " + fmt(height) +
+    throw InputError(what + " has no cross-section at " + fixedText(height) +
       " mm from its distal end (along its length axis)");
   }
   // The crest curve at this height, between its neighbouring points.

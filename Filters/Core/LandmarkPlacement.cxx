@@ -1,4 +1,5 @@
 #include "LandmarkPlacement.h"
+#include "TextFormat.h"
 
 #include "BoneAxis.h"
 #include "FacingCrest.h"
@@ -15,19 +16,6 @@
 
 namespace ligament
 {
-
-namespace
-{
-std::string fmt(double v, int precision = 1)
-{
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(precision);
-  os << v;
-  return os.str();
-}
-
-} // namespace
 
 Vec3 orientedBoneAxis(const TriMesh& bone)
 {
@@ -90,15 +78,15 @@ DistalDecision detectDistalEnd(const TriMesh& bone, const TriMesh& other, const 
   if (d.lengthRatio < kLength && d.lengthRatio > 1.0 / kLength)
   {
     throw InputError("PlaceLandmarksByPercentage: cannot tell the distal end of Bone "
-                     "automatically: Bone (" + fmt(length) + " mm) and OtherBone (" +
-      fmt(otherLength) + " mm) differ in length by less than 3 %, so it cannot tell which is "
+                     "automatically: Bone (" + fixedText(length) + " mm) and OtherBone (" +
+      fixedText(otherLength) + " mm) differ in length by less than 3 %, so it cannot tell which is "
                          "the radius (the shorter) and which the ulna (the longer)." + advice);
   }
   if (sizeRatio < kSize)
   {
     throw InputError("PlaceLandmarksByPercentage: cannot tell the distal end of Bone "
                      "automatically: its ends are about equally wide (largest section " +
-      fmt(d.endSizeMinus) + " mm at the -axis end, " + fmt(d.endSizePlus) +
+      fixedText(d.endSizeMinus) + " mm at the -axis end, " + fixedText(d.endSizePlus) +
       " mm at the +axis end; the rule needs 15 % difference)." + advice);
   }
   const bool isUlna = d.lengthRatio > 1.0;
@@ -106,10 +94,10 @@ DistalDecision detectDistalEnd(const TriMesh& bone, const TriMesh& other, const 
   // radius: distal = larger end (flare); ulna: distal = smaller end (head)
   d.plus = isUlna ? !plusLarger : plusLarger;
   std::ostringstream os;
-  os << "automatic: Bone is " << fmt(100.0 * std::abs(d.lengthRatio - 1.0)) << " % "
+  os << "automatic: Bone is " << fixedText(100.0 * std::abs(d.lengthRatio - 1.0)) << " % "
      << (isUlna ? "longer" : "shorter") << " than OtherBone, so taken as the "
-     << (isUlna ? "ulna" : "radius") << "; largest end sections " << fmt(d.endSizeMinus)
-     << " mm (-axis) and " << fmt(d.endSizePlus) << " mm (+axis); distal = the "
+     << (isUlna ? "ulna" : "radius") << "; largest end sections " << fixedText(d.endSizeMinus)
+     << " mm (-axis) and " << fixedText(d.endSizePlus) << " mm (+axis); distal = the "
      << (isUlna ? "smaller end (ulnar head)" : "larger end (distal flare)") << ", "
      << (d.plus ? "+axis" : "-axis");
   d.reason = os.str();
@@ -185,7 +173,7 @@ PlacementResult placeLandmarksByPercentage(
     }
     if (!std::isfinite(p) || p < 0.0 || p > 100.0)
     {
-      throw InputError(name + ": percentage " + fmt(p, 3) + " of landmark '" + opt.labels[i] +
+      throw InputError(name + ": percentage " + fixedText(p, 3) + " of landmark '" + opt.labels[i] +
         "' is outside 0..100; give the position as a percentage of bone length from the "
         "distal end");
     }
@@ -193,7 +181,7 @@ PlacementResult placeLandmarksByPercentage(
   if (!std::isfinite(opt.boneLength) || opt.boneLength < 0)
   {
     throw InputError(name + ": BoneLength must be 0 (the measured length) or the bone's length "
-                            "in mm, got " + fmt(opt.boneLength, 3));
+                            "in mm, got " + fixedText(opt.boneLength, 3));
   }
 
   // Frame: oriented principal axis, then the distal end.
@@ -227,7 +215,7 @@ PlacementResult placeLandmarksByPercentage(
   if (opt.partialBone && !(opt.boneLength > 0))
   {
     throw InputError(name + ": Bone is a partial segment (PrepareBone's PartialBone; " +
-      fmt(extent) + " mm long along its axis), so percentages of the whole bone's length cannot "
+      fixedText(extent) + " mm long along its axis), so percentages of the whole bone's length cannot "
       "be measured on it: give BoneLength, the whole bone's length in mm (for example from a "
       "radiograph), and the landmarks that fall inside the segment are placed");
   }
@@ -244,8 +232,8 @@ PlacementResult placeLandmarksByPercentage(
     }
     if (gap > opt.maxBoneGap)
     {
-      throw InputError(name + ": OtherBone is " + fmt(gap) + " mm from Bone at their closest "
-        "(more than MaxBoneGap " + fmt(opt.maxBoneGap) + " mm); the two bones of a forearm lie "
+      throw InputError(name + ": OtherBone is " + fixedText(gap) + " mm from Bone at their closest "
+        "(more than MaxBoneGap " + fixedText(opt.maxBoneGap) + " mm); the two bones of a forearm lie "
         "side by side a few mm apart, so they are probably in different frames or units. "
         "Bring both into the same frame (for example RigidAlign or Transform) and try again");
     }
@@ -275,7 +263,7 @@ PlacementResult placeLandmarksByPercentage(
       if (std::abs(dl - dh) < 0.05 * length)
       {
         throw InputError(name + ": DistalHint is about as far from both ends of Bone (" +
-          fmt(dl) + " and " + fmt(dh) + " mm); put the hint near the distal end");
+          fixedText(dl) + " and " + fixedText(dh) + " mm); put the hint near the distal end");
       }
       r.distal.plus = dh < dl;
       r.distal.method = "hint";
@@ -319,8 +307,8 @@ PlacementResult placeLandmarksByPercentage(
   if (std::min(oHi, extent) - std::max(oLo, 0.0) < 0.25 * extent)
   {
     throw InputError(name + ": OtherBone overlaps Bone over only " +
-      fmt(std::max(0.0, std::min(oHi, extent) - std::max(oLo, 0.0))) + " mm of its " +
-      fmt(extent) + " mm length; the bones of a pair lie side by side. Are they in the same "
+      fixedText(std::max(0.0, std::min(oHi, extent) - std::max(oLo, 0.0))) + " mm of its " +
+      fixedText(extent) + " mm length; the bones of a pair lie side by side. Are they in the same "
       "frame? Bring them into one (for example RigidAlign or Transform) and try again");
   }
 
@@ -332,8 +320,8 @@ PlacementResult placeLandmarksByPercentage(
     if (h > extent + 1e-9)
     {
       throw InputError(name + ": landmark '" + opt.labels[k] + "' at " +
-        fmt(opt.percentages[k]) + " % of the " + fmt(length) + " mm bone length lies " + fmt(h) +
-        " mm from the distal end, beyond Bone, which reaches " + fmt(extent) + " mm: no crest in "
+        fixedText(opt.percentages[k]) + " % of the " + fixedText(length) + " mm bone length lies " + fixedText(h) +
+        " mm from the distal end, beyond Bone, which reaches " + fixedText(extent) + " mm: no crest in "
         "the segment there (leave it out, or check BoneLength and the distal end)");
     }
     lowest = std::min(lowest, opt.percentages[k]);
@@ -380,9 +368,9 @@ PlacementResult placeLandmarksByPercentage(
         // Percentages too close on a short (partial) bone: a ligament between them would
         // have no width.
         r.warnings.push_back(name + ": landmarks '" + earlier.label + "' and '" + lm.label +
-          "' are " + fmt((earlier.point - lm.point).norm(), 2) + " mm apart (requested " +
-          fmt(earlier.requestedPercent, 2) + " and " + fmt(lm.requestedPercent, 2) + " % of " +
-          fmt(length) + " mm); a ligament between them has no width: place them farther apart");
+          "' are " + fixedText((earlier.point - lm.point).norm(), 2) + " mm apart (requested " +
+          fixedText(earlier.requestedPercent, 2) + " and " + fixedText(lm.requestedPercent, 2) + " % of " +
+          fixedText(length) + " mm); a ligament between them has no width: place them farther apart");
       }
     }
     r.landmarks.push_back(lm);

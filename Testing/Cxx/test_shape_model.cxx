@@ -218,16 +218,23 @@ TEST(ShapeModelFitting, RegistersAGpDeformedBoneBack)
   EXPECT_LT(fit2.meanDistance, 0.1);
 }
 
+// A PCA model (7 modes) of GP-deformed copies of an asymmetric bone (a bump on one side),
+// aligned to it so that the modes carry shape, not pose.
+static ShapeModel asymmetricBonePcaModel()
+{
+  TriMesh ref = boneLike(3);
+  for (auto& p : ref.points)
+    p.x() *= 1.0 + 0.3 * std::exp(-(p - Vec3(9, 6, 20)).squaredNorm() / 100.0);
+  return buildPcaModel(alignedGpSamples(ref, 20, 8, 50), PcaOptions{});
+}
+
 TEST(ShapeModelFitting, JointPoseAndShapeRecoverAKnownRigidMotion)
 {
   // A PCA model (7 modes) of GP-deformed copies of an asymmetric bone, aligned to it so that
   // the modes carry shape, not pose (a GP model itself contains near-rigid deformations, so
   // there pose and shape are not separable). The target is an instance moved by a known
   // rigid transform (and, second, mirrored); the fit starts from a pose 8 degrees and 4 mm off.
-  TriMesh ref = boneLike(3);
-  for (auto& p : ref.points)
-    p.x() *= 1.0 + 0.3 * std::exp(-(p - Vec3(9, 6, 20)).squaredNorm() / 100.0);
-  const ShapeModel model = buildPcaModel(alignedGpSamples(ref, 20, 8, 50), PcaOptions{});
+  const ShapeModel model = asymmetricBonePcaModel();
   const Eigen::VectorXd truth = randomCoefficients(model.rank(), 3, 1.0);
   const TriMesh instance = model.instance(truth);
   for (bool mirror : { false, true })
@@ -288,10 +295,7 @@ TEST(ShapeModelFitting, JointSimilarityRecoversAKnownScale)
   // rotation, translation, second a mirror). The PCA model has no scale mode, so only the
   // seventh pose parameter (log scale, exact gradient) can match it; the fit starts at scale
   // 1, 8 degrees and 4 mm off.
-  TriMesh ref = boneLike(3);
-  for (auto& p : ref.points)
-    p.x() *= 1.0 + 0.3 * std::exp(-(p - Vec3(9, 6, 20)).squaredNorm() / 100.0);
-  const ShapeModel model = buildPcaModel(alignedGpSamples(ref, 20, 8, 50), PcaOptions{});
+  const ShapeModel model = asymmetricBonePcaModel();
   const Eigen::VectorXd truth = randomCoefficients(model.rank(), 3, 1.0);
   const TriMesh instance = model.instance(truth);
   for (const auto& [scale, mirror] : { std::pair<double, bool>{ 1.08, false }, { 0.92, true } })
