@@ -158,6 +158,12 @@ int vtkPlaceLandmarksByPercentage::RequestData(
       : nullptr;
     if (atHeights)
     {
+      if (atHeights->GetNumberOfPoints() == 0)
+      {
+        throw ligament::InputError("PlaceLandmarksByPercentage: AtHeightsOf has no points; "
+          "connect the landmarks to move onto the crest, or disconnect it to use Labels and "
+          "Percentages");
+      }
       auto* labels = vtkStringArray::SafeDownCast(
         atHeights->GetPointData()->GetAbstractArray("Label"));
       if (!labels || labels->GetNumberOfValues() != atHeights->GetNumberOfPoints())
@@ -165,12 +171,6 @@ int vtkPlaceLandmarksByPercentage::RequestData(
         throw ligament::InputError("PlaceLandmarksByPercentage: AtHeightsOf has no string point "
           "array Label (one per point); connect labelled landmarks, e.g. Transfer Landmarks' "
           "output");
-      }
-      if (atHeights->GetNumberOfPoints() == 0)
-      {
-        throw ligament::InputError("PlaceLandmarksByPercentage: AtHeightsOf has no points; "
-          "connect the landmarks to move onto the crest, or disconnect it to use Labels and "
-          "Percentages");
       }
       opt.labels.clear();
       opt.percentages.clear();

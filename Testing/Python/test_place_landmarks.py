@@ -223,6 +223,13 @@ def errors(simple):
     moved = simple.Transform(Input=pu)
     moved.Transform.Translate = [0, 400, 0]
     refused(pr, moved, ["A"], [50], "different frames")
+    # AtHeightsOf: points without labels, or none at all
+    from ligament_modeling.ligaments import landmark_polydata
+    unlabelled = landmark_polydata(["A"], [[0.0, 0.0, 100.0]])
+    unlabelled.GetPointData().RemoveArray("Label")
+    refused(pr, pu, [], [], "AtHeightsOf has no string point array Label",
+            AtHeightsOf=producer(unlabelled))
+    refused(pr, pu, [], [], "AtHeightsOf has no points", AtHeightsOf=producer(vtkPolyData()))
     print("errors: all refused with their messages")
 
 
