@@ -156,12 +156,12 @@ def main(argv=None):
         print("[prepare] %s" % message, flush=True)
 
     def run():
-        from ligament_modeling import files, pipeline
+        import ligament_modeling as lm
+        from ligament_modeling import files
         items = plan(args)
         props = preparation.properties(args)
-        old = pipeline._install_signal_handlers()   # SIGTERM: no temporary file left behind
+        old = lm.install_signal_handlers()   # SIGTERM: no temporary file left behind
         try:
-            import ligament_modeling as lm
             lm.load_plugin()
             from paraview import simple
             if not hasattr(simple, "PrepareBone"):
@@ -178,7 +178,7 @@ def main(argv=None):
             for name, target, proxy, data in done:
                 preparation.write_prepared(simple, name, proxy, data, target, log)
         finally:
-            pipeline._restore_signal_handlers(old)
+            lm.restore_signal_handlers(old)
         log("finished: %d bone%s prepared" % (len(items), "" if len(items) == 1 else "s"))
 
     return cli.run_tool("prepare", run)

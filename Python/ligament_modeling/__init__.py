@@ -10,8 +10,9 @@ Units are millimetres throughout. Use from pvpython or pvbatch::
 import contextlib
 import os
 
-__all__ = ["plugin_path", "load_plugin", "project_root", "LigamentError", "update",
-           "fetch", "local_pipelines"]
+__all__ = ["plugin_path", "load_plugin", "project_root", "LigamentError", "Interrupted",
+           "update", "fetch", "local_pipelines", "observer", "install_signal_handlers",
+           "restore_signal_handlers", "raise_if_interrupted"]
 
 # True inside local_pipelines(): update() and fetch() run the VTK pipeline of this process
 # alone (piece 0 of 1), not ParaView's parallel update (piece = rank, data information
@@ -36,6 +37,70 @@ def local_pipelines():
 
 class LigamentError(RuntimeError):
     """A LigamentModeling step failed; the message says what, with which input, what to do."""
+
+
+class Interrupted(LigamentError):
+    """SIGTERM / SIGINT during a run (the partial output is removed); exit status 130."""
+
+
+# ----------------------------------------------------------------------------------------
+# SIGTERM / SIGINT. Python runs a signal handler at the next bytecode of the main thread. If
+# VTK is executing a filter, that bytecode is often inside one of our VTK observers (a
+# warning or error callback), and an exception raised there is printed by VTK and dropped:
+# the run would go on. So the handler defers while an observer is on the stack and
+# update() / fetch() / the writers raise the pending interruption once VTK has returned.
+
+_OBSERVER_CODES = set()
+_PENDING_SIGNAL = [None]
+
+
+def observer(function):
+    """Mark a Python function that VTK calls (AddObserver): a signal that arrives while it
+    runs is deferred to raise_if_interrupted() instead of being lost inside VTK."""
+    _OBSERVER_CODES.add(function.__code__)
+    return function
+
+
+def _in_observer(frame):
+    while frame is not None:
+        if frame.f_code in _OBSERVER_CODES:
+            return True
+        frame = frame.f_back
+    return False
+
+
+def raise_if_interrupted():
+    """Raise Interrupted for a signal that arrived inside a VTK observer."""
+    signum = _PENDING_SIGNAL[0]
+    if signum is not None:
+        _PENDING_SIGNAL[0] = None
+        raise Interrupted("interrupted by signal %d" % signum)
+
+
+def _on_signal(signum, frame):
+    if _in_observer(frame):
+        _PENDING_SIGNAL[0] = signum
+        return
+    raise Interrupted("interrupted by signal %d" % signum)
+
+
+def install_signal_handlers():
+    """SIGTERM/SIGINT raise Interrupted (so that partial outputs are removed). Returns the
+    previous handlers for restore_signal_handlers()."""
+    import signal
+    old = {}
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        try:
+            old[sig] = signal.signal(sig, _on_signal)
+        except (ValueError, OSError):  # not the main thread
+            pass
+    return old
+
+
+def restore_signal_handlers(old):
+    import signal
+    for sig, h in old.items():
+        signal.signal(sig, h if h is not None else signal.SIG_DFL)
 
 
 def project_root():
@@ -82,6 +147,7 @@ def update(proxy, what=None):
     from paraview import servermanager
     messages = []
 
+    @observer
     def on_error(obj, event, data=None):
         messages.append(str(data) if data is not None else obj.GetClassName())
 
@@ -111,6 +177,7 @@ def update(proxy, what=None):
     finally:
         for obj, tag in observed:
             obj.RemoveObserver(tag)
+    raise_if_interrupted()
     if messages:
         label = what or proxy.GetXMLLabel()
         # the executive's "Algorithm ... returned failure for request" only says that some

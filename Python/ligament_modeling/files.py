@@ -12,7 +12,7 @@ interrupted run leaves no file under the final name::
 import os
 import re
 
-from . import LigamentError, _LOCAL, fetch, update
+from . import LigamentError, _LOCAL, fetch, observer, raise_if_interrupted, update
 
 __all__ = ["tmp_name", "make_output_folder", "write_text", "save_atomic", "save_data",
            "writer_for"]
@@ -69,6 +69,7 @@ def _save_local(path, tmp, proxy, props):
     ext = _extension(path)
     messages = []
 
+    @observer
     def on_error(obj, event, text=None):
         messages.append(str(text))
     from vtkmodules.util.vtkConstants import VTK_STRING
@@ -107,6 +108,7 @@ def _save_local(path, tmp, proxy, props):
         if wproxy is not None:
             from paraview import simple
             simple.Delete(wproxy)
+    raise_if_interrupted()
     if messages or not ok:
         from . import _strip_vtk_prefix
         raise LigamentError("writing %s failed: %s" % (

@@ -29,7 +29,7 @@ import math
 import os
 import time
 
-from . import LigamentError, fetch, update, _strip_vtk_prefix
+from . import Interrupted, LigamentError, fetch, observer, update, _strip_vtk_prefix
 from . import landmarks as lmio
 from .files import save_data, write_text, writer_for
 
@@ -82,10 +82,6 @@ def fe_model_value(fe_model):
 
 class InputError(LigamentError):
     """Bad command line or unreadable / unusable input: exit status 2 of the tools."""
-
-
-class Interrupted(LigamentError):
-    """SIGTERM / SIGINT during a run (the partial output is removed); exit status 130."""
 
 
 # ----------------------------------------------------------------------------------------
@@ -279,6 +275,7 @@ def fetch_with_warnings(proxy, what):
     from vtkmodules.util.vtkConstants import VTK_STRING
     warnings = []
 
+    @observer
     def on_warning(obj, event, data=None):
         warnings.append(_strip_vtk_prefix(str(data)) if data is not None else "warning")
 

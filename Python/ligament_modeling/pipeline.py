@@ -46,7 +46,8 @@ import shutil
 import signal
 import time
 
-from . import LigamentError, fetch, load_plugin, local_pipelines, plugin_path, project_root
+from . import (LigamentError, fetch, install_signal_handlers, load_plugin, local_pipelines,
+               plugin_path, project_root, restore_signal_handlers)
 from . import landmarks as lmio
 from .definition import DefinitionError, load_definition
 from .files import write_text
@@ -558,24 +559,6 @@ def atlas_of(atlas):
 # ----------------------------------------------------------------------------------------
 # one patient
 
-def _install_signal_handlers():
-    """SIGTERM/SIGINT raise Interrupted so that partial outputs are removed."""
-    def handler(signum, frame):
-        raise Interrupted("interrupted by signal %d" % signum)
-    old = {}
-    for sig in (signal.SIGTERM, signal.SIGINT):
-        try:
-            old[sig] = signal.signal(sig, handler)
-        except (ValueError, OSError):  # not the main thread
-            pass
-    return old
-
-
-def _restore_signal_handlers(old):
-    for sig, h in old.items():
-        signal.signal(sig, h if h is not None else signal.SIG_DFL)
-
-
 def _prepare_output(output_dir):
     """Check that output_dir can be written and create its partial sibling folder. Returns
     (final path, partial path). Nothing is written into output_dir itself."""
@@ -853,7 +836,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
                                     bone, os.path.basename(models[bone][0]),
                                     ", ".join(atlas.labels(bone, side)), atlas.definition))
     out, partial = _prepare_output(output_dir)
-    old_handlers = _install_signal_handlers()
+    old_handlers = install_signal_handlers()
     result = None
     failed = []
     before = None
@@ -989,7 +972,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
         _commit_output(partial, out)
         result["output"] = out
     finally:
-        _restore_signal_handlers(old_handlers)
+        restore_signal_handlers(old_handlers)
         if before is not None:
             _delete_new_sources(before)
         if os.path.exists(partial):
@@ -1286,7 +1269,7 @@ def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, li
     log("%s%d subjects in %s, %d on this rank%s" % (prefix, len(subjects), patients_dir,
                                                     len(mine), " of %d" % size if size > 1 else ""))
     rows = []
-    old_handlers = _install_signal_handlers()   # SIGTERM: remove partials, stop
+    old_handlers = install_signal_handlers()   # SIGTERM: remove partials, stop
     try:
         with local_pipelines():
             for s in mine:
@@ -1294,7 +1277,7 @@ def model_cohort(atlas, patients_dir, output_dir, side=None, definition=None, li
                                             bone_names, definition, definition_obj, ligaments,
                                             tetrahedralize, fe_formats, options, fe_model))
     finally:
-        _restore_signal_handlers(old_handlers)
+        restore_signal_handlers(old_handlers)
 
     if controller is not None:
         write_text(os.path.join(out, ".cohort-rank-%d.json" % rank), json.dumps(rows))

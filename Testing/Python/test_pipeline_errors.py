@@ -69,8 +69,46 @@ def expect(tool, argv, status, words, what, nothing_at=None):
     print("ok   %s: %s" % (what, err.strip().splitlines()[-1] if err.strip() else ""))
 
 
+def signal_inside_vtk_observer():
+    """A SIGTERM that Python handles inside a VTK observer (a warning callback while a filter
+    runs) is not dropped by VTK: it is deferred and raised once VTK returns (the MPI cohort saw
+    rank 1 run on after mpiexec's SIGTERM arrived in such a callback)."""
+    import signal
+    from vtkmodules.vtkCommonCore import vtkObject, vtkCommand
+    old = lm.install_signal_handlers()
+    try:
+        obj, seen = vtkObject(), []
+
+        @lm.observer
+        def on_event(caller, event):
+            os.kill(os.getpid(), signal.SIGTERM)   # handled at the next bytecode: in here
+            seen.append("after the signal")
+        obj.AddObserver(vtkCommand.UserEvent, on_event)
+        obj.InvokeEvent(vtkCommand.UserEvent)
+        check(seen == ["after the signal"], "the observer ran to its end: %s" % seen)
+        raised = None
+        try:
+            lm.raise_if_interrupted()
+        except lm.Interrupted as e:
+            raised = str(e)
+        check(raised == "interrupted by signal %d" % signal.SIGTERM,
+              "the deferred signal raised after VTK returned: %r" % raised)
+        lm.raise_if_interrupted()   # once only
+        raised = None
+        try:
+            os.kill(os.getpid(), signal.SIGTERM)
+            for _ in range(1000):
+                pass
+        except lm.Interrupted as e:
+            raised = str(e)
+        check(raised is not None, "outside an observer the signal raises at once")
+    finally:
+        lm.restore_signal_handlers(old)
+
+
 def main():
     setup()
+    signal_inside_vtk_observer()
     tmp = tempfile.mkdtemp(prefix="pipeline_errors_")
     cohort = demo_bones.make_cohort(5, seed=5)
     # The bones carry an anterior bump (pipeline_testing.anterior_bump) so that left and right
