@@ -97,11 +97,13 @@ summary() {
     grep -h "^bad-input catalogue:" "$log" | sed 's/^/[setup] /' || true
   fi
   if [ -f "$alog" ]; then
-    local n
+    # the fuzz lines first: `ctest -N` below rewrites LastTest.log
+    local n fuzz
+    fuzz="$(grep -h "^fuzz fuzz_.*executions\|^fuzz fuzz_.*FAILED" "$alog" || true)"
     n="$(ctest --test-dir "$asan_build" -N -L sanitizers | sed -n 's/^Total Tests: //p')"
     echo "[setup] C++ tests under ASan+UBSan: ${n:-0} (LigamentCoreTests, $asan_build)"
-    echo "[setup] fuzz targets: $(grep -ch '^fuzz fuzz_.*: [0-9]* executions' "$alog" || true)"
-    grep -h "^fuzz fuzz_.*executions\|^fuzz fuzz_.*FAILED" "$alog" | sed 's/^/[setup]   /' || true
+    echo "[setup] fuzz targets: $(printf '%s' "$fuzz" | grep -c 'executions' || true)"
+    [ -z "$fuzz" ] || printf '%s\n' "$fuzz" | sed 's/^/[setup]   /'
   fi
 }
 
