@@ -1,4 +1,4 @@
-// PrepareBone core (Filters/Core/BonePreparation): analytic shapes of known size (capsule:
+// PrepareBone core (Filters/Core/mesh/BonePreparation): analytic shapes of known size (capsule:
 // length, area, volume), unit detection, the distal-end rules, partial (cut) bones, a
 // catalogue of damaged inputs made from a clean capsule, each repaired or refused with a
 // clear message, and the side from a reference bone (real OpenSim bones and mirrored copies;

@@ -1,8 +1,8 @@
-// TransferLandmarks core (Filters/Core/LandmarkTransfer.h): a PCA model of synthetic shapes
+// TransferLandmarks core (Filters/Core/shapemodel/LandmarkTransfer.h): a PCA model of synthetic shapes
 // transfers its landmarks to a model instance moved by a known rigid transform (and
 // mirrored); the posterior covariance against a Monte Carlo estimate; its behaviour with
 // more data / less noise; the error cases.
-#include "Extrusion.h" // vertexNormals
+#include "MeshChecks.h" // vertexNormals
 #include "GaussianProcess.h"
 #include "LandmarkTransfer.h"
 #include "ShapeAlignment.h"

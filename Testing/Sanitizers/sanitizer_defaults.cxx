@@ -21,7 +21,7 @@ const char* __ubsan_default_options()
 }
 
 // One leak suppression, deliberate: after a TetGen error code, runTetGen
-// (Filters/Core/Tetrahedralize.cxx) does not delete the tetgenmesh, because TetGen 1.5.0's
+// (Filters/Core/ligament/Tetrahedralize.cxx) does not delete the tetgenmesh, because TetGen 1.5.0's
 // terminatetetgen() has already freed its memory pools and deleting it would free them again
 // (the crash that function exists to avoid); TetGen's own temporary arrays in the throwing
 // frame (e.g. constrainedfacets) are lost with the exception. Only error paths leak, once per

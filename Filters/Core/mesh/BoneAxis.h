@@ -34,4 +34,13 @@ PrincipalAxes principalAxes(const TriMesh& surface, const std::string& what);
 /// arbitrary (principal axes have none); callers that need one orient it themselves.
 BoneFrame boneMainAxis(const TriMesh& bone);
 
+/// The bone's principal (length) axis with a reproducible sign: its largest coordinate
+/// component is positive (a bone lying along z gets +z). This is what "+axis" and "-axis"
+/// of LandmarkPlacement's DistalEndMode and BonePreparation's DistalEndChoice refer to.
+Vec3 orientedBoneAxis(const TriMesh& bone);
+
+/// Largest cross-section diameter (mm, perpendicular to `axis`) among the slabs within
+/// `bandFraction` of the bone length from its -axis end (plus == false) or +axis end.
+double endSectionSize(const TriMesh& bone, const Vec3& axis, bool plus, double bandFraction = 0.15);
+
 } // namespace ligament

@@ -79,4 +79,7 @@ double surfaceArea(const TriMesh& mesh);
 /// Signed enclosed volume (divergence theorem); positive for an outward-oriented closed mesh.
 double signedVolume(const TriMesh& mesh);
 
+/// Area-weighted vertex normals of a consistently oriented triangle surface (unit length).
+std::vector<Vec3> vertexNormals(const TriMesh& mesh);
+
 } // namespace ligament

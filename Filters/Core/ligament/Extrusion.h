@@ -55,9 +55,6 @@ struct ExtrudedSolid
   double thicknessMedian = 0, thicknessMin = 0, thicknessMax = 0;
 };
 
-/// Area-weighted vertex normals of a consistently oriented triangle surface (unit length).
-std::vector<Vec3> vertexNormals(const TriMesh& mesh);
-
 /// Extrudes an open, manifold, consistently oriented sheet along its vertex normals into a
 /// watertight prism-layer solid (conforming to the bones when they are given). Throws InputError for a bad sheet or thickness, and
 /// AlgorithmError when the thickness folds the offset surface (thickness too large for the

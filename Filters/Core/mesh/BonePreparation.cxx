@@ -1,7 +1,6 @@
 #include "BonePreparation.h"
 
 #include "BoneAxis.h"
-#include "LandmarkPlacement.h"
 #include "MeshChecks.h"
 #include "RigidAlignment.h"
 #include "Similarity.h"
@@ -115,7 +114,7 @@ std::pair<double, double> extentAlong(const std::vector<Vec3>& pts, const Vec3& 
 }
 
 /// A reproducible sign for an axis: its largest coordinate component positive (as
-/// orientedBoneAxis of LandmarkPlacement, so "+axis" means the same in both filters).
+/// orientedBoneAxis of BoneAxis.h, so "+axis" means the same in both filters).
 Vec3 signedAxis(Vec3 a)
 {
   int k = 0;

@@ -1,5 +1,5 @@
 // Rigid motions for the shape-model builder and registration, behind one small function,
-// alignRigidly(moving, fixed): the RigidAlign filter's algorithm (Filters/Core/RigidAlignment.h:
+// alignRigidly(moving, fixed): the RigidAlign filter's algorithm (Filters/Core/mesh/RigidAlignment.h:
 // principal-axis candidates and point-to-plane ICP; proper rotations only, no scaling).
 // Units: mm.
 #pragma once

@@ -17,28 +17,6 @@
 namespace ligament
 {
 
-std::vector<Vec3> vertexNormals(const TriMesh& m)
-{
-  std::vector<Vec3> n(m.points.size(), Vec3::Zero());
-  for (const auto& t : m.triangles)
-  {
-    const Vec3 c = (m.points[t[1]] - m.points[t[0]]).cross(m.points[t[2]] - m.points[t[0]]);
-    for (int k = 0; k < 3; ++k)
-    {
-      n[t[k]] += c; // |c| = 2 * area: area weighting
-    }
-  }
-  for (auto& v : n)
-  {
-    const double len = v.norm();
-    if (len > 0)
-    {
-      v /= len;
-    }
-  }
-  return n;
-}
-
 namespace
 {
 /// The bone's outward normal at a point on (or near) it: of its closest triangle.

@@ -1,6 +1,6 @@
 // Cooperating processes (MPI ranks) for work that can be shared: an interface the core uses
 // without depending on MPI. The VTK layer implements it with ParaView's
-// vtkMultiProcessController (Filters/ShapeModelVtkUtilities.h); a null group means "all work
+// vtkMultiProcessController (Filters/ControllerProcessGroup.h); a null group means "all work
 // in this process". Every member must be called by all processes of the group in the same
 // order (collective calls).
 #pragma once

@@ -3,6 +3,7 @@
 // paper did by hand. Units: millimetres. Details and limits: docs/PlaceLandmarks.md.
 #pragma once
 
+#include "BoneAxis.h" // orientedBoneAxis, endSectionSize
 #include "FacingCrest.h"
 #include "Mesh.h"
 
@@ -83,15 +84,6 @@ struct PlacementResult
   DistalDecision distal;
   std::vector<std::string> warnings;
 };
-
-/// The bone's principal (length) axis with a reproducible sign: its largest coordinate
-/// component is positive (a bone lying along z gets +z). This is what "+axis" and "-axis"
-/// of DistalEndMode refer to.
-Vec3 orientedBoneAxis(const TriMesh& bone);
-
-/// Largest cross-section diameter (mm, perpendicular to `axis`) among the slabs within
-/// `bandFraction` of the bone length from its -axis end (plus == false) or +axis end.
-double endSectionSize(const TriMesh& bone, const Vec3& axis, bool plus, double bandFraction = 0.15);
 
 /// Automatic distal end of a radius or ulna paired with the other one. Rule: the longer bone
 /// of the pair is the ulna (length ratio >= 1.03), the shorter the radius; the radius is

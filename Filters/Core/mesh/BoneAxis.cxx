@@ -5,6 +5,10 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include <algorithm>
+#include <limits>
+#include <vector>
+
 namespace ligament
 {
 
@@ -62,6 +66,50 @@ BoneFrame boneMainAxis(const TriMesh& bone)
   }
   f.length = hi - lo;
   return f;
+}
+
+Vec3 orientedBoneAxis(const TriMesh& bone)
+{
+  Vec3 a = boneMainAxis(bone).axis;
+  Eigen::Index k = 0;
+  a.cwiseAbs().maxCoeff(&k);
+  return a[k] < 0 ? Vec3(-a) : a;
+}
+
+double endSectionSize(const TriMesh& bone, const Vec3& axis, bool plus, double bandFraction)
+{
+  std::vector<double> s(bone.points.size());
+  double lo = std::numeric_limits<double>::max(), hi = -lo;
+  for (std::size_t i = 0; i < bone.points.size(); ++i)
+  {
+    s[i] = bone.points[i].dot(axis);
+    lo = std::min(lo, s[i]);
+    hi = std::max(hi, s[i]);
+  }
+  const double length = hi - lo;
+  const double thickness = std::max(2.0, 0.02 * length);
+  double best = 0;
+  for (double t = 0; t + thickness <= bandFraction * length + 1e-9; t += 0.5 * thickness)
+  {
+    const double a = plus ? hi - t - thickness : lo + t;
+    std::vector<Vec3> q;
+    for (std::size_t i = 0; i < s.size(); ++i)
+    {
+      if (s[i] >= a && s[i] <= a + thickness)
+      {
+        q.push_back(bone.points[i] - s[i] * axis);
+      }
+    }
+    const std::size_t stride = 1 + q.size() / 1500; // bound the quadratic diameter search
+    for (std::size_t i = 0; i < q.size(); i += stride)
+    {
+      for (std::size_t j = i + stride; j < q.size(); j += stride)
+      {
+        best = std::max(best, (q[i] - q[j]).norm());
+      }
+    }
+  }
+  return best;
 }
 
 } // namespace ligament

@@ -1,6 +1,5 @@
 #include "LandmarkTransfer.h"
 
-#include "Extrusion.h" // vertexNormals
 #include "FittingTarget.h"
 #include "GaussianProcess.h"
 #include "MeshChecks.h"
