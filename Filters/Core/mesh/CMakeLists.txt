@@ -1,10 +1,13 @@
 # Bone surfaces: checks, main axis, preparation, refinement, rigid alignment, similarity.
 ligament_core_library(LigamentMesh
   SOURCES
+    BoneAnatomy.cxx
     BoneAxis.cxx
     BonePreparation.cxx
     BoneRefinement.cxx
+    BoneRepair.cxx
     MeshChecks.cxx
     RigidAlignment.cxx
+    RigidLandmarks.cxx
     Similarity.cxx
   DEPENDS LigamentCommon)

@@ -1,4 +1,5 @@
 #include "MeshChecks.h"
+#include "MeshEdges.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
@@ -12,16 +13,6 @@
 
 namespace ligament
 {
-
-namespace
-{
-std::uint64_t edgeKey(int a, int b)
-{
-  const auto lo = static_cast<std::uint64_t>(std::min(a, b));
-  const auto hi = static_cast<std::uint64_t>(std::max(a, b));
-  return (lo << 32) | hi;
-}
-} // namespace
 
 bool selfIntersects(const TriMesh& m)
 {

@@ -3,6 +3,7 @@
 #include "BoneAxis.h"
 
 #include "MeshChecks.h"
+#include "Parallel.h"
 #include "SpatialSearch.h"
 
 #include <Eigen/Cholesky>
@@ -11,17 +12,12 @@
 #include <Eigen/SVD>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <condition_variable>
 #include <cstdint>
-#include <exception>
 #include <functional>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <sstream>
-#include <thread>
 
 namespace ligament
 {
@@ -34,147 +30,8 @@ const char* const kFixedName = "RigidAlign input Fixed";
 /// A size ratio beyond which two meshes are taken to be in different units (mm vs cm: 10).
 constexpr double kUnitsRatio = 8.0;
 
-int threadCount(int requested)
-{
-  if (requested > 0)
-  {
-    return requested;
-  }
-  const unsigned hw = std::thread::hardware_concurrency();
-  return hw > 0 ? static_cast<int>(hw) : 1;
-}
-
-/// A small pool of worker threads kept for one alignment (ICP calls it every iteration).
-/// run(n, fn) runs fn(i) for i in [0, n) in chunks taken from a shared counter; the calling
-/// thread works too and only waits for chunks a worker has actually taken. A worker that is
-/// not scheduled in time (the machine is busy) simply misses the job, instead of making the
-/// caller wait for it to start, as spawning and joining threads every iteration would.
-/// The first exception thrown by fn is rethrown by run after all chunks have stopped.
-class WorkPool
-{
-public:
-  explicit WorkPool(int threads)
-  {
-    for (int t = 1; t < threads; ++t)
-    {
-      workers_.emplace_back([this]() { this->loop(); });
-    }
-  }
-  ~WorkPool()
-  {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_all();
-    for (auto& w : workers_)
-    {
-      w.join();
-    }
-  }
-  WorkPool(const WorkPool&) = delete;
-  WorkPool& operator=(const WorkPool&) = delete;
-
-  template <class Fn>
-  void run(std::size_t n, const Fn& fn)
-  {
-    const std::function<void(std::size_t)> job = fn;
-    const bool shared = !workers_.empty() && n > kChunk;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      job_ = &job;
-      n_ = n;
-      next_.store(0);
-      error_ = nullptr;
-      open_ = shared;
-      ++generation_;
-    }
-    if (shared)
-    {
-      wake_.notify_all();
-    }
-    work();
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      open_ = false;
-      done_.wait(lock, [this]() { return active_ == 0; });
-      job_ = nullptr;
-    }
-    if (error_)
-    {
-      std::rethrow_exception(error_);
-    }
-  }
-
-private:
-  static constexpr std::size_t kChunk = 128;
-
-  void work()
-  {
-    try
-    {
-      for (;;)
-      {
-        const std::size_t b = next_.fetch_add(kChunk);
-        if (b >= n_)
-        {
-          break;
-        }
-        const std::size_t e = std::min(n_, b + kChunk);
-        for (std::size_t i = b; i < e; ++i)
-        {
-          (*job_)(i);
-        }
-      }
-    }
-    catch (...)
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (!error_)
-      {
-        error_ = std::current_exception();
-      }
-      next_.store(n_);
-    }
-  }
-
-  void loop()
-  {
-    std::uint64_t seen = 0;
-    for (;;)
-    {
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        wake_.wait(lock, [&]() { return stop_ || (open_ && generation_ != seen); });
-        if (stop_)
-        {
-          return;
-        }
-        seen = generation_;
-        ++active_;
-      }
-      work();
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        --active_;
-      }
-      done_.notify_all();
-    }
-  }
-
-  std::vector<std::thread> workers_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::condition_variable done_;
-  const std::function<void(std::size_t)>* job_ = nullptr;
-  std::size_t n_ = 0;
-  std::atomic<std::size_t> next_{ 0 };
-  bool open_ = false;
-  bool stop_ = false;
-  std::uint64_t generation_ = 0;
-  int active_ = 0;
-  std::exception_ptr error_;
-};
+using detail::threadCount;
+using detail::WorkPool;
 
 /// Closest point to p on triangle (a, b, c) (Ericson, Real-Time Collision Detection, 5.1.5).
 Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c)
@@ -659,68 +516,6 @@ double cbrtAbsDet(const Eigen::Matrix4d& T)
   return std::cbrt(std::abs(T.topLeftCorner<3, 3>().determinant()));
 }
 } // namespace
-
-Eigen::Matrix4d landmarkTransform(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
-  bool scaling, bool mirrored, const std::string& what)
-{
-  if (from.size() != to.size())
-  {
-    throw InputError(what + ": " + std::to_string(from.size()) + " Moving landmarks but " +
-      std::to_string(to.size()) + " Fixed landmarks; give the same landmarks, in the same "
-      "order, on both");
-  }
-  if (from.size() < 3)
-  {
-    throw InputError(what + ": " + std::to_string(from.size()) +
-      " landmark pairs; at least 3 (not on one line) are needed");
-  }
-  requireFinitePoints(from, what + " (Moving)");
-  requireFinitePoints(to, what + " (Fixed)");
-  const double n = static_cast<double>(from.size());
-  Vec3 mx = Vec3::Zero(), my = Vec3::Zero();
-  for (std::size_t i = 0; i < from.size(); ++i)
-  {
-    mx += from[i];
-    my += to[i];
-  }
-  mx /= n;
-  my /= n;
-  Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();
-  double varX = 0;
-  for (std::size_t i = 0; i < from.size(); ++i)
-  {
-    sigma += (to[i] - my) * (from[i] - mx).transpose();
-    varX += (from[i] - mx).squaredNorm();
-  }
-  sigma /= n;
-  varX /= n;
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Vector3d d = svd.singularValues();
-  if (!(d[1] > 1e-9 * std::max(d[0], 1e-300)))
-  {
-    throw InputError(what + ": the landmarks lie on one line (or coincide), so they do not "
-                            "fix a rotation; use at least 3 landmarks that span a triangle");
-  }
-  Eigen::Vector3d S = Eigen::Vector3d::Ones();
-  const double du = svd.matrixU().determinant() * svd.matrixV().determinant();
-  S[2] = mirrored ? -du : du;
-  const Eigen::Matrix3d R = svd.matrixU() * S.asDiagonal() * svd.matrixV().transpose();
-  const double s = scaling && varX > 0 ? d.dot(S) / varX : 1.0;
-  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-  T.topLeftCorner<3, 3>() = s * R;
-  T.topRightCorner<3, 1>() = my - s * R * mx;
-  return T;
-}
-
-std::vector<Vec3> transformPoints(const Eigen::Matrix4d& T, const std::vector<Vec3>& p)
-{
-  std::vector<Vec3> out(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i)
-  {
-    out[i] = apply(T, p[i]);
-  }
-  return out;
-}
 
 RigidAlignmentResult alignRigid(
   const TriMesh& moving, const TriMesh& fixed, const RigidAlignmentOptions& opt)
