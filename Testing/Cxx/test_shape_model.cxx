@@ -513,9 +513,9 @@ TEST(ShapeAlignment, RecoversARigidMotion)
   const TriMesh fixed = boneLike(3);
   const RigidMotion m = smallMotion(Vec3(1, 2, 0.5), 0.5, Vec3(5, -3, 8));
   const TriMesh moving = transformed(fixed, m);
-  const RigidAlignmentReport r = alignRigidly(moving, fixed);
-  EXPECT_LT(r.rmsDistance, 1e-3);
-  const RigidMotion back = r.motion.after(m);
+  const RigidAlignmentResult r = alignRigid(moving, fixed);
+  EXPECT_LT(r.rmsDistanceAll, 1e-3);
+  const RigidMotion back = rigidMotion(r.transform).after(m);
   EXPECT_LT((back.rotation - Eigen::Matrix3d::Identity()).norm(), 1e-3);
   EXPECT_LT(back.translation.norm(), 1e-2);
 }
@@ -623,7 +623,11 @@ TEST(ShapeModelBuilder, LandmarksHoldTheShaftPositionOfALongerBone)
   // Landmark-weighted ICP: near the truth; surface ICP alone from the same start slides off.
   bo.surfaceAlignment = true;
   const ModelBuildingResult w = buildShapeModel({ ref, transformed(longer, m) }, lms, bo);
-  const RigidMotion surfaceOnly = alignRigidly(transformed(longer, m), ref, &kabsch).motion;
+  RigidAlignmentOptions fromKabsch; // ICP alone, from the landmarks' fit
+  fromKabsch.usePrincipalAxes = false;
+  const RigidMotion surfaceOnly =
+    rigidMotion(alignRigid(transformed(transformed(longer, m), kabsch), ref, fromKabsch).transform)
+      .after(kabsch);
   auto angleOf = [](const Eigen::Matrix3d& R) {
     return std::acos(std::min(1.0, (R.trace() - 1.0) / 2.0)) * 180.0 / M_PI;
   };

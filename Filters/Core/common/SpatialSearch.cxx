@@ -82,7 +82,7 @@ std::vector<int> PointIndex::kNearest(const Vec3& q, int k) const
 namespace
 {
 // Intersection tests (segmentCrosses, rayCrossings) with exact predicates; closest-point
-// queries in plain double arithmetic (as FittingTarget): CGAL's closest-point traversal with
+// queries in plain double arithmetic (also shape-model fitting's target): CGAL's closest-point traversal with
 // Epick spends most of its time in filtered sphere/box and orientation predicates, while the
 // constructed closest point is computed in double either way.
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;

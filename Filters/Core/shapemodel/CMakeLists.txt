@@ -2,7 +2,6 @@
 # (Spectra), shape alignment and landmark transfer.
 ligament_core_library(LigamentShapeModel
   SOURCES
-    FittingTarget.cxx
     GaussianProcess.cxx
     LandmarkTransfer.cxx
     ShapeAlignment.cxx

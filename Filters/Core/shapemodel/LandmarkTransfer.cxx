@@ -1,6 +1,5 @@
 #include "LandmarkTransfer.h"
 
-#include "FittingTarget.h"
 #include "GaussianProcess.h"
 #include "MeshChecks.h"
 #include "SpatialSearch.h"
@@ -128,7 +127,7 @@ LandmarkTransferResult transferLandmarks(
   {
     throw InputError("TransferLandmarks: the number of pose refinements must be >= 0");
   }
-  const FittingTarget target(patient);
+  const SurfaceIndex target(patient);
   FittingOptions fo = options.fitting;
   fo.landmarks.clear();
   fo.estimatePose = joint;

@@ -1,6 +1,8 @@
 #include "ShapeModelBuilder.h"
+#include "TextFormat.h"
 
 #include "MeshChecks.h"
+#include "RigidAlignment.h"
 #include "SpatialSearch.h"
 
 #include <Eigen/SVD>
@@ -316,18 +318,21 @@ ModelBuildingResult buildShapeModel(const std::vector<TriMesh>& shapes,
       bool done = false;
       if (useLandmarks && refLandmarks.size() >= 3)
       {
-        AlignmentLandmarks pairs;
-        pairs.weight = o.alignmentLandmarkWeight;
+        // Landmark-weighted ICP from the landmarks' fit (RigidAlignmentOptions::landmarkWeight).
+        RigidAlignmentOptions ro;
+        ro.threads = o.threads;
+        ro.usePrincipalAxes = false;
+        ro.landmarkWeight = o.alignmentLandmarkWeight;
         for (const auto& lp : refLandmarks)
         {
-          pairs.moving.push_back(landmarkOf(landmarks[us], lp.first, s, refLandmarks));
-          pairs.fixed.push_back(lp.second);
+          ro.movingLandmarks.push_back(landmarkOf(landmarks[us], lp.first, s, refLandmarks));
+          ro.fixedLandmarks.push_back(lp.second);
         }
         try
         {
           m = o.surfaceAlignment
-            ? alignRigidly(shapes[us], reference, nullptr, o.threads, &pairs).motion
-            : alignPoints(pairs.moving, pairs.fixed);
+            ? rigidMotion(alignRigid(shapes[us], reference, ro).transform)
+            : alignPoints(ro.movingLandmarks, ro.fixedLandmarks);
           done = true;
         }
         catch (const InputError& e)
@@ -338,7 +343,11 @@ ModelBuildingResult buildShapeModel(const std::vector<TriMesh>& shapes,
         }
       }
       if (!done)
-        m = alignRigidly(shapes[us], reference, nullptr, o.threads).motion;
+      {
+        RigidAlignmentOptions ro;
+        ro.threads = o.threads;
+        m = rigidMotion(alignRigid(shapes[us], reference, ro).transform);
+      }
     }
     out.motions[us] = m;
     out.aligned[us] = transformed(shapes[us], m);

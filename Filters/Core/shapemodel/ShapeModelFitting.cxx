@@ -2,7 +2,7 @@
 
 #include "Parallel.h"
 #include "MeshChecks.h"
-#include "FittingTarget.h"
+#include "SpatialSearch.h"
 
 #include <Eigen/Geometry>
 #include <LBFGSB.h>
@@ -53,8 +53,8 @@ struct Objective
 {
   const Eigen::MatrixXd& Q; // 3N x k = basis * diag(sqrt(variance))
   const Eigen::VectorXd& mean;
-  const FittingTarget& target;
-  std::vector<Vec3> hints; // last closest point of every vertex
+  const SurfaceIndex& target;
+  std::vector<SurfaceIndex::Hit> hints; // last closest point of every vertex
   const std::vector<PointObservation>& landmarks;
   double landmarkWeight;
   double eta;
@@ -121,7 +121,7 @@ struct Objective
         const Vec3 x = x3.segment<3>(ii);
         const Vec3 y = A * x + t;
         hints[i] = haveHints ? target.closest(y, hints[i]) : target.closest(y);
-        const Vec3 r = y - hints[i];
+        const Vec3 r = y - hints[i].point;
         residual.segment<3>(ii) = At * r; // pulled back to the model frame (alpha gradient)
         if (pose)
         {
@@ -201,12 +201,12 @@ FittingResult fitShapeModel(
 {
   requireValidModel(model, "shape model fitting");
   requireValidSurface(target, "shape model fitting target surface");
-  const FittingTarget index(target);
+  const SurfaceIndex index(target);
   return fitShapeModel(model, index, options);
 }
 
 FittingResult fitShapeModel(
-  const ShapeModel& model, const FittingTarget& target, const FittingOptions& o)
+  const ShapeModel& model, const SurfaceIndex& target, const FittingOptions& o)
 {
   requireValidModel(model, "shape model fitting");
   const int k = model.rank();
@@ -417,7 +417,7 @@ FittingResult fitShapeModel(
       for (std::size_t i = lo; i < hi; ++i)
       {
         const Vec3 y = f.A0 * out.fitted.points[i] + f.t0;
-        out.residual[i] = (target.closest(y) - y).norm();
+        out.residual[i] = (target.closest(y).point - y).norm();
       }
     });
   double sum = 0, sum2 = 0, mx = 0;

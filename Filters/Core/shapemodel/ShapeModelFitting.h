@@ -6,7 +6,7 @@
 //            + eta * |alpha|^2                                             (prior)
 //
 // where x(alpha) = mean + basis diag(sqrt(variance)) alpha, c_i the closest point of x_i on
-// the target surface (CGAL AABB tree, FittingTarget.h, multi-threaded, each query started
+// the target surface (CGAL AABB tree, SpatialSearch.h SurfaceIndex, multi-threaded, each query started
 // from the vertex's previous closest point), p_l -> y_l the landmark pairs. L-BFGS-B
 // (LBFGS++) with |alpha_j| <= bound, in coarse-to-fine stages of decreasing eta. Units: mm.
 #pragma once
@@ -22,7 +22,7 @@
 namespace ligament
 {
 
-class FittingTarget;
+class SurfaceIndex;
 
 struct FittingOptions
 {
@@ -79,6 +79,6 @@ FittingResult fitShapeModel(
 
 /// Same, with a prebuilt index of the target (reuse when fitting several models to it).
 FittingResult fitShapeModel(
-  const ShapeModel& model, const FittingTarget& target, const FittingOptions& options);
+  const ShapeModel& model, const SurfaceIndex& target, const FittingOptions& options);
 
 } // namespace ligament
