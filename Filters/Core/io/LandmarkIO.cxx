@@ -1,5 +1,8 @@
 #include "LandmarkIO.h"
 
+#include "AtomicFile.h"
+#include "TextFormat.h"
+
 #include "ShapeModel.h"
 #include "JsonText.h"
 #include "StatismoIO.h"
@@ -518,23 +521,6 @@ std::vector<Landmark> readPP(const std::string& path)
   return out;
 }
 
-std::string xmlAttr(const std::string& s)
-{
-  std::string out;
-  for (char c : s)
-  {
-    switch (c)
-    {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 std::vector<Landmark> readScalismo(const std::string& path)
 {
   readText(path); // existence, emptiness
@@ -547,43 +533,6 @@ std::vector<Landmark> readScalismo(const std::string& path)
     out.push_back({ m.label, m.position });
   }
   return out;
-}
-
-void writeTextAtomic(const std::string& path, const std::string& text)
-{
-  std::string tmpl = path + ".tmp-XXXXXX";
-  std::vector<char> buf(tmpl.begin(), tmpl.end());
-  buf.push_back('\0');
-  const int fd = mkstemp(buf.data());
-  if (fd < 0)
-    throw InputError("writing landmark file " + path + ": cannot create a temporary file (" +
-      std::strerror(errno) + "); check that the folder exists and is writable");
-  const std::string tmp = buf.data();
-  std::size_t done = 0;
-  while (done < text.size())
-  {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR)
-      continue;
-    if (n <= 0)
-    {
-      const std::string err = std::strerror(errno);
-      ::close(fd);
-      std::remove(tmp.c_str());
-      throw InputError("writing landmark file " + path + " failed (" + err + "; disk full?)");
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  ::fsync(fd);
-  ::fchmod(fd, 0644);
-  ::close(fd);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-  {
-    const std::string err = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw InputError("writing landmark file " + path + ": cannot rename the temporary file "
-                                                       "over it (" + err + ")");
-  }
 }
 
 } // namespace
@@ -727,7 +676,7 @@ void writeLandmarks(
       for (const Landmark& l : landmarks)
         out << " <point x=\"" << formatExact(l.position[0]) << "\" y=\""
             << formatExact(l.position[1]) << "\" z=\"" << formatExact(l.position[2])
-            << "\" active=\"1\" name=\"" << xmlAttr(l.label) << "\"/>\n";
+            << "\" active=\"1\" name=\"" << xmlEscape(l.label) << "\"/>\n";
       out << "</PickedPoints>\n";
       break;
     case LandmarkFormat::Csv:
@@ -737,7 +686,7 @@ void writeLandmarks(
             << formatExact(l.position[1]) << "," << formatExact(l.position[2]) << "\n";
       break;
   }
-  writeTextAtomic(path, out.str());
+  writeTextAtomically(path, "writing landmark file", out.str());
 }
 
 bool isLandmarkFile(const std::string& path)

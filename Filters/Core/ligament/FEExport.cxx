@@ -1,5 +1,8 @@
 #include "FEExport.h"
 
+#include "AtomicFile.h"
+#include "TextFormat.h"
+
 #include "FiberField.h"
 #include "MeshChecks.h"
 
@@ -94,88 +97,6 @@ void checkSets(const std::vector<FENodeSet>& sets, std::size_t nodes, const std:
         throw InputError(what + ": node set '" + s.name + "' holds node " + std::to_string(v) +
           " outside the mesh");
   }
-}
-
-/// Writes through `body` to a temporary file in the folder of `path`, then renames it over
-/// `path`, so that readers never see a half-written file.
-void writeAtomically(const std::string& path, const std::string& what,
-  const std::function<void(std::FILE*)>& body)
-{
-  namespace fs = std::filesystem;
-  if (path.empty())
-    throw InputError(what + ": no file name given; set FileName");
-  const fs::path target(path);
-  fs::path folder = target.parent_path();
-  if (folder.empty())
-    folder = ".";
-  std::error_code ec;
-  if (!fs::is_directory(folder, ec))
-    throw InputError(what + ": cannot write '" + path + "': the folder '" + folder.string() +
-      "' does not exist; create it or choose another folder");
-  if (fs::is_directory(target, ec))
-    throw InputError(what + ": cannot write '" + path + "': it is a folder; give a file name");
-  std::string tmp = (folder / ("." + target.filename().string() + ".tmpXXXXXX")).string();
-  std::vector<char> name(tmp.begin(), tmp.end());
-  name.push_back('\0');
-  const int fd = ::mkstemp(name.data());
-  if (fd < 0)
-    throw InputError(what + ": cannot write in folder '" + folder.string() + "' (" +
-      std::strerror(errno) + "); check its permissions or choose another folder");
-  tmp = name.data();
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
-  std::FILE* f = ::fdopen(fd, "w");
-  if (!f)
-  {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw InputError(what + ": cannot open a temporary file in '" + folder.string() + "'");
-  }
-  std::vector<char> buffer(1 << 20);
-  std::setvbuf(f, buffer.data(), _IOFBF, buffer.size());
-  try
-  {
-    body(f);
-  }
-  catch (...)
-  {
-    std::fclose(f);
-    ::unlink(tmp.c_str());
-    throw;
-  }
-  const bool failed = std::fflush(f) != 0 || std::ferror(f) || ::fsync(fd) != 0;
-  const int err = errno;
-  if (std::fclose(f) != 0 || failed)
-  {
-    ::unlink(tmp.c_str());
-    throw InputError(what + ": writing '" + path + "' failed (" + std::strerror(err) +
-      "); is the disk full?");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-  {
-    const int e = errno;
-    ::unlink(tmp.c_str());
-    throw InputError(what + ": cannot replace '" + path + "' (" + std::strerror(e) +
-      "); check the permissions of the file and folder");
-  }
-}
-
-std::string xmlEscape(const std::string& s)
-{
-  std::string o;
-  for (char c : s)
-  {
-    switch (c)
-    {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
 }
 
 std::string commentSafe(const std::string& s)
@@ -423,19 +344,43 @@ void writeIds(std::FILE* f, const std::vector<int>& nodes)
 }
 } // namespace
 
+namespace
+{
+/// What both writers check and derive first: the mesh, node sets and model checked, the part
+/// and surface names, the boundary faces.
+struct Checked
+{
+  const FEStaticModel* model = nullptr;
+  std::string part, surface;
+  std::vector<BoundaryFace> faces;
+};
+
+Checked checkedInput(const TetMesh& mesh, const std::vector<FENodeSet>& sets,
+  const FEExportOptions& options, const std::string& what)
+{
+  validateMesh(mesh, what);
+  checkSets(sets, mesh.points.size(), what);
+  Checked c;
+  c.model = options.model;
+  if (c.model)
+    checkModel(*c.model, mesh, sets, what);
+  c.part = feName(options.partName);
+  c.surface = feName(options.surfaceName);
+  c.faces = boundaryFaces(mesh);
+  return c;
+}
+} // namespace
+
 void writeFEBio(const std::string& path, const TetMesh& mesh, const std::vector<FENodeSet>& sets,
   const FEExportOptions& options)
 {
   const std::string what = "FEBio writer";
-  validateMesh(mesh, what);
-  checkSets(sets, mesh.points.size(), what);
-  const FEStaticModel* model = options.model;
-  if (model)
-    checkModel(*model, mesh, sets, what);
-  const std::string part = feName(options.partName);
-  const std::string surface = feName(options.surfaceName);
-  const std::vector<BoundaryFace> faces = boundaryFaces(mesh);
-  writeAtomically(path, what, [&](std::FILE* f) {
+  const Checked in = checkedInput(mesh, sets, options, what);
+  const FEStaticModel* model = in.model;
+  const std::string& part = in.part;
+  const std::string& surface = in.surface;
+  const std::vector<BoundaryFace>& faces = in.faces;
+  writeFileAtomically(path, what, [&](std::FILE* f) {
     std::fputs("<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n", f);
     std::fprintf(f, "<!-- %s -->\n", commentSafe(options.heading).c_str());
     std::fputs("<febio_spec version=\"4.0\">\n", f);
@@ -563,18 +508,15 @@ void writeAbaqus(const std::string& path, const TetMesh& mesh, const std::vector
   const FEExportOptions& options)
 {
   const std::string what = "Abaqus writer";
-  validateMesh(mesh, what);
-  checkSets(sets, mesh.points.size(), what);
-  const FEStaticModel* model = options.model;
-  if (model)
-    checkModel(*model, mesh, sets, what);
-  const std::string part = feName(options.partName);
-  const std::string surface = feName(options.surfaceName);
-  const std::vector<BoundaryFace> faces = boundaryFaces(mesh);
+  const Checked in = checkedInput(mesh, sets, options, what);
+  const FEStaticModel* model = in.model;
+  const std::string& part = in.part;
+  const std::string& surface = in.surface;
+  const std::vector<BoundaryFace>& faces = in.faces;
   std::vector<int> byFace[4];
   for (const auto& bf : faces)
     byFace[bf.face].push_back(bf.tet + 1);
-  writeAtomically(path, what, [&](std::FILE* f) {
+  writeFileAtomically(path, what, [&](std::FILE* f) {
     std::string heading = options.heading;
     std::replace(heading.begin(), heading.end(), '\n', ' ');
     std::fprintf(f, "*HEADING\n%s\n", heading.c_str());

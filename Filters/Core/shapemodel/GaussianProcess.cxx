@@ -1,4 +1,5 @@
 #include "GaussianProcess.h"
+#include "TextFormat.h"
 
 #include "Parallel.h"
 #include "MeshChecks.h"
@@ -597,16 +598,6 @@ PosteriorResult posteriorModel(
   pm.builderParameters.emplace_back("posteriorObservations", std::to_string(L));
   pm.builderParameters.emplace_back("posteriorNoiseVariance", num(noiseVariance));
   return out;
-}
-
-std::string isoTimeNow()
-{
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 } // namespace ligament

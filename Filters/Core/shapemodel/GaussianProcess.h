@@ -181,7 +181,4 @@ PosteriorResult posteriorModel(
 /// Throws InputError unless the model is consistent (sizes, finite values, rank >= 1).
 void requireValidModel(const ShapeModel& model, const std::string& what);
 
-/// Current UTC time as ISO 8601 (for ShapeModel::buildTime).
-std::string isoTimeNow();
-
 } // namespace ligament
