@@ -32,20 +32,12 @@ struct Labelled
 /// and tetrahedralized; labels 1 / 2 on the two contact walls.
 Labelled ruledSolid(const Curve& A, const Curve& B, int nu, int nv, double t)
 {
-  TriMesh sheet;
-  for (int j = 0; j <= nv; ++j)
-    for (int i = 0; i <= nu; ++i)
-    {
-      const double u = double(i) / nu, v = double(j) / nv;
-      sheet.points.push_back((1 - v) * A(u) + v * B(u));
-    }
-  auto id = [&](int i, int j) { return j * (nu + 1) + i; };
-  for (int j = 0; j < nv; ++j)
-    for (int i = 0; i < nu; ++i)
-    {
-      sheet.triangles.push_back({ id(i, j), id(i + 1, j), id(i + 1, j + 1) });
-      sheet.triangles.push_back({ id(i, j), id(i + 1, j + 1), id(i, j + 1) });
-    }
+  TriMesh sheet = ligament::testing::gridSheet(0, 1, 0, 1, 0, nu, nv); // (u, v, 0) -> the ruled sheet
+  for (auto& p : sheet.points)
+  {
+    const double u = p.x(), v = p.y();
+    p = (1 - v) * A(u) + v * B(u);
+  }
   ExtrusionOptions eo;
   eo.thickness = t;
   const ExtrudedSolid solid = extrudeSheet(sheet, eo);

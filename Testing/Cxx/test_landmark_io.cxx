@@ -2,6 +2,9 @@
 // Scalismo write them, and error cases.
 #include "LandmarkIO.h"
 
+#include "TestFiles.h"
+#include "TestMeshes.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,40 +17,16 @@
 #include <unistd.h>
 
 using namespace ligament;
+using ligament::testing::bytes;
+using ligament::testing::messageOf;
+using ligament::testing::writeBytes;
 
 namespace
 {
 
-std::string tempDir()
-{
-  static const std::string* dir = [] {
-    std::string t = ::testing::TempDir() + "landmark_io_XXXXXX";
-    std::vector<char> b(t.begin(), t.end());
-    b.push_back('\0');
-    if (!mkdtemp(b.data()))
-    {
-      std::abort();
-    }
-    auto* path = new std::string(b.data());
-    std::atexit([] { std::filesystem::remove_all(tempDir()); });
-    return path;
-  }();
-  return *dir;
-}
+std::string tempDir() { return ligament::testing::tempFolder("landmark_io"); }
 
 std::string tmp(const std::string& name) { return tempDir() + "/" + name; }
-
-void writeBytes(const std::string& path, const std::string& b)
-{
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  f << b;
-}
-
-std::string bytes(const std::string& path)
-{
-  std::ifstream f(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
 
 std::vector<Landmark> sample()
 {
@@ -58,22 +37,6 @@ std::vector<Landmark> sample()
     { "comma, \"quoted\" & <xml>", Vec3(-0.0, 5e-300, 1.7976931348623157e308) },
     { "Ulna_1", Vec3(std::nextafter(1.0, 2.0), 9.999999999999998, -7.0) },
   };
-}
-
-/// The message of the InputError `f` throws (fails the test when it does not throw).
-template <class F>
-std::string errorOf(F&& f)
-{
-  try
-  {
-    f();
-  }
-  catch (const InputError& e)
-  {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return {};
 }
 
 const char* const kExtensions[] = { ".mrk.json", ".fcsv", ".json", ".pp", ".csv" };
@@ -88,7 +51,7 @@ TEST(LandmarkIO, FormatFromExtension)
   EXPECT_EQ(landmarkFormatFromPath("x.landmarks.json"), LandmarkFormat::ScalismoJson);
   EXPECT_EQ(landmarkFormatFromPath("x.pp"), LandmarkFormat::MeshLabPP);
   EXPECT_EQ(landmarkFormatFromPath("x.CSV"), LandmarkFormat::Csv);
-  const std::string msg = errorOf([] { landmarkFormatFromPath("x.txt"); });
+  const std::string msg = messageOf([] { landmarkFormatFromPath("x.txt"); });
   EXPECT_NE(msg.find("x.txt"), std::string::npos) << msg;
   EXPECT_NE(msg.find(".mrk.json"), std::string::npos) << msg;
   EXPECT_THROW(readLandmarks(tmp("none.vtp")), InputError);
@@ -154,7 +117,7 @@ TEST(LandmarkIO, WritesAtomicallyAndLeavesNoTemporaryFiles)
   }
   EXPECT_EQ(files, 6);
   const std::string msg =
-    errorOf([&] { writeLandmarks(tmp("no/such/folder/x.csv"), sample()); });
+    messageOf([&] { writeLandmarks(tmp("no/such/folder/x.csv"), sample()); });
   EXPECT_NE(msg.find("temporary file"), std::string::npos) << msg;
 }
 
@@ -261,11 +224,11 @@ TEST(LandmarkIO, SlicerFcsvAsSlicerWritesIt)
   EXPECT_EQ(readLandmarks(tmp("ras2.fcsv"))[0].position, Vec3(-10.5, 20.25, 30));
   writeBytes(tmp("badcs.fcsv"),
     "# Markups fiducial file version = 4.11\n# CoordinateSystem = IJK\n1,1,2,3,0,0,0,1,1,1,0,A,,\n");
-  const std::string msg = errorOf([&] { readLandmarks(tmp("badcs.fcsv")); });
+  const std::string msg = messageOf([&] { readLandmarks(tmp("badcs.fcsv")); });
   EXPECT_NE(msg.find("line 2"), std::string::npos) << msg;
   EXPECT_NE(msg.find("IJK"), std::string::npos) << msg;
   writeBytes(tmp("noversion.fcsv"), "1,1,2,3,0,0,0,1,1,1,0,A,,\n");
-  EXPECT_NE(errorOf([&] { readLandmarks(tmp("noversion.fcsv")); }).find("version"),
+  EXPECT_NE(messageOf([&] { readLandmarks(tmp("noversion.fcsv")); }).find("version"),
     std::string::npos);
 }
 
@@ -390,31 +353,31 @@ TEST(LandmarkIO, ErrorsNameTheFileAndThePlace)
   {
     const std::string path = tmp(c.name);
     writeBytes(path, c.text);
-    const std::string msg = errorOf([&] { readLandmarks(path); });
+    const std::string msg = messageOf([&] { readLandmarks(path); });
     EXPECT_NE(msg.find(path), std::string::npos) << c.name << ": " << msg;
     EXPECT_NE(msg.find(c.expect), std::string::npos) << c.name << ": " << msg;
     EXPECT_FALSE(isLandmarkFile(path)) << c.name;
   }
-  EXPECT_NE(errorOf([] { readLandmarks(tmp("nothere.csv")); }).find("not found"), std::string::npos);
+  EXPECT_NE(messageOf([] { readLandmarks(tmp("nothere.csv")); }).find("not found"), std::string::npos);
 }
 
 TEST(LandmarkIO, WritingRefusesInvalidLandmarks)
 {
   std::vector<Landmark> l = sample();
   l[2].position[1] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(errorOf([&] { writeLandmarks(tmp("refused_nan.csv"), l); }).find("NaN"), std::string::npos);
+  EXPECT_NE(messageOf([&] { writeLandmarks(tmp("refused_nan.csv"), l); }).find("NaN"), std::string::npos);
   l = sample();
   l[3].label = "";
-  EXPECT_NE(errorOf([&] { writeLandmarks(tmp("e.fcsv"), l); }).find("empty label"), std::string::npos);
+  EXPECT_NE(messageOf([&] { writeLandmarks(tmp("e.fcsv"), l); }).find("empty label"), std::string::npos);
   l = sample();
   l[3].label = "two\nlines";
-  EXPECT_NE(errorOf([&] { writeLandmarks(tmp("e.pp"), l); }).find("control character"),
+  EXPECT_NE(messageOf([&] { writeLandmarks(tmp("e.pp"), l); }).find("control character"),
     std::string::npos);
   l = sample();
   l[3].label = " padded";
-  EXPECT_NE(errorOf([&] { writeLandmarks(tmp("e.json"), l); }).find("white space"),
+  EXPECT_NE(messageOf([&] { writeLandmarks(tmp("e.json"), l); }).find("white space"),
     std::string::npos);
-  EXPECT_NE(errorOf([&] { writeLandmarks(tmp("e.mrk.json"), {}); }).find("no landmarks"),
+  EXPECT_NE(messageOf([&] { writeLandmarks(tmp("e.mrk.json"), {}); }).find("no landmarks"),
     std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(tmp("refused_nan.csv")));
 }
@@ -423,23 +386,23 @@ TEST(LandmarkIO, SyntaxErrorsGiveLineAndColumn)
 {
   // JSON (nlohmann-json's byte offset as line and column; column 21 is the stray "}"), both formats
   writeBytes(tmp("pos.mrk.json"), "{\"markups\": [\n {\"controlPoints\": [}\n]}");
-  std::string msg = errorOf([] { readLandmarks(tmp("pos.mrk.json")); });
+  std::string msg = messageOf([] { readLandmarks(tmp("pos.mrk.json")); });
   EXPECT_NE(msg.find("line 2 column 21: invalid JSON"), std::string::npos) << msg;
   writeBytes(tmp("pos.json"), "[\n {\"id\": \"A\", \"coordinates\": [1, 2, 3]}\n {\"id\": \"B\"}]");
-  msg = errorOf([] { readLandmarks(tmp("pos.json")); });
+  msg = messageOf([] { readLandmarks(tmp("pos.json")); });
   EXPECT_NE(msg.find("line 3 column 2: invalid JSON"), std::string::npos) << msg;
   EXPECT_NE(msg.find("expected Scalismo landmark JSON"), std::string::npos) << msg;
   writeBytes(tmp("trunc2.json"), "[\n {\"id\": \"A\", \"coordinates\": [1, 2");
-  msg = errorOf([] { readLandmarks(tmp("trunc2.json")); });
+  msg = messageOf([] { readLandmarks(tmp("trunc2.json")); });
   EXPECT_NE(msg.find("line 2"), std::string::npos) << msg;
   EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
   // XML (expat's line and column)
   writeBytes(tmp("pos.pp"), "<PickedPoints>\n <point x=\"1\" x=\"2\" z=\"3\" name=\"A\"/>\n</PickedPoints>\n");
-  msg = errorOf([] { readLandmarks(tmp("pos.pp")); });
+  msg = messageOf([] { readLandmarks(tmp("pos.pp")); });
   EXPECT_NE(msg.find("line 2 column"), std::string::npos) << msg;
   EXPECT_NE(msg.find("invalid XML: duplicate attribute"), std::string::npos) << msg;
   writeBytes(tmp("trunc2.pp"), "<PickedPoints>\n <point x=\"1\" y=\"2\" z=\"3\" name=\"A\"/>\n");
-  msg = errorOf([] { readLandmarks(tmp("trunc2.pp")); });
+  msg = messageOf([] { readLandmarks(tmp("trunc2.pp")); });
   EXPECT_NE(msg.find("missing </PickedPoints>"), std::string::npos) << msg;
   EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
   // JSON "-0" is the integer 0 (RFC 8259, nlohmann-json); the writers write negative zero as

@@ -1,6 +1,8 @@
 // Statismo 0.9 shape-model files: round trip, layout dataset by dataset, error cases.
 #include "StatismoIO.h"
 
+#include "TestFiles.h"
+
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
@@ -19,42 +21,15 @@
 #include <unistd.h>
 
 using namespace ligament;
+using ligament::testing::bytes;
+using ligament::testing::writeBytes;
 
 namespace
 {
 
-/// A folder for this test process, removed at exit (the path lives on the heap, so it outlives
-/// static destruction).
-std::string tempDir()
-{
-  static const std::string* dir = [] {
-    std::string t = ::testing::TempDir() + "statismo_io_XXXXXX";
-    std::vector<char> b(t.begin(), t.end());
-    b.push_back('\0');
-    if (!mkdtemp(b.data()))
-    {
-      std::abort();
-    }
-    auto* path = new std::string(b.data());
-    std::atexit([] { std::filesystem::remove_all(tempDir()); });
-    return path;
-  }();
-  return *dir;
-}
+std::string tempDir() { return ligament::testing::tempFolder("statismo_io"); }
 
 std::string tmp(const std::string& name) { return tempDir() + "/" + name; }
-
-std::string bytes(const std::string& path)
-{
-  std::ifstream f(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
-
-void writeBytes(const std::string& path, const std::string& b)
-{
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  f << b;
-}
 
 /// An octahedron with two orthonormal modes, noise, landmarks and builder info.
 ShapeModel makeModel()
