@@ -1,6 +1,11 @@
 #include "MeshConversion.h"
 
+#include <set>
+
 #include <vtkCellArray.h>
+#include <vtkVariant.h>
+#include <vtkPointSet.h>
+#include <vtkAbstractArray.h>
 #include <vtkCellData.h>
 #include <vtkIntArray.h>
 #include <vtkPointData.h>
@@ -247,6 +252,64 @@ void addField(vtkFieldData* fd, const char* name, const Vec3& value)
   a->SetName(name);
   a->SetNumberOfComponents(3);
   a->InsertNextTuple(value.data());
+  fd->AddArray(a);
+}
+
+vtkSmartPointer<vtkPolyData> landmarksToPolyData(const LabelledPoints& landmarks)
+{
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> verts;
+  vtkNew<vtkStringArray> labels;
+  labels->SetName("Label");
+  for (const auto& [label, p] : landmarks)
+  {
+    const vtkIdType id = pts->InsertNextPoint(p.data());
+    verts->InsertNextCell(1, &id);
+    labels->InsertNextValue(label);
+  }
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  pd->SetPoints(pts);
+  pd->SetVerts(verts);
+  pd->GetPointData()->AddArray(labels);
+  return pd;
+}
+
+LabelledPoints labelledPoints(vtkPointSet* ps, const std::string& what)
+{
+  LabelledPoints out;
+  if (!ps || ps->GetNumberOfPoints() == 0)
+  {
+    return out;
+  }
+  vtkAbstractArray* labels = ps->GetPointData()->GetAbstractArray("Label");
+  if (!labels)
+  {
+    throw InputError(what + " has no point array 'Label'; name each landmark point with a "
+                            "string point array called Label");
+  }
+  std::set<std::string> seen;
+  for (vtkIdType i = 0; i < ps->GetNumberOfPoints(); ++i)
+  {
+    const std::string label = labels->GetVariantValue(i).ToString();
+    if (!seen.insert(label).second)
+    {
+      throw InputError(what + ": landmark label '" + label + "' appears more than once; labels "
+                              "must be unique in each set");
+    }
+    Vec3 p;
+    ps->GetPoint(i, p.data());
+    out.emplace_back(label, p);
+  }
+  return out;
+}
+
+void addIntField(vtkFieldData* fd, const char* name, long long value)
+{
+  vtkNew<vtkIntArray> a;
+  a->SetName(name);
+  a->SetNumberOfTuples(1);
+  a->SetValue(0, static_cast<int>(value));
   fd->AddArray(a);
 }
 

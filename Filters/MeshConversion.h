@@ -9,6 +9,7 @@
 #include <vtkSmartPointer.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 class vtkDataSet;
@@ -41,12 +42,27 @@ vtkSmartPointer<vtkPolyData> toPolyData(const TriMesh& mesh);
 vtkSmartPointer<vtkPolyData> toRefinedPolyData(
   vtkPolyData* input, const RefinedSurface& refined, const std::vector<int>& contacts);
 
+/// Landmarks: (label, position) pairs, in order.
+using LabelledPoints = std::vector<std::pair<std::string, Vec3>>;
+
+/// The one landmarks -> vtkPolyData conversion (LandmarkReader, TransferLandmarks,
+/// PlaceLandmarksByPercentage, ShapeModelReader): double points, one vertex cell each and the
+/// string point array Label; the filters add their own point arrays.
+vtkSmartPointer<vtkPolyData> landmarksToPolyData(const LabelledPoints& landmarks);
+
+/// The one vtkPointSet -> landmarks conversion: the points with their string point array
+/// `Label` (empty for a missing or empty input); throws InputError naming `what` when the
+/// array is missing or a label repeats.
+LabelledPoints labelledPoints(vtkPointSet* ps, const std::string& what);
+
 /// vtkUnstructuredGrid of VTK_TETRA cells.
 vtkSmartPointer<vtkUnstructuredGrid> toUnstructuredGrid(const TetMesh& mesh);
 
 /// Field-data helpers: one-tuple arrays of a double, an int or a string.
 void addField(vtkFieldData* fd, const char* name, double value);
 void addField(vtkFieldData* fd, const char* name, const std::string& value);
+/// A one-tuple vtkIntArray (counts, ranks).
+void addIntField(vtkFieldData* fd, const char* name, long long value);
 /// A one-tuple, three-component field-data array (a point or a direction).
 void addField(vtkFieldData* fd, const char* name, const Vec3& value);
 /// Reads a one-tuple, three-component numeric field-data array (as addField writes it, for
@@ -54,24 +70,35 @@ void addField(vtkFieldData* fd, const char* name, const Vec3& value);
 /// not finite.
 bool readField(vtkFieldData* fd, const char* name, Vec3& value);
 
-/// Runs `body`, turning InputError / AlgorithmError / any std::exception into a VTK error on
-/// `self` (shown in ParaView's Output Messages, raised in pvpython) and a 0 return, so that a
-/// failing filter never crashes the application.
-template <class Body>
-int guarded(vtkAlgorithm* self, Body&& body)
+/// Appends `line` to a newline-separated `text` (WarningText).
+inline void appendLine(std::string& text, const std::string& line)
 {
+  text += (text.empty() ? "" : "\n") + line;
+}
+
+/// Runs `body`, turning InputError / AlgorithmError / any std::exception into a VTK error on
+/// `self` (shown in ParaView's Output Messages, raised in pvpython), the message in
+/// `errorText` and a 0 return, so that a failing filter never crashes the application. Clears
+/// `errorText` and `warningText` first (the ErrorText / WarningText of vtkLigamentAlgorithm
+/// and vtkLigamentWriter, which call it).
+template <class Body>
+int runGuarded(vtkAlgorithm* self, std::string& errorText, std::string& warningText, Body&& body)
+{
+  errorText.clear();
+  warningText.clear();
   try
   {
     return body();
   }
   catch (const std::exception& e)
   {
-    vtkErrorWithObjectMacro(self, << e.what());
+    errorText = e.what();
   }
   catch (...)
   {
-    vtkErrorWithObjectMacro(self, << "unexpected non-standard exception");
+    errorText = std::string(self->GetClassName()) + ": unexpected non-standard exception";
   }
+  vtkErrorWithObjectMacro(self, << errorText);
   return 0;
 }
 

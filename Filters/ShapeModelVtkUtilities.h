@@ -3,14 +3,17 @@
 // parameters, and the model as a vtkPolyData. Header-only (inline).
 #pragma once
 
+#include "BoneSide.h"
 #include "MeshChecks.h"
 #include "MeshConversion.h"
+#include "ShapeModel.h"
 #include "ShapeModelBuilder.h"
 
 #include <vtkAbstractArray.h>
 #include <vtkCompositeDataIterator.h>
 #include <vtkCompositeDataSet.h>
 #include <vtkDataObject.h>
+#include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkInformation.h>
@@ -78,36 +81,6 @@ inline std::vector<TriMesh> shapesOf(vtkDataObject* input, const std::string& wh
   return shapes;
 }
 
-/// (label, position) pairs of a point set with a string point array `Label`.
-inline LandmarkSet labelledPoints(vtkPointSet* ps, const std::string& what)
-{
-  LandmarkSet out;
-  if (!ps || ps->GetNumberOfPoints() == 0)
-  {
-    return out;
-  }
-  vtkAbstractArray* labels = ps->GetPointData()->GetAbstractArray("Label");
-  if (!labels)
-  {
-    throw InputError(what + " has no point array 'Label'; name each landmark point with a "
-                            "string point array called Label");
-  }
-  std::set<std::string> seen;
-  for (vtkIdType i = 0; i < ps->GetNumberOfPoints(); ++i)
-  {
-    const std::string label = labels->GetVariantValue(i).ToString();
-    if (!seen.insert(label).second)
-    {
-      throw InputError(what + ": landmark label '" + label + "' appears more than once; labels "
-                              "must be unique in each set");
-    }
-    Vec3 p;
-    ps->GetPoint(i, p.data());
-    out.emplace_back(label, p);
-  }
-  return out;
-}
-
 /// One landmark set per leaf of the (optional) landmark collection.
 inline std::vector<LandmarkSet> landmarkSetsOf(vtkDataObject* input, const std::string& what)
 {
@@ -140,12 +113,16 @@ inline void addArray(vtkFieldData* fd, const char* name, const std::vector<doubl
   fd->AddArray(a);
 }
 
-/// The model as a mesh: mean points, reference triangles, point arrays Mode0.. (3 components,
-/// basis column * sqrt(variance), mm) and field data Variance, NoiseVariance, model landmarks
-/// (LandmarkLabels, LandmarkPointIds).
-inline vtkSmartPointer<vtkPolyData> modelToPolyData(const ShapeModel& model)
+/// The one shape model -> vtkPolyData conversion (BuildShapeModel, ShapeModelReader): the
+/// instance of `weights` (empty: the mean; its points), the reference triangles, point arrays
+/// Mode0.. (3 components, basis column * sqrt(variance), mm), field data Variance,
+/// NoiseVariance, Rank (int), BuildTime and BuilderName (when set), Side (the builder
+/// parameter side, when left/right) and the landmarks (LandmarkLabels, LandmarkPointIds,
+/// LandmarkPositions as labelled on the reference). polyDataToModel reads it back.
+inline vtkSmartPointer<vtkPolyData> modelToPolyData(
+  const ShapeModel& model, const Eigen::VectorXd& weights = Eigen::VectorXd())
 {
-  auto pd = toPolyData(model.instance(Eigen::VectorXd()));
+  auto pd = toPolyData(model.instance(weights));
   const int N = model.numberOfPoints();
   for (int k = 0; k < model.rank(); ++k)
   {
@@ -162,22 +139,136 @@ inline vtkSmartPointer<vtkPolyData> modelToPolyData(const ShapeModel& model)
   vtkFieldData* fd = pd->GetFieldData();
   addArray(fd, "Variance", std::vector<double>(model.variance.data(), model.variance.data() + model.rank()));
   addField(fd, "NoiseVariance", model.noiseVariance);
-  addField(fd, "Rank", static_cast<double>(model.rank()));
+  addIntField(fd, "Rank", model.rank());
+  if (!model.buildTime.empty())
+    addField(fd, "BuildTime", model.buildTime);
+  if (!model.builderName.empty())
+    addField(fd, "BuilderName", model.builderName);
+  for (const auto& kv : model.builderParameters)
+  {
+    if (kv.first == "side" && isKnownSide(kv.second))
+      addField(fd, "Side", kv.second); // the side of the training shapes
+  }
   if (!model.landmarks.empty())
   {
     vtkNew<vtkStringArray> labels;
     labels->SetName("LandmarkLabels");
     vtkNew<vtkIntArray> ids;
     ids->SetName("LandmarkPointIds");
+    vtkNew<vtkDoubleArray> positions;
+    positions->SetName("LandmarkPositions");
+    positions->SetNumberOfComponents(3);
     for (const auto& l : model.landmarks)
     {
       labels->InsertNextValue(l.label);
       ids->InsertNextValue(l.pointId);
+      positions->InsertNextTuple(l.position.data());
     }
     fd->AddArray(labels);
     fd->AddArray(ids);
+    fd->AddArray(positions);
   }
   return pd;
+}
+
+/// A string field data value of a data object, or "" when absent.
+inline std::string stringField(vtkDataObject* d, const char* name)
+{
+  vtkAbstractArray* a = d ? d->GetFieldData()->GetAbstractArray(name) : nullptr;
+  return a && a->GetNumberOfValues() > 0 ? a->GetVariantValue(0).ToString() : std::string();
+}
+
+/// The one vtkPolyData -> shape model conversion (TransferLandmarks, ShapeModelWriter): the
+/// mesh as modelToPolyData writes it, its points the mean. False when the mesh has no
+/// Variance field data or no Mode0 point array (a plain surface: `m` has the reference and
+/// the mean only); throws InputError naming `what` on inconsistent arrays. Landmarks: the
+/// position from LandmarkPositions, else the reference vertex LandmarkPointIds (-1 when
+/// absent).
+inline bool polyDataToModel(vtkPolyData* input, const std::string& what, ShapeModel& m)
+{
+  m.reference = toTriMesh(input, what);
+  const int n = static_cast<int>(m.reference.points.size());
+  m.mean.resize(3 * n);
+  for (int i = 0; i < n; ++i)
+    m.mean.segment<3>(3 * i) = m.reference.points[static_cast<std::size_t>(i)];
+  vtkFieldData* fd = input->GetFieldData();
+  vtkDataArray* variance = fd->GetArray("Variance");
+  if (!variance || variance->GetNumberOfTuples() == 0 || !input->GetPointData()->GetArray("Mode0"))
+  {
+    return false;
+  }
+  const int k = static_cast<int>(variance->GetNumberOfTuples() * variance->GetNumberOfComponents());
+  int modes = 0;
+  while (input->GetPointData()->GetArray(("Mode" + std::to_string(modes)).c_str()))
+    ++modes;
+  if (modes != k)
+  {
+    throw InputError(what + ": the input has " + std::to_string(modes) +
+      " point arrays Mode0.. but " + std::to_string(k) + " variances; they must match (one "
+      "3-component Mode<j> array per variance): connect the output of BuildShapeModel or of a "
+      "ShapeModelReader unchanged");
+  }
+  m.variance.resize(k);
+  m.basis.resize(3 * n, k);
+  for (int j = 0; j < k; ++j)
+  {
+    const double var = variance->GetComponent(j / variance->GetNumberOfComponents(),
+      j % variance->GetNumberOfComponents());
+    vtkDataArray* mode = input->GetPointData()->GetArray(("Mode" + std::to_string(j)).c_str());
+    if (mode->GetNumberOfComponents() != 3)
+    {
+      throw InputError(what + ": point array Mode" + std::to_string(j) + " has " +
+        std::to_string(mode->GetNumberOfComponents()) + " components, expected 3");
+    }
+    if (!(var > 0) || !std::isfinite(var))
+    {
+      throw InputError(what + ": Variance of mode " + std::to_string(j) + " is " +
+        std::to_string(var) + "; it must be > 0 to unscale Mode" + std::to_string(j));
+    }
+    m.variance[j] = var;
+    const double sd = std::sqrt(var);
+    for (int i = 0; i < n; ++i)
+      for (int d = 0; d < 3; ++d)
+        m.basis(3 * i + d, j) = mode->GetComponent(i, d) / sd;
+  }
+  if (vtkDataArray* noise = fd->GetArray("NoiseVariance"))
+    m.noiseVariance = noise->GetNumberOfTuples() ? noise->GetComponent(0, 0) : 0.0;
+  m.buildTime = stringField(input, "BuildTime");
+  const std::string builder = stringField(input, "BuilderName");
+  if (!builder.empty())
+    m.builderName = builder;
+  // The training shapes' side (BuildShapeModel's Side field data), kept as a builder
+  // parameter so that TransferLandmarks can tell whether to mirror the model.
+  const std::string side = stringField(input, "Side");
+  if (isKnownSide(side))
+    m.builderParameters.emplace_back("side", side);
+  auto* labels = vtkStringArray::SafeDownCast(fd->GetAbstractArray("LandmarkLabels"));
+  vtkDataArray* ids = fd->GetArray("LandmarkPointIds");
+  vtkDataArray* positions = fd->GetArray("LandmarkPositions");
+  if (!labels)
+    return true;
+  const vtkIdType nl = labels->GetNumberOfValues();
+  if ((ids && ids->GetNumberOfTuples() != nl) ||
+    (positions && (positions->GetNumberOfTuples() != nl || positions->GetNumberOfComponents() != 3)))
+  {
+    throw InputError(what + ": field data LandmarkLabels, LandmarkPointIds and "
+                            "LandmarkPositions (3 components) must have one entry per landmark");
+  }
+  for (vtkIdType i = 0; i < nl; ++i)
+  {
+    ModelLandmark l;
+    l.label = labels->GetValue(i);
+    l.pointId = ids ? static_cast<int>(ids->GetComponent(i, 0)) : -1;
+    if (positions)
+      positions->GetTuple(i, l.position.data());
+    else if (l.pointId >= 0 && l.pointId < n)
+      l.position = m.reference.points[static_cast<std::size_t>(l.pointId)];
+    else
+      throw InputError(what + ": landmark '" + l.label +
+        "' has neither a position (LandmarkPositions) nor a valid point id");
+    m.landmarks.push_back(l);
+  }
+  return true;
 }
 
 /// The parameters every shape-model filter shares (kernel, rank, fitting schedule, threads).
@@ -191,12 +282,6 @@ struct TrainingSet
   std::string side; ///< "left"/"right" when every shape's field data Side says so, else ""
 };
 
-/// A string field data value of a data object, or "" when absent.
-inline std::string stringField(vtkDataObject* d, const char* name)
-{
-  vtkAbstractArray* a = d ? d->GetFieldData()->GetAbstractArray(name) : nullptr;
-  return a && a->GetNumberOfValues() > 0 ? a->GetVariantValue(0).ToString() : std::string();
-}
 
 /// The training shapes' field data, as PrepareBone writes it:
 /// - Side ("left"/"right"; swapped when the shape also carries Mirrored = 1, as RigidAlign's
@@ -221,12 +306,9 @@ inline std::vector<std::string> trainingFieldChecks(
   for (std::size_t i = 0; i < leaves.size(); ++i)
   {
     vtkDataObject* d = leaves[i];
-    std::string side = stringField(d, "Side");
     vtkAbstractArray* mirrored = d->GetFieldData()->GetAbstractArray("Mirrored");
-    if (mirrored && mirrored->GetNumberOfValues() > 0 && mirrored->GetVariantValue(0).ToDouble() == 1.0)
-    {
-      side = side == "left" ? "right" : side == "right" ? "left" : side;
-    }
+    const std::string side = effectiveSide(stringField(d, "Side"),
+      mirrored && mirrored->GetNumberOfValues() > 0 && mirrored->GetVariantValue(0).ToDouble() == 1.0);
     if (side == "left" || side == "right")
       ++sided;
     if (side == "left")
@@ -288,21 +370,6 @@ inline TrainingSet trainingSetOf(vtkInformationVector** inputVector, const std::
     requireBoneSurface(t.shapes[i], filter + " shape " + std::to_string(i), nullptr);
   }
   return t;
-}
-
-/// Input ports of the collection filters: 0 Shapes (any collection), 1 Landmarks (optional).
-inline int fillTrainingPortInformation(int port, vtkInformation* info)
-{
-  if (port > 1)
-  {
-    return 0;
-  }
-  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataObject");
-  if (port == 1)
-  {
-    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
-  }
-  return 1;
 }
 
 template <class Filter>

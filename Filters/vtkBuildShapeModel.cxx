@@ -17,9 +17,7 @@ vtkStandardNewMacro(vtkBuildShapeModel);
 
 vtkBuildShapeModel::vtkBuildShapeModel()
 {
-  this->SetNumberOfInputPorts(2);
-  this->SetNumberOfOutputPorts(1);
-  this->AlignRigidly = 1;
+  this->SetPortTypes({ "vtkDataObject", "vtkDataObject?" }, { "vtkPolyData" });
 }
 
 void vtkBuildShapeModel::PrintSelf(ostream& os, vtkIndent indent)
@@ -35,63 +33,51 @@ int vtkBuildShapeModel::RequestUpdateExtent(
   return lvtk::requestWholeInputsOnEveryRank(inputVector, this->GetNumberOfInputPorts());
 }
 
-int vtkBuildShapeModel::FillOutputPortInformation(int, vtkInformation* info)
+bool vtkBuildShapeModel::ComputesEveryPiece(vtkInformationVector* outputVector)
 {
-  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkPolyData");
-  return 1;
+  return this->DistributeRegistrations && lvtk::cooperatingRanks(outputVector) != nullptr;
 }
 
-int vtkBuildShapeModel::FillInputPortInformation(int port, vtkInformation* info)
-{
-  return lvtk::fillTrainingPortInformation(port, info);
-}
-
-int vtkBuildShapeModel::RequestData(
+int vtkBuildShapeModel::RequestLigamentData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  return ligament::vtk::guarded(this, [&]() {
-    // Not data parallel: piece 0 holds the whole model. Under MPI the ranks share the
-    // registrations (every rank runs buildShapeModel with the same inputs), else the other
-    // pieces stay empty.
-    const auto ranks =
-      this->DistributeRegistrations ? lvtk::cooperatingRanks(outputVector) : nullptr;
-    if (!ranks && ligament::vtk::isSecondaryPiece(outputVector))
-    {
-      return 1;
-    }
-    using namespace ligament;
-    const lvtk::TrainingSet training = lvtk::trainingSetOf(inputVector, "BuildShapeModel");
-    for (const auto& w : training.warnings)
-    {
-      if (!ranks || ranks->rank() == 0) // once, not from every rank
-        vtkWarningMacro(<< w);
-    }
-    const std::vector<TriMesh>& shapes = training.shapes;
-    const std::vector<LandmarkSet>& landmarks = training.landmarks;
-    ModelBuildingOptions opt = lvtk::buildingOptions(this);
-    opt.progress = lvtk::progressOf(this, 0.02, 0.98);
-    opt.processes = ranks.get();
-    const ModelBuildingResult r = buildShapeModel(shapes, landmarks, opt);
-    if (ranks && ranks->rank() > 0)
-    {
-      this->UpdateProgress(1.0);
-      return 1; // rank 0 outputs the model
-    }
-    vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-    output->ShallowCopy(lvtk::modelToPolyData(r.model));
-    vtkFieldData* fd = output->GetFieldData();
-    lvtk::addField(fd, "NumberOfShapes", static_cast<double>(shapes.size()));
-    lvtk::addField(fd, "ReferenceIndex", static_cast<double>(r.referenceIndex));
-    lvtk::addField(fd, "GaussianProcessRank", static_cast<double>(r.gpModel.rank()));
-    lvtk::addArray(fd, "RegistrationMeanDistance", r.registrationMeanDistance);
-    lvtk::addArray(fd, "RegistrationRMSDistance", r.registrationRmsDistance);
-    lvtk::addArray(fd, "RegisteredByRank",
-      std::vector<double>(r.registeredBy.begin(), r.registeredBy.end()));
-    if (!training.side.empty())
-    {
-      lvtk::addField(fd, "Side", training.side); // every training shape's side
-    }
+  // Not data parallel: piece 0 holds the whole model. Under MPI the ranks share the
+  // registrations (every rank runs buildShapeModel with the same inputs; ComputesEveryPiece),
+  // else the other pieces stay empty.
+  const auto ranks =
+    this->DistributeRegistrations ? lvtk::cooperatingRanks(outputVector) : nullptr;
+  using namespace ligament;
+  const lvtk::TrainingSet training = lvtk::trainingSetOf(inputVector, "BuildShapeModel");
+  for (const auto& w : training.warnings)
+  {
+    if (!ranks || ranks->rank() == 0) // once, not from every rank
+      this->Warn(w);
+  }
+  const std::vector<TriMesh>& shapes = training.shapes;
+  const std::vector<LandmarkSet>& landmarks = training.landmarks;
+  ModelBuildingOptions opt = lvtk::buildingOptions(this);
+  opt.progress = lvtk::progressOf(this, 0.02, 0.98);
+  opt.processes = ranks.get();
+  const ModelBuildingResult r = buildShapeModel(shapes, landmarks, opt);
+  if (ranks && ranks->rank() > 0)
+  {
     this->UpdateProgress(1.0);
-    return 1;
-  });
+    return 1; // rank 0 outputs the model
+  }
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  output->ShallowCopy(lvtk::modelToPolyData(r.model));
+  vtkFieldData* fd = output->GetFieldData();
+  lvtk::addField(fd, "NumberOfShapes", static_cast<double>(shapes.size()));
+  lvtk::addField(fd, "ReferenceIndex", static_cast<double>(r.referenceIndex));
+  lvtk::addField(fd, "GaussianProcessRank", static_cast<double>(r.gpModel.rank()));
+  lvtk::addArray(fd, "RegistrationMeanDistance", r.registrationMeanDistance);
+  lvtk::addArray(fd, "RegistrationRMSDistance", r.registrationRmsDistance);
+  lvtk::addArray(fd, "RegisteredByRank",
+    std::vector<double>(r.registeredBy.begin(), r.registeredBy.end()));
+  if (!training.side.empty())
+  {
+    lvtk::addField(fd, "Side", training.side); // every training shape's side
+  }
+  this->UpdateProgress(1.0);
+  return 1;
 }

@@ -44,9 +44,10 @@ public:
 protected:
   vtkBuildShapeModel();
   ~vtkBuildShapeModel() override = default;
-  int FillInputPortInformation(int port, vtkInformation* info) override;
-  int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// Under MPI with DistributeRegistrations every rank takes part.
+  bool ComputesEveryPiece(vtkInformationVector* outputVector) override;
+  /// Every rank that takes part needs every training shape.
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int DistributeRegistrations = 1;

@@ -18,9 +18,7 @@ vtkStandardNewMacro(vtkCrossValidateShapeModel);
 
 vtkCrossValidateShapeModel::vtkCrossValidateShapeModel()
 {
-  this->SetNumberOfInputPorts(2);
-  this->SetNumberOfOutputPorts(1);
-  this->AlignRigidly = 1;
+  this->SetPortTypes({ "vtkDataObject", "vtkDataObject?" }, { "vtkTable" });
 }
 
 void vtkCrossValidateShapeModel::PrintSelf(ostream& os, vtkIndent indent)
@@ -28,64 +26,47 @@ void vtkCrossValidateShapeModel::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
 }
 
-int vtkCrossValidateShapeModel::FillOutputPortInformation(int, vtkInformation* info)
-{
-  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkTable");
-  return 1;
-}
-
-int vtkCrossValidateShapeModel::FillInputPortInformation(int port, vtkInformation* info)
-{
-  return lvtk::fillTrainingPortInformation(port, info);
-}
-
-int vtkCrossValidateShapeModel::RequestData(
+int vtkCrossValidateShapeModel::RequestLigamentData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  return ligament::vtk::guarded(this, [&]() {
-    if (ligament::vtk::isSecondaryPiece(outputVector))
-    {
-      return 1; // not data parallel: piece 0 computes the whole result
-    }
-    using namespace ligament;
-    const lvtk::TrainingSet training = lvtk::trainingSetOf(inputVector, "CrossValidateShapeModel");
-    for (const auto& w : training.warnings)
-    {
-      vtkWarningMacro(<< w);
-    }
-    const std::vector<TriMesh>& shapes = training.shapes;
-    const std::vector<LandmarkSet>& landmarks = training.landmarks;
-    ModelBuildingOptions opt = lvtk::buildingOptions(this);
-    opt.progress = lvtk::progressOf(this, 0.02, 0.98);
-    const CrossValidationResult r = crossValidateShapeModel(shapes, landmarks, opt);
-    vtkTable* output = vtkTable::GetData(outputVector, 0);
-    vtkNew<vtkIntArray> shape;
-    shape->SetName("Shape");
-    auto column = [](const std::string& name) {
-      auto a = vtkSmartPointer<vtkDoubleArray>::New();
-      a->SetName(name.c_str());
-      return a;
-    };
-    auto mean = column("MeanDistance"), rms = column("RMSDistance"), mx = column("MaxDistance");
-    std::vector<vtkSmartPointer<vtkDoubleArray>> lm;
-    for (const auto& l : r.landmarkLabels)
-      lm.push_back(column("LandmarkError_" + l));
-    for (const auto& row : r.rows)
-    {
-      shape->InsertNextValue(row.shape);
-      mean->InsertNextValue(row.meanDistance);
-      rms->InsertNextValue(row.rmsDistance);
-      mx->InsertNextValue(row.maxDistance);
-      for (std::size_t l = 0; l < lm.size(); ++l)
-        lm[l]->InsertNextValue(row.landmarkError[l]);
-    }
-    output->AddColumn(shape);
-    output->AddColumn(mean);
-    output->AddColumn(rms);
-    output->AddColumn(mx);
-    for (auto& a : lm)
-      output->AddColumn(a);
-    this->UpdateProgress(1.0);
-    return 1;
-  });
+  using namespace ligament;
+  const lvtk::TrainingSet training = lvtk::trainingSetOf(inputVector, "CrossValidateShapeModel");
+  for (const auto& w : training.warnings)
+  {
+    this->Warn(w);
+  }
+  const std::vector<TriMesh>& shapes = training.shapes;
+  const std::vector<LandmarkSet>& landmarks = training.landmarks;
+  ModelBuildingOptions opt = lvtk::buildingOptions(this);
+  opt.progress = lvtk::progressOf(this, 0.02, 0.98);
+  const CrossValidationResult r = crossValidateShapeModel(shapes, landmarks, opt);
+  vtkTable* output = vtkTable::GetData(outputVector, 0);
+  vtkNew<vtkIntArray> shape;
+  shape->SetName("Shape");
+  auto column = [](const std::string& name) {
+    auto a = vtkSmartPointer<vtkDoubleArray>::New();
+    a->SetName(name.c_str());
+    return a;
+  };
+  auto mean = column("MeanDistance"), rms = column("RMSDistance"), mx = column("MaxDistance");
+  std::vector<vtkSmartPointer<vtkDoubleArray>> lm;
+  for (const auto& l : r.landmarkLabels)
+    lm.push_back(column("LandmarkError_" + l));
+  for (const auto& row : r.rows)
+  {
+    shape->InsertNextValue(row.shape);
+    mean->InsertNextValue(row.meanDistance);
+    rms->InsertNextValue(row.rmsDistance);
+    mx->InsertNextValue(row.maxDistance);
+    for (std::size_t l = 0; l < lm.size(); ++l)
+      lm[l]->InsertNextValue(row.landmarkError[l]);
+  }
+  output->AddColumn(shape);
+  output->AddColumn(mean);
+  output->AddColumn(rms);
+  output->AddColumn(mx);
+  for (auto& a : lm)
+    output->AddColumn(a);
+  this->UpdateProgress(1.0);
+  return 1;
 }

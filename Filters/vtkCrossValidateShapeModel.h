@@ -28,9 +28,7 @@ public:
 protected:
   vtkCrossValidateShapeModel();
   ~vtkCrossValidateShapeModel() override = default;
-  int FillInputPortInformation(int port, vtkInformation* info) override;
-  int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
 private:
   vtkCrossValidateShapeModel(const vtkCrossValidateShapeModel&) = delete;

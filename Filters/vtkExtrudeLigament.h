@@ -19,13 +19,13 @@
 
 #include "LigamentModelingFiltersModule.h"
 
-#include <vtkPolyDataAlgorithm.h>
+#include "vtkLigamentAlgorithm.h"
 
-class LIGAMENTMODELINGFILTERS_EXPORT vtkExtrudeLigament : public vtkPolyDataAlgorithm
+class LIGAMENTMODELINGFILTERS_EXPORT vtkExtrudeLigament : public vtkLigamentAlgorithm
 {
 public:
   static vtkExtrudeLigament* New();
-  vtkTypeMacro(vtkExtrudeLigament, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkExtrudeLigament, vtkLigamentAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Ligament thickness in mm (default 1.3, Noda et al. 2009 for the IOM central band).
@@ -41,13 +41,10 @@ public:
 protected:
   vtkExtrudeLigament();
   ~vtkExtrudeLigament() override = default;
-  int FillInputPortInformation(int port, vtkInformation* info) override;
-  int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double Thickness = 1.3;
-  bool Centered = false;
+  bool Centered;
 
 private:
   vtkExtrudeLigament(const vtkExtrudeLigament&) = delete;

@@ -117,7 +117,7 @@ void run(vtkIOMLigaments* self, vtkAlgorithm* last, const std::vector<vtkAlgorit
   for (const auto& [e, tag] : execs)
     e->RemoveObserver(tag);
   for (const auto& m : w->Warnings)
-    vtkWarningWithObjectMacro(self, << kWhat << ": " << context << ": " << m);
+    self->Warn(kWhat + ": " + context + ": " + m);
   throwIfAborted(self, "(" + context + ")");
   if (!w->Error.empty())
     throw ligament::InputError(kWhat + ": " + context + ": " + w->Error);
@@ -134,8 +134,11 @@ vtkSmartPointer<T> copyOf(T* in)
 
 vtkIOMLigaments::vtkIOMLigaments()
 {
-  this->SetNumberOfInputPorts(5);
-  this->SetNumberOfOutputPorts(4);
+  // Outputs: the ligaments, the landmarks, the radius and the ulna with every ligament's
+  // contact vertices.
+  this->SetPortTypes(
+    { "vtkPolyData", "vtkPolyData", "vtkPointSet?", "vtkPolyData?", "vtkPolyData?" },
+    { "vtkMultiBlockDataSet", "vtkPolyData", "vtkPolyData", "vtkPolyData" });
   this->UpdateLigamentInfo();
 }
 
@@ -244,202 +247,175 @@ vtkMTimeType vtkIOMLigaments::GetMTime()
   return std::max(this->Superclass::GetMTime(), this->LigamentSelection->GetMTime());
 }
 
-int vtkIOMLigaments::FillInputPortInformation(int port, vtkInformation* info)
-{
-  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port == 2 ? "vtkPointSet" : "vtkPolyData");
-  if (port >= 2)
-    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
-  return 1;
-}
-
-int vtkIOMLigaments::FillOutputPortInformation(int port, vtkInformation* info)
-{
-  info->Set(vtkDataObject::DATA_TYPE_NAME(), port == 0 ? "vtkMultiBlockDataSet" : "vtkPolyData");
-  // ports 1 landmarks, 2 and 3 the radius and the ulna with every ligament's contact vertices
-  return 1;
-}
-
-int vtkIOMLigaments::RequestUpdateExtent(
+int vtkIOMLigaments::RequestLigamentData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
-}
+  using ligament::InputError;
+  auto* output = vtkMultiBlockDataSet::GetData(outputVector, 0);
+  auto* landmarksOut = vtkPolyData::GetData(outputVector, 1);
+  this->UpdateProgress(0.0);
 
-int vtkIOMLigaments::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
-{
-  return ligament::vtk::guarded(this, [&]() {
-    if (ligament::vtk::isSecondaryPiece(outputVector))
-    {
-      return 1;
-    }
-    using ligament::InputError;
-    auto* output = vtkMultiBlockDataSet::GetData(outputVector, 0);
-    auto* landmarksOut = vtkPolyData::GetData(outputVector, 1);
-    this->UpdateProgress(0.0);
+  const std::string file = this->GetResolvedDefinitionFile();
+  if (file.empty())
+  {
+    throw InputError(kWhat + ": the shipped ligament definition (Data/iom_definition.json) "
+                             "was not found; set Definition File to a definition (.json)");
+  }
+  const ligament::LigamentDefinition def = ligament::readLigamentDefinition(file);
+  // The chosen ligaments in the definition's order; a chosen name that the definition
+  // does not have (an old state file, a typo in a script) is refused.
+  for (int i = 0; i < this->LigamentSelection->GetNumberOfArrays(); ++i)
+  {
+    if (this->ExplicitSelection && this->LigamentSelection->GetArraySetting(i))
+      def.ligament(this->LigamentSelection->GetArrayName(i));
+  }
+  std::vector<const ligament::LigamentSpec*> chosen;
+  for (const auto& n : def.names())
+  {
+    if (this->IsLigamentChosen(n))
+      chosen.push_back(&def.ligament(n));
+  }
+  if (chosen.empty())
+  {
+    throw InputError(kWhat + ": no ligament selected; tick at least one of the definition's "
+                             "ligaments (Ligaments)");
+  }
 
-    const std::string file = this->GetResolvedDefinitionFile();
-    if (file.empty())
-    {
-      throw InputError(kWhat + ": the shipped ligament definition (Data/iom_definition.json) "
-                               "was not found; set Definition File to a definition (.json)");
-    }
-    const ligament::LigamentDefinition def = ligament::readLigamentDefinition(file);
-    // The chosen ligaments in the definition's order; a chosen name that the definition
-    // does not have (an old state file, a typo in a script) is refused.
-    for (int i = 0; i < this->LigamentSelection->GetNumberOfArrays(); ++i)
-    {
-      if (this->ExplicitSelection && this->LigamentSelection->GetArraySetting(i))
-        def.ligament(this->LigamentSelection->GetArrayName(i));
-    }
-    std::vector<const ligament::LigamentSpec*> chosen;
-    for (const auto& n : def.names())
-    {
-      if (this->IsLigamentChosen(n))
-        chosen.push_back(&def.ligament(n));
-    }
-    if (chosen.empty())
-    {
-      throw InputError(kWhat + ": no ligament selected; tick at least one of the definition's "
-                               "ligaments (Ligaments)");
-    }
+  auto bone = [&](int port, const char* name) {
+    vtkPolyData* in = vtkPolyData::GetData(inputVector[port], 0);
+    if (!in || in->GetNumberOfPoints() == 0)
+      throw InputError(kWhat + ": input " + name + " is missing or empty; connect the " +
+        name + " surface (mm)");
+    return copyOf(in);
+  };
+  auto radius = bone(0, "Radius");
+  auto ulna = bone(1, "Ulna");
+  auto optional = [&](int port) -> vtkDataObject* {
+    return inputVector[port]->GetNumberOfInformationObjects() > 0
+      ? inputVector[port]->GetInformationObject(0)->Get(vtkDataObject::DATA_OBJECT())
+      : nullptr;
+  };
+  auto* givenLandmarks = vtkPointSet::SafeDownCast(optional(2));
+  auto* radiusModel = vtkPolyData::SafeDownCast(optional(3));
+  auto* ulnaModel = vtkPolyData::SafeDownCast(optional(4));
 
-    auto bone = [&](int port, const char* name) {
-      vtkPolyData* in = vtkPolyData::GetData(inputVector[port], 0);
-      if (!in || in->GetNumberOfPoints() == 0)
-        throw InputError(kWhat + ": input " + name + " is missing or empty; connect the " +
-          name + " surface (mm)");
-      return copyOf(in);
-    };
-    auto radius = bone(0, "Radius");
-    auto ulna = bone(1, "Ulna");
-    auto optional = [&](int port) -> vtkDataObject* {
-      return inputVector[port]->GetNumberOfInformationObjects() > 0
-        ? inputVector[port]->GetInformationObject(0)->Get(vtkDataObject::DATA_OBJECT())
-        : nullptr;
-    };
-    auto* givenLandmarks = vtkPointSet::SafeDownCast(optional(2));
-    auto* radiusModel = vtkPolyData::SafeDownCast(optional(3));
-    auto* ulnaModel = vtkPolyData::SafeDownCast(optional(4));
-
-    // Landmarks: given, or transferred from the atlas (the first 30 % of the progress).
-    vtkSmartPointer<vtkPointSet> landmarks;
-    double start = 0.02;
-    if (givenLandmarks)
+  // Landmarks: given, or transferred from the atlas (the first 30 % of the progress).
+  vtkSmartPointer<vtkPointSet> landmarks;
+  double start = 0.02;
+  if (givenLandmarks)
+  {
+    if (radiusModel || ulnaModel)
+      this->Warn(kWhat + ": Landmarks is connected, so RadiusModel and UlnaModel are not used "
+                         "(disconnect Landmarks to transfer the atlas landmarks)");
+    landmarks = copyOf(givenLandmarks);
+  }
+  else if (radiusModel && ulnaModel)
+  {
+    vtkNew<vtkAppendPolyData> both;
+    std::vector<vtkSmartPointer<vtkTransferLandmarks>> transfers;
+    const std::pair<vtkPolyData*, vtkPolyData*> pairs[2] = { { radiusModel, radius },
+      { ulnaModel, ulna } };
+    const char* names[2] = { "radius", "ulna" };
+    for (int b = 0; b < 2; ++b)
     {
-      if (radiusModel || ulnaModel)
-        vtkWarningMacro(<< kWhat << ": Landmarks is connected, so RadiusModel and UlnaModel are "
-                                    "not used (disconnect Landmarks to transfer the atlas landmarks)");
-      landmarks = copyOf(givenLandmarks);
+      auto t = vtkSmartPointer<vtkTransferLandmarks>::New();
+      t->SetInputData(0, copyOf(pairs[b].first));
+      t->SetInputData(1, pairs[b].second);
+      t->SetMirror(this->Mirror);
+      // As the command-line tools (pipeline.DEFAULT_FIT_OPTIONS): the pose refined by
+      // alternation; the joint fit can slide a model along the shaft of an unseen bone.
+      t->SetPoseEstimation(1);
+      run(this, t, { t }, 0.02 + 0.12 * b, 0.14 + 0.12 * b,
+        std::string("landmark transfer to the ") + names[b]);
+      transfers.push_back(t);
     }
-    else if (radiusModel && ulnaModel)
+    for (int b = 0; b < 2; ++b)
     {
-      vtkNew<vtkAppendPolyData> both;
-      std::vector<vtkSmartPointer<vtkTransferLandmarks>> transfers;
-      const std::pair<vtkPolyData*, vtkPolyData*> pairs[2] = { { radiusModel, radius },
-        { ulnaModel, ulna } };
-      const char* names[2] = { "radius", "ulna" };
-      for (int b = 0; b < 2; ++b)
+      auto transferred = copyOf(vtkPolyData::SafeDownCast(transfers[b]->GetOutputDataObject(0)));
+      if (!this->LandmarksOntoCrest)
       {
-        auto t = vtkSmartPointer<vtkTransferLandmarks>::New();
-        t->SetInputData(0, copyOf(pairs[b].first));
-        t->SetInputData(1, pairs[b].second);
-        t->SetMirror(this->Mirror);
-        // As the command-line tools (pipeline.DEFAULT_FIT_OPTIONS): the pose refined by
-        // alternation; the joint fit can slide a model along the shaft of an unseen bone.
-        t->SetPoseEstimation(1);
-        run(this, t, { t }, 0.02 + 0.12 * b, 0.14 + 0.12 * b,
-          std::string("landmark transfer to the ") + names[b]);
-        transfers.push_back(t);
+        both->AddInputData(transferred);
+        continue;
       }
-      for (int b = 0; b < 2; ++b)
-      {
-        auto transferred = copyOf(vtkPolyData::SafeDownCast(transfers[b]->GetOutputDataObject(0)));
-        if (!this->LandmarksOntoCrest)
-        {
-          both->AddInputData(transferred);
-          continue;
-        }
-        // Each landmark onto the crest facing the other bone at its transferred height.
-        vtkNew<vtkPlaceLandmarksByPercentage> crest;
-        crest->SetInputData(0, pairs[b].second);
-        crest->SetInputData(1, pairs[1 - b].second);
-        crest->SetInputData(2, transferred);
-        run(this, crest, { crest }, 0.26 + 0.02 * b, 0.28 + 0.02 * b,
-          std::string("transferred landmarks onto the crest of the ") + names[b]);
-        both->AddInputData(copyOf(vtkPolyData::SafeDownCast(crest->GetOutputDataObject(0))));
-      }
-      both->Update();
-      landmarks = copyOf(both->GetOutput());
-      start = 0.3;
+      // Each landmark onto the crest facing the other bone at its transferred height.
+      vtkNew<vtkPlaceLandmarksByPercentage> crest;
+      crest->SetInputData(0, pairs[b].second);
+      crest->SetInputData(1, pairs[1 - b].second);
+      crest->SetInputData(2, transferred);
+      run(this, crest, { crest }, 0.26 + 0.02 * b, 0.28 + 0.02 * b,
+        std::string("transferred landmarks onto the crest of the ") + names[b]);
+      both->AddInputData(copyOf(vtkPolyData::SafeDownCast(crest->GetOutputDataObject(0))));
+    }
+    both->Update();
+    landmarks = copyOf(both->GetOutput());
+    start = 0.3;
+  }
+  else
+  {
+    throw InputError(kWhat + ": no landmarks: connect either Landmarks (labelled points with "
+                             "a string point array Label) or both RadiusModel and UlnaModel "
+                             "(shape models with landmarks, e.g. from the Shape Model Reader)");
+  }
+  landmarksOut->ShallowCopy(landmarks);
+
+  output->SetNumberOfBlocks(static_cast<unsigned int>(chosen.size()));
+  const double span = (1.0 - start) / static_cast<double>(chosen.size());
+  for (std::size_t i = 0; i < chosen.size(); ++i)
+  {
+    throwIfAborted(this,
+      "after " + std::to_string(i) + " of " + std::to_string(chosen.size()) + " ligaments");
+    const ligament::LigamentSpec& s = *chosen[i];
+    vtkNew<vtkLigamentSheet> sheet;
+    sheet->SetInputData(0, radius);
+    sheet->SetInputData(1, ulna);
+    sheet->SetInputData(2, landmarks);
+    sheet->SetLigamentName(s.name.c_str());
+    sheet->SetEndPointMode(s.endPointMode);
+    if (s.endPointMode == vtkLigamentSheet::FOUR_LANDMARKS)
+    {
+      sheet->SetBoneALandmark1(s.label("BoneA1").c_str());
+      sheet->SetBoneALandmark2(s.label("BoneA2").c_str());
+      sheet->SetBoneBLandmark1(s.label("BoneB1").c_str());
+      sheet->SetBoneBLandmark2(s.label("BoneB2").c_str());
     }
     else
     {
-      throw InputError(kWhat + ": no landmarks: connect either Landmarks (labelled points with "
-                               "a string point array Label) or both RadiusModel and UlnaModel "
-                               "(shape models with landmarks, e.g. from the Shape Model Reader)");
+      sheet->SetBoneAMidLandmark(s.label("BoneAMid").c_str());
+      sheet->SetBoneBMidLandmark(s.label("BoneBMid").c_str());
+      sheet->SetBoneAWidth(s.widthA);
+      sheet->SetBoneBWidth(s.widthB);
     }
-    landmarksOut->ShallowCopy(landmarks);
-
-    output->SetNumberOfBlocks(static_cast<unsigned int>(chosen.size()));
-    const double span = (1.0 - start) / static_cast<double>(chosen.size());
-    for (std::size_t i = 0; i < chosen.size(); ++i)
-    {
-      throwIfAborted(this,
-        "after " + std::to_string(i) + " of " + std::to_string(chosen.size()) + " ligaments");
-      const ligament::LigamentSpec& s = *chosen[i];
-      vtkNew<vtkLigamentSheet> sheet;
-      sheet->SetInputData(0, radius);
-      sheet->SetInputData(1, ulna);
-      sheet->SetInputData(2, landmarks);
-      sheet->SetLigamentName(s.name.c_str());
-      sheet->SetEndPointMode(s.endPointMode);
-      if (s.endPointMode == vtkLigamentSheet::FOUR_LANDMARKS)
-      {
-        sheet->SetBoneALandmark1(s.label("BoneA1").c_str());
-        sheet->SetBoneALandmark2(s.label("BoneA2").c_str());
-        sheet->SetBoneBLandmark1(s.label("BoneB1").c_str());
-        sheet->SetBoneBLandmark2(s.label("BoneB2").c_str());
-      }
-      else
-      {
-        sheet->SetBoneAMidLandmark(s.label("BoneAMid").c_str());
-        sheet->SetBoneBMidLandmark(s.label("BoneBMid").c_str());
-        sheet->SetBoneAWidth(s.widthA);
-        sheet->SetBoneBWidth(s.widthB);
-      }
-      sheet->SetComputeBoneAxes(true);
-      sheet->SetIntraBoneSamples(s.intraBoneSamples);
-      sheet->SetInterBoneSamples(s.interBoneSamples);
-      sheet->SetContactVertices(this->ContactVertices);
-      sheet->SetMaxLandmarkDistance(this->MaxLandmarkDistance);
-      vtkNew<vtkExtrudeLigament> solid;
-      solid->SetInputConnection(0, sheet->GetOutputPort(0));
-      solid->SetInputConnection(1, sheet->GetOutputPort(1)); // the solid conforms to the bones
-      solid->SetInputConnection(2, sheet->GetOutputPort(2));
-      solid->SetThickness(s.thickness);
-      vtkNew<vtkTetrahedralizeLigament> tets;
-      tets->SetInputConnection(solid->GetOutputPort(0));
-      tets->SetMaxRadiusEdgeRatio(this->MaxRadiusEdgeRatio);
-      vtkAlgorithm* last = this->Tetrahedralize ? static_cast<vtkAlgorithm*>(tets.Get())
-                                                : static_cast<vtkAlgorithm*>(solid.Get());
-      std::vector<vtkAlgorithm*> steps = { sheet, solid };
-      if (this->Tetrahedralize)
-        steps.push_back(tets);
-      const double from = start + span * static_cast<double>(i);
-      run(this, last, steps, from, start + span * static_cast<double>(i + 1), "ligament " + s.name);
-      auto block = copyOf(vtkDataObject::SafeDownCast(last->GetOutputDataObject(0)));
-      output->SetBlock(static_cast<unsigned int>(i), block);
-      output->GetMetaData(static_cast<unsigned int>(i))->Set(vtkCompositeDataSet::NAME(), s.name.c_str());
-      // The next ligament inserts its contact points into the bones refined so far (their
-      // vertex ids stay valid: refinement only appends vertices).
-      radius = copyOf(vtkPolyData::SafeDownCast(solid->GetOutputDataObject(1)));
-      ulna = copyOf(vtkPolyData::SafeDownCast(solid->GetOutputDataObject(2)));
-    }
-    vtkPolyData::GetData(outputVector, 2)->ShallowCopy(radius);
-    vtkPolyData::GetData(outputVector, 3)->ShallowCopy(ulna);
-    ligament::vtk::addField(output->GetFieldData(), "DefinitionFile", file);
-    this->UpdateProgress(1.0);
-    return 1;
-  });
+    sheet->SetComputeBoneAxes(true);
+    sheet->SetIntraBoneSamples(s.intraBoneSamples);
+    sheet->SetInterBoneSamples(s.interBoneSamples);
+    sheet->SetContactVertices(this->ContactVertices);
+    sheet->SetMaxLandmarkDistance(this->MaxLandmarkDistance);
+    vtkNew<vtkExtrudeLigament> solid;
+    solid->SetInputConnection(0, sheet->GetOutputPort(0));
+    solid->SetInputConnection(1, sheet->GetOutputPort(1)); // the solid conforms to the bones
+    solid->SetInputConnection(2, sheet->GetOutputPort(2));
+    solid->SetThickness(s.thickness);
+    vtkNew<vtkTetrahedralizeLigament> tets;
+    tets->SetInputConnection(solid->GetOutputPort(0));
+    tets->SetMaxRadiusEdgeRatio(this->MaxRadiusEdgeRatio);
+    vtkAlgorithm* last = this->Tetrahedralize ? static_cast<vtkAlgorithm*>(tets.Get())
+                                              : static_cast<vtkAlgorithm*>(solid.Get());
+    std::vector<vtkAlgorithm*> steps = { sheet, solid };
+    if (this->Tetrahedralize)
+      steps.push_back(tets);
+    const double from = start + span * static_cast<double>(i);
+    run(this, last, steps, from, start + span * static_cast<double>(i + 1), "ligament " + s.name);
+    auto block = copyOf(vtkDataObject::SafeDownCast(last->GetOutputDataObject(0)));
+    output->SetBlock(static_cast<unsigned int>(i), block);
+    output->GetMetaData(static_cast<unsigned int>(i))->Set(vtkCompositeDataSet::NAME(), s.name.c_str());
+    // The next ligament inserts its contact points into the bones refined so far (their
+    // vertex ids stay valid: refinement only appends vertices).
+    radius = copyOf(vtkPolyData::SafeDownCast(solid->GetOutputDataObject(1)));
+    ulna = copyOf(vtkPolyData::SafeDownCast(solid->GetOutputDataObject(2)));
+  }
+  vtkPolyData::GetData(outputVector, 2)->ShallowCopy(radius);
+  vtkPolyData::GetData(outputVector, 3)->ShallowCopy(ulna);
+  ligament::vtk::addField(output->GetFieldData(), "DefinitionFile", file);
+  this->UpdateProgress(1.0);
+  return 1;
 }

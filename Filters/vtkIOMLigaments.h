@@ -21,7 +21,7 @@
 
 #include "LigamentModelingFiltersModule.h"
 
-#include <vtkMultiBlockDataSetAlgorithm.h>
+#include "vtkLigamentAlgorithm.h"
 #include <vtkNew.h>
 
 #include <string>
@@ -29,11 +29,11 @@
 class vtkDataArraySelection;
 class vtkStringArray;
 
-class LIGAMENTMODELINGFILTERS_EXPORT vtkIOMLigaments : public vtkMultiBlockDataSetAlgorithm
+class LIGAMENTMODELINGFILTERS_EXPORT vtkIOMLigaments : public vtkLigamentAlgorithm
 {
 public:
   static vtkIOMLigaments* New();
-  vtkTypeMacro(vtkIOMLigaments, vtkMultiBlockDataSetAlgorithm);
+  vtkTypeMacro(vtkIOMLigaments, vtkLigamentAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// The ligament definition (.json). Empty (default): the project's Data/iom_definition.json,
@@ -83,10 +83,7 @@ public:
 protected:
   vtkIOMLigaments();
   ~vtkIOMLigaments() override;
-  int FillInputPortInformation(int port, vtkInformation* info) override;
-  int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   std::string DefinitionFile;
   bool Tetrahedralize = true;

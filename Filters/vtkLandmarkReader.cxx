@@ -5,6 +5,7 @@
 
 #include <vtkCellArray.h>
 #include <vtkFieldData.h>
+#include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
@@ -17,58 +18,29 @@ vtkStandardNewMacro(vtkLandmarkReader);
 
 vtkLandmarkReader::vtkLandmarkReader()
 {
-  this->SetNumberOfInputPorts(0);
+  this->SetPortTypes({}, { "vtkPolyData" });
 }
 
-vtkLandmarkReader::~vtkLandmarkReader()
-{
-  this->SetFileName(nullptr);
-}
-
-void vtkLandmarkReader::PrintSelf(ostream& os, vtkIndent indent)
-{
-  this->Superclass::PrintSelf(os, indent);
-  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
-}
+vtkLandmarkReader::~vtkLandmarkReader() = default;
 
 int vtkLandmarkReader::CanReadFile(const char* fileName)
 {
   return fileName && ligament::isLandmarkFile(fileName) ? 1 : 0;
 }
 
-int vtkLandmarkReader::RequestData(
+int vtkLandmarkReader::RequestLigamentData(
   vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
 {
-  return ligament::vtk::guarded(this, [&]() {
-    vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-    if (ligament::vtk::isSecondaryPiece(outputVector))
-    {
-      return 1; // piece 0 holds all landmarks
-    }
-    if (!this->FileName || !*this->FileName)
-    {
-      throw ligament::InputError("LandmarkReader: no FileName set; choose a landmark file "
-                                 "(.mrk.json, .fcsv, .json, .pp, .csv)");
-    }
-    const ligament::LandmarkFormat format = ligament::landmarkFormatFromPath(this->FileName);
-    const std::vector<ligament::Landmark> lms = ligament::readLandmarks(this->FileName, format);
-    vtkNew<vtkPoints> pts;
-    pts->SetDataTypeToDouble();
-    vtkNew<vtkCellArray> verts;
-    vtkNew<vtkStringArray> labels;
-    labels->SetName("Label");
-    for (std::size_t i = 0; i < lms.size(); ++i)
-    {
-      pts->InsertNextPoint(lms[i].position.data());
-      const vtkIdType id = static_cast<vtkIdType>(i);
-      verts->InsertNextCell(1, &id);
-      labels->InsertNextValue(lms[i].label);
-    }
-    output->SetPoints(pts);
-    output->SetVerts(verts);
-    output->GetPointData()->AddArray(labels);
-    ligament::vtk::addField(
-      output->GetFieldData(), "LandmarkFormat", ligament::landmarkFormatName(format));
-    return 1;
-  });
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  const std::string path =
+    this->RequireFileName("LandmarkReader", "a landmark file (.mrk.json, .fcsv, .json, .pp, .csv)");
+  const ligament::LandmarkFormat format = ligament::landmarkFormatFromPath(path);
+  const std::vector<ligament::Landmark> lms = ligament::readLandmarks(path, format);
+  ligament::vtk::LabelledPoints points;
+  for (const auto& l : lms)
+    points.emplace_back(l.label, l.position);
+  output->ShallowCopy(ligament::vtk::landmarksToPolyData(points));
+  ligament::vtk::addField(
+    output->GetFieldData(), "LandmarkFormat", ligament::landmarkFormatName(format));
+  return 1;
 }

@@ -13,17 +13,13 @@
 
 #include "LigamentModelingFiltersModule.h"
 
-#include <vtkPolyDataAlgorithm.h>
+#include "vtkLigamentReader.h"
 
-class LIGAMENTMODELINGFILTERS_EXPORT vtkLandmarkReader : public vtkPolyDataAlgorithm
+class LIGAMENTMODELINGFILTERS_EXPORT vtkLandmarkReader : public vtkLigamentReader
 {
 public:
   static vtkLandmarkReader* New();
-  vtkTypeMacro(vtkLandmarkReader, vtkPolyDataAlgorithm);
-  void PrintSelf(ostream& os, vtkIndent indent) override;
-
-  vtkSetStringMacro(FileName);
-  vtkGetStringMacro(FileName);
+  vtkTypeMacro(vtkLandmarkReader, vtkLigamentReader);
 
   /// 1 when the file has a landmark extension and parses as a valid landmark file of that
   /// format (so other .json or .csv files are left to other readers).
@@ -32,9 +28,8 @@ public:
 protected:
   vtkLandmarkReader();
   ~vtkLandmarkReader() override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  char* FileName = nullptr;
 
 private:
   vtkLandmarkReader(const vtkLandmarkReader&) = delete;

@@ -16,15 +16,11 @@ vtkStandardNewMacro(vtkLandmarkWriter);
 
 vtkLandmarkWriter::vtkLandmarkWriter() = default;
 
-vtkLandmarkWriter::~vtkLandmarkWriter()
-{
-  this->SetFileName(nullptr);
-}
+vtkLandmarkWriter::~vtkLandmarkWriter() = default;
 
 void vtkLandmarkWriter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
 }
 
 int vtkLandmarkWriter::FillInputPortInformation(int, vtkInformation* info)
@@ -33,42 +29,24 @@ int vtkLandmarkWriter::FillInputPortInformation(int, vtkInformation* info)
   return 1;
 }
 
-void vtkLandmarkWriter::WriteData()
+void vtkLandmarkWriter::WriteLigamentData()
 {
-  // Under MPI only piece 0 writes (the other ranks would clobber the file).
-  vtkInformation* inInfo = this->GetInputInformation();
-  if (inInfo && inInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) &&
-    inInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) > 0)
+  const std::string path = this->RequireFileName("LandmarkWriter");
+  const ligament::LandmarkFormat format = ligament::landmarkFormatFromPath(path);
+  vtkPointSet* input = vtkPointSet::SafeDownCast(this->GetInput());
+  if (!input)
   {
-    return;
+    throw ligament::InputError("LandmarkWriter: no input; connect a point set with a "
+                               "string point array Label");
   }
-  const int ok = ligament::vtk::guarded(this, [&]() {
-    const std::string path = this->FileName ? this->FileName : "";
-    if (path.empty())
-    {
-      throw ligament::InputError("LandmarkWriter: no FileName set");
-    }
-    const ligament::LandmarkFormat format = ligament::landmarkFormatFromPath(path);
-    vtkPointSet* input = vtkPointSet::SafeDownCast(this->GetInput());
-    if (!input)
-    {
-      throw ligament::InputError("LandmarkWriter: no input; connect a point set with a "
-                                 "string point array Label");
-    }
-    const std::vector<ligament::Vec3> pts = ligament::vtk::toPoints(input, "LandmarkWriter input");
-    vtkAbstractArray* labels = input->GetPointData()->GetAbstractArray("Label");
-    std::vector<ligament::Landmark> lms(pts.size());
-    for (std::size_t i = 0; i < pts.size(); ++i)
-    {
-      lms[i].position = pts[i];
-      lms[i].label = labels ? labels->GetVariantValue(static_cast<vtkIdType>(i)).ToString()
-                            : "L" + std::to_string(i);
-    }
-    ligament::writeLandmarks(path, lms, format);
-    return 1;
-  });
-  if (!ok)
+  const std::vector<ligament::Vec3> pts = ligament::vtk::toPoints(input, "LandmarkWriter input");
+  vtkAbstractArray* labels = input->GetPointData()->GetAbstractArray("Label");
+  std::vector<ligament::Landmark> lms(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i)
   {
-    this->SetErrorCode(vtkErrorCode::UserError);
+    lms[i].position = pts[i];
+    lms[i].label = labels ? labels->GetVariantValue(static_cast<vtkIdType>(i)).ToString()
+                          : "L" + std::to_string(i);
   }
+  ligament::writeLandmarks(path, lms, format);
 }

@@ -13,25 +13,21 @@
 
 #include "LigamentModelingFiltersModule.h"
 
-#include <vtkWriter.h>
+#include "vtkLigamentWriter.h"
 
-class LIGAMENTMODELINGFILTERS_EXPORT vtkLandmarkWriter : public vtkWriter
+class LIGAMENTMODELINGFILTERS_EXPORT vtkLandmarkWriter : public vtkLigamentWriter
 {
 public:
   static vtkLandmarkWriter* New();
-  vtkTypeMacro(vtkLandmarkWriter, vtkWriter);
+  vtkTypeMacro(vtkLandmarkWriter, vtkLigamentWriter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
-
-  vtkSetStringMacro(FileName);
-  vtkGetStringMacro(FileName);
 
 protected:
   vtkLandmarkWriter();
   ~vtkLandmarkWriter() override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
-  void WriteData() override;
+  void WriteLigamentData() override;
 
-  char* FileName = nullptr;
 
 private:
   vtkLandmarkWriter(const vtkLandmarkWriter&) = delete;

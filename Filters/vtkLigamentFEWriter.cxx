@@ -64,17 +64,26 @@ ligament::TetMesh toTetMesh(vtkUnstructuredGrid* ug, const std::string& what)
 }
 } // namespace
 
-vtkLigamentFEWriter::vtkLigamentFEWriter() = default;
-
-vtkLigamentFEWriter::~vtkLigamentFEWriter()
+vtkLigamentFEWriter::vtkLigamentFEWriter()
 {
-  this->SetFileName(nullptr);
+  const ligament::FEMaterial m;
+  this->FiberModulus = m.fiberModulus;
+  this->TransverseModulus = m.transverseModulus;
+  this->AxialPoissonRatio = m.axialPoissonRatio;
+  this->TransversePoissonRatio = m.transversePoissonRatio;
+  this->AxialShearModulus = m.axialShearModulus;
+  this->FiberToeStretch = m.fiberToeStretch;
+  this->FiberToeExponent = m.fiberToeExponent;
+  this->BulkModulus = m.bulkModulus;
+  this->Strain = ligament::FEStaticModel().strain;
+  this->SurfaceName = ligament::FEExportOptions().surfaceName;
 }
+
+vtkLigamentFEWriter::~vtkLigamentFEWriter() = default;
 
 void vtkLigamentFEWriter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
   os << indent << "LabelArrayName: " << this->LabelArrayName << "\n";
   os << indent << "BoneAName: " << this->BoneAName << "\n";
   os << indent << "BoneBName: " << this->BoneBName << "\n";
@@ -98,85 +107,72 @@ int vtkLigamentFEWriter::FillInputPortInformation(int, vtkInformation* info)
   return 1;
 }
 
-void vtkLigamentFEWriter::WriteData()
+void vtkLigamentFEWriter::WriteLigamentData()
 {
-  // Under MPI only piece 0 holds the mesh (the LigamentModeling filters are not data
-  // parallel): the other ranks write nothing instead of clobbering the file.
-  vtkInformation* inInfo = this->GetInputInformation();
-  if (inInfo && inInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) &&
-    inInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) > 0)
+  const std::string what = this->Format() == 0 ? "FEBio writer" : "Abaqus writer";
+  vtkUnstructuredGrid* input = vtkUnstructuredGrid::SafeDownCast(this->GetInput());
+  const ligament::TetMesh mesh = toTetMesh(input, what);
+  vtkFieldData* fd = input->GetFieldData();
+
+  std::vector<int> labels;
+  vtkDataArray* a = this->LabelArrayName.empty()
+    ? nullptr
+    : input->GetPointData()->GetArray(this->LabelArrayName.c_str());
+  if (a)
   {
-    return;
+    labels.resize(static_cast<std::size_t>(a->GetNumberOfTuples()));
+    for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+      labels[static_cast<std::size_t>(i)] = static_cast<int>(a->GetComponent(i, 0));
   }
-  const int ok = ligament::vtk::guarded(this, [&]() {
-    const std::string what = this->Format() == 0 ? "FEBio writer" : "Abaqus writer";
-    vtkUnstructuredGrid* input = vtkUnstructuredGrid::SafeDownCast(this->GetInput());
-    const ligament::TetMesh mesh = toTetMesh(input, what);
-    vtkFieldData* fd = input->GetFieldData();
+  auto pick = [&](const std::string& prop, const char* field, const char* fallback) {
+    if (!prop.empty())
+      return prop;
+    const std::string f = fieldString(fd, field);
+    return f.empty() ? std::string(fallback) : f;
+  };
+  const std::string boneA = pick(this->BoneAName, "BoneAName", "BoneA");
+  const std::string boneB = pick(this->BoneBName, "BoneBName", "BoneB");
+  const std::vector<ligament::FENodeSet> sets =
+    ligament::labelNodeSets(labels, { boneA + "_contact", boneB + "_contact" });
 
-    std::vector<int> labels;
-    vtkDataArray* a = this->LabelArrayName.empty()
-      ? nullptr
-      : input->GetPointData()->GetArray(this->LabelArrayName.c_str());
-    if (a)
+  ligament::FEExportOptions opt;
+  opt.partName = pick(this->PartName, "LigamentName", "Ligament");
+  opt.surfaceName = this->SurfaceName.empty() ? std::string("OuterSurface") : this->SurfaceName;
+  const std::string path = this->FileName ? this->FileName : "";
+  ligament::FEStaticModel model;
+  if (this->FEModel == 1)
+  {
+    const std::string why = what + " (FEModel static, " + opt.partName + ")";
+    if (!a)
+      throw ligament::InputError(why + ": the mesh has no point array '" +
+        this->LabelArrayName + "' of bone-contact labels (1 bone A, 2 bone B); a complete "
+        "model needs them for its boundary conditions and fibre direction; tetrahedralize a "
+        "LigamentSheet solid, or set FEModel to Mesh");
+    ligament::FEMaterial mat;
+    mat.fiberModulus = this->FiberModulus;
+    mat.transverseModulus = this->TransverseModulus;
+    mat.axialPoissonRatio = this->AxialPoissonRatio;
+    mat.transversePoissonRatio = this->TransversePoissonRatio;
+    mat.axialShearModulus = this->AxialShearModulus;
+    mat.fiberToeStretch = this->FiberToeStretch;
+    mat.fiberToeExponent = this->FiberToeExponent;
+    mat.bulkModulus = this->BulkModulus;
+    std::vector<ligament::Vec3> fibers;
+    vtkDataArray* fa = input->GetCellData()->GetArray("FiberDirection");
+    if (fa && fa->GetNumberOfComponents() == 3 &&
+      fa->GetNumberOfTuples() == input->GetNumberOfCells())
     {
-      labels.resize(static_cast<std::size_t>(a->GetNumberOfTuples()));
-      for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
-        labels[static_cast<std::size_t>(i)] = static_cast<int>(a->GetComponent(i, 0));
+      fibers.resize(static_cast<std::size_t>(fa->GetNumberOfTuples()));
+      for (vtkIdType i = 0; i < fa->GetNumberOfTuples(); ++i)
+        fa->GetTuple(i, fibers[static_cast<std::size_t>(i)].data());
     }
-    auto pick = [&](const std::string& prop, const char* field, const char* fallback) {
-      if (!prop.empty())
-        return prop;
-      const std::string f = fieldString(fd, field);
-      return f.empty() ? std::string(fallback) : f;
-    };
-    const std::string boneA = pick(this->BoneAName, "BoneAName", "BoneA");
-    const std::string boneB = pick(this->BoneBName, "BoneBName", "BoneB");
-    const std::vector<ligament::FENodeSet> sets =
-      ligament::labelNodeSets(labels, { boneA + "_contact", boneB + "_contact" });
-
-    ligament::FEExportOptions opt;
-    opt.partName = pick(this->PartName, "LigamentName", "Ligament");
-    opt.surfaceName = this->SurfaceName.empty() ? std::string("OuterSurface") : this->SurfaceName;
-    const std::string path = this->FileName ? this->FileName : "";
-    ligament::FEStaticModel model;
-    if (this->FEModel == 1)
-    {
-      const std::string why = what + " (FEModel static, " + opt.partName + ")";
-      if (!a)
-        throw ligament::InputError(why + ": the mesh has no point array '" +
-          this->LabelArrayName + "' of bone-contact labels (1 bone A, 2 bone B); a complete "
-          "model needs them for its boundary conditions and fibre direction; tetrahedralize a "
-          "LigamentSheet solid, or set FEModel to Mesh");
-      ligament::FEMaterial mat;
-      mat.fiberModulus = this->FiberModulus;
-      mat.transverseModulus = this->TransverseModulus;
-      mat.axialPoissonRatio = this->AxialPoissonRatio;
-      mat.transversePoissonRatio = this->TransversePoissonRatio;
-      mat.axialShearModulus = this->AxialShearModulus;
-      mat.fiberToeStretch = this->FiberToeStretch;
-      mat.fiberToeExponent = this->FiberToeExponent;
-      mat.bulkModulus = this->BulkModulus;
-      std::vector<ligament::Vec3> fibers;
-      vtkDataArray* fa = input->GetCellData()->GetArray("FiberDirection");
-      if (fa && fa->GetNumberOfComponents() == 3 &&
-        fa->GetNumberOfTuples() == input->GetNumberOfCells())
-      {
-        fibers.resize(static_cast<std::size_t>(fa->GetNumberOfTuples()));
-        for (vtkIdType i = 0; i < fa->GetNumberOfTuples(); ++i)
-          fa->GetTuple(i, fibers[static_cast<std::size_t>(i)].data());
-      }
-      model = ligament::makeStaticModel(mesh, labels, mat, this->Strain, fibers, why);
-      opt.model = &model;
-      opt.heading = "LigamentModeling static model of ligament " + opt.partName +
-        " (mm, N, MPa)";
-    }
-    if (this->Format() == 0)
-      ligament::writeFEBio(path, mesh, sets, opt);
-    else
-      ligament::writeAbaqus(path, mesh, sets, opt);
-    return 1;
-  });
-  if (!ok)
-    this->SetErrorCode(vtkErrorCode::UserError);
+    model = ligament::makeStaticModel(mesh, labels, mat, this->Strain, fibers, why);
+    opt.model = &model;
+    opt.heading = "LigamentModeling static model of ligament " + opt.partName +
+      " (mm, N, MPa)";
+  }
+  if (this->Format() == 0)
+    ligament::writeFEBio(path, mesh, sets, opt);
+  else
+    ligament::writeAbaqus(path, mesh, sets, opt);
 }

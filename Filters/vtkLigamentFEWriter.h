@@ -21,18 +21,15 @@
 
 #include "LigamentModelingFiltersModule.h"
 
-#include <vtkWriter.h>
+#include "vtkLigamentWriter.h"
 
 #include <string>
 
-class LIGAMENTMODELINGFILTERS_EXPORT vtkLigamentFEWriter : public vtkWriter
+class LIGAMENTMODELINGFILTERS_EXPORT vtkLigamentFEWriter : public vtkLigamentWriter
 {
 public:
-  vtkTypeMacro(vtkLigamentFEWriter, vtkWriter);
+  vtkTypeMacro(vtkLigamentFEWriter, vtkLigamentWriter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
-
-  vtkSetStringMacro(FileName);
-  vtkGetStringMacro(FileName);
 
   vtkSetStdStringFromCharMacro(LabelArrayName);
   vtkGetCharFromStdStringMacro(LabelArrayName);
@@ -75,27 +72,26 @@ protected:
   vtkLigamentFEWriter();
   ~vtkLigamentFEWriter() override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
-  void WriteData() override;
+  void WriteLigamentData() override;
 
   /// Which format: 0 FEBio, 1 Abaqus.
   virtual int Format() const = 0;
 
-  char* FileName = nullptr;
   std::string LabelArrayName = "BoneContact";
   std::string BoneAName;
   std::string BoneBName;
   std::string PartName;
-  std::string SurfaceName = "OuterSurface";
+  std::string SurfaceName;
   int FEModel = 0;
-  double Strain = 0.02;
-  double FiberModulus = 166.0;
-  double TransverseModulus = 11.0;
-  double AxialPoissonRatio = 0.4;
-  double TransversePoissonRatio = 0.4;
-  double AxialShearModulus = 11.0 / 2.8;
-  double FiberToeStretch = 1.03;
-  double FiberToeExponent = 61.44;
-  double BulkModulus = 0.0;
+  double Strain;
+  double FiberModulus;
+  double TransverseModulus;
+  double AxialPoissonRatio;
+  double TransversePoissonRatio;
+  double AxialShearModulus;
+  double FiberToeStretch;
+  double FiberToeExponent;
+  double BulkModulus;
 
 private:
   vtkLigamentFEWriter(const vtkLigamentFEWriter&) = delete;

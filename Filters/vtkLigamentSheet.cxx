@@ -24,9 +24,23 @@ vtkStandardNewMacro(vtkLigamentSheet);
 
 vtkLigamentSheet::vtkLigamentSheet()
 {
-  this->SetNumberOfInputPorts(3);
-  this->SetNumberOfOutputPorts(3);
-  this->SetLigamentName("Ligament");
+  this->SetPortTypes({ "vtkPolyData", "vtkPolyData", "vtkPointSet" },
+    { "vtkPolyData", "vtkPolyData", "vtkPolyData" });
+  const ligament::SheetOptions d;
+  this->SetLigamentName(d.name.c_str());
+  // The labels the panel starts with: the central band (four landmarks) and the accessory
+  // band (mid-points) of Data/iom_definition.json.
+  this->SetBoneALandmark1("CBP_R");
+  this->SetBoneALandmark2("CBD_R");
+  this->SetBoneBLandmark1("CBP_U");
+  this->SetBoneBLandmark2("CBD_U");
+  this->SetBoneAMidLandmark("AB_R");
+  this->SetBoneBMidLandmark("AB_U");
+  this->IntraBoneSamples = d.intraBoneSamples;
+  this->InterBoneSamples = d.interBoneSamples;
+  this->ContactVertices = static_cast<int>(d.contactMode);
+  this->MaxContactShift = d.maxContactShift;
+  this->MaxLandmarkDistance = d.maxLandmarkDistance;
 }
 
 vtkLigamentSheet::~vtkLigamentSheet()
@@ -57,18 +71,6 @@ void vtkLigamentSheet::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "MaxContactShift: " << this->MaxContactShift << "\n";
 }
 
-int vtkLigamentSheet::FillInputPortInformation(int port, vtkInformation* info)
-{
-  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port < 2 ? "vtkPolyData" : "vtkPointSet");
-  return 1;
-}
-
-int vtkLigamentSheet::FillOutputPortInformation(int, vtkInformation* info)
-{
-  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkPolyData");
-  return 1;
-}
-
 namespace
 {
 /// Landmark positions by label, from a point set with a `Label` point array.
@@ -79,25 +81,8 @@ std::map<std::string, ligament::Vec3> readLandmarks(vtkPointSet* landmarks)
     throw ligament::InputError("LigamentSheet: the Landmarks input is empty; connect a point "
                                "set with a string point array 'Label' (for example a landmark file)");
   }
-  vtkAbstractArray* labels = landmarks->GetPointData()->GetAbstractArray("Label");
-  if (!labels)
-  {
-    throw ligament::InputError("LigamentSheet: the Landmarks input has no point array 'Label'; "
-                               "name each landmark point with a string array called Label");
-  }
-  std::map<std::string, ligament::Vec3> out;
-  for (vtkIdType i = 0; i < landmarks->GetNumberOfPoints(); ++i)
-  {
-    const std::string label = labels->GetVariantValue(i).ToString();
-    ligament::Vec3 p;
-    landmarks->GetPoint(i, p.data());
-    if (!out.emplace(label, p).second)
-    {
-      throw ligament::InputError("LigamentSheet: landmark label '" + label +
-        "' appears more than once in the Landmarks input; labels must be unique");
-    }
-  }
-  return out;
+  const auto points = ligament::vtk::labelledPoints(landmarks, "LigamentSheet: the Landmarks input");
+  return std::map<std::string, ligament::Vec3>(points.begin(), points.end());
 }
 
 ligament::Vec3 landmark(const std::map<std::string, ligament::Vec3>& all, const char* label,
@@ -149,133 +134,121 @@ vtkStringArray* vtkLigamentSheet::GetLandmarkLabels()
   return this->LandmarkLabels;
 }
 
-int vtkLigamentSheet::RequestUpdateExtent(
+int vtkLigamentSheet::RequestLigamentData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
-}
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  const std::string name = this->LigamentName ? this->LigamentName : "Ligament";
+  this->UpdateProgress(0.0);
+  ligament::Bone boneA(
+    ligament::vtk::toTriMesh(vtkPolyData::GetData(inputVector[0], 0), "BoneA"), "BoneA");
+  this->UpdateProgress(0.3);
+  ligament::Bone boneB(
+    ligament::vtk::toTriMesh(vtkPolyData::GetData(inputVector[1], 0), "BoneB"), "BoneB");
+  this->UpdateProgress(0.6);
+  const auto all = readLandmarks(vtkPointSet::GetData(inputVector[2], 0));
 
-int vtkLigamentSheet::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
-{
-  return ligament::vtk::guarded(this, [&]() {
-    if (ligament::vtk::isSecondaryPiece(outputVector))
+  ligament::SheetOptions opt;
+  opt.name = name;
+  opt.intraBoneSamples = this->IntraBoneSamples;
+  opt.interBoneSamples = this->InterBoneSamples;
+  opt.contactMode = static_cast<ligament::ContactMode>(this->ContactVertices);
+  opt.maxContactShift = this->MaxContactShift;
+  opt.maxLandmarkDistance = this->MaxLandmarkDistance;
+
+  ligament::SheetCorners corners;
+  ligament::Vec3 axisA = boneA.mainAxis(), axisB = boneB.mainAxis();
+  // A bone prepared by PrepareBone carries its length axis (for a partial shaft the cut's
+  // normal, which its principal axis need not follow): use it when present.
+  ligament::vtk::readField(
+    vtkPolyData::GetData(inputVector[0], 0)->GetFieldData(), "LengthAxis", axisA);
+  ligament::vtk::readField(
+    vtkPolyData::GetData(inputVector[1], 0)->GetFieldData(), "LengthAxis", axisB);
+  boneA.setMainAxis(axisA); // the cross-sections that contact points move round
+  boneB.setMainAxis(axisB);
+  if (this->EndPointMode == FOUR_LANDMARKS)
+  {
+    corners.a1 = landmark(all, this->BoneALandmark1, "BoneALandmark1");
+    corners.a2 = landmark(all, this->BoneALandmark2, "BoneALandmark2");
+    corners.b1 = landmark(all, this->BoneBLandmark1, "BoneBLandmark1");
+    corners.b2 = landmark(all, this->BoneBLandmark2, "BoneBLandmark2");
+    opt.cornerLabels = { this->BoneALandmark1, this->BoneALandmark2, this->BoneBLandmark1,
+      this->BoneBLandmark2 };
+  }
+  else
+  {
+    if (!this->ComputeBoneAxes)
     {
-      return 1; // not data parallel: piece 0 computes the whole result
+      axisA = ligament::Vec3(this->BoneAAxis);
+      axisB = ligament::Vec3(this->BoneBAxis);
     }
-    vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-    const std::string name = this->LigamentName ? this->LigamentName : "Ligament";
-    this->UpdateProgress(0.0);
-    ligament::Bone boneA(
-      ligament::vtk::toTriMesh(vtkPolyData::GetData(inputVector[0], 0), "BoneA"), "BoneA");
-    this->UpdateProgress(0.3);
-    ligament::Bone boneB(
-      ligament::vtk::toTriMesh(vtkPolyData::GetData(inputVector[1], 0), "BoneB"), "BoneB");
-    this->UpdateProgress(0.6);
-    const auto all = readLandmarks(vtkPointSet::GetData(inputVector[2], 0));
+    const ligament::Vec3 midA = landmark(all, this->BoneAMidLandmark, "BoneAMidLandmark");
+    const ligament::Vec3 midB = landmark(all, this->BoneBMidLandmark, "BoneBMidLandmark");
+    corners = ligament::cornersFromMidPoints(
+      midA, this->BoneAWidth, axisA, midB, this->BoneBWidth, axisB, boneA, boneB);
+    const std::string a = this->BoneAMidLandmark, b = this->BoneBMidLandmark;
+    opt.cornerLabels = { a + " (end 1)", a + " (end 2)", b + " (end 1)", b + " (end 2)" };
+  }
 
-    ligament::SheetOptions opt;
-    opt.name = name;
-    opt.intraBoneSamples = this->IntraBoneSamples;
-    opt.interBoneSamples = this->InterBoneSamples;
-    opt.contactMode = static_cast<ligament::ContactMode>(this->ContactVertices);
-    opt.maxContactShift = this->MaxContactShift;
-    opt.maxLandmarkDistance = this->MaxLandmarkDistance;
+  const ligament::LigamentSheetResult r =
+    ligament::buildLigamentSheet(boneA, boneB, corners, opt);
+  for (const auto& w : r.warnings)
+  {
+    this->Warn(w);
+  }
 
-    ligament::SheetCorners corners;
-    ligament::Vec3 axisA = boneA.mainAxis(), axisB = boneB.mainAxis();
-    // A bone prepared by PrepareBone carries its length axis (for a partial shaft the cut's
-    // normal, which its principal axis need not follow): use it when present.
-    ligament::vtk::readField(
-      vtkPolyData::GetData(inputVector[0], 0)->GetFieldData(), "LengthAxis", axisA);
-    ligament::vtk::readField(
-      vtkPolyData::GetData(inputVector[1], 0)->GetFieldData(), "LengthAxis", axisB);
-    boneA.setMainAxis(axisA); // the cross-sections that contact points move round
-    boneB.setMainAxis(axisB);
-    if (this->EndPointMode == FOUR_LANDMARKS)
+  output->ShallowCopy(ligament::vtk::toPolyData(r.sheet));
+  vtkNew<vtkIntArray> contact;
+  contact->SetName("BoneContact");
+  vtkNew<vtkIntArray> vertexId;
+  vertexId->SetName("BoneVertexId");
+  contact->SetNumberOfTuples(output->GetNumberOfPoints());
+  vertexId->SetNumberOfTuples(output->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < output->GetNumberOfPoints(); ++i)
+  {
+    contact->SetValue(i, r.boneContact[static_cast<std::size_t>(i)]);
+    vertexId->SetValue(i, r.boneVertexId[static_cast<std::size_t>(i)]);
+  }
+  output->GetPointData()->AddArray(contact);
+  output->GetPointData()->AddArray(vertexId);
+  output->GetPointData()->SetActiveScalars("BoneContact");
+
+  vtkFieldData* fd = output->GetFieldData();
+  ligament::vtk::addField(fd, "LigamentName", name);
+  ligament::vtk::addField(fd, "WidthA", r.widthA);
+  ligament::vtk::addField(fd, "WidthB", r.widthB);
+  ligament::vtk::addField(fd, "Length", r.length);
+  ligament::vtk::addField(fd, "IntraBoneSamples", static_cast<double>(r.intraBoneSamples));
+  ligament::vtk::addField(fd, "MaxContactShift", r.maxContactShift);
+  ligament::vtk::addField(fd, "ContactVertices",
+    std::string(this->ContactVertices == INSERT ? "inserted"
+        : this->ContactVertices == SNAP         ? "snapped"
+                                                : "projected"));
+  ligament::vtk::addField(fd, "BoneAAxis", axisA);
+  ligament::vtk::addField(fd, "BoneBAxis", axisB);
+  // Outputs 1 and 2: the bones, refined with the contact points as vertices.
+  for (int b = 0; b < 2; ++b)
+  {
+    vtkPolyData* in = vtkPolyData::GetData(inputVector[b], 0);
+    vtkPolyData* out = vtkPolyData::GetData(outputVector, b + 1);
+    const ligament::RefinedSurface& refined = b == 0 ? r.refinedA : r.refinedB;
+    if (this->ContactVertices != INSERT)
     {
-      corners.a1 = landmark(all, this->BoneALandmark1, "BoneALandmark1");
-      corners.a2 = landmark(all, this->BoneALandmark2, "BoneALandmark2");
-      corners.b1 = landmark(all, this->BoneBLandmark1, "BoneBLandmark1");
-      corners.b2 = landmark(all, this->BoneBLandmark2, "BoneBLandmark2");
-      opt.cornerLabels = { this->BoneALandmark1, this->BoneALandmark2, this->BoneBLandmark1,
-        this->BoneBLandmark2 };
+      out->ShallowCopy(in);
+      continue;
     }
-    else
+    std::vector<int> contacts;
+    for (std::size_t i = 0; i < r.boneContact.size(); ++i)
     {
-      if (!this->ComputeBoneAxes)
+      if (r.boneContact[i] == b + 1)
       {
-        axisA = ligament::Vec3(this->BoneAAxis);
-        axisB = ligament::Vec3(this->BoneBAxis);
+        contacts.push_back(r.boneVertexId[i]);
       }
-      const ligament::Vec3 midA = landmark(all, this->BoneAMidLandmark, "BoneAMidLandmark");
-      const ligament::Vec3 midB = landmark(all, this->BoneBMidLandmark, "BoneBMidLandmark");
-      corners = ligament::cornersFromMidPoints(
-        midA, this->BoneAWidth, axisA, midB, this->BoneBWidth, axisB, boneA, boneB);
-      const std::string a = this->BoneAMidLandmark, b = this->BoneBMidLandmark;
-      opt.cornerLabels = { a + " (end 1)", a + " (end 2)", b + " (end 1)", b + " (end 2)" };
     }
-
-    const ligament::LigamentSheetResult r =
-      ligament::buildLigamentSheet(boneA, boneB, corners, opt);
-    for (const auto& w : r.warnings)
-    {
-      vtkWarningMacro(<< w);
-    }
-
-    output->ShallowCopy(ligament::vtk::toPolyData(r.sheet));
-    vtkNew<vtkIntArray> contact;
-    contact->SetName("BoneContact");
-    vtkNew<vtkIntArray> vertexId;
-    vertexId->SetName("BoneVertexId");
-    contact->SetNumberOfTuples(output->GetNumberOfPoints());
-    vertexId->SetNumberOfTuples(output->GetNumberOfPoints());
-    for (vtkIdType i = 0; i < output->GetNumberOfPoints(); ++i)
-    {
-      contact->SetValue(i, r.boneContact[static_cast<std::size_t>(i)]);
-      vertexId->SetValue(i, r.boneVertexId[static_cast<std::size_t>(i)]);
-    }
-    output->GetPointData()->AddArray(contact);
-    output->GetPointData()->AddArray(vertexId);
-    output->GetPointData()->SetActiveScalars("BoneContact");
-
-    vtkFieldData* fd = output->GetFieldData();
-    ligament::vtk::addField(fd, "LigamentName", name);
-    ligament::vtk::addField(fd, "WidthA", r.widthA);
-    ligament::vtk::addField(fd, "WidthB", r.widthB);
-    ligament::vtk::addField(fd, "Length", r.length);
-    ligament::vtk::addField(fd, "IntraBoneSamples", static_cast<double>(r.intraBoneSamples));
-    ligament::vtk::addField(fd, "MaxContactShift", r.maxContactShift);
-    ligament::vtk::addField(fd, "ContactVertices",
-      std::string(this->ContactVertices == INSERT ? "inserted"
-          : this->ContactVertices == SNAP         ? "snapped"
-                                                  : "projected"));
-    ligament::vtk::addField(fd, "BoneAAxis", axisA);
-    ligament::vtk::addField(fd, "BoneBAxis", axisB);
-    // Outputs 1 and 2: the bones, refined with the contact points as vertices.
-    for (int b = 0; b < 2; ++b)
-    {
-      vtkPolyData* in = vtkPolyData::GetData(inputVector[b], 0);
-      vtkPolyData* out = vtkPolyData::GetData(outputVector, b + 1);
-      const ligament::RefinedSurface& refined = b == 0 ? r.refinedA : r.refinedB;
-      if (this->ContactVertices != INSERT)
-      {
-        out->ShallowCopy(in);
-        continue;
-      }
-      std::vector<int> contacts;
-      for (std::size_t i = 0; i < r.boneContact.size(); ++i)
-      {
-        if (r.boneContact[i] == b + 1)
-        {
-          contacts.push_back(r.boneVertexId[i]);
-        }
-      }
-      out->ShallowCopy(ligament::vtk::toRefinedPolyData(in, refined, contacts));
-      ligament::vtk::addField(out->GetFieldData(), "InsertedContactVertices",
-        static_cast<double>(refined.inserted));
-    }
-    this->UpdateProgress(1.0);
-    return 1;
-  });
+    out->ShallowCopy(ligament::vtk::toRefinedPolyData(in, refined, contacts));
+    ligament::vtk::addField(out->GetFieldData(), "InsertedContactVertices",
+      static_cast<double>(refined.inserted));
+  }
+  this->UpdateProgress(1.0);
+  return 1;
 }

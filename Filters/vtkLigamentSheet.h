@@ -22,14 +22,14 @@
 #include "LigamentModelingFiltersModule.h"
 
 #include <vtkNew.h>
-#include <vtkPolyDataAlgorithm.h>
+#include "vtkLigamentAlgorithm.h"
 #include <vtkStringArray.h>
 
-class LIGAMENTMODELINGFILTERS_EXPORT vtkLigamentSheet : public vtkPolyDataAlgorithm
+class LIGAMENTMODELINGFILTERS_EXPORT vtkLigamentSheet : public vtkLigamentAlgorithm
 {
 public:
   static vtkLigamentSheet* New();
-  vtkTypeMacro(vtkLigamentSheet, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkLigamentSheet, vtkLigamentAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum EndPointModes
@@ -105,10 +105,7 @@ public:
 protected:
   vtkLigamentSheet();
   ~vtkLigamentSheet() override;
-  int FillInputPortInformation(int port, vtkInformation* info) override;
-  int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   char* LigamentName = nullptr;
   int EndPointMode = FOUR_LANDMARKS;
@@ -123,11 +120,11 @@ protected:
   bool ComputeBoneAxes = true;
   double BoneAAxis[3] = { 0, 0, 1 };
   double BoneBAxis[3] = { 0, 0, 1 };
-  int IntraBoneSamples = 10;
-  int InterBoneSamples = 12;
-  int ContactVertices = INSERT;
-  double MaxContactShift = 2.0;
-  double MaxLandmarkDistance = 5.0;
+  int IntraBoneSamples;
+  int InterBoneSamples;
+  int ContactVertices;
+  double MaxContactShift;
+  double MaxLandmarkDistance;
   vtkNew<vtkStringArray> LandmarkLabels;
 
 private:

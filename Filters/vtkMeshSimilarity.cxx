@@ -17,6 +17,7 @@
 #include <vtkPointSet.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
 
 vtkStandardNewMacro(vtkMeshSimilarity);
 
@@ -55,8 +56,8 @@ ligament::TriMesh surfaceOf(vtkPointSet* input, const std::string& what)
 
 vtkMeshSimilarity::vtkMeshSimilarity()
 {
-  this->SetNumberOfInputPorts(2);
-  this->SetNumberOfOutputPorts(1);
+  this->SetPortTypes({ "vtkPointSet", "vtkPointSet" }, { "vtkPointSet" });
+  this->NumberOfThreads = ligament::SimilarityOptions().threads;
 }
 
 void vtkMeshSimilarity::PrintSelf(ostream& os, vtkIndent indent)
@@ -65,95 +66,88 @@ void vtkMeshSimilarity::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TargetDistanceMethod: "
      << (this->TargetDistanceMethod == POINT_TO_POINT ? "PointToPoint" : "PointToSurface")
      << "\n";
-  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
 }
 
-int vtkMeshSimilarity::FillInputPortInformation(int port, vtkInformation* info)
+int vtkMeshSimilarity::RequestDataObject(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (port == 0 || port == 1)
+  // As vtkPointSetAlgorithm: the output has the Mesh input's type.
+  vtkPointSet* input = vtkPointSet::GetData(inputVector[0], 0);
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  vtkDataObject* output = outInfo->Get(vtkDataObject::DATA_OBJECT());
+  if (input && (!output || !output->IsA(input->GetClassName())))
   {
-    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
-    return 1;
+    vtkSmartPointer<vtkDataObject> fresh;
+    fresh.TakeReference(input->NewInstance());
+    outInfo->Set(vtkDataObject::DATA_OBJECT(), fresh);
   }
-  return 0;
+  return 1;
 }
 
-int vtkMeshSimilarity::ComputeInputUpdateExtent(
+int vtkMeshSimilarity::RequestLigamentData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
-}
+  vtkPointSet* mesh = vtkPointSet::GetData(inputVector[0], 0);
+  vtkPointSet* reference = vtkPointSet::GetData(inputVector[1], 0);
+  vtkPointSet* output = vtkPointSet::GetData(outputVector, 0);
+  if (!reference)
+  {
+    throw ligament::InputError("MeshSimilarity input Reference is missing: connect the "
+                               "reference mesh or point set to the Reference input");
+  }
+  ligament::SimilarityOptions opt;
+  opt.threads = this->NumberOfThreads;
+  opt.progress = ligament::vtk::progressOf(this, 0.05, 0.95);
+  ligament::SimilarityResult r;
+  if (this->TargetDistanceMethod == POINT_TO_SURFACE)
+  {
+    opt.method = ligament::DistanceMethod::PointToSurface;
+    const ligament::TriMesh m = surfaceOf(mesh, "MeshSimilarity input Mesh");
+    this->UpdateProgress(0.02);
+    const ligament::TriMesh ref = surfaceOf(reference, "MeshSimilarity input Reference");
+    this->UpdateProgress(0.05);
+    r = ligament::computeSimilarity(m, ref, opt);
+  }
+  else
+  {
+    opt.method = ligament::DistanceMethod::PointToPoint;
+    const std::vector<ligament::Vec3> m =
+      ligament::vtk::toPoints(mesh, "MeshSimilarity input Mesh");
+    const std::vector<ligament::Vec3> ref =
+      ligament::vtk::toPoints(reference, "MeshSimilarity input Reference");
+    this->UpdateProgress(0.05);
+    r = ligament::computeSimilarity(m, ref, opt);
+  }
 
-int vtkMeshSimilarity::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
-{
-  return ligament::vtk::guarded(this, [&]() {
-    if (ligament::vtk::isSecondaryPiece(outputVector))
-    {
-      return 1; // not data parallel: piece 0 computes the whole result
-    }
-    vtkPointSet* mesh = vtkPointSet::GetData(inputVector[0], 0);
-    vtkPointSet* reference = vtkPointSet::GetData(inputVector[1], 0);
-    vtkPointSet* output = vtkPointSet::GetData(outputVector, 0);
-    if (!reference)
-    {
-      throw ligament::InputError("MeshSimilarity input Reference is missing: connect the "
-                                 "reference mesh or point set to the Reference input");
-    }
-    ligament::SimilarityOptions opt;
-    opt.threads = this->NumberOfThreads;
-    opt.progress = ligament::vtk::progressOf(this, 0.05, 0.95);
-    ligament::SimilarityResult r;
-    if (this->TargetDistanceMethod == POINT_TO_SURFACE)
-    {
-      opt.method = ligament::DistanceMethod::PointToSurface;
-      const ligament::TriMesh m = surfaceOf(mesh, "MeshSimilarity input Mesh");
-      this->UpdateProgress(0.02);
-      const ligament::TriMesh ref = surfaceOf(reference, "MeshSimilarity input Reference");
-      this->UpdateProgress(0.05);
-      r = ligament::computeSimilarity(m, ref, opt);
-    }
-    else
-    {
-      opt.method = ligament::DistanceMethod::PointToPoint;
-      const std::vector<ligament::Vec3> m =
-        ligament::vtk::toPoints(mesh, "MeshSimilarity input Mesh");
-      const std::vector<ligament::Vec3> ref =
-        ligament::vtk::toPoints(reference, "MeshSimilarity input Reference");
-      this->UpdateProgress(0.05);
-      r = ligament::computeSimilarity(m, ref, opt);
-    }
+  output->ShallowCopy(mesh);
+  vtkNew<vtkDoubleArray> distance;
+  distance->SetName("Distance");
+  distance->SetNumberOfTuples(static_cast<vtkIdType>(r.meshToReference.distance.size()));
+  std::copy(r.meshToReference.distance.begin(), r.meshToReference.distance.end(),
+    distance->GetPointer(0));
+  output->GetPointData()->AddArray(distance);
+  output->GetPointData()->SetActiveScalars("Distance");
 
-    output->ShallowCopy(mesh);
-    vtkNew<vtkDoubleArray> distance;
-    distance->SetName("Distance");
-    distance->SetNumberOfTuples(static_cast<vtkIdType>(r.meshToReference.distance.size()));
-    std::copy(r.meshToReference.distance.begin(), r.meshToReference.distance.end(),
-      distance->GetPointer(0));
-    output->GetPointData()->AddArray(distance);
-    output->GetPointData()->SetActiveScalars("Distance");
-
-    vtkFieldData* fd = output->GetFieldData();
-    using ligament::vtk::addField;
-    addField(fd, "MeanEuclideanDistance", r.meanEuclideanDistance);
-    addField(fd, "MeanSquaredDistance", r.meanSquaredDistance);
-    addField(fd, "AverageSymmetricSurfaceDistance", r.averageSymmetricSurfaceDistance);
-    addField(fd, "RMSSymmetricSurfaceDistance", r.rmsSymmetricSurfaceDistance);
-    addField(fd, "HausdorffDistance", r.hausdorffDistance);
-    addField(fd, "Hausdorff95", r.hausdorff95);
-    addField(fd, "MeanDistanceMeshToReference", r.meshToReference.mean);
-    addField(fd, "MeanDistanceReferenceToMesh", r.referenceToMesh.mean);
-    addField(fd, "MaxDistanceMeshToReference", r.meshToReference.max);
-    addField(fd, "MaxDistanceReferenceToMesh", r.referenceToMesh.max);
-    addField(fd, "Percentile95MeshToReference", r.meshToReference.percentile);
-    addField(fd, "Percentile95ReferenceToMesh", r.referenceToMesh.percentile);
-    addField(fd, "NumberOfMeshPoints", static_cast<double>(r.meshToReference.distance.size()));
-    addField(fd, "NumberOfReferencePoints",
-      static_cast<double>(r.referenceToMesh.distance.size()));
-    addField(fd, "TargetDistanceMethod",
-      std::string(this->TargetDistanceMethod == POINT_TO_POINT ? "PointToPoint"
-                                                               : "PointToSurface"));
-    this->UpdateProgress(1.0);
-    return 1;
-  });
+  vtkFieldData* fd = output->GetFieldData();
+  using ligament::vtk::addField;
+  addField(fd, "MeanEuclideanDistance", r.meanEuclideanDistance);
+  addField(fd, "MeanSquaredDistance", r.meanSquaredDistance);
+  addField(fd, "AverageSymmetricSurfaceDistance", r.averageSymmetricSurfaceDistance);
+  addField(fd, "RMSSymmetricSurfaceDistance", r.rmsSymmetricSurfaceDistance);
+  addField(fd, "HausdorffDistance", r.hausdorffDistance);
+  addField(fd, "Hausdorff95", r.hausdorff95);
+  addField(fd, "MeanDistanceMeshToReference", r.meshToReference.mean);
+  addField(fd, "MeanDistanceReferenceToMesh", r.referenceToMesh.mean);
+  addField(fd, "MaxDistanceMeshToReference", r.meshToReference.max);
+  addField(fd, "MaxDistanceReferenceToMesh", r.referenceToMesh.max);
+  addField(fd, "Percentile95MeshToReference", r.meshToReference.percentile);
+  addField(fd, "Percentile95ReferenceToMesh", r.referenceToMesh.percentile);
+  addField(fd, "NumberOfMeshPoints", static_cast<double>(r.meshToReference.distance.size()));
+  addField(fd, "NumberOfReferencePoints",
+    static_cast<double>(r.referenceToMesh.distance.size()));
+  addField(fd, "TargetDistanceMethod",
+    std::string(this->TargetDistanceMethod == POINT_TO_POINT ? "PointToPoint"
+                                                             : "PointToSurface"));
+  this->UpdateProgress(1.0);
+  return 1;
 }

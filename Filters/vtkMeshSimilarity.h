@@ -26,13 +26,13 @@
 
 #include "LigamentModelingFiltersModule.h"
 
-#include <vtkPointSetAlgorithm.h>
+#include "vtkLigamentAlgorithm.h"
 
-class LIGAMENTMODELINGFILTERS_EXPORT vtkMeshSimilarity : public vtkPointSetAlgorithm
+class LIGAMENTMODELINGFILTERS_EXPORT vtkMeshSimilarity : public vtkLigamentAlgorithm
 {
 public:
   static vtkMeshSimilarity* New();
-  vtkTypeMacro(vtkMeshSimilarity, vtkPointSetAlgorithm);
+  vtkTypeMacro(vtkMeshSimilarity, vtkLigamentAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum DistanceMethod
@@ -50,9 +50,7 @@ public:
     this->SetTargetDistanceMethod(POINT_TO_SURFACE);
   }
 
-  /// Worker threads; 0 (default) = all hardware threads.
-  vtkSetClampMacro(NumberOfThreads, int, 0, 256);
-  vtkGetMacro(NumberOfThreads, int);
+  // NumberOfThreads: see vtkLigamentAlgorithm.
 
   /// Convenience: the Reference input (port 1).
   void SetReferenceConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
@@ -60,12 +58,11 @@ public:
 protected:
   vtkMeshSimilarity();
   ~vtkMeshSimilarity() override = default;
-  int FillInputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  int ComputeInputUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// The output is of the Mesh input's type (a point set).
+  int RequestDataObject(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int TargetDistanceMethod = POINT_TO_POINT;
-  int NumberOfThreads = 0;
 
 private:
   vtkMeshSimilarity(const vtkMeshSimilarity&) = delete;

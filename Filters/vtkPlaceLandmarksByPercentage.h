@@ -26,16 +26,16 @@
 
 #include "LigamentModelingFiltersModule.h"
 
-#include <vtkPolyDataAlgorithm.h>
+#include "vtkLigamentAlgorithm.h"
 
 #include <string>
 #include <vector>
 
-class LIGAMENTMODELINGFILTERS_EXPORT vtkPlaceLandmarksByPercentage : public vtkPolyDataAlgorithm
+class LIGAMENTMODELINGFILTERS_EXPORT vtkPlaceLandmarksByPercentage : public vtkLigamentAlgorithm
 {
 public:
   static vtkPlaceLandmarksByPercentage* New();
-  vtkTypeMacro(vtkPlaceLandmarksByPercentage, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkPlaceLandmarksByPercentage, vtkLigamentAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum DistalEndModes
@@ -81,22 +81,19 @@ public:
 protected:
   vtkPlaceLandmarksByPercentage();
   ~vtkPlaceLandmarksByPercentage() override;
-  int FillInputPortInformation(int port, vtkInformation* info) override;
-  int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   std::vector<std::string> Labels;
   std::vector<double> Percentages;
   double BoneLength = 0.0;
-  double SectionSpacing = 1.0;
-  double SharpnessWindow = 2.0;
-  double FacingHalfAngle = 45.0;
-  double FacingWeight = 30.0;
-  double ContinuityWeight = 0.5;
-  int DistalEnd = AUTOMATIC;
+  double SectionSpacing;
+  double SharpnessWindow;
+  double FacingHalfAngle;
+  double FacingWeight;
+  double ContinuityWeight;
+  int DistalEnd;
   double DistalHint[3] = { 0, 0, 0 };
-  double MaxBoneGap = 30.0;
+  double MaxBoneGap;
 
 private:
   vtkPlaceLandmarksByPercentage(const vtkPlaceLandmarksByPercentage&) = delete;

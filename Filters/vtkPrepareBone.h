@@ -17,15 +17,15 @@
 
 #include "LigamentModelingFiltersModule.h"
 
-#include <vtkPolyDataAlgorithm.h>
+#include "vtkLigamentAlgorithm.h"
 
 #include <string>
 
-class LIGAMENTMODELINGFILTERS_EXPORT vtkPrepareBone : public vtkPolyDataAlgorithm
+class LIGAMENTMODELINGFILTERS_EXPORT vtkPrepareBone : public vtkLigamentAlgorithm
 {
 public:
   static vtkPrepareBone* New();
-  vtkTypeMacro(vtkPrepareBone, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkPrepareBone, vtkLigamentAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum BoneTypes { RADIUS = 0, ULNA = 1, GENERIC = 2 };
@@ -92,29 +92,27 @@ protected:
   vtkPrepareBone();
   ~vtkPrepareBone() override;
 
-  int FillInputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int BoneType = RADIUS;
+  int BoneType;
   double ExpectedLengthRange[2] = { 10.0, 1000.0 };
-  int Units = AUTOMATIC_UNITS;
-  double ScaleFactor = 1.0;
-  int FillHoles = HOLES_ONLY;
-  bool RemoveSmallComponents = true;
-  bool RemoveSpikes = true;
-  double SpikeFactor = 8.0;
-  int ResolutionMethod = ISOTROPIC_REMESHING;
-  int TargetVertices = 3000;
-  double TargetEdgeLength = 0.0;
-  int RemeshingIterations = 3;
-  double Tolerance = 1.0;
-  int DistalEnd = AUTOMATIC;
+  int Units;
+  double ScaleFactor;
+  int FillHoles;
+  bool RemoveSmallComponents;
+  bool RemoveSpikes;
+  double SpikeFactor;
+  int ResolutionMethod;
+  int TargetVertices;
+  double TargetEdgeLength;
+  int RemeshingIterations;
+  double Tolerance;
+  int DistalEnd;
   double DistalHint[3] = { 0, 0, 0 };
   std::string DistalLandmark;
-  int Side = UNKNOWN_SIDE;
+  int Side;
   int ReferenceSide = FROM_REFERENCE_FIELD;
-  double SideRatioThreshold = 1.2;
+  double SideRatioThreshold;
 
 private:
   vtkPrepareBone(const vtkPrepareBone&) = delete;

@@ -54,9 +54,7 @@ public:
 protected:
   vtkRegisterShapeModel();
   ~vtkRegisterShapeModel() override = default;
-  int FillInputPortInformation(int port, vtkInformation* info) override;
-  int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int EstimatePose = 1;
   int EstimateScale = 1;

@@ -23,13 +23,13 @@
 
 #include "LigamentModelingFiltersModule.h"
 
-#include <vtkPolyDataAlgorithm.h>
+#include "vtkLigamentAlgorithm.h"
 
-class LIGAMENTMODELINGFILTERS_EXPORT vtkRigidAlign : public vtkPolyDataAlgorithm
+class LIGAMENTMODELINGFILTERS_EXPORT vtkRigidAlign : public vtkLigamentAlgorithm
 {
 public:
   static vtkRigidAlign* New();
-  vtkTypeMacro(vtkRigidAlign, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkRigidAlign, vtkLigamentAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum MirrorModes
@@ -77,9 +77,7 @@ public:
   vtkGetMacro(ExactClosestPoints, bool);
   vtkBooleanMacro(ExactClosestPoints, bool);
 
-  /// Worker threads; 0 (default) = all hardware threads.
-  vtkSetClampMacro(NumberOfThreads, int, 0, 256);
-  vtkGetMacro(NumberOfThreads, int);
+  // NumberOfThreads: see vtkLigamentAlgorithm.
 
   /// Convenience: the Fixed input (port 1) and the optional landmark inputs (ports 2, 3).
   void SetFixedConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
@@ -95,19 +93,16 @@ public:
 protected:
   vtkRigidAlign();
   ~vtkRigidAlign() override = default;
-  int FillInputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int Mirror = MIRROR_OFF;
-  bool AllowScaling = false;
-  bool UsePrincipalAxes = true;
-  int MaximumIterations = 100;
-  double TrimFraction = 1.0;
-  double LandmarkWeight = 0.0;
-  double Tolerance = 1e-6;
-  bool ExactClosestPoints = false;
-  int NumberOfThreads = 0;
+  int Mirror;
+  bool AllowScaling;
+  bool UsePrincipalAxes;
+  int MaximumIterations;
+  double TrimFraction;
+  double LandmarkWeight;
+  double Tolerance;
+  bool ExactClosestPoints;
 
 private:
   vtkRigidAlign(const vtkRigidAlign&) = delete;

@@ -1,6 +1,28 @@
 #include "vtkShapeModelAlgorithm.h"
 
-#include "MeshConversion.h"
+#include "ShapeModelBuilder.h"
+
+vtkShapeModelAlgorithm::vtkShapeModelAlgorithm()
+{
+  const ligament::ModelBuildingOptions d;
+  this->LandmarkScale = d.kernel.landmarkScale;
+  this->LandmarkSigma = d.kernel.landmarkSigma;
+  this->BoneScale = d.kernel.boneScale;
+  this->BoneSigma = d.kernel.boneSigma;
+  this->Rank = d.lowRank.rank;
+  this->LowRankMethod = static_cast<int>(d.lowRank.method);
+  this->CoefficientBound = d.fitting.coefficientBound;
+  this->LandmarkWeight = d.fitting.landmarkWeight;
+  this->AlignRigidly = d.alignRigidly ? 1 : 0;
+  this->RegularisationWeights = d.fitting.regularisation;
+  this->IterationCounts = d.fitting.iterations;
+  this->ReferenceIndex = d.referenceIndex;
+  this->NoiseVariance = d.noiseVariance;
+  this->NumberOfModes = d.maxModes;
+  this->SurfaceAlignment = d.surfaceAlignment ? 1 : 0;
+  this->AlignmentLandmarkWeight = d.alignmentLandmarkWeight;
+  this->NumberOfThreads = d.threads;
+}
 
 void vtkShapeModelAlgorithm::PrintSelf(ostream& os, vtkIndent indent)
 {
@@ -13,7 +35,6 @@ void vtkShapeModelAlgorithm::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LowRankMethod: " << this->LowRankMethod << "\n";
   os << indent << "CoefficientBound: " << this->CoefficientBound << "\n";
   os << indent << "LandmarkWeight: " << this->LandmarkWeight << "\n";
-  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "AlignRigidly: " << this->AlignRigidly << "\n";
   os << indent << "ReferenceIndex: " << this->ReferenceIndex << "\n";
   os << indent << "NoiseVariance: " << this->NoiseVariance << "\n";
@@ -44,10 +65,4 @@ void vtkShapeModelAlgorithm::RemoveAllIterationCounts()
 {
   this->IterationCounts.clear();
   this->Modified();
-}
-
-int vtkShapeModelAlgorithm::RequestUpdateExtent(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
-{
-  return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
 }

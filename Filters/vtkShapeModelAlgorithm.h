@@ -5,21 +5,21 @@
  *
  * vtkRegisterShapeModel, vtkBuildShapeModel and vtkCrossValidateShapeModel share these; the
  * last two also use ReferenceIndex, NoiseVariance and NumberOfModes (building a PCA model
- * from a collection). Lengths in mm, variances in mm^2. Subclasses say their output type in
- * FillOutputPortInformation.
+ * from a collection). Lengths in mm, variances in mm^2. Subclasses declare their ports
+ * (vtkLigamentAlgorithm::SetPortTypes).
  */
 #pragma once
 
 #include "LigamentModelingFiltersModule.h"
 
-#include <vtkDataObjectAlgorithm.h>
+#include "vtkLigamentAlgorithm.h"
 
 #include <vector>
 
-class LIGAMENTMODELINGFILTERS_EXPORT vtkShapeModelAlgorithm : public vtkDataObjectAlgorithm
+class LIGAMENTMODELINGFILTERS_EXPORT vtkShapeModelAlgorithm : public vtkLigamentAlgorithm
 {
 public:
-  vtkTypeMacro(vtkShapeModelAlgorithm, vtkDataObjectAlgorithm);
+  vtkTypeMacro(vtkShapeModelAlgorithm, vtkLigamentAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Variance (mm^2) of the fine, landmark-scale Gaussian kernel term. Default 4.0.
@@ -46,9 +46,6 @@ public:
   /// Weight of the landmark term relative to the surface term. Default 1.0.
   vtkSetMacro(LandmarkWeight, double);
   vtkGetMacro(LandmarkWeight, double);
-  /// Threads for the closest-point queries; 0 = all. Default 0.
-  vtkSetMacro(NumberOfThreads, int);
-  vtkGetMacro(NumberOfThreads, int);
   /// Rigidly align before the non-rigid registration (default set by each filter).
   vtkSetMacro(AlignRigidly, int);
   vtkGetMacro(AlignRigidly, int);
@@ -83,28 +80,26 @@ public:
   ///@}
 
 protected:
-  vtkShapeModelAlgorithm() = default;
+  /// The defaults of ligament::ModelBuildingOptions (Filters/Core/ShapeModelBuilder.h).
+  vtkShapeModelAlgorithm();
   ~vtkShapeModelAlgorithm() override = default;
-  /// Not data parallel: piece 0 asks for whole inputs (see ligament::vtk::requestWholeInputs).
-  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  double LandmarkScale = 4.0;
-  double LandmarkSigma = 15.0;
-  double BoneScale = 25.0;
-  double BoneSigma = 80.0;
-  int Rank = 100;
-  int LowRankMethod = 0;
-  double CoefficientBound = 5.0;
-  double LandmarkWeight = 1.0;
-  int NumberOfThreads = 0;
-  int AlignRigidly = 1;
-  std::vector<double> RegularisationWeights = { 1e-1, 1e-2, 1e-4, 1e-6 };
-  std::vector<int> IterationCounts = { 20, 30, 40, 50 };
-  int ReferenceIndex = 0;
-  double NoiseVariance = 0.0;
-  int NumberOfModes = 0;
-  int SurfaceAlignment = 1;
-  double AlignmentLandmarkWeight = 1.0;
+  double LandmarkScale;
+  double LandmarkSigma;
+  double BoneScale;
+  double BoneSigma;
+  int Rank;
+  int LowRankMethod;
+  double CoefficientBound;
+  double LandmarkWeight;
+  int AlignRigidly;
+  std::vector<double> RegularisationWeights;
+  std::vector<int> IterationCounts;
+  int ReferenceIndex;
+  double NoiseVariance;
+  int NumberOfModes;
+  int SurfaceAlignment;
+  double AlignmentLandmarkWeight;
 
 private:
   vtkShapeModelAlgorithm(const vtkShapeModelAlgorithm&) = delete;

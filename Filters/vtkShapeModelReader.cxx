@@ -1,7 +1,6 @@
 #include "vtkShapeModelReader.h"
 
-#include "MeshConversion.h"
-#include "ShapeModel.h"
+#include "ShapeModelVtkUtilities.h"
 #include "StatismoIO.h"
 
 #include <vtkCellArray.h>
@@ -24,19 +23,14 @@ vtkStandardNewMacro(vtkShapeModelReader);
 
 vtkShapeModelReader::vtkShapeModelReader()
 {
-  this->SetNumberOfInputPorts(0);
-  this->SetNumberOfOutputPorts(2);
+  this->SetPortTypes({}, { "vtkPolyData", "vtkPolyData" });
 }
 
-vtkShapeModelReader::~vtkShapeModelReader()
-{
-  this->SetFileName(nullptr);
-}
+vtkShapeModelReader::~vtkShapeModelReader() = default;
 
 void vtkShapeModelReader::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
   os << indent << "ModeWeights:";
   for (double w : this->ModeWeights)
   {
@@ -88,170 +82,79 @@ void vtkShapeModelReader::RemoveAllModeWeights()
   }
 }
 
-int vtkShapeModelReader::FillOutputPortInformation(int port, vtkInformation* info)
-{
-  if (port == 0 || port == 1)
-  {
-    info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkPolyData");
-    return 1;
-  }
-  return 0;
-}
-
-int vtkShapeModelReader::RequestData(
+int vtkShapeModelReader::RequestLigamentData(
   vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
 {
-  return ligament::vtk::guarded(this, [&]() {
-    vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-    vtkPolyData* landmarksOut = vtkPolyData::GetData(outputVector, 1);
-    if (ligament::vtk::isSecondaryPiece(outputVector))
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  vtkPolyData* landmarksOut = vtkPolyData::GetData(outputVector, 1);
+  this->RequireFileName("ShapeModelReader", "a Statismo shape model (.h5)");
+  // Read once; again only when the file name or the file's modification time changes.
+  struct stat st;
+  // Nanosecond modification time and size: a model re-saved within the same second reloads.
+  long long mtime = -1, size = -1;
+  if (::stat(this->FileName, &st) == 0)
+  {
+    mtime = static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+    size = static_cast<long long>(st.st_size);
+  }
+  if (!this->Model || this->LoadedFile != this->FileName || this->LoadedMTime != mtime ||
+    this->LoadedSize != size)
+  {
+    this->Model.reset();
+    this->LoadWarnings.clear();
+    auto model = std::make_unique<ligament::ShapeModel>(
+      ligament::readStatismoModel(this->FileName, &this->LoadWarnings));
+    this->Model = std::move(model);
+    this->LoadedFile = this->FileName;
+    this->LoadedMTime = mtime;
+    this->LoadedSize = size;
+    for (const auto& w : this->LoadWarnings)
     {
-      return 1; // piece 0 holds the whole model
+      this->Warn(w);
     }
-    if (!this->FileName || !*this->FileName)
+  }
+  const ligament::ShapeModel& m = *this->Model;
+  const int k = m.rank();
+  for (std::size_t j = static_cast<std::size_t>(k); j < this->ModeWeights.size(); ++j)
+  {
+    if (this->ModeWeights[j] != 0.0)
     {
-      throw ligament::InputError(
-        "ShapeModelReader: no FileName set; choose a Statismo shape model (.h5)");
+      this->Warn("mode weight " + std::to_string(j) + " ignored: the model has " +
+        std::to_string(k) + " modes");
+      break;
     }
-    // Read once; again only when the file name or the file's modification time changes.
-    struct stat st;
-    // Nanosecond modification time and size: a model re-saved within the same second reloads.
-    long long mtime = -1, size = -1;
-    if (::stat(this->FileName, &st) == 0)
-    {
-      mtime = static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
-      size = static_cast<long long>(st.st_size);
-    }
-    if (!this->Model || this->LoadedFile != this->FileName || this->LoadedMTime != mtime ||
-      this->LoadedSize != size)
-    {
-      this->Model.reset();
-      this->LoadWarnings.clear();
-      auto model = std::make_unique<ligament::ShapeModel>(
-        ligament::readStatismoModel(this->FileName, &this->LoadWarnings));
-      this->Model = std::move(model);
-      this->LoadedFile = this->FileName;
-      this->LoadedMTime = mtime;
-      this->LoadedSize = size;
-      for (const auto& w : this->LoadWarnings)
-      {
-        vtkWarningMacro(<< w);
-      }
-    }
-    const ligament::ShapeModel& m = *this->Model;
-    const int k = m.rank();
-    const int n = m.numberOfPoints();
-    for (std::size_t j = static_cast<std::size_t>(k); j < this->ModeWeights.size(); ++j)
-    {
-      if (this->ModeWeights[j] != 0.0)
-      {
-        vtkWarningMacro(<< "mode weight " << j << " ignored: the model has " << k << " modes");
-        break;
-      }
-    }
-    Eigen::VectorXd w = Eigen::VectorXd::Zero(k);
-    for (int j = 0; j < k; ++j)
-    {
-      w[j] = this->GetModeWeight(j);
-    }
-    const ligament::TriMesh instance = m.instance(w);
-    output->ShallowCopy(ligament::vtk::toPolyData(instance));
+  }
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(k);
+  for (int j = 0; j < k; ++j)
+  {
+    w[j] = this->GetModeWeight(j);
+  }
+  output->ShallowCopy(ligament::vtk::modelToPolyData(m, w));
+  const ligament::TriMesh instance = m.instance(w);
+  vtkNew<vtkDoubleArray> weights;
+  weights->SetName("ModeWeights");
+  weights->SetNumberOfTuples(k);
+  for (int j = 0; j < k; ++j)
+    weights->SetValue(j, w[j]);
+  output->GetFieldData()->AddArray(weights);
 
-    const Eigen::VectorXd sd = m.variance.cwiseSqrt();
-    for (int j = 0; j < k; ++j)
+  // Landmarks on port 1 (also in the field data, so the writer keeps them). Attached
+  // landmarks follow the instance: position + (instance - reference) at the vertex.
+  ligament::vtk::LabelledPoints moved;
+  vtkNew<vtkIntArray> ids;
+  ids->SetName("PointId");
+  for (const auto& l : m.landmarks)
+  {
+    ligament::Vec3 p = l.position;
+    if (l.pointId >= 0)
     {
-      vtkNew<vtkDoubleArray> mode;
-      mode->SetName(("Mode" + std::to_string(j)).c_str());
-      mode->SetNumberOfComponents(3);
-      mode->SetNumberOfTuples(n);
-      for (int i = 0; i < n; ++i)
-      {
-        for (int d = 0; d < 3; ++d)
-        {
-          mode->SetTypedComponent(i, d, m.basis(3 * i + d, j) * sd[j]);
-        }
-      }
-      output->GetPointData()->AddArray(mode);
+      p += instance.points[static_cast<std::size_t>(l.pointId)] -
+        m.reference.points[static_cast<std::size_t>(l.pointId)];
     }
-    vtkFieldData* fd = output->GetFieldData();
-    vtkNew<vtkDoubleArray> variance;
-    variance->SetName("Variance");
-    variance->SetNumberOfTuples(k);
-    vtkNew<vtkDoubleArray> weights;
-    weights->SetName("ModeWeights");
-    weights->SetNumberOfTuples(k);
-    for (int j = 0; j < k; ++j)
-    {
-      variance->SetValue(j, m.variance[j]);
-      weights->SetValue(j, w[j]);
-    }
-    fd->AddArray(variance);
-    fd->AddArray(weights);
-    ligament::vtk::addField(fd, "NoiseVariance", m.noiseVariance);
-    vtkNew<vtkIntArray> rank;
-    rank->SetName("Rank");
-    rank->SetNumberOfTuples(1);
-    rank->SetValue(0, k);
-    fd->AddArray(rank);
-    ligament::vtk::addField(fd, "BuildTime", m.buildTime);
-    ligament::vtk::addField(fd, "BuilderName", m.builderName);
-    for (const auto& kv : m.builderParameters)
-    {
-      if (kv.first == "side" && (kv.second == "left" || kv.second == "right"))
-      {
-        ligament::vtk::addField(fd, "Side", kv.second); // the side of the training shapes
-      }
-    }
-
-    // Landmarks: field data of the instance (so the writer keeps them) and port 1.
-    const vtkIdType nl = static_cast<vtkIdType>(m.landmarks.size());
-    vtkNew<vtkStringArray> labels;
-    vtkNew<vtkIntArray> ids;
-    vtkNew<vtkDoubleArray> positions;
-    positions->SetNumberOfComponents(3);
-    labels->SetNumberOfTuples(nl);
-    ids->SetNumberOfTuples(nl);
-    positions->SetNumberOfTuples(nl);
-    vtkNew<vtkPoints> lmPoints;
-    lmPoints->SetDataTypeToDouble();
-    lmPoints->SetNumberOfPoints(nl);
-    vtkNew<vtkCellArray> verts;
-    for (vtkIdType i = 0; i < nl; ++i)
-    {
-      const auto& l = m.landmarks[static_cast<std::size_t>(i)];
-      labels->SetValue(i, l.label);
-      ids->SetValue(i, l.pointId);
-      positions->SetTuple(i, l.position.data());
-      // Attached landmarks follow the instance: position + (instance - reference) at the vertex.
-      ligament::Vec3 p = l.position;
-      if (l.pointId >= 0)
-      {
-        p += instance.points[static_cast<std::size_t>(l.pointId)] -
-          m.reference.points[static_cast<std::size_t>(l.pointId)];
-      }
-      lmPoints->SetPoint(i, p.data());
-      verts->InsertNextCell(1, &i);
-    }
-    if (nl > 0)
-    {
-      labels->SetName("LandmarkLabels");
-      ids->SetName("LandmarkPointIds");
-      positions->SetName("LandmarkPositions");
-      fd->AddArray(labels);
-      fd->AddArray(ids);
-      fd->AddArray(positions);
-    }
-    landmarksOut->Initialize();
-    landmarksOut->SetPoints(lmPoints);
-    landmarksOut->SetVerts(verts);
-    vtkNew<vtkStringArray> label;
-    label->DeepCopy(labels);
-    label->SetName("Label");
-    landmarksOut->GetPointData()->AddArray(label);
-    vtkNew<vtkIntArray> pointId;
-    pointId->DeepCopy(ids);
-    pointId->SetName("PointId");
-    landmarksOut->GetPointData()->AddArray(pointId);
-    return 1;
-  });
+    moved.emplace_back(l.label, p);
+    ids->InsertNextValue(l.pointId);
+  }
+  landmarksOut->ShallowCopy(ligament::vtk::landmarksToPolyData(moved));
+  landmarksOut->GetPointData()->AddArray(ids);
+  return 1;
 }

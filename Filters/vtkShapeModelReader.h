@@ -18,7 +18,7 @@
 
 #include "LigamentModelingFiltersModule.h"
 
-#include <vtkPolyDataAlgorithm.h>
+#include "vtkLigamentReader.h"
 
 #include <memory>
 #include <string>
@@ -29,15 +29,12 @@ namespace ligament
 struct ShapeModel;
 }
 
-class LIGAMENTMODELINGFILTERS_EXPORT vtkShapeModelReader : public vtkPolyDataAlgorithm
+class LIGAMENTMODELINGFILTERS_EXPORT vtkShapeModelReader : public vtkLigamentReader
 {
 public:
   static vtkShapeModelReader* New();
-  vtkTypeMacro(vtkShapeModelReader, vtkPolyDataAlgorithm);
+  vtkTypeMacro(vtkShapeModelReader, vtkLigamentReader);
   void PrintSelf(ostream& os, vtkIndent indent) override;
-
-  vtkSetStringMacro(FileName);
-  vtkGetStringMacro(FileName);
 
   /// 1 when the file is an HDF5 file with /representer and /model (for ParaView's reader factory).
   int CanReadFile(const char* fileName);
@@ -72,10 +69,8 @@ public:
 protected:
   vtkShapeModelReader();
   ~vtkShapeModelReader() override;
-  int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  char* FileName = nullptr;
   std::vector<double> ModeWeights;
 
 private:

@@ -16,19 +16,16 @@
 
 #include "LigamentModelingFiltersModule.h"
 
-#include <vtkWriter.h>
+#include "vtkLigamentWriter.h"
 
 class vtkPolyData;
 
-class LIGAMENTMODELINGFILTERS_EXPORT vtkShapeModelWriter : public vtkWriter
+class LIGAMENTMODELINGFILTERS_EXPORT vtkShapeModelWriter : public vtkLigamentWriter
 {
 public:
   static vtkShapeModelWriter* New();
-  vtkTypeMacro(vtkShapeModelWriter, vtkWriter);
+  vtkTypeMacro(vtkShapeModelWriter, vtkLigamentWriter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
-
-  vtkSetStringMacro(FileName);
-  vtkGetStringMacro(FileName);
 
   /// Also write the Scalismo landmark JSON sidecar when there are landmarks (default on).
   vtkSetMacro(WriteLandmarkFile, bool);
@@ -39,9 +36,8 @@ protected:
   vtkShapeModelWriter();
   ~vtkShapeModelWriter() override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
-  void WriteData() override;
+  void WriteLigamentData() override;
 
-  char* FileName = nullptr;
   bool WriteLandmarkFile = true;
 
 private:

@@ -19,20 +19,25 @@
 #include <vtkUnstructuredGrid.h>
 
 #include <algorithm>
+#include <sstream>
 
 vtkStandardNewMacro(vtkTetrahedralizeLigament);
 
-namespace
+vtkTetrahedralizeLigament::vtkTetrahedralizeLigament()
 {
-void addIntField(vtkFieldData* fd, const char* name, long long value)
-{
-  vtkNew<vtkIntArray> a;
-  a->SetName(name);
-  a->SetNumberOfTuples(1);
-  a->SetValue(0, static_cast<int>(value));
-  fd->AddArray(a);
+  this->SetPortTypes({ "vtkPolyData" }, { "vtkUnstructuredGrid" });
+  const ligament::TetrahedralizeOptions d;
+  this->MaxRadiusEdgeRatio = d.maxRadiusEdgeRatio;
+  this->MinDihedralAngle = d.minDihedralAngle;
+  this->MaxVolume = d.maxVolume;
+  this->PreserveBoundary = d.preserveBoundary;
+  this->TargetEdgeLength = d.targetEdgeLength;
+  this->AutoRemesh = d.autoRemesh;
+  this->MaxShareAboveBound = d.maxShareAboveBound;
 }
 
+namespace
+{
 bool isIntegral(vtkDataArray* a)
 {
   switch (a->GetDataType())
@@ -78,128 +83,114 @@ void vtkTetrahedralizeLigament::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LabelArrayName: " << this->LabelArrayName << "\n";
 }
 
-int vtkTetrahedralizeLigament::FillInputPortInformation(int, vtkInformation* info)
-{
-  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPolyData");
-  return 1;
-}
-
-int vtkTetrahedralizeLigament::RequestUpdateExtent(
+int vtkTetrahedralizeLigament::RequestLigamentData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
-}
+  vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
+  vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
+  const ligament::TriMesh surface =
+    ligament::vtk::toTriMesh(input, "TetrahedralizeLigament input surface");
 
-int vtkTetrahedralizeLigament::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
-{
-  return ligament::vtk::guarded(this, [&]() {
-    if (ligament::vtk::isSecondaryPiece(outputVector))
-    {
-      return 1; // not data parallel: piece 0 computes the whole result
-    }
-    vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
-    vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
-    const ligament::TriMesh surface =
-      ligament::vtk::toTriMesh(input, "TetrahedralizeLigament input surface");
+  std::vector<int> labels;
+  vtkDataArray* labelArray = this->LabelArrayName.empty()
+    ? nullptr
+    : input->GetPointData()->GetArray(this->LabelArrayName.c_str());
+  if (labelArray && labelArray->GetNumberOfComponents() == 1 && isIntegral(labelArray))
+    labels = intValues(labelArray);
 
-    std::vector<int> labels;
-    vtkDataArray* labelArray = this->LabelArrayName.empty()
-      ? nullptr
-      : input->GetPointData()->GetArray(this->LabelArrayName.c_str());
-    if (labelArray && labelArray->GetNumberOfComponents() == 1 && isIntegral(labelArray))
-      labels = intValues(labelArray);
+  ligament::TetrahedralizeOptions opt;
+  opt.maxRadiusEdgeRatio = this->MaxRadiusEdgeRatio;
+  opt.minDihedralAngle = this->MinDihedralAngle;
+  opt.maxVolume = this->MaxVolume;
+  opt.preserveBoundary = this->PreserveBoundary;
+  opt.targetEdgeLength = this->TargetEdgeLength;
+  opt.autoRemesh = this->AutoRemesh;
+  opt.maxShareAboveBound = this->MaxShareAboveBound;
+  if (vtkDataArray* th = input->GetFieldData()->GetArray("Thickness"))
+    if (th->GetNumberOfTuples() > 0 && th->GetComponent(0, 0) > 0)
+      opt.thickness = th->GetComponent(0, 0);
+  const ligament::TetrahedralizeResult r = ligament::tetrahedralizeSurface(
+    surface, labels, opt, ligament::vtk::progressOf(this, 0.0, 0.9));
 
-    ligament::TetrahedralizeOptions opt;
-    opt.maxRadiusEdgeRatio = this->MaxRadiusEdgeRatio;
-    opt.minDihedralAngle = this->MinDihedralAngle;
-    opt.maxVolume = this->MaxVolume;
-    opt.preserveBoundary = this->PreserveBoundary;
-    opt.targetEdgeLength = this->TargetEdgeLength;
-    opt.autoRemesh = this->AutoRemesh;
-    opt.maxShareAboveBound = this->MaxShareAboveBound;
-    if (vtkDataArray* th = input->GetFieldData()->GetArray("Thickness"))
-      if (th->GetNumberOfTuples() > 0 && th->GetComponent(0, 0) > 0)
-        opt.thickness = th->GetComponent(0, 0);
-    const ligament::TetrahedralizeResult r = ligament::tetrahedralizeSurface(
-      surface, labels, opt, ligament::vtk::progressOf(this, 0.0, 0.9));
-
-    output->ShallowCopy(ligament::vtk::toUnstructuredGrid(r.mesh));
-    const vtkIdType n = output->GetNumberOfPoints();
-    // Integer point arrays: values at input vertices, common value on labelled simplices.
-    vtkPointData* inPD = input->GetPointData();
-    for (int a = 0; a < inPD->GetNumberOfArrays(); ++a)
-    {
-      vtkDataArray* src = inPD->GetArray(a);
-      if (!src || !src->GetName() || !isIntegral(src) || src->GetNumberOfComponents() != 1)
-        continue;
-      const bool isLabel = this->LabelArrayName == src->GetName();
-      const std::vector<int> carried = ligament::carryValues(r.origin, intValues(src), isLabel ? 0 : -1);
-      auto dst = vtkSmartPointer<vtkDataArray>::Take(src->NewInstance());
-      dst->SetName(src->GetName());
-      dst->SetNumberOfComponents(1);
-      dst->SetNumberOfTuples(n);
-      for (vtkIdType i = 0; i < n; ++i)
-        dst->SetComponent(i, 0, carried[static_cast<std::size_t>(i)]);
-      output->GetPointData()->AddArray(dst);
-    }
-    vtkNew<vtkIntArray> sourceId;
-    sourceId->SetName("SurfacePointId");
-    sourceId->SetNumberOfTuples(n);
+  output->ShallowCopy(ligament::vtk::toUnstructuredGrid(r.mesh));
+  const vtkIdType n = output->GetNumberOfPoints();
+  // Integer point arrays: values at input vertices, common value on labelled simplices.
+  vtkPointData* inPD = input->GetPointData();
+  for (int a = 0; a < inPD->GetNumberOfArrays(); ++a)
+  {
+    vtkDataArray* src = inPD->GetArray(a);
+    if (!src || !src->GetName() || !isIntegral(src) || src->GetNumberOfComponents() != 1)
+      continue;
+    const bool isLabel = this->LabelArrayName == src->GetName();
+    const std::vector<int> carried = ligament::carryValues(r.origin, intValues(src), isLabel ? 0 : -1);
+    auto dst = vtkSmartPointer<vtkDataArray>::Take(src->NewInstance());
+    dst->SetName(src->GetName());
+    dst->SetNumberOfComponents(1);
+    dst->SetNumberOfTuples(n);
     for (vtkIdType i = 0; i < n; ++i)
-      sourceId->SetValue(i, r.origin[static_cast<std::size_t>(i)].vertex);
-    output->GetPointData()->AddArray(sourceId);
+      dst->SetComponent(i, 0, carried[static_cast<std::size_t>(i)]);
+    output->GetPointData()->AddArray(dst);
+  }
+  vtkNew<vtkIntArray> sourceId;
+  sourceId->SetName("SurfacePointId");
+  sourceId->SetNumberOfTuples(n);
+  for (vtkIdType i = 0; i < n; ++i)
+    sourceId->SetValue(i, r.origin[static_cast<std::size_t>(i)].vertex);
+  output->GetPointData()->AddArray(sourceId);
 
-    vtkFieldData* fd = output->GetFieldData();
-    fd->ShallowCopy(input->GetFieldData());
-    using ligament::vtk::addField;
-    addField(fd, "MinRadiusEdgeRatio", r.quality.minRadiusEdgeRatio);
-    addField(fd, "MaxRadiusEdgeRatio", r.quality.maxRadiusEdgeRatio);
-    addField(fd, "MinDihedralAngle", r.quality.minDihedralAngle);
-    addField(fd, "MaxDihedralAngle", r.quality.maxDihedralAngle);
-    addField(fd, "Volume", r.quality.volume);
-    addField(fd, "SurfaceVolume", r.surfaceVolume);
-    addIntField(fd, "NumberOfTetrahedra", static_cast<long long>(r.mesh.tets.size()));
-    addIntField(fd, "InvertedTetrahedra", static_cast<long long>(r.quality.inverted));
-    addIntField(fd, "NumberOfSteinerPoints", static_cast<long long>(r.steinerPoints));
-    addField(fd, "TetGenSwitches", r.switches);
-    addIntField(fd, "TetrahedraAboveRadiusEdgeBound", static_cast<long long>(r.quality.aboveBound));
-    addField(fd, "ShareAboveRadiusEdgeBound", r.quality.shareAboveBound());
-    addIntField(fd, "SurfaceRemeshed", r.remeshing.used ? 1 : 0);
-    addField(fd, "RemeshEdgeLength", r.remeshing.used ? r.remeshing.edgeLength : this->TargetEdgeLength);
-    addField(fd, "FirstPassShareAboveBound",
-      r.remeshing.tried ? r.remeshing.firstShare : r.quality.shareAboveBound());
-    if (r.remeshing.tried && !r.remeshing.used)
-      vtkWarningMacro(<< "TetrahedralizeLigament: " << 100.0 * r.remeshing.firstShare
-                      << " % of the tetrahedra exceed the radius-edge bound "
-                      << this->MaxRadiusEdgeRatio << "; quality remeshing at "
-                      << r.remeshing.edgeLength << " mm did not help (" << r.remeshing.note
-                      << "); the first mesh is kept");
+  vtkFieldData* fd = output->GetFieldData();
+  fd->ShallowCopy(input->GetFieldData());
+  using ligament::vtk::addField;
+  using ligament::vtk::addIntField;
+  addField(fd, "MinRadiusEdgeRatio", r.quality.minRadiusEdgeRatio);
+  addField(fd, "MaxRadiusEdgeRatio", r.quality.maxRadiusEdgeRatio);
+  addField(fd, "MinDihedralAngle", r.quality.minDihedralAngle);
+  addField(fd, "MaxDihedralAngle", r.quality.maxDihedralAngle);
+  addField(fd, "Volume", r.quality.volume);
+  addField(fd, "SurfaceVolume", r.surfaceVolume);
+  addIntField(fd, "NumberOfTetrahedra", static_cast<long long>(r.mesh.tets.size()));
+  addIntField(fd, "InvertedTetrahedra", static_cast<long long>(r.quality.inverted));
+  addIntField(fd, "NumberOfSteinerPoints", static_cast<long long>(r.steinerPoints));
+  addField(fd, "TetGenSwitches", r.switches);
+  addIntField(fd, "TetrahedraAboveRadiusEdgeBound", static_cast<long long>(r.quality.aboveBound));
+  addField(fd, "ShareAboveRadiusEdgeBound", r.quality.shareAboveBound());
+  addIntField(fd, "SurfaceRemeshed", r.remeshing.used ? 1 : 0);
+  addField(fd, "RemeshEdgeLength", r.remeshing.used ? r.remeshing.edgeLength : this->TargetEdgeLength);
+  addField(fd, "FirstPassShareAboveBound",
+    r.remeshing.tried ? r.remeshing.firstShare : r.quality.shareAboveBound());
+  if (r.remeshing.tried && !r.remeshing.used)
+  {
+    std::ostringstream os;
+    os << "TetrahedralizeLigament: " << 100.0 * r.remeshing.firstShare
+       << " % of the tetrahedra exceed the radius-edge bound " << this->MaxRadiusEdgeRatio
+       << "; quality remeshing at " << r.remeshing.edgeLength << " mm did not help ("
+       << r.remeshing.note << "); the first mesh is kept";
+    this->Warn(os.str());
+  }
 
-    // The fibre direction per element, when the labels mark both contact walls.
-    const bool hasA = std::find(r.labels.begin(), r.labels.end(), 1) != r.labels.end();
-    const bool hasB = std::find(r.labels.begin(), r.labels.end(), 2) != r.labels.end();
-    if (this->ComputeFiberDirection && hasA && hasB)
+  // The fibre direction per element, when the labels mark both contact walls.
+  const bool hasA = std::find(r.labels.begin(), r.labels.end(), 1) != r.labels.end();
+  const bool hasB = std::find(r.labels.begin(), r.labels.end(), 2) != r.labels.end();
+  if (this->ComputeFiberDirection && hasA && hasB)
+  {
+    try
     {
-      try
-      {
-        const ligament::FiberField ff = ligament::fiberField(r.mesh, r.labels,
-          "TetrahedralizeLigament fibre direction", ligament::vtk::progressOf(this, 0.9, 0.99));
-        vtkNew<vtkDoubleArray> fib;
-        fib->SetName("FiberDirection");
-        fib->SetNumberOfComponents(3);
-        fib->SetNumberOfTuples(static_cast<vtkIdType>(ff.direction.size()));
-        for (std::size_t e = 0; e < ff.direction.size(); ++e)
-          fib->SetTuple(static_cast<vtkIdType>(e), ff.direction[e].data());
-        output->GetCellData()->AddArray(fib);
-        addField(fd, "FiberLength", ff.meanLength);
-      }
-      catch (const ligament::InputError& e)
-      {
-        vtkWarningMacro(<< "no FiberDirection: " << e.what());
-      }
+      const ligament::FiberField ff = ligament::fiberField(r.mesh, r.labels,
+        "TetrahedralizeLigament fibre direction", ligament::vtk::progressOf(this, 0.9, 0.99));
+      vtkNew<vtkDoubleArray> fib;
+      fib->SetName("FiberDirection");
+      fib->SetNumberOfComponents(3);
+      fib->SetNumberOfTuples(static_cast<vtkIdType>(ff.direction.size()));
+      for (std::size_t e = 0; e < ff.direction.size(); ++e)
+        fib->SetTuple(static_cast<vtkIdType>(e), ff.direction[e].data());
+      output->GetCellData()->AddArray(fib);
+      addField(fd, "FiberLength", ff.meanLength);
     }
-    this->UpdateProgress(1.0);
-    return 1;
-  });
+    catch (const ligament::InputError& e)
+    {
+      this->Warn(std::string("no FiberDirection: ") + e.what());
+    }
+  }
+  this->UpdateProgress(1.0);
+  return 1;
 }

@@ -26,15 +26,15 @@
 
 #include "LigamentModelingFiltersModule.h"
 
-#include <vtkUnstructuredGridAlgorithm.h>
+#include "vtkLigamentAlgorithm.h"
 
 #include <string>
 
-class LIGAMENTMODELINGFILTERS_EXPORT vtkTetrahedralizeLigament : public vtkUnstructuredGridAlgorithm
+class LIGAMENTMODELINGFILTERS_EXPORT vtkTetrahedralizeLigament : public vtkLigamentAlgorithm
 {
 public:
   static vtkTetrahedralizeLigament* New();
-  vtkTypeMacro(vtkTetrahedralizeLigament, vtkUnstructuredGridAlgorithm);
+  vtkTypeMacro(vtkTetrahedralizeLigament, vtkLigamentAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// TetGen -q: maximum circumradius / shortest edge (default 1.5; 0 = no quality refinement).
@@ -79,19 +79,18 @@ public:
   vtkGetCharFromStdStringMacro(LabelArrayName);
 
 protected:
-  vtkTetrahedralizeLigament() = default;
+  /// The defaults of ligament::TetrahedralizeOptions (Filters/Core/Tetrahedralize.h).
+  vtkTetrahedralizeLigament();
   ~vtkTetrahedralizeLigament() override = default;
-  int FillInputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  double MaxRadiusEdgeRatio = 1.5;
-  double MinDihedralAngle = 0.0;
-  double MaxVolume = 0.0;
-  bool PreserveBoundary = false;
-  double TargetEdgeLength = 0.0;
-  bool AutoRemesh = true;
-  double MaxShareAboveBound = 0.01;
+  double MaxRadiusEdgeRatio;
+  double MinDihedralAngle;
+  double MaxVolume;
+  bool PreserveBoundary;
+  double TargetEdgeLength;
+  bool AutoRemesh;
+  double MaxShareAboveBound;
   bool ComputeFiberDirection = true;
   std::string LabelArrayName = "BoneContact";
 

@@ -44,7 +44,7 @@ public:
   /// How the pose is estimated after the rigid alignment of the mean: 0 joint (the six rigid
   /// parameters optimised with the shape coefficients; default), 1 alternating (refits at a
   /// fixed pose and rigid re-alignments, at most MaximumPoseRefinements), 2 off (the mean's
-  /// rigid pose).
+  /// rigid pose). Defaults: ligament::LandmarkTransferOptions.
   vtkSetClampMacro(PoseEstimation, int, 0, 2);
   vtkGetMacro(PoseEstimation, int);
   /// Alternating pose estimation only: at most this many rigid re-alignments of the fitted
@@ -61,14 +61,12 @@ public:
 protected:
   vtkTransferLandmarks();
   ~vtkTransferLandmarks() override = default;
-  int FillInputPortInformation(int port, vtkInformation* info) override;
-  int FillOutputPortInformation(int port, vtkInformation* info) override;
-  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int Mirror = 0;
-  double ObservationNoise = 0.0;
-  int PoseEstimation = 0;
-  int MaximumPoseRefinements = 10;
+  int Mirror;
+  double ObservationNoise;
+  int PoseEstimation;
+  int MaximumPoseRefinements;
   int EstimateScale = 2;
 
 private:

@@ -19,6 +19,12 @@
         BoneBName (else the field data BoneAName / BoneBName, else BoneA / BoneB) followed
         by _contact. Serial (builtin) sessions only.
       </Documentation>
+      <StringVectorProperty name="ErrorText" command="GetErrorText" information_only="1">
+        <Documentation>The message of the last failed run; empty after a success.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="WarningText" command="GetWarningText" information_only="1">
+        <Documentation>The warnings of the last run, one a line; empty if none.</Documentation>
+      </StringVectorProperty>
       <InputProperty name="Input" command="SetInputConnection" panel_visibility="never">
         <DataTypeDomain name="input_type">
           <DataType value="vtkUnstructuredGrid" />

@@ -16,6 +16,12 @@
         inserted into the bones (outputs 1 and 2); any other solid vertex that would lie inside
         a bone is moved onto its surface. A thickness that folds the offset surface is refused.
       </Documentation>
+      <StringVectorProperty name="ErrorText" command="GetErrorText" information_only="1">
+        <Documentation>The message of the last failed run; empty after a success.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="WarningText" command="GetWarningText" information_only="1">
+        <Documentation>The warnings of the last run, one a line; empty if none.</Documentation>
+      </StringVectorProperty>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
           <Group name="sources" />

@@ -17,6 +17,12 @@
         landmarks used. Progress runs across the ligaments; a missing landmark or an unknown
         ligament is refused with a message naming the ligament.
       </Documentation>
+      <StringVectorProperty name="ErrorText" command="GetErrorText" information_only="1">
+        <Documentation>The message of the last failed run; empty after a success.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="WarningText" command="GetWarningText" information_only="1">
+        <Documentation>The warnings of the last run, one a line; empty if none.</Documentation>
+      </StringVectorProperty>
       <OutputPort name="Ligaments" index="0" />
       <OutputPort name="Landmarks" index="1" />
       <OutputPort name="Radius" index="2" />

@@ -14,6 +14,12 @@
         fields, non-numeric or NaN coordinates and empty files are refused with a message
         naming the file and the line or field. See docs/LandmarkFiles.md.
       </Documentation>
+      <StringVectorProperty name="ErrorText" command="GetErrorText" information_only="1">
+        <Documentation>The message of the last failed run; empty after a success.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="WarningText" command="GetWarningText" information_only="1">
+        <Documentation>The warnings of the last run, one a line; empty if none.</Documentation>
+      </StringVectorProperty>
       <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1"
         animateable="0" panel_visibility="never">
         <FileListDomain name="files" />

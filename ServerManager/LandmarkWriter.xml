@@ -13,6 +13,12 @@
         written to a temporary file in the same folder and renamed. Duplicate or empty
         labels and NaN points are refused. See docs/LandmarkFiles.md.
       </Documentation>
+      <StringVectorProperty name="ErrorText" command="GetErrorText" information_only="1">
+        <Documentation>The message of the last failed run; empty after a success.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="WarningText" command="GetWarningText" information_only="1">
+        <Documentation>The warnings of the last run, one a line; empty if none.</Documentation>
+      </StringVectorProperty>
       <InputProperty name="Input" command="SetInputConnection" panel_visibility="never">
         <DataTypeDomain name="input_type">
           <DataType value="vtkPointSet" />

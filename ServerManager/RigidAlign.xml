@@ -24,6 +24,12 @@
         metre-scaled meshes, meshes whose sizes differ by more than a factor of 8 (different
         units) unless Allow Scaling is on, and out-of-range parameters.
       </Documentation>
+      <StringVectorProperty name="ErrorText" command="GetErrorText" information_only="1">
+        <Documentation>The message of the last failed run; empty after a success.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="WarningText" command="GetWarningText" information_only="1">
+        <Documentation>The warnings of the last run, one a line; empty if none.</Documentation>
+      </StringVectorProperty>
       <InputProperty name="Moving" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
           <Group name="sources" />

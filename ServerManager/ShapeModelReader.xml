@@ -15,6 +15,12 @@
         landmarks attached to a vertex move with the instance. Drag the Mode sliders (-3..3
         standard deviations) to see the shape vary; the file is read once.
       </Documentation>
+      <StringVectorProperty name="ErrorText" command="GetErrorText" information_only="1">
+        <Documentation>The message of the last failed run; empty after a success.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="WarningText" command="GetWarningText" information_only="1">
+        <Documentation>The warnings of the last run, one a line; empty if none.</Documentation>
+      </StringVectorProperty>
       <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1"
         animateable="0" panel_visibility="never">
         <FileListDomain name="files" />

@@ -3,6 +3,12 @@
     <!-- The VTK writer itself; the "writers" proxy below wraps it in vtkParallelSerialWriter,
          which gathers the data to rank 0 under MPI (pvbatch in symmetric mode) and writes one file. -->
     <Proxy name="ShapeModelWriterCore" class="vtkShapeModelWriter">
+      <StringVectorProperty name="ErrorText" command="GetErrorText" information_only="1">
+        <Documentation>The message of the last failed run; empty after a success.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="WarningText" command="GetWarningText" information_only="1">
+        <Documentation>The warnings of the last run, one a line; empty if none.</Documentation>
+      </StringVectorProperty>
       <IntVectorProperty name="WriteLandmarkFile" command="SetWriteLandmarkFile"
         number_of_elements="1" default_values="1">
         <BooleanDomain name="bool" />
@@ -34,6 +40,8 @@
         <Proxy name="Writer" proxygroup="internal_writers" proxyname="ShapeModelWriterCore" />
         <ExposedProperties>
           <Property name="WriteLandmarkFile" />
+          <Property name="ErrorText" />
+          <Property name="WarningText" />
         </ExposedProperties>
       </SubProxy>
       <InputProperty name="Input" command="SetInputConnection">
