@@ -322,9 +322,6 @@ int vtkIOMLigaments::RequestLigamentData(
       t->SetInputData(0, copyOf(pairs[b].first));
       t->SetInputData(1, pairs[b].second);
       t->SetMirror(this->Mirror);
-      // As the command-line tools (pipeline.DEFAULT_FIT_OPTIONS): the pose refined by
-      // alternation; the joint fit can slide a model along the shaft of an unseen bone.
-      t->SetPoseEstimation(1);
       run(this, t, { t }, 0.02 + 0.12 * b, 0.14 + 0.12 * b,
         std::string("landmark transfer to the ") + names[b]);
       transfers.push_back(t);

@@ -42,8 +42,8 @@ public:
   vtkSetMacro(ObservationNoise, double);
   vtkGetMacro(ObservationNoise, double);
   /// How the pose is estimated after the rigid alignment of the mean: 0 joint (the six rigid
-  /// parameters optimised with the shape coefficients; default), 1 alternating (refits at a
-  /// fixed pose and rigid re-alignments, at most MaximumPoseRefinements), 2 off (the mean's
+  /// parameters optimised with the shape coefficients), 1 alternating (refits at a fixed pose
+  /// and rigid re-alignments, at most MaximumPoseRefinements; default), 2 off (the mean's
   /// rigid pose). Defaults: ligament::LandmarkTransferOptions.
   vtkSetClampMacro(PoseEstimation, int, 0, 2);
   vtkGetMacro(PoseEstimation, int);

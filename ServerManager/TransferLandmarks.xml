@@ -69,13 +69,13 @@
         <Documentation>Mirror the model first (a left-side model on a right bone): Off, On, or Automatic (try both, keep the better rigid fit).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="PoseEstimation" command="SetPoseEstimation" number_of_elements="1"
-        default_values="0">
+        default_values="1">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Joint" />
           <Entry value="1" text="Alternating" />
           <Entry value="2" text="Off" />
         </EnumerationDomain>
-        <Documentation>How the model's pose is found after the rigid alignment of its mean (the mean alone is biased by the patient's shape). Joint (default): the three rotations and three translations are optimised together with the shape coefficients in every fitting stage (L-BFGS-B). Alternating: fit the shape at a fixed pose, re-align the fitted model rigidly (ICP), refit; at most MaximumPoseRefinements rounds (slower, kept for comparison). Off: keep the pose of the rigid alignment of the mean.</Documentation>
+        <Documentation>How the model's pose is found after the rigid alignment of its mean (the mean alone is biased by the patient's shape). Joint: the three rotations and three translations are optimised together with the shape coefficients in every fitting stage (L-BFGS-B). Alternating (default): fit the shape at a fixed pose, re-align the fitted model rigidly (ICP), refit; at most MaximumPoseRefinements rounds (about twice as slow; on real pairs the atlas has not seen the joint fit can slide the model along a featureless shaft). Off: keep the pose of the rigid alignment of the mean.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="MaximumPoseRefinements" command="SetMaximumPoseRefinements"
         number_of_elements="1" default_values="10" panel_visibility="advanced">

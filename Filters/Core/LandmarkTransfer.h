@@ -32,10 +32,12 @@ using Mat3d = Eigen::Matrix3d;
 enum class PoseEstimation
 {
   /// Pose and shape together: the six rigid parameters are optimised with the coefficients
-  /// in every fitting stage (FittingOptions::estimatePose). Default.
+  /// in every fitting stage (FittingOptions::estimatePose).
   Joint = 0,
   /// Alternating: fit the shape at a fixed pose, re-align the fitted instance rigidly (ICP),
-  /// refit from the last coefficients; at most poseRefinements rounds.
+  /// refit from the last coefficients; at most poseRefinements rounds. Default: on real pairs
+  /// an atlas has not seen, the joint fit can slide a model along a featureless shaft
+  /// (py.test_atlas_leave_source_out).
   Alternating = 1,
   /// The pose of the rigid alignment of the mean, kept fixed.
   Off = 2
@@ -51,7 +53,7 @@ struct LandmarkTransferOptions
   /// Non-rigid fitting of the model to the patient (its initialPose and estimatePose are set
   /// here from the rigid alignment and poseEstimation).
   FittingOptions fitting;
-  PoseEstimation poseEstimation = PoseEstimation::Joint;
+  PoseEstimation poseEstimation = PoseEstimation::Alternating;
   /// Estimate one uniform scale with the pose (a similarity transform model -> patient): the
   /// rigid alignment of the mean with scaling (RigidAlign's symmetric ICP), then the scale
   /// as a seventh pose parameter of the joint fit (or in every re-alignment of Alternating).

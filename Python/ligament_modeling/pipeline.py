@@ -65,14 +65,14 @@ SIDES = ("left", "right")
 LANDMARK_SUFFIXES = (".mrk.json", ".fcsv", ".json", ".pp", ".csv", ".vtp")
 # Fast defaults for BuildShapeModel (the filter's own: Rank 100, IterationCounts 20 30 40 50).
 DEFAULT_MODEL_OPTIONS = {"Rank": 40, "IterationCounts": [10, 15, 20, 30]}
-# TransferLandmarks options: fewer iterations than the filter's defaults (20 30 40 50), and the
-# pose refined by alternating shape fits and rigid re-alignment (PoseEstimation 1, Alternating),
-# not jointly with the shape (the filter's default): on a real pair the atlas has not seen, the
+# TransferLandmarks options: fewer iterations than the filter's defaults (20 30 40 50). The
+# filter's own default pose estimation is the one measured best here: alternating shape fits and
+# rigid re-alignment (PoseEstimation 1), not jointly with the shape: on a real pair the atlas has not seen, the
 # joint fit can slide the model along a featureless shaft (leaving lv out of the atlas: its ulnar
 # landmarks 15-24 mm too proximal, mean 8.27 mm; Alternating 1.47 mm; arm_r, r, openforge 0.86,
 # 0.80, 1.15 mm against 0.86, 0.71, 1.20 jointly: test_atlas_leave_source_out); pose Off breaks
 # r (4.30 mm). It takes about twice as long.
-DEFAULT_FIT_OPTIONS = {"IterationCounts": [10, 15, 20, 30], "PoseEstimation": 1}
+DEFAULT_FIT_OPTIONS = {"IterationCounts": [10, 15, 20, 30]}
 # The side check: the declared side is refused when the models fit the two bones this much
 # better mirrored the other way (ratio of the sums of the model-fit RMS distances) ...
 SIDE_RATIO = 0.85

@@ -124,10 +124,10 @@ TEST(LandmarkTransfer, JointPoseEstimationRecoversTheTransformBetterThanAlternat
     const TriMesh patient = moved(instance, T, mirror);
     LandmarkTransferOptions opt;
     opt.rigid.mirror = mirror ? MirrorMode::On : MirrorMode::Off;
-    ASSERT_EQ(opt.poseEstimation, PoseEstimation::Joint); // the default
-    const LandmarkTransferResult joint = transferLandmarks(model, patient, opt);
-    opt.poseEstimation = PoseEstimation::Alternating;
+    ASSERT_EQ(opt.poseEstimation, PoseEstimation::Alternating); // the default
     const LandmarkTransferResult alt = transferLandmarks(model, patient, opt);
+    opt.poseEstimation = PoseEstimation::Joint;
+    const LandmarkTransferResult joint = transferLandmarks(model, patient, opt);
     opt.poseEstimation = PoseEstimation::Off;
     const LandmarkTransferResult off = transferLandmarks(model, patient, opt);
     const Eigen::Matrix3d dR = joint.transform.topLeftCorner<3, 3>() * T.topLeftCorner<3, 3>().transpose();

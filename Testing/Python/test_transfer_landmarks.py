@@ -134,7 +134,7 @@ def main():
     Tm = field(out, "Transform").reshape(4, 4)
     check(np.linalg.det(Tm[:3, :3]) < 0, "the transform mirrors (det %.3f)" % np.linalg.det(Tm[:3, :3]))
     check(field(out, "RMSDistance")[0] < 1.0, "fit RMS %.3f mm" % field(out, "RMSDistance")[0])
-    check(text_field(out, "PoseEstimation") == "joint", "pose and shape fitted jointly by default")
+    check(text_field(out, "PoseEstimation") == "alternating", "pose refined by alternation by default")
     print("fit RMS %.4f mm, %d fitting evaluations, fitted landmark to vertex (mm): %s" % (
         field(out, "RMSDistance")[0], field(out, "FittingEvaluations")[0],
         np.round(array(out, "DistanceToFit"), 3)))
