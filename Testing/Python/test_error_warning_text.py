@@ -87,7 +87,14 @@ check(warning != "" and ("duplicate" in warning or "non-manifold" in warning),
       "WarningText has the bone's warning: %r" % warning)
 check(all(line.strip() for line in warning.split("\n")), "one warning a line")
 
-# 4. A writer has them too.
+# 4. A reader and a writer have them too.
+reader = simple.LigamentDefinitionReader(FileName=os.path.join(DEMO, "missing.json"))
+try:
+    reader.UpdatePipeline()
+except Exception as e:
+    print("raised:", e)
+error, _ = texts(reader)
+check("missing.json" in error, "reader ErrorText names the file: %r" % error)
 lw = simple.servermanager.writers.LandmarkWriter(Input=landmarks, FileName="landmarks.txt")
 try:
     lw.UpdatePipeline()
