@@ -27,6 +27,15 @@ def texts(proxy):
             proxy.GetProperty("WarningText").GetElement(0))
 
 
+def failed_texts(proxy):
+    """Updates a proxy that must fail; its (ErrorText, WarningText)."""
+    try:
+        proxy.UpdatePipeline()
+    except Exception as e:  # pvpython may raise the VTK error
+        print("raised:", e)
+    return texts(proxy)
+
+
 def read_vtp(name):
     r = vtkXMLPolyDataReader()
     r.SetFileName(os.path.join(DEMO, name))
@@ -55,11 +64,7 @@ landmarks = producer(read_vtp("demo01_landmarks.vtp"))
 # 1. An error: a landmark label the Landmarks input does not have.
 sheet = simple.LigamentSheet(BoneA=producer(bone_a), BoneB=producer(bone_b), Landmarks=landmarks,
                              LigamentName="CB", **dict(CB, BoneALandmark1="NoSuchLabel"))
-try:
-    sheet.UpdatePipeline()
-except Exception as e:  # pvpython may raise the VTK error
-    print("raised:", e)
-error, warning = texts(sheet)
+error, warning = failed_texts(sheet)
 print("ErrorText:", error)
 check("NoSuchLabel" in error and "BoneALandmark1" in error and "LigamentSheet" in error,
       "ErrorText names the property and the label: %r" % error)
@@ -89,17 +94,9 @@ check(all(line.strip() for line in warning.split("\n")), "one warning a line")
 
 # 4. A reader and a writer have them too.
 reader = simple.LigamentDefinitionReader(FileName=os.path.join(DEMO, "missing.json"))
-try:
-    reader.UpdatePipeline()
-except Exception as e:
-    print("raised:", e)
-error, _ = texts(reader)
+error, _ = failed_texts(reader)
 check("missing.json" in error, "reader ErrorText names the file: %r" % error)
 lw = simple.servermanager.writers.LandmarkWriter(Input=landmarks, FileName="landmarks.txt")
-try:
-    lw.UpdatePipeline()
-except Exception as e:
-    print("raised:", e)
-error, _ = texts(lw)
+error, _ = failed_texts(lw)
 check("unknown extension" in error, "writer ErrorText: %r" % error)
 print("ErrorText / WarningText: OK")
