@@ -6,7 +6,9 @@ plugin (ServerManager/*.xml) this test creates a fresh instance of its VTK class
 ClientServer interpreter (the plugin classes have no Python wrapping), calls the getter of
 every property that has default_values (SetX -> GetX; AddX repeated -> GetNumberOfXs and
 GetX(i)) and compares. It fails when either side changes alone, and when a property has a
-default but no getter to check it by (list it in UNCHECKED with the reason).
+default but no getter to check it by (list it in UNCHECKED with the reason). It also calls
+every such setter with the XML value through the interpreter (the ClientServer wrapping sees
+it).
 """
 
 import glob
@@ -54,6 +56,17 @@ def values(reply):
     return [body]
 
 
+TYPES = {"IntVectorProperty": "int32", "DoubleVectorProperty": "float64",
+         "IdTypeVectorProperty": "int64"}
+
+
+def arguments(xml_values, kind):
+    """The stream text of the XML values as setter arguments."""
+    if kind == "StringVectorProperty":
+        return " ".join("string(%s)" % v for v in xml_values)
+    return " ".join("%s(%s)" % (TYPES[kind], v) for v in xml_values)
+
+
 def same(xml_values, got, kind):
     if kind == "StringVectorProperty":
         return [str(v) for v in got] == xml_values
@@ -70,6 +83,7 @@ def same(xml_values, got, kind):
 
 
 checked = 0
+setters = 0
 problems = []
 proxies = 0
 xmls = sorted(glob.glob(os.path.join(lm.project_root(), "ServerManager", "*.xml")))
@@ -117,9 +131,25 @@ for path in xmls:
             if not same(xml_values, got, prop.tag):
                 problems.append("%s %s.%s: XML default_values %s but %s constructs with %s"
                                 % (os.path.basename(path), key[0], key[1], xml_values, cls, got))
+            # The setter the XML calls, with its own default (repeated: cleaned, then one call
+            # per value).
+            if prop.get("repeat_command") == "1":
+                if prop.get("clean_command"):
+                    run("Invoke id_value(%d) %s\n" % (oid, prop.get("clean_command")))
+                calls = [[v] for v in xml_values]
+            else:
+                calls = [xml_values]
+            for args in calls:
+                ok, reply = run("Invoke id_value(%d) %s %s\n"
+                                % (oid, command, arguments(args, prop.tag)))
+                if not ok:
+                    problems.append("%s %s.%s: %s(%s) not callable through the ClientServer "
+                                    "wrapping: %s" % (os.path.basename(path), key[0], key[1],
+                                                      command, args, reply))
+                setters += 1
         run("Delete id_value(%d)\n" % oid)
 
-print("%d proxies, %d defaults compared" % (proxies, checked))
+print("%d proxies, %d defaults compared, %d setter calls" % (proxies, checked, setters))
 check(proxies >= 19, "every proxy of the plugin: %d" % proxies)
 check(checked >= 100, "most properties compared: %d" % checked)
 check(not problems, "defaults disagree:\n  " + "\n  ".join(problems))
