@@ -56,7 +56,7 @@ int vtkBuildShapeModel::RequestLigamentData(
   const std::vector<TriMesh>& shapes = training.shapes;
   const std::vector<LandmarkSet>& landmarks = training.landmarks;
   ModelBuildingOptions opt = lvtk::buildingOptions(this);
-  opt.progress = lvtk::progressOf(this, 0.02, 0.98);
+  opt.progress = this->Progress(0.02, 0.98);
   opt.processes = ranks.get();
   const ModelBuildingResult r = buildShapeModel(shapes, landmarks, opt);
   if (ranks && ranks->rank() > 0)

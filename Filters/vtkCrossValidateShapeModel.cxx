@@ -38,7 +38,7 @@ int vtkCrossValidateShapeModel::RequestLigamentData(
   const std::vector<TriMesh>& shapes = training.shapes;
   const std::vector<LandmarkSet>& landmarks = training.landmarks;
   ModelBuildingOptions opt = lvtk::buildingOptions(this);
-  opt.progress = lvtk::progressOf(this, 0.02, 0.98);
+  opt.progress = this->Progress(0.02, 0.98);
   const CrossValidationResult r = crossValidateShapeModel(shapes, landmarks, opt);
   vtkTable* output = vtkTable::GetData(outputVector, 0);
   vtkNew<vtkIntArray> shape;

@@ -73,6 +73,11 @@ int vtkLigamentAlgorithm::RequestUpdateExtent(
   return ligament::vtk::requestWholeInputs(this, inputVector, outputVector);
 }
 
+std::function<void(double)> vtkLigamentAlgorithm::Progress(double from, double to)
+{
+  return ligament::vtk::progressOf(this, from, to);
+}
+
 void vtkLigamentAlgorithm::Warn(const std::string& message)
 {
   ligament::vtk::appendLine(this->WarningText, message);

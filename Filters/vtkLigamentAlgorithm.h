@@ -9,6 +9,7 @@
  *   (ligament::InputError, AlgorithmError, any std::exception) becomes a VTK error (shown in
  *   ParaView's Output Messages) and ErrorText, and RequestData returns 0; never a crash.
  * - RequestUpdateExtent: piece 0 asks every input for the whole data set.
+ * - Progress(from, to): the progress callback of a LigamentCore call (with Abort).
  * - NumberOfThreads (0 = all) for the filters that have threads.
  * - Warn(): a VTK warning that is also collected in WarningText.
  * ErrorText / WarningText are read by clients through the information properties of the
@@ -22,6 +23,7 @@
 
 #include <vtkDataObjectAlgorithm.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -63,6 +65,10 @@ protected:
   void SetPortTypes(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs);
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
+  /// A LigamentCore progress callback mapped into [from, to] of this filter's progress; it
+  /// ends the run (AlgorithmError) when ParaView's Abort was pressed
+  /// (ligament::vtk::progressOf).
+  std::function<void(double)> Progress(double from, double to);
   /// Whole inputs for piece 0 (ligament::vtk::requestWholeInputs).
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 

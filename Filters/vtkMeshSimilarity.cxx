@@ -97,7 +97,7 @@ int vtkMeshSimilarity::RequestLigamentData(
   }
   ligament::SimilarityOptions opt;
   opt.threads = this->NumberOfThreads;
-  opt.progress = ligament::vtk::progressOf(this, 0.05, 0.95);
+  opt.progress = this->Progress(0.05, 0.95);
   ligament::SimilarityResult r;
   if (this->TargetDistanceMethod == POINT_TO_SURFACE)
   {

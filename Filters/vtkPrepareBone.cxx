@@ -179,7 +179,7 @@ int vtkPrepareBone::RequestLigamentData(
 
   ligament::PreparationReport r;
   const ligament::TriMesh prepared =
-    ligament::prepareBone(bone, opt, r, ligament::vtk::progressOf(this, 0.05, 0.95));
+    ligament::prepareBone(bone, opt, r, this->Progress(0.05, 0.95));
   for (const auto& w : r.warnings)
   {
     this->Warn(w);

@@ -120,7 +120,7 @@ int vtkRegisterShapeModel::RequestLigamentData(
   const KernelPtr kernel = makeMultiScaleKernel(opt.kernel);
   LowRankOptions lr = opt.lowRank;
   lr.threads = opt.threads;
-  lr.progress = lvtk::progressOf(this, 0.05, 0.3);
+  lr.progress = this->Progress(0.05, 0.3);
   const auto t0 = std::chrono::steady_clock::now();
   const ShapeModel model = lowRankApproximation(reference, *kernel, lr);
   const auto t1 = std::chrono::steady_clock::now();
@@ -137,7 +137,7 @@ int vtkRegisterShapeModel::RequestLigamentData(
     offsets.push_back(pq.first - reference.points[static_cast<std::size_t>(id)]);
     fo.landmarks.push_back({ id, pq.second - pose.topLeftCorner<3, 3>() * offsets.back() });
   }
-  fo.progress = lvtk::progressOf(this, 0.3, 0.98);
+  fo.progress = this->Progress(0.3, 0.98);
   const FittingResult fit = fitShapeModel(model, target, fo);
   const auto t2 = std::chrono::steady_clock::now();
 

@@ -149,7 +149,7 @@ int vtkRigidAlign::RequestLigamentData(
   opt.threads = this->NumberOfThreads;
   readLandmarkPairs(vtkPointSet::GetData(inputVector[2], 0),
     vtkPointSet::GetData(inputVector[3], 0), opt.movingLandmarks, opt.fixedLandmarks);
-  opt.progress = ligament::vtk::progressOf(this, 0.05, 0.95);
+  opt.progress = this->Progress(0.05, 0.95);
   const ligament::RigidAlignmentResult r = ligament::alignRigid(m, f, opt);
   for (const auto& w : r.warnings)
   {

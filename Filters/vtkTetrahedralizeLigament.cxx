@@ -110,7 +110,7 @@ int vtkTetrahedralizeLigament::RequestLigamentData(
     if (th->GetNumberOfTuples() > 0 && th->GetComponent(0, 0) > 0)
       opt.thickness = th->GetComponent(0, 0);
   const ligament::TetrahedralizeResult r = ligament::tetrahedralizeSurface(
-    surface, labels, opt, ligament::vtk::progressOf(this, 0.0, 0.9));
+    surface, labels, opt, this->Progress(0.0, 0.9));
 
   output->ShallowCopy(ligament::vtk::toUnstructuredGrid(r.mesh));
   const vtkIdType n = output->GetNumberOfPoints();
@@ -176,7 +176,7 @@ int vtkTetrahedralizeLigament::RequestLigamentData(
     try
     {
       const ligament::FiberField ff = ligament::fiberField(r.mesh, r.labels,
-        "TetrahedralizeLigament fibre direction", ligament::vtk::progressOf(this, 0.9, 0.99));
+        "TetrahedralizeLigament fibre direction", this->Progress(0.9, 0.99));
       vtkNew<vtkDoubleArray> fib;
       fib->SetName("FiberDirection");
       fib->SetNumberOfComponents(3);

@@ -110,7 +110,7 @@ int vtkTransferLandmarks::RequestLigamentData(
     const KernelPtr kernel = makeMultiScaleKernel(opt.kernel);
     LowRankOptions lr = opt.lowRank;
     lr.threads = opt.threads;
-    lr.progress = lvtk::progressOf(this, 0.0, 0.2);
+    lr.progress = this->Progress(0.0, 0.2);
     const TriMesh reference = model.reference;
     model = lowRankApproximation(reference, *kernel, lr);
   }
@@ -141,7 +141,7 @@ int vtkTransferLandmarks::RequestLigamentData(
   to.rigid.threads = opt.threads;
   to.fitting = opt.fitting;
   to.observationNoise = this->ObservationNoise;
-  to.progress = lvtk::progressOf(this, isModel ? 0.0 : 0.2, 1.0);
+  to.progress = this->Progress(isModel ? 0.0 : 0.2, 1.0);
   to.alignRigidly = opt.alignRigidly;
   to.poseEstimation = static_cast<ligament::PoseEstimation>(this->PoseEstimation);
   to.poseRefinements = this->MaximumPoseRefinements;
