@@ -8,6 +8,7 @@ ligament_core_library(LigamentLigament
     FiberField.cxx
     LandmarkPlacement.cxx
     LigamentDefinition.cxx
+    LigamentDefinitionDetails.cxx
     LigamentSheet.cxx
     Tetrahedralize.cxx
   DEPENDS LigamentMesh)

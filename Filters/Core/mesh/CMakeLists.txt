@@ -1,4 +1,5 @@
-# Bone surfaces: checks, main axis, preparation, refinement, rigid alignment, similarity.
+# Bone surfaces: checks, main axis, preparation, side (mirror decision), refinement, rigid
+# alignment, similarity.
 ligament_core_library(LigamentMesh
   SOURCES
     BoneAnatomy.cxx
@@ -6,6 +7,7 @@ ligament_core_library(LigamentMesh
     BonePreparation.cxx
     BoneRefinement.cxx
     BoneRepair.cxx
+    BoneSide.cxx
     MeshChecks.cxx
     RigidAlignment.cxx
     RigidLandmarks.cxx
