@@ -97,6 +97,7 @@ def parse_args(argv):
                     help="cohort: each subject in a child process of its own (a crash then "
                          "loses only that subject; default: every rank runs its subjects "
                          "in its own process)")
+    cli.add_server_argument(ap)
     ap.add_argument("--options-json", default=None, help=argparse.SUPPRESS)
     ap.add_argument("--only", default=None, metavar="S1,S2",
                     help="cohort: run only these subjects (comma-separated names)")
@@ -162,6 +163,12 @@ def main(argv=None):
         opts = options_of(args)
         common = dict(definition=args.definition, ligaments=args.ligaments,
                       tetrahedralize=not args.no_tets, fe_formats=fe, fe_model=args.fe_model)
+        if args.server:
+            if args.patients:
+                raise InputError("--server runs one patient (--bone); a cohort (--patients) "
+                                 "runs in pvpython / pvbatch itself (MPI: its ranks)")
+            cli.connect(args.server)
+            print("[patient] pipelines on the pvserver %s" % args.server, flush=True)
         if args.patients:
             if args.bone:
                 raise InputError("give either --bone (one patient) or --patients (a cohort)")

@@ -9,7 +9,7 @@ import sys
 
 from . import LigamentError
 
-__all__ = ["run_tool", "numbers", "EXIT_OK", "EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERRUPTED"]
+__all__ = ["run_tool", "numbers", "add_server_argument", "connect", "EXIT_OK", "EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERRUPTED"]
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
@@ -21,6 +21,38 @@ def numbers(text, kind=int):
         return [kind(v) for v in text.split(",") if v.strip()]
     except ValueError:
         raise argparse.ArgumentTypeError("expected comma-separated numbers, got %r" % text)
+
+
+def add_server_argument(ap):
+    """--server HOST:PORT: run the tool's pipelines on a pvserver (ParaView's client-server
+    mode) instead of in this process."""
+    ap.add_argument("--server", metavar="HOST:PORT", default=None,
+                    help="connect to a running pvserver (e.g. localhost:11111) and run the "
+                         "filters there; the server loads the plugin from LIGAMENT_PLUGIN and "
+                         "must see the same file system (input and output paths)")
+
+
+def connect(server):
+    """Connect this pvpython to the pvserver HOST:PORT (None: the builtin session) and load
+    the plugin on it. Raises InputError when the address is malformed or nobody answers."""
+    if not server:
+        return
+    from .ligaments import InputError
+    host, sep, port = server.rpartition(":")
+    if not sep or not host or not port.isdigit():
+        raise InputError("--server expects HOST:PORT, e.g. localhost:11111, got %r" % server)
+    from paraview import simple
+    try:
+        conn = simple.Connect(host, int(port), timeout=30)
+    except RuntimeError as e:
+        conn, why = None, e
+    else:
+        why = "no answer"
+    if conn is None:
+        raise InputError("--server %s: cannot connect to a pvserver there (%s); start one "
+                         "with `pvserver --server-port=%s`" % (server, why, port))
+    from . import load_plugin
+    load_plugin()
 
 
 def run_tool(prefix, fn, *args):

@@ -7,12 +7,17 @@ interrupted run leaves no file under the final name::
     from ligament_modeling.files import write_text, save_data
     write_text("out/metrics.csv", text)
     save_data(simple, "out/CB_sheet.vtp", sheet_proxy)        # VTK XML, inline binary
+
+Connected to a pvserver, save_data's writer proxy writes on the server; the temporary file is
+checked and renamed by this process, so the server and the client must see the same file
+system at the same paths (a local pvserver, or a shared file system); so must write_text.
 """
 
 import os
 import re
 
-from . import LigamentError, _LOCAL, fetch, observer, raise_if_interrupted, update
+from . import (LigamentError, _LOCAL, _local_object, fetch, observer, raise_if_interrupted,
+               update)
 
 __all__ = ["tmp_name", "make_output_folder", "write_text", "save_atomic", "save_data",
            "writer_for"]
@@ -93,7 +98,7 @@ def _save_local(path, tmp, proxy, props):
                 wproxy.SetPropertyWithName(key, value)
         wproxy.SetPropertyWithName("FileName", tmp)  # the plugin's classes have no Python
         wproxy.UpdateVTKObjects()                    # wrapping: set through the proxy
-        writer = wproxy.GetClientSideObject()
+        writer = _local_object(wproxy)   # local pipelines: builtin sessions only
     else:
         raise LigamentError("no writer for %s inside local pipelines (have: %s)"
                             % (path, ", ".join(LOCAL_XML + tuple(LOCAL_WRITERS))))

@@ -29,7 +29,7 @@ import math
 import os
 import time
 
-from . import Interrupted, LigamentError, fetch, observer, update, _strip_vtk_prefix
+from . import Interrupted, LigamentError, fetch
 from . import landmarks as lmio
 from .files import save_data, write_text, writer_for
 
@@ -181,12 +181,65 @@ def landmark_polydata(labels, points):
 
 
 def producer(simple, data):
-    """A TrivialProducer proxy serving an in-memory data object."""
-    p = simple.TrivialProducer()
-    p.GetClientSideObject().SetOutput(data)
-    from . import update
-    update(p, "TrivialProducer")
+    """A source proxy serving an in-memory data object (polydata, unstructured grid, or a
+    multiblock of those): a TrivialProducer in the builtin session; connected to a pvserver,
+    a Programmable Source that rebuilds the data on the server from its VTK XML text (inline
+    binary, in the script), so nothing relies on an object in the client process."""
+    from . import is_remote, local_output, update, _local_object
+    if is_remote():
+        p = _remote_producer(simple, data)
+    else:
+        p = simple.TrivialProducer()
+        _local_object(p).SetOutput(data)
+    update(p, "producer")
     return p
+
+
+_XML_READERS = {"vtkPolyData": "vtkXMLPolyDataReader",
+                "vtkUnstructuredGrid": "vtkXMLUnstructuredGridReader"}
+
+
+def _xml_text(data):
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter, vtkXMLUnstructuredGridWriter
+    cls = data.GetClassName()
+    if cls not in _XML_READERS:
+        raise LigamentError("no remote producer for a %s" % cls)
+    w = vtkXMLPolyDataWriter() if cls == "vtkPolyData" else vtkXMLUnstructuredGridWriter()
+    w.SetDataModeToBinary()   # inline base64: the XML is plain text
+    w.WriteToOutputStringOn()
+    w.SetInputData(data)
+    w.Write()
+    return cls, w.GetOutputString()
+
+
+def _remote_producer(simple, data):
+    if data.IsA("vtkMultiBlockDataSet"):
+        blocks = [_xml_text(data.GetBlock(i)) for i in range(data.GetNumberOfBlocks())]
+        kind = "vtkMultiblockDataSet"
+    else:
+        blocks = [_xml_text(data)]
+        kind = blocks[0][0]
+    script = """
+from vtkmodules import vtkIOXML
+from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
+BLOCKS = %r
+READERS = %r
+def read(cls, text):
+    r = getattr(vtkIOXML, READERS[cls])()
+    r.ReadFromInputStringOn()
+    r.SetInputString(text)
+    r.Update()
+    return r.GetOutputDataObject(0)
+out = self.GetOutputDataObject(0)
+if %r:
+    mb = vtkMultiBlockDataSet()
+    for i, (cls, text) in enumerate(BLOCKS):
+        mb.SetBlock(i, read(cls, text))
+    out.ShallowCopy(mb)
+else:
+    out.ShallowCopy(read(*BLOCKS[0]))
+""" % (blocks, _XML_READERS, kind == "vtkMultiblockDataSet")
+    return simple.ProgrammableSource(OutputDataSetType=kind, Script=script)
 
 
 def read_landmarks(simple, path):
@@ -270,22 +323,10 @@ def radius_edge_ratios(grid):
 
 
 def fetch_with_warnings(proxy, what):
-    """fetch(), also collecting the filter's own VTK warnings (returned, and so not printed
-    as console WARN lines; the tools print them as progress lines and notes)."""
-    from vtkmodules.util.vtkConstants import VTK_STRING
+    """fetch(), also collecting the filter's own warnings (returned, and so not printed as
+    console WARN lines; the tools print them as progress lines and notes)."""
     warnings = []
-
-    @observer
-    def on_warning(obj, event, data=None):
-        warnings.append(_strip_vtk_prefix(str(data)) if data is not None else "warning")
-
-    on_warning.CallDataType = VTK_STRING
-    obj = proxy.GetClientSideObject()
-    tag = obj.AddObserver("WarningEvent", on_warning)
-    try:
-        data = fetch(proxy, what)
-    finally:
-        obj.RemoveObserver(tag)
+    data = fetch(proxy, what, warnings=warnings)
     return data, warnings
 
 

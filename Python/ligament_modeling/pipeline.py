@@ -46,7 +46,8 @@ import shutil
 import signal
 import time
 
-from . import (LigamentError, fetch, install_signal_handlers, load_plugin, local_pipelines,
+from . import (LigamentError, fetch, install_signal_handlers, load_plugin, local_output,
+               local_pipelines,
                plugin_path, project_root, restore_signal_handlers)
 from . import landmarks as lmio
 from .definition import DefinitionError, load_definition
@@ -418,7 +419,7 @@ def build_atlas(training_dir, output_dir, definition=None, bones=None, progress=
             if size > 1:
                 from . import update
                 update(build, "BuildShapeModel %s %s" % (side, bone))
-                model = build.GetClientSideObject().GetOutputDataObject(0)  # rank 0: the model
+                model = local_output(build)  # rank 0: the model (builtin under MPI)
             else:
                 model = fetch(build, "BuildShapeModel %s %s" % (side, bone))
             var = model.GetFieldData().GetArray("Variance")
@@ -734,23 +735,24 @@ def _check_swapped(simple, names, given, data, bones, readers, log):
                             rms[(a, b)], rms[(b, b)]))
 
 
-def _landmarks_onto_crest(simple, names, bones, transferred, log):
+def _landmarks_onto_crest(simple, names, bones, sources, transferred, log):
     """Move the transferred landmarks of each bone onto its crest facing the other bone at
-    their transferred heights (placement.onto_crest); changes `transferred` in place and
-    returns {label: distance moved, mm}. A bone whose crest cannot be found keeps its
-    landmarks where the transfer put them (logged)."""
+    their transferred heights (placement.onto_crest, fed by the TransferLandmarks proxy
+    itself); `sources` {bone: landmark proxy} becomes the crest proxies and `transferred` the
+    crest points, in place. Returns {label: distance moved, mm}. A bone whose crest cannot be
+    found keeps its landmarks where the transfer put them (logged)."""
     from .placement import onto_crest
     moved = {}
     for n in names:
         other = names[1] if n == names[0] else names[0]
-        own = [(l, v[1]) for l, v in transferred.items() if v[0] == n]
-        if not own:
+        if not any(v[0] == n for v in transferred.values()):
             continue
         try:
-            placed = onto_crest(bones[n], bones[other], own)
+            placed, crest = onto_crest(bones[n], bones[other], sources[n], proxy=True)
         except LigamentError as e:
             log("%s: landmarks left where transferred: no crest (%s)" % (n, e))
             continue
+        sources[n] = crest
         for l, (q, _, d) in placed.items():
             transferred[l] = (n, q, transferred[l][2])
             moved[l] = d
@@ -878,9 +880,11 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
         t0 = time.time()
         transferred = {}
         fits = {}
+        sources = {}   # bone -> the proxy of its landmarks (TransferLandmarks, then the crest)
         for n in names:
             tl = simple.TransferLandmarks(Model=readers[n], Bone=bones[n],
                                           Mirror=int(mirror[n]), **fit_props)
+            sources[n] = tl
             from .ligaments import fetch_with_warnings, field
             res, warnings = fetch_with_warnings(tl, "TransferLandmarks %s" % n)
             for w in warnings:
@@ -906,10 +910,11 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
         moved = {}
         if refine == "crest":
             t0 = time.time()
-            moved = _landmarks_onto_crest(simple, names, bones, transferred, log)
+            moved = _landmarks_onto_crest(simple, names, bones, sources, transferred, log)
             timings["crest"] = round(time.time() - t0, 3)
         labels = list(transferred)
-        lm_proxy = producer(simple, landmark_polydata(labels, [transferred[l][1] for l in labels]))
+        # the landmarks of both bones, straight from the filters' output ports
+        lm_proxy = simple.AppendGeometry(Input=[sources[n] for n in names])
         lines = ["label,x,y,z,bone,sd_mm,moved_to_crest_mm"]
         for l in labels:
             n, p, s = transferred[l]

@@ -56,24 +56,30 @@ def place_iom_landmarks(radius, ulna, definition=None, radius_properties=None,
     return {"radius": r, "ulna": u, "landmarks": both}
 
 
-def onto_crest(bone, other_bone, labelled_points, **properties):
+def onto_crest(bone, other_bone, labelled_points, proxy=False, **properties):
     """Landmarks moved onto the bone's crest facing the other bone, each at its own height:
-    `labelled_points` [(label, (x, y, z))] (e.g. landmarks transferred by a shape model) go to
-    PlaceLandmarksByPercentage's optional input AtHeightsOf, which places each on the crest at
-    the point's percentage of length (docs/PlaceLandmarks.md). So a landmark keeps what the
-    shape model knows (how far along the bone it lies) and gets what the bone itself shows
-    (where its interosseous border is). Returns {label: (point, bone vertex id, distance moved
-    in mm)}; raises LigamentError (the filter's message) where no crest can be found."""
+    `labelled_points` [(label, (x, y, z))] or a source proxy of labelled points (e.g. the
+    output of TransferLandmarks, connected as it is) go to PlaceLandmarksByPercentage's
+    optional input AtHeightsOf, which places each on the crest at the point's percentage of
+    length (docs/PlaceLandmarks.md). So a landmark keeps what the shape model knows (how far
+    along the bone it lies) and gets what the bone itself shows (where its interosseous border
+    is). Returns {label: (point, bone vertex id, distance moved in mm)}, with proxy=True
+    (that dict, the PlaceLandmarksByPercentage proxy); raises LigamentError (the filter's
+    message) where no crest can be found."""
     from paraview import simple
     from . import fetch
-    from .ligaments import landmark_polydata, producer
-    labels = [l for l, _ in labelled_points]
-    given = producer(simple, landmark_polydata(labels, [p for _, p in labelled_points]))
-    placed = fetch(simple.PlaceLandmarksByPercentage(Bone=bone, OtherBone=other_bone,
-                                                     AtHeightsOf=given, **properties),
-                   "PlaceLandmarksByPercentage (landmarks onto the crest)")
+    if isinstance(labelled_points, (list, tuple)):
+        from .ligaments import landmark_polydata, producer
+        labels = [l for l, _ in labelled_points]
+        given = producer(simple, landmark_polydata(labels, [p for _, p in labelled_points]))
+    else:
+        given = labelled_points
+    crest = simple.PlaceLandmarksByPercentage(Bone=bone, OtherBone=other_bone,
+                                              AtHeightsOf=given, **properties)
+    placed = fetch(crest, "PlaceLandmarksByPercentage (landmarks onto the crest)")
     pd = placed.GetPointData()
     lab, vid, moved = (pd.GetAbstractArray("Label"), pd.GetArray("BoneVertexId"),
                        pd.GetArray("MovedBy"))
-    return {lab.GetValue(i): (placed.GetPoint(i), int(vid.GetValue(i)), float(moved.GetValue(i)))
-            for i in range(placed.GetNumberOfPoints())}
+    out = {lab.GetValue(i): (placed.GetPoint(i), int(vid.GetValue(i)), float(moved.GetValue(i)))
+           for i in range(placed.GetNumberOfPoints())}
+    return (out, crest) if proxy else out

@@ -209,8 +209,8 @@ def render_subject(path, bones, distance_files, landmarks=None, truth_landmarks=
                                       (truth_landmarks, TRUTH_COLOUR, False)):
             if not pts:
                 continue
-            prod = simple.TrivialProducer()
-            prod.GetClientSideObject().SetOutput(_points_polydata(list(pts.values())))
+            from .ligaments import producer
+            prod = producer(simple, _points_polydata(list(pts.values())))
             made.append(prod)
             g = simple.Glyph(Input=prod, GlyphType="Sphere")
             g.ScaleArray = ["POINTS", "No scale array"]

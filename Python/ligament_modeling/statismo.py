@@ -94,9 +94,8 @@ def save_model(path, mean_points, triangles, basis, variance, **kwargs):
     Raises LigamentError with the writer's message on failure."""
     load_plugin()
     from paraview import simple
-    src = simple.TrivialProducer()
-    src.GetClientSideObject().SetOutput(
-        model_polydata(mean_points, triangles, basis, variance, **kwargs))
+    from .ligaments import producer
+    src = producer(simple, model_polydata(mean_points, triangles, basis, variance, **kwargs))
     writer = simple.CreateWriter(path, src)
     if writer is None or writer.GetXMLName() != "ShapeModelWriter":
         raise LigamentError("no Shape Model Writer for %s: give the file the .h5 extension" % path)
