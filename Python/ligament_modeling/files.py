@@ -65,11 +65,12 @@ def _extension(path):
     return os.path.splitext(path)[1].lstrip(".").lower()
 
 
-def _save_local(path, tmp, proxy, props):
+def _save_local(path, tmp, proxy, props, writer_name=None):
     """Inside local_pipelines(): write this process's whole output with a plain VTK writer
-    (VTK XML in inline binary mode, or the plugin's FE writer), not ParaView's writer factory,
-    which would choose a parallel writer (one piece per MPI rank) from gathered data
-    information."""
+    (VTK XML in inline binary mode, the plugin's FE writer, or the plugin writer proxy
+    `writer_name`), not ParaView's writer factory, which would choose a parallel writer (one
+    piece per MPI rank) from gathered data information, nor a writer proxy's update, which
+    under MPI is ParaView's parallel one."""
     data = fetch(proxy, "writing %s" % os.path.basename(path))
     ext = _extension(path)
     messages = []
@@ -79,17 +80,18 @@ def _save_local(path, tmp, proxy, props):
         messages.append(str(text))
     from vtkmodules.util.vtkConstants import VTK_STRING
     on_error.CallDataType = VTK_STRING
-    if ext in LOCAL_XML:
+    if ext in LOCAL_XML and writer_name is None:
         from vtkmodules.vtkIOXML import vtkXMLDataSetWriter
         writer, wproxy = vtkXMLDataSetWriter(), None
         writer.SetDataModeToBinary()
-    elif ext in LOCAL_WRITERS:
+    elif writer_name or ext in LOCAL_WRITERS:
         from paraview import servermanager
+        writer_name = writer_name or LOCAL_WRITERS[ext]
         sm = servermanager.vtkSMProxyManager.GetProxyManager().GetActiveSessionProxyManager() \
-            .NewProxy("writers", LOCAL_WRITERS[ext])
+            .NewProxy("writers", writer_name)
         if sm is None:
             raise LigamentError("no %s for %s: load the LigamentModeling plugin"
-                                % (LOCAL_WRITERS[ext], path))
+                                % (writer_name, path))
         wproxy = servermanager._getPyProxy(sm)
         sm.UnRegister(None)
         names = wproxy.ListProperties()
@@ -118,6 +120,13 @@ def _save_local(path, tmp, proxy, props):
         from . import _strip_vtk_prefix
         raise LigamentError("writing %s failed: %s" % (
             os.path.basename(path), _strip_vtk_prefix(messages[0]) if messages else "the writer failed"))
+
+
+def write_local(path, proxy, writer_name, **props):
+    """Inside local_pipelines(): the plugin writer `writer_name` (e.g. LandmarkWriter, which
+    writes atomically itself) on this process's whole output of proxy, straight to path."""
+    _save_local(path, path, proxy, props, writer_name)
+    return path
 
 
 def save_atomic(path, save, error=LigamentError):

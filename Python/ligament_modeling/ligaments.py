@@ -244,17 +244,17 @@ else:
 
 def read_landmarks(simple, path):
     """Returns (proxy, {label: (x, y, z)}) of a landmark file (.mrk.json, .fcsv, Scalismo
-    .json, .pp, .csv; ligament_modeling.landmarks) or a .vtp point set with a Label array.
+    .json, .pp, .csv: the plugin's LandmarkReader) or a .vtp point set with a Label array.
     Duplicate labels are refused."""
     if not os.path.isfile(path):
         raise InputError("landmarks not found: %s" % path)
     if not path.lower().endswith(".vtp"):
+        reader = simple.LandmarkReader(FileName=path)
         try:
-            points = lmio.read_landmarks(path)
-        except lmio.LandmarkError as e:
-            raise InputError(str(e))
-        data = landmark_polydata(list(points), list(points.values()))
-        return producer(simple, data), points
+            data = fetch(reader, "reading landmarks %s" % path)
+        except LigamentError as e:
+            raise InputError(lmio._filter_message(e))
+        return reader, lmio.labelled_points(data)
     reader, data = read_polydata(simple, path, "landmarks")
     arr = data.GetPointData().GetAbstractArray("Label")
     if arr is None or arr.GetClassName() != "vtkStringArray":

@@ -921,8 +921,7 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
             lines.append("%s,%.6f,%.6f,%.6f,%s,%.4f,%s" % (l, p[0], p[1], p[2], n, s,
                                                            "%.4f" % moved[l] if l in moved else ""))
         write_text(os.path.join(partial, "landmarks.csv"), "\n".join(lines) + "\n")
-        lmio.write_landmarks(os.path.join(partial, "landmarks.mrk.json"),
-                             [(l, transferred[l][1]) for l in labels])
+        lmio.save_landmarks(os.path.join(partial, "landmarks.mrk.json"), lm_proxy)
 
         t0 = time.time()
         def after(lig, solid, row):
