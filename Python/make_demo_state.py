@@ -43,17 +43,17 @@ def main(argv):
     from paraview import simple
     data = build(simple)
     out = argv[0] if argv else os.path.join(data, "iom_demo.pvsm")
-    tmp = out + ".tmp.pvsm"
-    simple.SaveState(tmp)
-    text = open(tmp).read()
-    # Relative file names (the state must load from any checkout).
-    text = text.replace(os.path.join(data, "demo") + os.sep, "demo/")
-    if lm.project_root() in text:
-        os.remove(tmp)
-        raise lm.LigamentError("the state still holds an absolute path of this checkout")
-    with open(tmp, "w") as f:
-        f.write(text)
-    os.replace(tmp, out)
+    from ligament_modeling.files import atomic_path
+    with atomic_path(out) as tmp:   # keeps the .pvsm extension SaveState wants
+        simple.SaveState(tmp)
+        with open(tmp) as f:
+            text = f.read()
+        # Relative file names (the state must load from any checkout).
+        text = text.replace(os.path.join(data, "demo") + os.sep, "demo/")
+        if lm.project_root() in text:
+            raise lm.LigamentError("the state still holds an absolute path of this checkout")
+        with open(tmp, "w") as f:
+            f.write(text)
     print("[state] wrote %s" % out)
     return 0
 

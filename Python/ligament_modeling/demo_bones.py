@@ -494,25 +494,25 @@ def x_gap(points_r, tris_r, points_u, tris_u):
 # --------------------------------------------------------------------------------------
 # writing (needs VTK: pvpython / pvbatch)
 
-def _atomic_target(path):
+def _atomic(path):
+    """files.atomic_path (the package's one temporary-file-then-rename)."""
     try:
-        from .files import tmp_name
+        from .files import atomic_path
     except ImportError:  # run as a plain script
         sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-        from ligament_modeling.files import tmp_name
-    return tmp_name(path)
+        from ligament_modeling.files import atomic_path
+    return atomic_path(path)
 
 
 def _write_polydata(polydata, path):
     from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
-    tmp = _atomic_target(path)
-    w = vtkXMLPolyDataWriter()
-    w.SetFileName(tmp)
-    w.SetInputData(polydata)
-    w.SetDataModeToBinary()   # inline binary: appended mode does not read back here
-    if not w.Write():
-        raise RuntimeError("could not write %s" % path)
-    os.replace(tmp, path)
+    with _atomic(path) as tmp:
+        w = vtkXMLPolyDataWriter()
+        w.SetFileName(tmp)
+        w.SetInputData(polydata)
+        w.SetDataModeToBinary()   # inline binary: appended mode does not read back here
+        if not w.Write():
+            raise RuntimeError("could not write %s" % path)
 
 
 def bone_polydata(bone, subject=""):
@@ -561,13 +561,12 @@ def landmarks_polydata(lms):
 
 
 def write_landmarks_csv(lms, path):
-    tmp = _atomic_target(path)
-    with open(tmp, "w", encoding="utf-8", newline="\n") as f:
-        f.write("label,x,y,z\n")
-        for lm in lms:
-            x, y, z = (float(v) for v in lm["point"])
-            f.write("%s,%.6f,%.6f,%.6f\n" % (lm["label"], x, y, z))
-    os.replace(tmp, path)
+    with _atomic(path) as tmp:
+        with open(tmp, "w", encoding="utf-8", newline="\n") as f:
+            f.write("label,x,y,z\n")
+            for lm in lms:
+                x, y, z = (float(v) for v in lm["point"])
+                f.write("%s,%.6f,%.6f,%.6f\n" % (lm["label"], x, y, z))
 
 
 def write_subject(forearm, folder, landmark_specs=()):
@@ -590,11 +589,11 @@ def write_subject(forearm, folder, landmark_specs=()):
         write_landmarks_csv(lms, path)
         files.append(path)
     path = os.path.join(folder, "%s_parameters.json" % s)
-    tmp = _atomic_target(path)
-    with open(tmp, "w", encoding="utf-8") as f:
-        json.dump({"note": SYNTHETIC_NOTE, "parameters": asdict(forearm.params)}, f, indent=2)
-        f.write("\n")
-    os.replace(tmp, path)
+    with _atomic(path) as tmp:
+        with open(tmp, "w", encoding="utf-8") as f:
+            json.dump({"note": SYNTHETIC_NOTE, "parameters": asdict(forearm.params)}, f,
+                      indent=2)
+            f.write("\n")
     files.append(path)
     return files
 

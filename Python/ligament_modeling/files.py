@@ -13,13 +13,15 @@ checked and renamed by this process, so the server and the client must see the s
 system at the same paths (a local pvserver, or a shared file system); so must write_text.
 """
 
+import contextlib
 import os
 import re
 
 from . import (LigamentError, _LOCAL, _local_object, fetch, observer, raise_if_interrupted,
                update)
 
-__all__ = ["tmp_name", "make_output_folder", "write_text", "save_atomic", "save_data",
+__all__ = ["tmp_name", "atomic_path", "make_output_folder", "write_text", "save_atomic",
+           "save_data",
            "writer_for"]
 
 
@@ -43,16 +45,29 @@ def make_output_folder(path, error=LigamentError):
     return out
 
 
-def write_text(path, text):
-    """Write text (UTF-8, \\n line ends) atomically."""
+@contextlib.contextmanager
+def atomic_path(path, error=LigamentError, check=True):
+    """The one temporary-file-then-rename of the package: yields the temporary name of path
+    (tmp_name); when the block ends normally (and, with check, the file is there and not
+    empty) it is renamed to path with os.replace; the temporary file never outlives the
+    block. Connected to a pvserver the server writes the file: this rename needs the server
+    and this process to see the same file system (module docstring)."""
     tmp = tmp_name(path)
     try:
-        with open(tmp, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
+        yield tmp
+        if check and (not os.path.isfile(tmp) or os.path.getsize(tmp) == 0):
+            raise error("writing %s failed (no output written)" % path)
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
+
+
+def write_text(path, text):
+    """Write text (UTF-8, \\n line ends) atomically."""
+    with atomic_path(path, check=False) as tmp:
+        with open(tmp, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
     return path
 
 
@@ -131,45 +146,32 @@ def write_local(path, proxy, writer_name, **props):
 
 def save_atomic(path, save, error=LigamentError):
     """Call save(tmp) with a temporary name in path's folder, check that it wrote something,
-    then rename it to path; the temporary file never outlives the call. Returns path."""
-    tmp = tmp_name(path)
-    try:
+    then rename it to path (atomic_path). Returns path."""
+    with atomic_path(path, error) as tmp:
         save(tmp)
-        if not os.path.isfile(tmp) or os.path.getsize(tmp) == 0:
-            raise error("writing %s failed (no output written)" % path)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
     return path
 
 
 def save_data(simple, path, proxy, xml=True, **props):
     """Write proxy's output into a temporary name in the same folder, then os.replace.
-    XML files in inline binary mode; props are set on the writer where it has them."""
+    XML files in inline binary mode; props are set on the writer where it has them. The
+    writer proxy runs where the data is (this process, or the pvserver)."""
     if _LOCAL[0]:
         return save_atomic(path, lambda tmp: _save_local(path, tmp, proxy, props))
-    tmp = tmp_name(path)
-    writer = None
-    try:
+    with atomic_path(path) as tmp:
         writer = simple.CreateWriter(tmp, proxy)
         if writer is None:
             raise LigamentError("no ParaView writer for %s" % path)
-        names = writer.ListProperties()
-        if xml:
-            writer.DataMode = "Binary"
-        for key, value in props.items():
-            if key in names:
-                writer.SetPropertyWithName(key, value)
-        update(writer, "writing %s" % os.path.basename(path))
-        if not os.path.exists(tmp) or os.path.getsize(tmp) == 0:
-            raise LigamentError("writing %s failed (no output written)" % path)
-        os.replace(tmp, path)
-    finally:
-        if writer is not None:
+        try:
+            names = writer.ListProperties()
+            if xml:
+                writer.DataMode = "Binary"
+            for key, value in props.items():
+                if key in names:
+                    writer.SetPropertyWithName(key, value)
+            update(writer, "writing %s" % os.path.basename(path))
+        finally:
             simple.Delete(writer)
-        if os.path.exists(tmp):
-            os.remove(tmp)
     return path
 
 
