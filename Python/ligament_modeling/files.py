@@ -32,16 +32,17 @@ def tmp_name(path):
     return os.path.join(folder, ".%s.tmp-%d%s" % (base, os.getpid(), ext))
 
 
-def make_output_folder(path, error=LigamentError):
-    """Create the output folder `path` (and parents) and check it is writable; raises
-    `error` (e.g. an InputError class) with a message otherwise. Returns the absolute path."""
+def make_output_folder(path, error=LigamentError, what="output folder"):
+    """Create the folder `path` (and parents) and check it is writable; raises `error` (e.g.
+    an InputError class) with a message naming it as `what` otherwise. Returns the absolute
+    path."""
     out = os.path.abspath(path)
     try:
         os.makedirs(out, exist_ok=True)
     except OSError as e:
-        raise error("cannot create the output folder %s: %s" % (out, e.strerror))
+        raise error("cannot create the %s %s: %s" % (what, out, e.strerror))
     if not os.access(out, os.W_OK):
-        raise error("output folder %s is not writable" % out)
+        raise error("%s %s is not writable" % (what, out))
     return out
 
 
