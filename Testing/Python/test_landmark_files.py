@@ -1,7 +1,7 @@
 """Landmark files in ParaView: OpenDataFile on each format (Slicer .mrk.json / .fcsv, Scalismo
 .json, MeshLab .pp, CSV) gives the Label array and the positions; SaveData / LandmarkWriter
-round trips; the pure-Python ligament_modeling.landmarks reader and writer agree with the
-plugin's C++ ones (each reads what the other wrote, bit for bit); errors raise LigamentError.
+round trips; ligament_modeling.landmarks (now glue over those proxies) agrees with the
+plugin's C++ reader and writer (each reads what the other wrote, bit for bit); errors raise LigamentError.
 
 Run by CTest under pvpython (LIGAMENT_PLUGIN, PYTHONPATH set)."""
 
