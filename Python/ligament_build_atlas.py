@@ -53,6 +53,7 @@ def parse_args(argv):
                     help="one model per bone from both sides: the bones of the less frequent "
                          "side mirrored into the other (twice the shapes); it serves the other "
                          "side mirrored")
+    cli.add_server_argument(ap)
     return ap.parse_args(argv)
 
 
@@ -73,6 +74,9 @@ def main(argv=None):
     def run():
         if args.rank < 1:
             raise InputError("--rank must be >= 1, got %d" % args.rank)
+        if args.server:
+            cli.connect(args.server)
+            print("[atlas] pipelines on the pvserver %s" % args.server, flush=True)
         pipeline.build_atlas(args.training, args.output, definition=args.definition,
                              bones=args.bones, pool_sides=args.pool_sides, **options)
         print("[atlas] finished", flush=True)

@@ -1,5 +1,6 @@
-"""The patient tool against a remote server (ParaView's client-server mode): a local pvserver
-started here (free port, always killed), ligament_model_patient.py --server localhost:PORT on
+"""The tools against a remote server (ParaView's client-server mode): a local pvserver started
+here for each client (free port, always killed); ligament_build_atlas.py --server gives the
+same models as in the builtin session; ligament_model_patient.py --server localhost:PORT on
 the shipped demo cohort (Data/demo/cohort: an atlas from 5 right training forearms, the
 held-out subj018 right, ligaments CB and AB) against the same run in the builtin session:
 the same files, the same ligament count, the same metrics and landmarks within tolerance, no
@@ -10,6 +11,7 @@ it, else the server's forwarded error message). Run by CTest under pvpython."""
 
 import contextlib
 import csv
+import json
 import os
 import shutil
 import signal
@@ -139,6 +141,28 @@ def compare_runs(builtin, remote):
           % leftovers(os.path.dirname(remote)))
 
 
+def compare_atlases(builtin, remote):
+    with open(os.path.join(builtin, "atlas.json")) as f:
+        mb = json.load(f)["models"]
+    with open(os.path.join(remote, "atlas.json")) as f:
+        mr = json.load(f)["models"]
+    check(sorted(mb) == sorted(mr), "atlas bones %s vs %s" % (sorted(mr), sorted(mb)))
+    for bone in mb:
+        for side in mb[bone]:
+            b, r = mb[bone][side], mr[bone][side]
+            check(r["vertices"] == b["vertices"] and r["landmarks"] == b["landmarks"]
+                  and r["mirror"] == b["mirror"], "%s %s model: vertices, landmarks" % (side, bone))
+            check(len(r["variance_mm2"]) == len(b["variance_mm2"]) and all(
+                abs(x - y) <= TOL_MM * max(1.0, abs(y))
+                for x, y in zip(r["variance_mm2"], b["variance_mm2"])),
+                "%s %s model variances remote %s, builtin %s"
+                % (side, bone, r["variance_mm2"][:3], b["variance_mm2"][:3]))
+            if not b["mirror"]:
+                path = os.path.join(remote, b["file"])
+                check(os.path.getsize(path) > 0, "remote wrote %s" % path)
+    print("atlas: %d bones, remote = builtin" % len(mr))
+
+
 def patient_args(atlas, out):
     return ["--atlas", atlas, "--side", "right", "--ligaments", ",".join(LIGAMENTS),
             "--bone", "radius=" + os.path.join(DEMO, "heldout", PATIENT + "_R_radius.vtp"),
@@ -158,6 +182,16 @@ def main():
     rc, _, _ = run_tool("ligament_build_atlas.py", ["--training", training, "--output", atlas]
                         + FAST_ATLAS, timeout=TOOL_TIMEOUT_S)
     check(rc == 0, "atlas built (exit %s)" % rc)
+    # the same atlas built on a pvserver: the same models
+    remote_atlas = os.path.join(tmp, "atlas_remote")
+    with pvserver(os.path.join(tmp, "pvserver_atlas.log")) as port:
+        rc, stdout, _ = run_tool("ligament_build_atlas.py",
+                                 ["--training", training, "--output", remote_atlas,
+                                  "--server", "localhost:%d" % port] + FAST_ATLAS,
+                                 timeout=TOOL_TIMEOUT_S)
+    check(rc == 0 and "on the pvserver localhost:%d" % port in stdout,
+          "atlas built on the pvserver (exit %s)" % rc)
+    compare_atlases(atlas, remote_atlas)
 
     out = os.path.join(tmp, "out")
     t0 = time.time()
