@@ -49,6 +49,11 @@ set(ligament_py_env
   "PVBATCH=${PVBATCH_EXECUTABLE}"
   "OMPI_ALLOW_RUN_AS_ROOT=1"
   "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+# test_remote_server.py starts a local pvserver (ParaView's client-server mode) itself.
+find_program(PVSERVER_EXECUTABLE pvserver)
+if(PVSERVER_EXECUTABLE)
+  list(APPEND ligament_py_env "LIGAMENT_PVSERVER=${PVSERVER_EXECUTABLE}")
+endif()
 file(GLOB ligament_py_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_*.py")
 list(SORT ligament_py_tests)
 foreach(t IN LISTS ligament_py_tests)
@@ -69,6 +74,10 @@ endforeach()
 # minutes of wall time when the machine is shared).
 if(TEST py.test_batch_demo)
   set_tests_properties(py.test_batch_demo PROPERTIES TIMEOUT 1500)
+endif()
+# Against local pvservers: an atlas and a patient, each builtin and remote (about 3 min).
+if(TEST py.test_remote_server)
+  set_tests_properties(py.test_remote_server PROPERTIES TIMEOUT 900)
 endif()
 
 add_subdirectory(Benchmarks)
