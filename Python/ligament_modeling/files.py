@@ -7,14 +7,21 @@ interrupted run leaves no file under the final name::
     from ligament_modeling.files import write_text, save_data
     write_text("out/metrics.csv", text)
     save_data(simple, "out/CB_sheet.vtp", sheet_proxy)        # VTK XML, inline binary
+
+Connected to a pvserver, save_data's writer proxy writes on the server; the temporary file is
+checked and renamed by this process, so the server and the client must see the same file
+system at the same paths (a local pvserver, or a shared file system); so must write_text.
 """
 
+import contextlib
 import os
 import re
 
-from . import LigamentError, _LOCAL, fetch, observer, raise_if_interrupted, update
+from . import (LigamentError, _LOCAL, _local_object, fetch, observer, raise_if_interrupted,
+               update)
 
-__all__ = ["tmp_name", "make_output_folder", "write_text", "save_atomic", "save_data",
+__all__ = ["tmp_name", "atomic_path", "make_output_folder", "write_text", "save_atomic",
+           "save_data",
            "writer_for"]
 
 
@@ -25,29 +32,43 @@ def tmp_name(path):
     return os.path.join(folder, ".%s.tmp-%d%s" % (base, os.getpid(), ext))
 
 
-def make_output_folder(path, error=LigamentError):
-    """Create the output folder `path` (and parents) and check it is writable; raises
-    `error` (e.g. an InputError class) with a message otherwise. Returns the absolute path."""
+def make_output_folder(path, error=LigamentError, what="output folder"):
+    """Create the folder `path` (and parents) and check it is writable; raises `error` (e.g.
+    an InputError class) with a message naming it as `what` otherwise. Returns the absolute
+    path."""
     out = os.path.abspath(path)
     try:
         os.makedirs(out, exist_ok=True)
     except OSError as e:
-        raise error("cannot create the output folder %s: %s" % (out, e.strerror))
+        raise error("cannot create the %s %s: %s" % (what, out, e.strerror))
     if not os.access(out, os.W_OK):
-        raise error("output folder %s is not writable" % out)
+        raise error("%s %s is not writable" % (what, out))
     return out
 
 
-def write_text(path, text):
-    """Write text (UTF-8, \\n line ends) atomically."""
+@contextlib.contextmanager
+def atomic_path(path, error=LigamentError, check=True):
+    """The one temporary-file-then-rename of the package: yields the temporary name of path
+    (tmp_name); when the block ends normally (and, with check, the file is there and not
+    empty) it is renamed to path with os.replace; the temporary file never outlives the
+    block. Connected to a pvserver the server writes the file: this rename needs the server
+    and this process to see the same file system (module docstring)."""
     tmp = tmp_name(path)
     try:
-        with open(tmp, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
+        yield tmp
+        if check and (not os.path.isfile(tmp) or os.path.getsize(tmp) == 0):
+            raise error("writing %s failed (no output written)" % path)
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
+
+
+def write_text(path, text):
+    """Write text (UTF-8, \\n line ends) atomically."""
+    with atomic_path(path, check=False) as tmp:
+        with open(tmp, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
     return path
 
 
@@ -60,11 +81,12 @@ def _extension(path):
     return os.path.splitext(path)[1].lstrip(".").lower()
 
 
-def _save_local(path, tmp, proxy, props):
+def _save_local(path, tmp, proxy, props, writer_name=None):
     """Inside local_pipelines(): write this process's whole output with a plain VTK writer
-    (VTK XML in inline binary mode, or the plugin's FE writer), not ParaView's writer factory,
-    which would choose a parallel writer (one piece per MPI rank) from gathered data
-    information."""
+    (VTK XML in inline binary mode, the plugin's FE writer, or the plugin writer proxy
+    `writer_name`), not ParaView's writer factory, which would choose a parallel writer (one
+    piece per MPI rank) from gathered data information, nor a writer proxy's update, which
+    under MPI is ParaView's parallel one."""
     data = fetch(proxy, "writing %s" % os.path.basename(path))
     ext = _extension(path)
     messages = []
@@ -74,17 +96,18 @@ def _save_local(path, tmp, proxy, props):
         messages.append(str(text))
     from vtkmodules.util.vtkConstants import VTK_STRING
     on_error.CallDataType = VTK_STRING
-    if ext in LOCAL_XML:
+    if ext in LOCAL_XML and writer_name is None:
         from vtkmodules.vtkIOXML import vtkXMLDataSetWriter
         writer, wproxy = vtkXMLDataSetWriter(), None
         writer.SetDataModeToBinary()
-    elif ext in LOCAL_WRITERS:
+    elif writer_name or ext in LOCAL_WRITERS:
         from paraview import servermanager
+        writer_name = writer_name or LOCAL_WRITERS[ext]
         sm = servermanager.vtkSMProxyManager.GetProxyManager().GetActiveSessionProxyManager() \
-            .NewProxy("writers", LOCAL_WRITERS[ext])
+            .NewProxy("writers", writer_name)
         if sm is None:
             raise LigamentError("no %s for %s: load the LigamentModeling plugin"
-                                % (LOCAL_WRITERS[ext], path))
+                                % (writer_name, path))
         wproxy = servermanager._getPyProxy(sm)
         sm.UnRegister(None)
         names = wproxy.ListProperties()
@@ -93,7 +116,7 @@ def _save_local(path, tmp, proxy, props):
                 wproxy.SetPropertyWithName(key, value)
         wproxy.SetPropertyWithName("FileName", tmp)  # the plugin's classes have no Python
         wproxy.UpdateVTKObjects()                    # wrapping: set through the proxy
-        writer = wproxy.GetClientSideObject()
+        writer = _local_object(wproxy)   # local pipelines: builtin sessions only
     else:
         raise LigamentError("no writer for %s inside local pipelines (have: %s)"
                             % (path, ", ".join(LOCAL_XML + tuple(LOCAL_WRITERS))))
@@ -115,47 +138,41 @@ def _save_local(path, tmp, proxy, props):
             os.path.basename(path), _strip_vtk_prefix(messages[0]) if messages else "the writer failed"))
 
 
+def write_local(path, proxy, writer_name, **props):
+    """Inside local_pipelines(): the plugin writer `writer_name` (e.g. LandmarkWriter, which
+    writes atomically itself) on this process's whole output of proxy, straight to path."""
+    _save_local(path, path, proxy, props, writer_name)
+    return path
+
+
 def save_atomic(path, save, error=LigamentError):
     """Call save(tmp) with a temporary name in path's folder, check that it wrote something,
-    then rename it to path; the temporary file never outlives the call. Returns path."""
-    tmp = tmp_name(path)
-    try:
+    then rename it to path (atomic_path). Returns path."""
+    with atomic_path(path, error) as tmp:
         save(tmp)
-        if not os.path.isfile(tmp) or os.path.getsize(tmp) == 0:
-            raise error("writing %s failed (no output written)" % path)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
     return path
 
 
 def save_data(simple, path, proxy, xml=True, **props):
     """Write proxy's output into a temporary name in the same folder, then os.replace.
-    XML files in inline binary mode; props are set on the writer where it has them."""
+    XML files in inline binary mode; props are set on the writer where it has them. The
+    writer proxy runs where the data is (this process, or the pvserver)."""
     if _LOCAL[0]:
         return save_atomic(path, lambda tmp: _save_local(path, tmp, proxy, props))
-    tmp = tmp_name(path)
-    writer = None
-    try:
+    with atomic_path(path) as tmp:
         writer = simple.CreateWriter(tmp, proxy)
         if writer is None:
             raise LigamentError("no ParaView writer for %s" % path)
-        names = writer.ListProperties()
-        if xml:
-            writer.DataMode = "Binary"
-        for key, value in props.items():
-            if key in names:
-                writer.SetPropertyWithName(key, value)
-        update(writer, "writing %s" % os.path.basename(path))
-        if not os.path.exists(tmp) or os.path.getsize(tmp) == 0:
-            raise LigamentError("writing %s failed (no output written)" % path)
-        os.replace(tmp, path)
-    finally:
-        if writer is not None:
+        try:
+            names = writer.ListProperties()
+            if xml:
+                writer.DataMode = "Binary"
+            for key, value in props.items():
+                if key in names:
+                    writer.SetPropertyWithName(key, value)
+            update(writer, "writing %s" % os.path.basename(path))
+        finally:
             simple.Delete(writer)
-        if os.path.exists(tmp):
-            os.remove(tmp)
     return path
 
 
