@@ -7,7 +7,7 @@
  * vtkPartitionedDataSetCollection) of triangle surfaces, one leaf per shape. Optional port 1
  * (Landmarks): a collection with one point set per shape (same order) with a string point
  * array `Label`; every label of the reference's set must be in every set. Steps
- * (ligament::buildShapeModel, Filters/Core/ShapeModelBuilder.h): rigid alignment of every
+ * (ligament::buildShapeModel, Filters/Core/shapemodel/ShapeModelBuilder.h): rigid alignment of every
  * shape to shape ReferenceIndex; the multi-scale Gaussian process on the reference, low-rank
  * approximated (Rank); its L-BFGS-B fit to every shape (landmark terms when landmarks are
  * given); PCA of the registered meshes. Output: the mean mesh (the reference's triangles)

@@ -8,7 +8,7 @@
  * vtkTable with one row per shape: Shape (index), MeanDistance, RMSDistance, MaxDistance (mm,
  * fitted model vertices to the left-out surface) and, with landmarks, one column
  * LandmarkError_<label> per model landmark (mm, fitted model landmark to the labelled one).
- * Core: ligament::crossValidateShapeModel (Filters/Core/ShapeModelBuilder.h).
+ * Core: ligament::crossValidateShapeModel (Filters/Core/shapemodel/ShapeModelBuilder.h).
  */
 #pragma once
 

@@ -13,7 +13,7 @@
  * footprint vertices: their new bone vertex); a point array `Layer` (0 bottom, 1 top) is
  * added, and field data Thickness, Volume, SheetArea, MovedOntoBone. Outputs 1 and 2: the
  * bones with the footprint vertices (point array LigamentContact), or as given.
- * The algorithm is ligament::extrudeSheet (Filters/Core/Extrusion.h).
+ * The algorithm is ligament::extrudeSheet (Filters/Core/ligament/Extrusion.h).
  */
 #pragma once
 

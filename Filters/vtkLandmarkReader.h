@@ -6,7 +6,7 @@
  * Output: vtkPolyData with one point and one vertex cell per landmark, in file order, and the
  * string point array `Label`; field data `LandmarkFormat` (the format's name). Coordinates in
  * mm in the mesh frame (LPS): Slicer RAS files are converted (x and y negated). The format
- * comes from the extension. Reading is ligament::readLandmarks (Filters/Core/LandmarkIO.h);
+ * comes from the extension. Reading is ligament::readLandmarks (Filters/Core/io/LandmarkIO.h);
  * see docs/LandmarkFiles.md.
  */
 #pragma once

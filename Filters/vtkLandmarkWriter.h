@@ -7,7 +7,7 @@
  * Input: any vtkPointSet; labels from the string point array `Label` (missing: L0, L1, ...).
  * Coordinates are written as given (mm, mesh frame), with round-trip-exact numbers. The file
  * is written to a temporary file in the same folder and renamed (ligament::writeLandmarks,
- * Filters/Core/LandmarkIO.h). Duplicate or empty labels and non-finite points are refused.
+ * Filters/Core/io/LandmarkIO.h). Duplicate or empty labels and non-finite points are refused.
  */
 #pragma once
 

@@ -15,7 +15,7 @@
  * ligament::fiberField), bone A's contact nodes fixed and bone B's displaced along their
  * fibres by Strain, a static step and output requests (docs/FEExport.md).
  * Files are written to a temporary file in the same folder and renamed over FileName.
- * The algorithms are ligament::writeFEBio / writeAbaqus (Filters/Core/FEExport.h).
+ * The algorithms are ligament::writeFEBio / writeAbaqus (Filters/Core/ligament/FEExport.h).
  */
 #pragma once
 

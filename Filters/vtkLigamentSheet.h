@@ -15,7 +15,7 @@
  * `WidthA`, `WidthB`, `Length` (mm), `IntraBoneSamples`, `MaxContactShift`, `BoneAAxis`,
  * `BoneBAxis`. Outputs 1 and 2: bone A and bone B with the contact points as vertices (INSERT;
  * the inputs as they are otherwise), point array `LigamentContact` (1 at contact vertices).
- * The algorithm is ligament::buildLigamentSheet (Filters/Core/LigamentSheet.h).
+ * The algorithm is ligament::buildLigamentSheet (Filters/Core/ligament/LigamentSheet.h).
  */
 #pragma once
 

@@ -20,7 +20,7 @@
  * TargetDistanceMethod 0 (default) measures to the nearest vertex of the other input, like
  * vtkHausdorffDistancePointSetFilter's POINT_TO_POINT (same numbers, multi-threaded);
  * 1 measures to the closest point on the other input's triangles (both inputs need them).
- * The algorithm is ligament::computeSimilarity (Filters/Core/Similarity.h).
+ * The algorithm is ligament::computeSimilarity (Filters/Core/mesh/Similarity.h).
  */
 #pragma once
 

@@ -20,7 +20,7 @@
  * transferred by a shape model): each of its points is placed on the crest at its own height
  * (Labels and Percentages are then ignored); output 0 also gets `MovedBy` (mm from the given
  * point).
- * The algorithm is ligament::placeLandmarksByPercentage (Filters/Core/LandmarkPlacement.h).
+ * The algorithm is ligament::placeLandmarksByPercentage (Filters/Core/ligament/LandmarkPlacement.h).
  */
 #pragma once
 

@@ -11,7 +11,7 @@
  * Output: the prepared triangle surface (mm, manifold, consistently outward oriented; open
  * only where the bone is cut, unless FillHoles is ALL) with the report as field data (see
  * docs/PrepareBone.md). Point and cell arrays of the input are not carried over (the
- * vertices change). The algorithm is ligament::prepareBone (Filters/Core/BonePreparation.h).
+ * vertices change). The algorithm is ligament::prepareBone (Filters/Core/mesh/BonePreparation.h).
  */
 #pragma once
 

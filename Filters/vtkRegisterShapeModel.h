@@ -18,7 +18,7 @@
  * rigidly (with EstimateScale: with a uniform scale) to the target; with EstimatePose /
  * EstimateScale the pose (and scale) is optimised with the shape. The output is the fitted
  * instance placed on the target by that pose. Core: ligament::fitShapeModel
- * (Filters/Core/ShapeModelFitting.h).
+ * (Filters/Core/shapemodel/ShapeModelFitting.h).
  */
 #pragma once
 

@@ -17,7 +17,7 @@
  * paired by a string point array `Label` when both have one, else by point order.
  * Mirror: 0 off, 1 on (Moving is first mirrored across the plane through its area-weighted
  * centroid normal to its x axis, for left <-> right), 2 automatic (both tried).
- * The algorithm is ligament::alignRigid (Filters/Core/RigidAlignment.h).
+ * The algorithm is ligament::alignRigid (Filters/Core/mesh/RigidAlignment.h).
  */
 #pragma once
 

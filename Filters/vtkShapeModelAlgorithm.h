@@ -80,7 +80,7 @@ public:
   ///@}
 
 protected:
-  /// The defaults of ligament::ModelBuildingOptions (Filters/Core/ShapeModelBuilder.h).
+  /// The defaults of ligament::ModelBuildingOptions (Filters/Core/shapemodel/ShapeModelBuilder.h).
   vtkShapeModelAlgorithm();
   ~vtkShapeModelAlgorithm() override = default;
 

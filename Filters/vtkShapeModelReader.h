@@ -12,7 +12,7 @@
  * `Label` and `PointId`; a landmark attached to a vertex (PointId >= 0) moves with the
  * instance, others stay where they were labelled.
  * The file is read once and cached; changing weights only recomputes the instance.
- * Reading is ligament::readStatismoModel (Filters/Core/StatismoIO.h).
+ * Reading is ligament::readStatismoModel (Filters/Core/io/StatismoIO.h).
  */
 #pragma once
 

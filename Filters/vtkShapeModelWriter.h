@@ -10,7 +10,7 @@
  * vtkShapeModelReader's output with all weights at 0). The unit basis is Mode_j / sqrt(Variance_j);
  * the reference mesh is the mean. With landmarks, `<name>.landmarks.json` (Scalismo landmark
  * JSON) is written next to the file. Writing is atomic (temporary file, then rename) and is
- * ligament::writeStatismoModel (Filters/Core/StatismoIO.h).
+ * ligament::writeStatismoModel (Filters/Core/io/StatismoIO.h).
  */
 #pragma once
 

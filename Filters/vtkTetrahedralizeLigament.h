@@ -20,7 +20,7 @@
  * with -Y (Tetrahedralize.h). Cell array FiberDirection: the unit fibre direction of every
  * tetrahedron from the bone-A to the bone-B contact line (ligament::fiberField), when the
  * labels mark both contact walls.
- * The algorithm is ligament::tetrahedralizeSurface (Filters/Core/Tetrahedralize.h).
+ * The algorithm is ligament::tetrahedralizeSurface (Filters/Core/ligament/Tetrahedralize.h).
  */
 #pragma once
 
@@ -79,7 +79,7 @@ public:
   vtkGetCharFromStdStringMacro(LabelArrayName);
 
 protected:
-  /// The defaults of ligament::TetrahedralizeOptions (Filters/Core/Tetrahedralize.h).
+  /// The defaults of ligament::TetrahedralizeOptions (Filters/Core/ligament/Tetrahedralize.h).
   vtkTetrahedralizeLigament();
   ~vtkTetrahedralizeLigament() override = default;
   int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;

@@ -12,7 +12,7 @@
  * labelled points (string point array Label) on the model's mean, attached to the nearest
  * mean vertex; they replace the model's own landmarks.
  *
- * Steps (ligament::transferLandmarks, Filters/Core/LandmarkTransfer.h): rigid alignment of
+ * Steps (ligament::transferLandmarks, Filters/Core/shapemodel/LandmarkTransfer.h): rigid alignment of
  * the model mean to the bone (alignRigid; Mirror 0 off, 1 on, 2 automatic), coarse-to-fine
  * model fitting (fitShapeModel), each fitted landmark to the nearest bone vertex.
  * Output 0: labelled points (vertex cells) with point arrays Label, BoneVertexId,

@@ -1,6 +1,6 @@
 """Landmark files through the plugin's Landmark Reader / Landmark Writer (pvpython / pvbatch,
 builtin or connected to a pvserver). The formats and their rules are the C++ ones
-(Filters/Core/LandmarkIO.cxx; docs/LandmarkFiles.md), chosen by the extension:
+(Filters/Core/io/LandmarkIO.cxx; docs/LandmarkFiles.md), chosen by the extension:
 
     .mrk.json  3D Slicer markups JSON      .fcsv  Slicer fiducial CSV
     .json      Scalismo landmarks          .pp    MeshLab picked points

@@ -129,7 +129,7 @@ MIN_EXTENT_MM, MAX_EXTENT_MM = 10.0, 1500.0
 
 def check_bone(data, what, path):
     """Bad bones are bad input (InputError: exit 2, nothing written), found before any work:
-    the checks of the filters' requireBoneSurface (Filters/Core/MeshChecks) that need no
+    the checks of the filters' requireBoneSurface (Filters/Core/mesh/MeshChecks) that need no
     topology: triangles present, finite coordinates, millimetres. Returns the largest extent."""
     import numpy as np
     from vtkmodules.util.numpy_support import vtk_to_numpy
