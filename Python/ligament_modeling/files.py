@@ -110,20 +110,23 @@ def _save_local(path, tmp, proxy, props, writer_name=None):
                                 % (writer_name, path))
         wproxy = servermanager._getPyProxy(sm)
         sm.UnRegister(None)
+        writer = _local_object(wproxy)   # local pipelines: builtin sessions only
+        # the input first: setting a property updates the writer's pipeline information,
+        # which without an input is an error ("Input port 0 ... has 0 connections")
+        writer.SetInputData(data)
         names = wproxy.ListProperties()
         for key, value in props.items():
             if key in names:
                 wproxy.SetPropertyWithName(key, value)
         wproxy.SetPropertyWithName("FileName", tmp)  # the plugin's classes have no Python
         wproxy.UpdateVTKObjects()                    # wrapping: set through the proxy
-        writer = _local_object(wproxy)   # local pipelines: builtin sessions only
     else:
         raise LigamentError("no writer for %s inside local pipelines (have: %s)"
                             % (path, ", ".join(LOCAL_XML + tuple(LOCAL_WRITERS))))
     tag = writer.AddObserver("ErrorEvent", on_error)
     try:
-        writer.SetInputData(data)
         if wproxy is None:
+            writer.SetInputData(data)
             writer.SetFileName(tmp)
         ok = writer.Write()
     finally:
