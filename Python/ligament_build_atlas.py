@@ -12,25 +12,16 @@ See docs/Pipeline.md.
 Exit status: 0 atlas written; 1 a step failed; 2 bad arguments or input (message on stderr).
 """
 
-import argparse
-import os
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-if HERE not in sys.path:
-    sys.path.insert(0, HERE)
-
-from ligament_modeling import cli, pipeline  # noqa: E402
-from ligament_modeling.ligaments import InputError  # noqa: E402
+from ligament_modeling import cli, pipeline
+from ligament_modeling.ligaments import InputError
 
 
 def parse_args(argv):
-    ap = argparse.ArgumentParser(
-        prog="pvpython Python/ligament_build_atlas.py",
-        description="Build one statistical shape model per bone and side from training meshes "
-                    "and landmark files, and the atlas.json describing them.",
-        epilog="Exit status: 0 ok, 1 a step failed, 2 bad arguments or input.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    ap = cli.parser("ligament_build_atlas",
+                    "Build one statistical shape model per bone and side from training meshes "
+                    "and landmark files, and the atlas.json describing them.")
     ap.add_argument("--training", required=True,
                     help="folder of <subject>_<side>_<bone>.<ext> meshes and "
                          "<subject>_<side>_<bone>_landmarks.<fmt> files")
@@ -47,8 +38,7 @@ def parse_args(argv):
                     default=pipeline.DEFAULT_MODEL_OPTIONS["IterationCounts"],
                     help="L-BFGS iterations per registration stage, comma-separated "
                          "(BuildShapeModel IterationCounts)")
-    ap.add_argument("--threads", type=int, default=None,
-                    help="threads (BuildShapeModel NumberOfThreads; default all)")
+    cli.add_threads_argument(ap, "threads (BuildShapeModel NumberOfThreads; default all)")
     ap.add_argument("--pool-sides", action="store_true",
                     help="one model per bone from both sides: the bones of the less frequent "
                          "side mirrored into the other (twice the shapes); it serves the other "
@@ -58,10 +48,9 @@ def parse_args(argv):
 
 
 def main(argv=None):
-    try:
-        args = parse_args(sys.argv[1:] if argv is None else argv)
-    except SystemExit as e:
-        return e.code
+    args, status = cli.arguments(parse_args, argv)
+    if args is None:
+        return status
     options = {"Rank": args.rank, "IterationCounts": args.iterations}
     if args.modes is not None:
         if args.modes < 1:

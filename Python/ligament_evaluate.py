@@ -20,21 +20,16 @@ Exit status: 0 done; 1 a computation failed; 2 bad arguments or missing / incons
 (missing files, labels that do not match).
 """
 
-import argparse
 import glob
 import os
 import shutil
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-if HERE not in sys.path:
-    sys.path.insert(0, HERE)
-
-import ligament_modeling as lm  # noqa: E402
-from ligament_modeling import evaluation as ev  # noqa: E402
-from ligament_modeling.definition import DefinitionError, load_definition  # noqa: E402
-from ligament_modeling.files import make_output_folder  # noqa: E402
-from ligament_modeling.ligaments import InputError  # noqa: E402
+import ligament_modeling as lm
+from ligament_modeling import cli, evaluation as ev
+from ligament_modeling.definition import DefinitionError, load_definition
+from ligament_modeling.files import make_output_folder
+from ligament_modeling.ligaments import InputError
 
 ROOT = lm.project_root()
 
@@ -48,13 +43,11 @@ class UsageError(InputError):
 
 
 def parse_args(argv):
-    ap = argparse.ArgumentParser(
-        prog="pvpython Python/ligament_evaluate.py",
-        description="Compare generated ligament meshes and landmarks with the ground truth: "
+    ap = cli.parser("ligament_evaluate",
+                    "Compare generated ligament meshes and landmarks with the ground truth: "
                     "Hausdorff, mean Euclidean, average symmetric and RMS symmetric surface "
                     "distances per ligament and dataset, landmark and mid-point errors, "
-                    "realised widths; CSV and Markdown tables beside the paper's values.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+                    "realised widths; CSV and Markdown tables beside the paper's values.")
     ap.add_argument("--generated", required=True,
                     help="generated subject folder; with --cohort, the folder holding one "
                          "subfolder per subject")

@@ -27,23 +27,18 @@ import json
 import os
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-if HERE not in sys.path:
-    sys.path.insert(0, HERE)
-
-from ligament_modeling import cli, pipeline, preparation  # noqa: E402
-from ligament_modeling.ligaments import InputError  # noqa: E402
+from ligament_modeling import cli, pipeline, preparation
+from ligament_modeling.ligaments import CONTACT_MODES, InputError
 
 
 def parse_args(argv):
-    ap = argparse.ArgumentParser(
-        prog="pvpython Python/ligament_model_patient.py",
-        description="Transfer the atlas landmarks to a patient's two bones and build every "
-                    "ligament of the definition (surface, solid, tetrahedra, FE files); or do "
-                    "it for a folder of patients (--patients, MPI ranks share the subjects).",
-        epilog="Exit status: 0 ok, 1 a step (or cohort subject) failed, 2 bad arguments or "
-               "input, 130 interrupted.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    ap = cli.parser(
+        "ligament_model_patient",
+        "Transfer the atlas landmarks to a patient's two bones and build every ligament of the "
+        "definition (surface, solid, tetrahedra, FE files); or do it for a folder of patients "
+        "(--patients, MPI ranks share the subjects).",
+        "Exit status: 0 ok, 1 a step (or cohort subject) failed, 2 bad arguments or input, 130 "
+        "interrupted.")
     ap.add_argument("--atlas", required=True, help="atlas folder (ligament_build_atlas.py)")
     ap.add_argument("--bone", action="append", default=[], metavar="NAME=PATH",
                     help="a bone of the patient, e.g. radius=p01_radius.stl (both bones of the "
@@ -78,10 +73,10 @@ def parse_args(argv):
                          "filter's)")
     ap.add_argument("--observation-noise", type=float, default=None,
                     help="TransferLandmarks ObservationNoise in mm (0 = the fit RMS)")
-    ap.add_argument("--threads", type=int, default=None, help="threads per filter (default all)")
+    cli.add_threads_argument(ap)
     ap.add_argument("--max-radius-edge-ratio", type=float, default=None,
                     help="TetGen quality bound (default the filter's)")
-    ap.add_argument("--contact", choices=("insert", "snap", "project"), default="insert",
+    ap.add_argument("--contact", choices=tuple(CONTACT_MODES), default="insert",
                     help="how the ligaments' contact points become bone vertices (LigamentSheet "
                          "ContactVertices): inserted into the bones, written as "
                          "<bone>_refined.vtp (default), snapped to existing bone vertices (the "
@@ -145,10 +140,9 @@ def options_of(args):
 
 
 def main(argv=None):
-    try:
-        args = parse_args(sys.argv[1:] if argv is None else argv)
-    except SystemExit as e:
-        return e.code
+    args, status = cli.arguments(parse_args, argv)
+    if args is None:
+        return status
     state = {}
 
     def run():

@@ -17,26 +17,20 @@ Exit status: 0 ok; 1 a step failed; 2 bad arguments or input (message on stderr 
 file and what to do); 130 interrupted.
 """
 
-import argparse
 import os
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-if HERE not in sys.path:
-    sys.path.insert(0, HERE)
-
-from ligament_modeling import cli, preparation  # noqa: E402
-from ligament_modeling.ligaments import InputError, MESH_EXTENSIONS  # noqa: E402
+from ligament_modeling import cli, preparation
+from ligament_modeling.ligaments import InputError, MESH_EXTENSIONS
 
 
 def parse_args(argv):
-    ap = argparse.ArgumentParser(
-        prog="pvpython Python/ligament_prepare.py",
-        description="Make raw bone meshes model-ready with PrepareBone (repair, millimetres, "
+    ap = cli.parser("ligament_prepare",
+                    "Make raw bone meshes model-ready with PrepareBone (repair, millimetres, "
                     "about 3,000 vertices, length axis, distal end, side) and write each as a "
                     ".vtp with PrepareBone's field data.",
-        epilog="Exit status: 0 ok, 1 a step failed, 2 bad arguments or input, 130 interrupted. "
-               "Readable meshes: %s." % ", ".join(MESH_EXTENSIONS))
+                    "%s Readable meshes: %s." % (cli.EXIT_EPILOG, ", ".join(MESH_EXTENSIONS)),
+                    show_defaults=False)
     ap.add_argument("input", nargs="?", help="one raw bone mesh (or use --bone)")
     ap.add_argument("--bone", action="append", default=[], metavar="NAME=PATH",
                     help="a bone to prepare, e.g. radius=raw_radius.stl (repeatable; written as "
@@ -147,10 +141,9 @@ def plan(args):
 
 
 def main(argv=None):
-    try:
-        args = parse_args(sys.argv[1:] if argv is None else argv)
-    except SystemExit as e:
-        return e.code
+    args, status = cli.arguments(parse_args, argv)
+    if args is None:
+        return status
 
     def log(message):
         print("[prepare] %s" % message, flush=True)

@@ -9,9 +9,22 @@ import sys
 
 from . import LigamentError
 
-__all__ = ["run_tool", "numbers", "add_server_argument", "connect", "EXIT_OK", "EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERRUPTED"]
+__all__ = ["run_tool", "parser", "arguments", "numbers", "add_threads_argument",
+           "add_server_argument", "connect", "EXIT_OK", "EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERRUPTED"]
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+EXIT_EPILOG = "Exit status: 0 ok, 1 a step failed, 2 bad arguments or input, 130 interrupted."
+
+
+def parser(tool, description, epilog=EXIT_EPILOG, show_defaults=True):
+    """The argparse parser of the command-line tool Python/<tool>.py: its prog as it is run
+    (pvpython), `description`, the exit statuses (or `epilog`) after the options and, with
+    show_defaults, each option's default in --help."""
+    import argparse
+    return argparse.ArgumentParser(
+        prog="pvpython Python/%s.py" % tool, description=description, epilog=epilog,
+        formatter_class=(argparse.ArgumentDefaultsHelpFormatter if show_defaults
+                         else argparse.HelpFormatter))
 
 
 def numbers(text, kind=int):
@@ -21,6 +34,20 @@ def numbers(text, kind=int):
         return [kind(v) for v in text.split(",") if v.strip()]
     except ValueError:
         raise argparse.ArgumentTypeError("expected comma-separated numbers, got %r" % text)
+
+
+def arguments(parse_args, argv=None):
+    """(parse_args(argv, default sys.argv[1:]), None), or (None, exit status) when argparse
+    exits (--help: 0, bad arguments: 2)."""
+    try:
+        return parse_args(sys.argv[1:] if argv is None else argv), None
+    except SystemExit as e:
+        return None, e.code
+
+
+def add_threads_argument(ap, help="threads per filter (default all)"):
+    """--threads N: the filters' NumberOfThreads (default None: all)."""
+    ap.add_argument("--threads", type=int, default=None, help=help)
 
 
 def add_server_argument(ap):
