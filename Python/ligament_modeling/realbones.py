@@ -29,7 +29,7 @@ from collections import namedtuple
 from . import project_root
 
 __all__ = ["RealPair", "PAIRS", "SOURCES", "bone_data_dir", "pair", "prepared_pair",
-           "mirrored_polydata"]
+           "mirror_x", "mirrored_polydata"]
 
 RealPair = namedtuple("RealPair", "name radius ulna scale side note articulate_onto")
 
@@ -76,19 +76,26 @@ def _raw_mm(simple, path, scale):
     return t
 
 
-def mirrored_polydata(data):
-    """`data` (a prepared bone) mirrored x -> -x, triangles reversed (still outward), its field
-    data Side swapped and LengthAxis, DistalEnd, ProximalEnd mirrored."""
+def mirror_x(data):
+    """`data` mirrored x -> -x by vtkTransformFilter (points, normals, vectors); the cells keep
+    their order, so a closed surface then faces inward."""
     from vtkmodules.vtkCommonTransforms import vtkTransform
     from vtkmodules.vtkFiltersGeneral import vtkTransformFilter
-    from vtkmodules.vtkFiltersCore import vtkReverseSense
     t = vtkTransform()
     t.Scale(-1, 1, 1)
     f = vtkTransformFilter()
     f.SetTransform(t)
     f.SetInputData(data)
+    f.Update()
+    return f.GetOutput()
+
+
+def mirrored_polydata(data):
+    """`data` (a prepared bone) mirrored x -> -x, triangles reversed (still outward), its field
+    data Side swapped and LengthAxis, DistalEnd, ProximalEnd mirrored."""
+    from vtkmodules.vtkFiltersCore import vtkReverseSense
     r = vtkReverseSense()
-    r.SetInputConnection(f.GetOutputPort())
+    r.SetInputData(mirror_x(data))
     r.ReverseCellsOn()
     r.ReverseNormalsOff()
     r.Update()

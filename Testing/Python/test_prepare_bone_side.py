@@ -15,12 +15,11 @@ r_* and arm_r_* are right bones, l_* the r_ ones mirrored, arm_r_* come from ano
 import json
 import os
 
-from vtkmodules.vtkCommonTransforms import vtkTransform
 from vtkmodules.vtkFiltersCore import vtkCleanPolyData, vtkTriangleFilter
-from vtkmodules.vtkFiltersGeneral import vtkTransformFilter
 from vtkmodules.vtkFiltersSources import vtkCylinderSource
 
 import ligament_modeling as lm
+from ligament_modeling.realbones import mirror_x as mirrored  # PrepareBone re-orients it outward
 from ligament_testing import BONE_DATA, check, producer, run_main, setup
 
 THRESHOLD = 1.2  # the default SideRatioThreshold
@@ -34,17 +33,6 @@ def field(data, name):
 
 def opensim(simple, name):
     return simple.OpenDataFile(os.path.join(BONE_DATA, "opensim", name))
-
-
-def mirrored(data):
-    """The mesh mirrored across x = 0 (PrepareBone re-orients it outward)."""
-    t = vtkTransform()
-    t.Scale(-1, 1, 1)
-    f = vtkTransformFilter()
-    f.SetTransform(t)
-    f.SetInputData(data)
-    f.Update()
-    return f.GetOutput()
 
 
 def cylinder(radius, height):
