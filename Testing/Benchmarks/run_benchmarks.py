@@ -33,9 +33,9 @@ lm.load_plugin()
 from bench_common import (affine, decimated, fast_polydata, machine, pts, read_manske,  # noqa: E402
                           rotation, smooth_field, subdivided, transformed, tris, vtk_icp,
                           with_points, write_ply)
-from ligament_modeling import statismo  # noqa: E402
 from ligament_testing import cylinder, landmarks, producer  # noqa: E402
 from paraview import simple  # noqa: E402
+from shape_model_testing import model_polydata  # noqa: E402
 from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet  # noqa: E402
 from vtkmodules.vtkFiltersModeling import vtkHausdorffDistancePointSetFilter  # noqa: E402
@@ -349,7 +349,7 @@ def pca_model(bone, rng, shapes=10):
     axis = np.linalg.eigh(np.cov(c.T))[1][:, -1]
     order = np.argsort(c @ axis)
     ids = {"L%d" % i: int(order[int(f * (len(p) - 1))]) for i, f in enumerate(LANDMARK_IDS_FRACTIONS)}
-    model = statismo.model_polydata(p, tris(bone), basis, variance, landmarks=ids)
+    model = model_polydata(p, tris(bone), basis, variance, landmarks=ids)
     return model, basis, variance, ids
 
 

@@ -1,19 +1,26 @@
 """Shared helpers of the Python tests (run under pvpython / pvbatch by CTest).
 
-Real bones come from $LIGAMENT_BONE_DATA (default: the project's Data/bones, where the meshes
-the tests use ship with their licences).
+SOURCE_DIR is the project ($LIGAMENT_SOURCE_DIR, default the tree this file is in); importing
+this module puts its Python/ folder (the package and the tools) on sys.path. Real bones come
+from $LIGAMENT_BONE_DATA (default: the project's Data/bones, where the meshes the tests use
+ship with their licences).
 """
 
 import math
 import os
 import sys
 
-import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray
-from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkMultiBlockDataSet, vtkPolyData
+SOURCE_DIR = os.environ.get("LIGAMENT_SOURCE_DIR", os.path.dirname(os.path.dirname(
+    os.path.dirname(os.path.abspath(__file__)))))
+if os.path.join(SOURCE_DIR, "Python") not in sys.path:
+    sys.path.insert(0, os.path.join(SOURCE_DIR, "Python"))
 
-import ligament_modeling as lm
+import numpy as np  # noqa: E402
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
+from vtkmodules.vtkCommonCore import vtkPoints, vtkStringArray  # noqa: E402
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkMultiBlockDataSet, vtkPolyData  # noqa: E402
+
+import ligament_modeling as lm  # noqa: E402
 
 BONE_DATA = os.environ.get("LIGAMENT_BONE_DATA",
                            os.path.join(lm.project_root(), "Data", "bones"))
@@ -36,6 +43,45 @@ def close(a, b, tol, what):
     check(abs(a - b) <= tol, "%s: %r differs from %r by more than %g" % (what, a, b, tol))
 
 
+class SoftChecks:
+    """Checks of a test that reports every failure at the end instead of stopping at the first:
+    calling it prints "ok   what" or "FAIL what" and collects the failed ones; finish() exits
+    non-zero when any failed."""
+
+    def __init__(self):
+        self.failures = []
+
+    def __call__(self, ok, what):
+        print(("ok   " if ok else "FAIL ") + what)
+        if not ok:
+            self.failures.append(what)
+
+    def finish(self, summary, note=""):
+        """Exit 1 listing the failures (and `note`), else print `summary`."""
+        if self.failures:
+            print("%d check(s) failed%s:\n  %s" % (len(self.failures), note,
+                                                   "\n  ".join(self.failures)))
+            sys.exit(1)
+        print(summary)
+
+
+def expect_ligament_error(proxy, words, what, label=None, checker=check):
+    """Updating `proxy` (lm.fetch, its label `label`, default `what`) must raise a LigamentError
+    whose message contains every one of `words`; `checker` (check, or a SoftChecks) judges it.
+    The proxy is deleted afterwards."""
+    from paraview import simple
+    try:
+        lm.fetch(proxy, label or what)
+    except lm.LigamentError as e:
+        msg = str(e)
+        print("   %s: %s" % (what, msg))
+        checker(all(w in msg for w in words),
+                "%s: LigamentError %r contains %r" % (what, msg, words))
+    else:
+        checker(False, what + ": no LigamentError")
+    simple.Delete(proxy)
+
+
 def producer(data):
     """A paraview.simple source proxy serving an in-memory VTK data object."""
     from paraview import simple
@@ -53,6 +99,22 @@ def multiblock(items):
     return mb
 
 
+def rotation(deg, axis):
+    """Rotation matrix of `deg` degrees about `axis` (Rodrigues)."""
+    axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    a = math.radians(deg)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + math.sin(a) * K + (1 - math.cos(a)) * K @ K
+
+
+def affine(linear, t):
+    """4x4 affine matrix of the 3x3 `linear` part and the translation `t`."""
+    A = np.eye(4)
+    A[:3, :3] = linear
+    A[:3, 3] = t
+    return A
+
+
 def polydata(points, triangles):
     pd = vtkPolyData()
     pts = vtkPoints()
@@ -63,6 +125,36 @@ def polydata(points, triangles):
         cells.InsertNextCell(3, [int(i) for i in t])
     pd.SetPolys(cells)
     return pd
+
+
+def with_points(data, points):
+    """A copy of `data` (cells and arrays) with other point coordinates (float64)."""
+    out = data.NewInstance()
+    out.DeepCopy(data)
+    pts = vtkPoints()
+    pts.SetData(numpy_to_vtk(np.ascontiguousarray(points, dtype=np.float64), deep=True))
+    out.SetPoints(pts)
+    return out
+
+
+def read_vtp(path):
+    """The vtkPolyData of a .vtp file as VTK's reader gives it (no checks: see read_xml)."""
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    return r.GetOutput()
+
+
+def write_vtp(data, path):
+    """Write `data` as a binary .vtp with VTK's writer; returns path."""
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+    w = vtkXMLPolyDataWriter()
+    w.SetFileName(path)
+    w.SetInputData(data)
+    w.SetDataModeToBinary()
+    check(w.Write() == 1, "writing %s" % path)
+    return path
 
 
 def landmarks(named):
@@ -161,6 +253,19 @@ def facing_landmarks(bone_a, bone_b, fractions, prefix_a="A", prefix_b="B", axis
         out[prefix_a + name] = pa[slab[ia]]
         out[prefix_b + name] = pb[ib]
     return out, axis
+
+
+def ligament_chain(bone_a, bone_b, landmarks, lig):
+    """The separate filters of one ligament `lig` of a definition, chained as IOM Ligaments
+    chains them: LigamentSheet on the bone proxies -> ExtrudeLigament with the sheet's refined
+    bones (outputs 1, 2) -> TetrahedralizeLigament. Returns (sheet, solid, tets) proxies; the
+    solid's outputs 1 and 2 are the bones refined by this ligament, for the next one."""
+    from paraview import simple
+    sheet = simple.LigamentSheet(BoneA=bone_a, BoneB=bone_b, Landmarks=landmarks,
+                                 **lig.sheet_properties())
+    solid = simple.ExtrudeLigament(Input=sheet, BoneA=simple.OutputPort(sheet, 1),
+                                   BoneB=simple.OutputPort(sheet, 2), Thickness=lig.thickness)
+    return sheet, solid, simple.TetrahedralizeLigament(Input=solid)
 
 
 def run_tool(main, argv):

@@ -16,7 +16,7 @@ def main():
     from paraview import servermanager as sm
     from vtkmodules.vtkCommonDataModel import vtkPolyData
     from vtkmodules.vtkParallelCore import vtkMultiProcessController
-    from ligament_modeling import statismo
+    from shape_model_testing import model_polydata
     controller = vtkMultiProcessController.GetGlobalController()
     rank = sm.vtkProcessModule.GetProcessModule().GetPartitionId()
     # One folder for both ranks: rank 0's pid, broadcast.
@@ -33,8 +33,8 @@ def main():
     q, _ = np.linalg.qr(np.random.default_rng(5).normal(size=(3 * n, 2)))
     variance = np.array([4.0, 1.0])
     # Only rank 0 holds the model; the other ranks give an empty piece (as our filters do).
-    data = statismo.model_polydata(pts, tris, q, variance, landmarks={"rim": 3},
-                                   build_time="2026-12-13T02:30:00Z") if rank == 0 else vtkPolyData()
+    data = model_polydata(pts, tris, q, variance, landmarks={"rim": 3},
+                          build_time="2026-12-13T02:30:00Z") if rank == 0 else vtkPolyData()
     src = producer(data)
     path = os.path.join(folder, "model.h5")
     writer = simple.CreateWriter(path, src)

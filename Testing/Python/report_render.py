@@ -10,22 +10,17 @@ paper's values."""
 import json
 import os
 import shutil
-import sys
 import tempfile
 
 import numpy as np
 
-SRC = os.environ.get("LIGAMENT_SOURCE_DIR",
-                     os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-sys.path.insert(0, os.path.join(SRC, "Python"))
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ligament_testing import (SOURCE_DIR, check, run_tool, close, run_main, read_vtp, setup,
+                              write_vtp)
+from ligament_modeling import report
+import ligament_evaluate
+import ligament_report
 
-from ligament_testing import check, run_tool, close, run_main, setup  # noqa: E402
-from ligament_modeling import report  # noqa: E402
-import ligament_evaluate  # noqa: E402
-import ligament_report  # noqa: E402
-
-COHORT = os.path.join(SRC, "Data", "demo", "cohort")
+COHORT = os.path.join(SOURCE_DIR, "Data", "demo", "cohort")
 
 
 def run(tool, argv):
@@ -33,20 +28,12 @@ def run(tool, argv):
 
 
 def moved_copy(src, dst, offset, noise, seed):
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLPolyDataWriter
     from vtkmodules.util.numpy_support import vtk_to_numpy
-    r = vtkXMLPolyDataReader()
-    r.SetFileName(src)
-    r.Update()
-    pd = r.GetOutput()
+    pd = read_vtp(src)
     p = vtk_to_numpy(pd.GetPoints().GetData())
     p += np.asarray(offset) + np.random.default_rng(seed).normal(scale=noise, size=p.shape)
     pd.GetPoints().Modified()
-    w = vtkXMLPolyDataWriter()
-    w.SetFileName(dst)
-    w.SetInputData(pd)
-    w.SetDataModeToBinary()
-    check(w.Write() == 1, "write %s" % dst)
+    write_vtp(pd, dst)
 
 
 def check_png(path, size, what):

@@ -45,7 +45,6 @@ CB = dict(BoneALandmark1="CBP_R", BoneALandmark2="CBD_R",
 CASES = []   # (name, kind, function, expected, pattern)
 
 
-
 def garbage(n, seed):
     """n bytes of fixed pseudo-random garbage: the same in every run, so that a case cannot
     pass or fail by chance (random bytes once made VTK's STL reader abort)."""
@@ -58,6 +57,23 @@ def case(expected, pattern, kind="filter"):
         CASES.append((fn.__name__, kind, fn, expected, pattern))
         return fn
     return register
+
+
+def table_cases(make, rows, expected="error", kind="filter"):
+    """Register one case per row (name, pattern, *args): the case runs make(tmp, *args) and
+    expects `expected` with a message matching the pattern."""
+    for name, pattern, *args in rows:
+        CASES.append((name, kind, lambda tmp, a=tuple(args): make(tmp, *a), expected, pattern))
+
+
+def write_file(tmp, name, content):
+    """tmp/name holding `content` (bytes, text, or a function giving them); returns its path."""
+    if callable(content):
+        content = content()
+    p = os.path.join(tmp, name)
+    with open(p, "wb") as f:
+        f.write(content.encode("utf-8") if isinstance(content, str) else content)
+    return p
 
 
 # ----------------------------------------------------------------------------------------
@@ -73,35 +89,17 @@ def lt():
     return ligament_testing
 
 
-def read_vtp(path):
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
-    r = vtkXMLPolyDataReader()
-    r.SetFileName(path)
-    r.Update()
-    return r.GetOutput()
-
-
 def demo_bone(path=DEMO_A):
-    return read_vtp(path)
+    return lt().read_vtp(path)
 
 
 def demo_landmarks():
-    return read_vtp(DEMO_LANDMARKS)
+    return lt().read_vtp(DEMO_LANDMARKS)
 
 
 def with_points(data, fn):
     """Copy of a polydata with its points array replaced by fn(numpy points)."""
-    import numpy as np
-    from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-    from vtkmodules.vtkCommonCore import vtkPoints
-    from vtkmodules.vtkCommonDataModel import vtkPolyData
-    out = vtkPolyData()
-    out.DeepCopy(data)
-    p = fn(vtk_to_numpy(data.GetPoints().GetData()).astype(float).copy())
-    pts = vtkPoints()
-    pts.SetData(numpy_to_vtk(np.ascontiguousarray(p), deep=True))
-    out.SetPoints(pts)
-    return out
+    return lt().with_points(data, fn(lt().points_of(data).copy()))
 
 
 def sheet(bone_a=None, bone_b=None, landmarks=None, **props):
@@ -165,35 +163,24 @@ def cylinder(open_ends=False, scale=1.0):
 # ----------------------------------------------------------------------------------------
 # bone geometry (LigamentSheet)
 
-@case("error", r"BoneA.*(NaN|finite)")
-def bone_nan_coordinate(tmp):
+def with_value(index, value):
+    """A points transform (for with_points) that sets the coordinate p[index] to value."""
     def f(p):
-        p[5, 1] = float("nan")
+        p[index] = value
         return p
-    return run(sheet(bone_a=with_points(demo_bone(), f)), "LigamentSheet")
+    return f
 
 
-@case("error", r"BoneA.*(NaN|Inf|finite)")
-def bone_inf_coordinate(tmp):
-    def f(p):
-        p[0, 2] = float("inf")
-        return p
-    return run(sheet(bone_a=with_points(demo_bone(), f)), "LigamentSheet")
-
-
-@case("error", r"BoneA.*(1e\+?0?6|too far|coordinates).*mm")
-def bone_huge_coordinates(tmp):
-    return run(sheet(bone_a=with_points(demo_bone(), lambda p: p + 1e30)), "LigamentSheet")
-
-
-@case("error", r"BoneA.*(metre|centimetre).*scale")
-def bone_metre_scaled_with_mm_landmarks(tmp):
-    return run(sheet(bone_a=with_points(demo_bone(), lambda p: p / 1000.0)), "LigamentSheet")
-
-
-@case("error", r"BoneA.*(larger|extent|too large).*(scale|unit|mm)")
-def bone_micrometre_scaled(tmp):
-    return run(sheet(bone_a=with_points(demo_bone(), lambda p: p * 1000.0)), "LigamentSheet")
+table_cases(lambda tmp, fn: run(sheet(bone_a=with_points(demo_bone(), fn)), "LigamentSheet"), [
+    # (name, pattern, the transform of BoneA's points)
+    ("bone_nan_coordinate", r"BoneA.*(NaN|finite)", with_value((5, 1), float("nan"))),
+    ("bone_inf_coordinate", r"BoneA.*(NaN|Inf|finite)", with_value((0, 2), float("inf"))),
+    ("bone_huge_coordinates", r"BoneA.*(1e\+?0?6|too far|coordinates).*mm", lambda p: p + 1e30),
+    ("bone_metre_scaled_with_mm_landmarks", r"BoneA.*(metre|centimetre).*scale",
+     lambda p: p / 1000.0),
+    ("bone_micrometre_scaled", r"BoneA.*(larger|extent|too large).*(scale|unit|mm)",
+     lambda p: p * 1000.0),
+])
 
 
 @case("error", r"BoneA.*(empty|no points|no triangles)")
@@ -202,28 +189,36 @@ def bone_empty(tmp):
     return run(sheet(bone_a=vtkPolyData()), "LigamentSheet")
 
 
+def polys_of(d):
+    """The polygons of a vtkPolyData as lists of point ids."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    conn = vtk_to_numpy(d.GetPolys().GetConnectivityArray())
+    offsets = vtk_to_numpy(d.GetPolys().GetOffsetsArray())
+    return [list(conn[a:b]) for a, b in zip(offsets[:-1], offsets[1:])]
+
+
+def sheet_on_cells(d, **cells):
+    """LigamentSheet on the bone `d` (BoneA) with its cells replaced: Polys=, Verts=, Lines=
+    lists of point-id lists."""
+    from vtkmodules.vtkCommonDataModel import vtkCellArray
+    for kind, lists in cells.items():
+        a = vtkCellArray()
+        for c in lists:
+            a.InsertNextCell(len(c), [int(i) for i in c])
+        getattr(d, "Set" + kind)(a)
+    return run(sheet(bone_a=d), "LigamentSheet")
+
+
 @case("error", r"BoneA.*(no triangles|triangle surface|empty)")
 def bone_points_only(tmp):
-    from vtkmodules.vtkCommonDataModel import vtkCellArray
     d = demo_bone()
-    verts = vtkCellArray()
-    for i in range(d.GetNumberOfPoints()):
-        verts.InsertNextCell(1, [i])
-    d.SetPolys(vtkCellArray())
-    d.SetVerts(verts)
-    return run(sheet(bone_a=d), "LigamentSheet")
+    return sheet_on_cells(d, Polys=[], Verts=[[i] for i in range(d.GetNumberOfPoints())])
 
 
 @case("error", r"BoneA.*(no triangles|triangle surface|lines|empty)")
 def bone_lines_only(tmp):
-    from vtkmodules.vtkCommonDataModel import vtkCellArray
     d = demo_bone()
-    lines = vtkCellArray()
-    for i in range(d.GetNumberOfPoints() - 1):
-        lines.InsertNextCell(2, [i, i + 1])
-    d.SetPolys(vtkCellArray())
-    d.SetLines(lines)
-    return run(sheet(bone_a=d), "LigamentSheet")
+    return sheet_on_cells(d, Polys=[], Lines=[[i, i + 1] for i in range(d.GetNumberOfPoints() - 1)])
 
 
 @case("error", r"BoneA.*degenerate")
@@ -235,61 +230,35 @@ def bone_all_degenerate_triangles(tmp):
 
 @case("error", r"BoneA.*point id outside")
 def bone_triangle_index_out_of_range(tmp):
-    from vtkmodules.vtkCommonDataModel import vtkCellArray
     d = demo_bone()
-    polys = vtkCellArray()
-    polys.DeepCopy(d.GetPolys())
-    polys.InsertNextCell(3, [0, 1, d.GetNumberOfPoints() + 1000])
-    d.SetPolys(polys)
-    return run(sheet(bone_a=d), "LigamentSheet")
+    return sheet_on_cells(d, Polys=polys_of(d) + [[0, 1, d.GetNumberOfPoints() + 1000]])
 
 
 @case("warning", r"(duplicate|non-manifold)")
 def bone_duplicate_triangles(tmp):
-    from vtkmodules.vtkCommonDataModel import vtkCellArray
     d = demo_bone()
-    polys = vtkCellArray()
-    polys.DeepCopy(d.GetPolys())
-    polys.Append(d.GetPolys())   # every triangle twice
-    d.SetPolys(polys)
-    return run(sheet(bone_a=d), "LigamentSheet")
+    return sheet_on_cells(d, Polys=2 * polys_of(d))   # every triangle twice
 
 
 @case("warning", r"open")
 def bone_open_surface(tmp):
-    from vtkmodules.vtkCommonDataModel import vtkCellArray
     d = demo_bone()
-    polys = vtkCellArray()
-    src = d.GetPolys()
-    src.InitTraversal()
-    from vtkmodules.vtkCommonCore import vtkIdList
-    ids = vtkIdList()
-    i = 0
-    while src.GetNextCell(ids):
-        if i % 50 != 7:   # punch holes
-            polys.InsertNextCell(ids)
-        i += 1
-    d.SetPolys(polys)
-    return run(sheet(bone_a=d), "LigamentSheet")
+    # punch holes: every 50th triangle removed
+    return sheet_on_cells(d, Polys=[c for i, c in enumerate(polys_of(d)) if i % 50 != 7])
 
 
 @case("warning", r"non-manifold")
 def bone_non_manifold(tmp):
     import numpy as np
-    from vtkmodules.vtkCommonDataModel import vtkCellArray
     d = demo_bone()
     # a fin: a triangle on an existing edge of the bone (three triangles on one edge)
     n = d.GetNumberOfPoints()
     pts = d.GetPoints()
-    ids = d.GetPolys().GetConnectivityArray()
-    a, b = int(ids.GetValue(0)), int(ids.GetValue(1))
+    polys = polys_of(d)
+    a, b = int(polys[0][0]), int(polys[0][1])
     pa, pb = np.array(pts.GetPoint(a)), np.array(pts.GetPoint(b))
     pts.InsertNextPoint(*((pa + pb) / 2 + np.array([0.0, 0.0, 3.0])))
-    polys = vtkCellArray()
-    polys.DeepCopy(d.GetPolys())
-    polys.InsertNextCell(3, [a, b, n])
-    d.SetPolys(polys)
-    return run(sheet(bone_a=d), "LigamentSheet")
+    return sheet_on_cells(d, Polys=polys + [[a, b, n]])
 
 
 @case("error", r"CBP_U is [0-9.]+ mm from BoneB.*same frame")
@@ -306,28 +275,23 @@ def landmark_dict():
     return {arr.GetValue(i): d.GetPoint(i) for i in range(d.GetNumberOfPoints())}
 
 
-@case("error", r"(CBP_U|CBD_U).*(farther|distance|not on|from its bone)")
-def landmarks_wrong_side(tmp):
+table_cases(lambda tmp, props: run(sheet(**props), "LigamentSheet"), [
+    # (name, pattern, the LigamentSheet landmark properties)
     # the ulna's landmarks given for the radius and the other way round
-    return run(sheet(BoneALandmark1="CBP_U", BoneALandmark2="CBD_U",
-                     BoneBLandmark1="CBP_R", BoneBLandmark2="CBD_R"), "LigamentSheet")
-
-
-@case("error", r"landmarks of CB cross.*swap CBD_U and CBP_U")
-def landmarks_crossed_sheet(tmp):
+    ("landmarks_wrong_side", r"(CBP_U|CBD_U).*(farther|distance|not on|from its bone)",
+     dict(BoneALandmark1="CBP_U", BoneALandmark2="CBD_U",
+          BoneBLandmark1="CBP_R", BoneBLandmark2="CBD_R")),
     # B1 and B2 swapped: the quadrilateral A1-A2-B2-B1 is a bow tie, the sheet crosses itself
-    return run(sheet(BoneBLandmark1="CBD_U", BoneBLandmark2="CBP_U"), "LigamentSheet")
-
-
-@case("error", r"end vertices of CB on BoneA coincide \(CBP_R and CBP_R.*needs a width")
-def landmarks_coincident_ends(tmp):
+    ("landmarks_crossed_sheet", r"landmarks of CB cross.*swap CBD_U and CBP_U",
+     dict(BoneBLandmark1="CBD_U", BoneBLandmark2="CBP_U")),
     # both ends of the attachment on bone A are the same landmark: a sheet of zero width
-    return run(sheet(BoneALandmark1="CBP_R", BoneALandmark2="CBP_R"), "LigamentSheet")
-
-
-@case("error", r"'NOPE' \(BoneALandmark1\) is not in the Landmarks input; it has: .*CBP_R")
-def landmarks_missing_label(tmp):
-    return run(sheet(BoneALandmark1="NOPE"), "LigamentSheet")
+    ("landmarks_coincident_ends",
+     r"end vertices of CB on BoneA coincide \(CBP_R and CBP_R.*needs a width",
+     dict(BoneALandmark1="CBP_R", BoneALandmark2="CBP_R")),
+    ("landmarks_missing_label",
+     r"'NOPE' \(BoneALandmark1\) is not in the Landmarks input; it has: .*CBP_R",
+     dict(BoneALandmark1="NOPE")),
+])
 
 
 @case("error", r"(duplicate|more than once|twice)")
@@ -370,9 +334,7 @@ def landmarks_numeric_label_array(tmp):
 
 @case("error", r"(NaN|Inf|finite)")
 def landmarks_nan_position(tmp):
-    def f(p):
-        p[:, 0] = float("nan")
-        return p
+    f = with_value((slice(None), 0), float("nan"))
     return run(sheet(landmarks=with_points(demo_landmarks(), f)), "LigamentSheet")
 
 
@@ -438,10 +400,7 @@ def similarity_empty_reference(tmp):
 @case("error", r"(NaN|Inf|finite)")
 def similarity_nan_mesh(tmp):
     P = lt().producer
-
-    def f(p):
-        p[3] = float("nan")
-        return p
+    f = with_value(3, float("nan"))
     return run(simple().MeshSimilarity(Mesh=P(with_points(demo_bone(), f)),
                                        Reference=P(demo_bone())), "MeshSimilarity")
 
@@ -449,10 +408,7 @@ def similarity_nan_mesh(tmp):
 @case("error", r"(NaN|Inf|finite)")
 def rigid_align_nan_fixed(tmp):
     P = lt().producer
-
-    def f(p):
-        p[0] = float("inf")
-        return p
+    f = with_value(0, float("inf"))
     return run(simple().RigidAlign(Moving=P(demo_bone()), Fixed=P(with_points(demo_bone(), f))),
                "RigidAlign")
 
@@ -488,11 +444,8 @@ def binary_stl(path, tris, declared=None, cut=None):
 
 def demo_triangles():
     d = demo_bone()
-    import numpy as np
-    from vtkmodules.util.numpy_support import vtk_to_numpy
-    p = vtk_to_numpy(d.GetPoints().GetData()).astype(float)
-    c = vtk_to_numpy(d.GetPolys().GetConnectivityArray()).reshape(-1, 3)
-    return [tuple(map(tuple, p[t])) for t in c]
+    p = lt().points_of(d)
+    return [tuple(map(tuple, p[t])) for t in lt().triangles_of(d)]
 
 
 @case("error", r"landmark CBP_R is [0-9.]+ mm from BoneA")
@@ -503,21 +456,6 @@ def stl_truncated(tmp):
     p = os.path.join(tmp, "bone.stl")
     tris = demo_triangles()
     binary_stl(p, tris, cut=84 + 50 * (len(tris) // 2) + 17)
-    return bone_file_sheet(p)
-
-
-@case("error", r"(STL|stl|BoneA).*")
-def stl_garbage(tmp):
-    p = os.path.join(tmp, "bone.stl")
-    with open(p, "wb") as f:
-        f.write(garbage(3000, 1))
-    return bone_file_sheet(p)
-
-
-@case("error", r"(STL|stl|BoneA|empty)")
-def stl_empty_file(tmp):
-    p = os.path.join(tmp, "bone.stl")
-    open(p, "wb").close()
     return bone_file_sheet(p)
 
 
@@ -539,98 +477,60 @@ def ply_truncated(tmp):
     return bone_file_sheet(p)
 
 
-@case("error", r"(PLY|ply|BoneA)")
-def ply_garbage(tmp):
-    p = os.path.join(tmp, "bone.ply")
-    with open(p, "wb") as f:
-        f.write(b"ply\nformat binary_little_endian 1.0\n" + garbage(2000, 2))
-    return bone_file_sheet(p)
+def bone_file(tmp, name, content):
+    """The bone mesh file `name` holding `content` (see write_file) as the sheet's BoneA."""
+    return bone_file_sheet(write_file(tmp, name, content))
 
 
-@case("error", r"(XML|vtp|parse|BoneA|premature|read)")
-def vtp_truncated(tmp):
-    p = os.path.join(tmp, "bone.vtp")
-    data = open(DEMO_A, "rb").read()
-    with open(p, "wb") as f:
-        f.write(data[: len(data) // 2])
-    return bone_file_sheet(p)
+def first_half(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    return data[: len(data) // 2]
 
 
-@case("error", r"(XML|vtp|parse|BoneA)")
-def vtp_garbage(tmp):
-    p = os.path.join(tmp, "bone.vtp")
-    with open(p, "wb") as f:
-        f.write(b"<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\">" + garbage(1500, 3))
-    return bone_file_sheet(p)
-
-
-@case("error", r"(File not readable|No reader found).*bone.vtp")
-def vtp_empty_file(tmp):
-    p = os.path.join(tmp, "bone.vtp")
-    open(p, "wb").close()
-    return bone_file_sheet(p)
+table_cases(bone_file, [   # (name, pattern, file name, content)
+    ("stl_garbage", r"(STL|stl|BoneA).*", "bone.stl", garbage(3000, 1)),
+    ("stl_empty_file", r"(STL|stl|BoneA|empty)", "bone.stl", b""),
+    ("ply_garbage", r"(PLY|ply|BoneA)", "bone.ply",
+     b"ply\nformat binary_little_endian 1.0\n" + garbage(2000, 2)),
+    ("vtp_truncated", r"(XML|vtp|parse|BoneA|premature|read)", "bone.vtp",
+     lambda: first_half(DEMO_A)),
+    ("vtp_garbage", r"(XML|vtp|parse|BoneA)", "bone.vtp",
+     b"<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\">" + garbage(1500, 3)),
+    ("vtp_empty_file", r"(File not readable|No reader found).*bone.vtp", "bone.vtp", b""),
+])
 
 
 def landmark_file(tmp, name, text):
-    p = os.path.join(tmp, name)
-    with open(p, "wb") as f:
-        f.write(text.encode("utf-8") if isinstance(text, str) else text)
-    return run(simple().LandmarkReader(FileName=p), "LandmarkReader")
+    return run(simple().LandmarkReader(FileName=write_file(tmp, name, text)), "LandmarkReader")
 
 
-@case("error", r"lm\.mrk\.json.*(line|column|syntax|JSON)")
-def landmarks_mrk_json_syntax_error(tmp):
-    return landmark_file(tmp, "lm.mrk.json", '{"markups": [{"controlPoints": [{"label": "A", ')
-
-
-@case("error", r"lm\.mrk\.json.*position")
-def landmarks_mrk_json_missing_position(tmp):
-    return landmark_file(tmp, "lm.mrk.json", json.dumps(
-        {"markups": [{"coordinateSystem": "LPS", "controlPoints": [{"label": "A"}]}]}))
-
-
-@case("error", r"lm\.fcsv.*(line 4|number|numeric)")
-def landmarks_fcsv_non_numeric(tmp):
-    return landmark_file(tmp, "lm.fcsv", "# Markups fiducial file version = 4.11\n"
-                         "# CoordinateSystem = LPS\n"
-                         "# columns = id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,"
-                         "associatedNodeID\n1,abc,2,3,0,0,0,1,1,1,0,A,,\n")
-
-
-@case("error", r"lm\.json.*(list|array|entry|id)")
-def landmarks_scalismo_not_a_list(tmp):
-    return landmark_file(tmp, "lm.json", '{"id": "A", "coordinates": [1, 2, 3]}')
-
-
-@case("error", r"lm\.pp.*(XML|line|parse|mismatched|not well-formed)")
-def landmarks_pp_bad_xml(tmp):
-    return landmark_file(tmp, "lm.pp", "<PickedPoints><point x=\"1\" y=\"2\" z=\"3\" "
-                         "name=\"A\"></PickedPoints>")
-
-
-@case("error", r"lm\.csv.*header")
-def landmarks_csv_wrong_header(tmp):
-    return landmark_file(tmp, "lm.csv", "name;x;y;z\nA;1;2;3\n")
-
-
-@case("error", r"lm\.csv.*'A'.*more than once")
-def landmarks_csv_duplicate_label(tmp):
-    return landmark_file(tmp, "lm.csv", "label,x,y,z\nA,1,2,3\nB,4,5,6\nA,7,8,9\n")
-
-
-@case("error", r"lm\.csv.*(NaN|finite|number)")
-def landmarks_csv_nan_coordinate(tmp):
-    return landmark_file(tmp, "lm.csv", "label,x,y,z\nA,nan,2,3\n")
-
-
-@case("error", r"lm\.csv.*(empty|no landmarks)")
-def landmarks_empty_file(tmp):
-    return landmark_file(tmp, "lm.csv", "")
-
-
-@case("error", r"lm\.csv.*(header|no landmarks|empty)")
-def landmarks_csv_header_only(tmp):
-    return landmark_file(tmp, "lm.csv", "label,x,y,z\n")
+table_cases(landmark_file, [   # (name, pattern, file name, content)
+    ("landmarks_mrk_json_syntax_error", r"lm\.mrk\.json.*(line|column|syntax|JSON)",
+     "lm.mrk.json", '{"markups": [{"controlPoints": [{"label": "A", '),
+    ("landmarks_mrk_json_missing_position", r"lm\.mrk\.json.*position",
+     "lm.mrk.json", json.dumps(
+         {"markups": [{"coordinateSystem": "LPS", "controlPoints": [{"label": "A"}]}]})),
+    ("landmarks_fcsv_non_numeric", r"lm\.fcsv.*(line 4|number|numeric)",
+     "lm.fcsv", "# Markups fiducial file version = 4.11\n"
+                "# CoordinateSystem = LPS\n"
+                "# columns = id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,"
+                "associatedNodeID\n1,abc,2,3,0,0,0,1,1,1,0,A,,\n"),
+    ("landmarks_scalismo_not_a_list", r"lm\.json.*(list|array|entry|id)",
+     "lm.json", '{"id": "A", "coordinates": [1, 2, 3]}'),
+    ("landmarks_pp_bad_xml", r"lm\.pp.*(XML|line|parse|mismatched|not well-formed)",
+     "lm.pp", "<PickedPoints><point x=\"1\" y=\"2\" z=\"3\" name=\"A\"></PickedPoints>"),
+    ("landmarks_csv_wrong_header", r"lm\.csv.*header",
+     "lm.csv", "name;x;y;z\nA;1;2;3\n"),
+    ("landmarks_csv_duplicate_label", r"lm\.csv.*'A'.*more than once",
+     "lm.csv", "label,x,y,z\nA,1,2,3\nB,4,5,6\nA,7,8,9\n"),
+    ("landmarks_csv_nan_coordinate", r"lm\.csv.*(NaN|finite|number)",
+     "lm.csv", "label,x,y,z\nA,nan,2,3\n"),
+    ("landmarks_empty_file", r"lm\.csv.*(empty|no landmarks)",
+     "lm.csv", ""),
+    ("landmarks_csv_header_only", r"lm\.csv.*(header|no landmarks|empty)",
+     "lm.csv", "label,x,y,z\n"),
+])
 
 
 @case("error", r"(not found|No such file|does not exist|missing)")
@@ -640,21 +540,19 @@ def landmarks_missing_file(tmp):
 
 
 def model_file(tmp, name, content):
-    p = os.path.join(tmp, name)
-    with open(p, "wb") as f:
-        f.write(content)
-    return run(simple().ShapeModelReader(FileName=p), "ShapeModelReader")
+    return run(simple().ShapeModelReader(FileName=write_file(tmp, name, content)),
+               "ShapeModelReader")
 
 
 def valid_model_bytes(tmp):
     import numpy as np
-    from ligament_modeling import statismo
+    from shape_model_testing import save_model
     p = os.path.join(tmp, "valid.h5")
     pts, tris = lt().cylinder(0.0, 5.0, 60.0, 12, 6)
     n = len(pts)
     basis = np.zeros((3 * n, 2))
     basis[0, 0] = basis[4, 1] = 1.0
-    statismo.save_model(p, pts, tris, basis, np.array([4.0, 1.0]))
+    save_model(p, pts, tris, basis, np.array([4.0, 1.0]))
     data = open(p, "rb").read()
     os.remove(p)
     return data
@@ -725,32 +623,28 @@ def write_with(name, proxy, path, **props):
     return None, []
 
 
-@case("error", r"(folder|directory).*(does not exist|cannot write|create)")
-def febio_writer_unwritable_folder(tmp):
+def unwritable_folder_case(tmp, writer, make_input, filename):
+    """`writer` asked to write `filename` into a folder that cannot be created (no_folder)."""
     no_folder(tmp)
-    return write_with("FEBioWriter", tets_proxy(),
-                      os.path.join(tmp, "out", "not_a_folder", "m.feb"))
+    return write_with(writer, make_input(), os.path.join(tmp, "out", "not_a_folder", filename))
 
 
-@case("error", r"(folder|directory).*(does not exist|cannot write|create)")
-def abaqus_writer_unwritable_folder(tmp):
-    no_folder(tmp)
-    return write_with("AbaqusWriter", tets_proxy(),
-                      os.path.join(tmp, "out", "not_a_folder", "m.inp"))
-
-
-@case("error", r"empty")
-def febio_writer_empty_mesh(tmp):
+def empty_mesh_case(tmp, writer, filename):
     from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
-    return write_with("FEBioWriter", lt().producer(vtkUnstructuredGrid()),
-                      os.path.join(out_dir(tmp), "m.feb"))
+    return write_with(writer, lt().producer(vtkUnstructuredGrid()),
+                      os.path.join(out_dir(tmp), filename))
 
 
-@case("error", r"empty")
-def abaqus_writer_empty_mesh(tmp):
-    from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid
-    return write_with("AbaqusWriter", lt().producer(vtkUnstructuredGrid()),
-                      os.path.join(out_dir(tmp), "m.inp"))
+table_cases(unwritable_folder_case, [   # (name, pattern, writer, its input, file name)
+    ("febio_writer_unwritable_folder", r"(folder|directory).*(does not exist|cannot write|create)",
+     "FEBioWriter", tets_proxy, "m.feb"),
+    ("abaqus_writer_unwritable_folder", r"(folder|directory).*(does not exist|cannot write|create)",
+     "AbaqusWriter", tets_proxy, "m.inp"),
+])
+table_cases(empty_mesh_case, [   # (name, pattern, writer, file name)
+    ("febio_writer_empty_mesh", r"empty", "FEBioWriter", "m.feb"),
+    ("abaqus_writer_empty_mesh", r"empty", "AbaqusWriter", "m.inp"),
+])
 
 
 def unlabelled_tets(labels=None):
@@ -777,70 +671,56 @@ def abaqus_static_model_with_one_contact_set(tmp):
                       os.path.join(out_dir(tmp), "m.inp"), FEModel=1)
 
 
-@case("error", r"FiberModulus .* must exceed TransverseModulus")
-def abaqus_static_model_fibres_softer_than_matrix(tmp):
-    return write_with("AbaqusWriter", tets_proxy(), os.path.join(out_dir(tmp), "m.inp"),
-                      FEModel=1, FiberModulus=5.0)
+def static_model_case(tmp, writer, props):
+    """The good ligament's tets written as a static FE model (FEModel 1) with `props`."""
+    ext = {"FEBioWriter": "feb", "AbaqusWriter": "inp"}[writer]
+    return write_with(writer, tets_proxy(), os.path.join(out_dir(tmp), "m." + ext), FEModel=1,
+                      **props)
 
 
-@case("error", r"TransversePoissonRatio is 1; it must lie in \(-1, 1\)")
-def febio_static_model_transverse_poisson_ratio_one(tmp):
-    return write_with("FEBioWriter", tets_proxy(), os.path.join(out_dir(tmp), "m.feb"),
-                      FEModel=1, TransversePoissonRatio=1.0)
-
-
-@case("error", r"TransversePoissonRatio is -1; it must lie in \(-1, 1\)")
-def abaqus_static_model_transverse_poisson_ratio_minus_one(tmp):
-    return write_with("AbaqusWriter", tets_proxy(), os.path.join(out_dir(tmp), "m.inp"),
-                      FEModel=1, TransversePoissonRatio=-1.0)
-
-
-@case("error", r"BulkModulus is -5 MPa; give 0 \(50 x the matrix shear modulus\) or a positive value")
-def febio_static_model_negative_bulk_modulus(tmp):
-    return write_with("FEBioWriter", tets_proxy(), os.path.join(out_dir(tmp), "m.feb"),
-                      FEModel=1, BulkModulus=-5.0)
-
-
-@case("error", r"BulkModulus is not a number; set a finite value")
-def febio_static_model_nan_bulk_modulus(tmp):
-    return write_with("FEBioWriter", tets_proxy(), os.path.join(out_dir(tmp), "m.feb"),
-                      FEModel=1, BulkModulus=float("nan"))
-
-
-@case("error", r"Strain is 0; give a fibre strain")
-def abaqus_static_model_zero_strain(tmp):
-    return write_with("AbaqusWriter", tets_proxy(), os.path.join(out_dir(tmp), "m.inp"),
-                      FEModel=1, Strain=0.0)
+table_cases(static_model_case, [   # (name, pattern, writer, material properties)
+    ("abaqus_static_model_fibres_softer_than_matrix",
+     r"FiberModulus .* must exceed TransverseModulus", "AbaqusWriter", dict(FiberModulus=5.0)),
+    ("febio_static_model_transverse_poisson_ratio_one",
+     r"TransversePoissonRatio is 1; it must lie in \(-1, 1\)", "FEBioWriter",
+     dict(TransversePoissonRatio=1.0)),
+    ("abaqus_static_model_transverse_poisson_ratio_minus_one",
+     r"TransversePoissonRatio is -1; it must lie in \(-1, 1\)", "AbaqusWriter",
+     dict(TransversePoissonRatio=-1.0)),
+    ("febio_static_model_negative_bulk_modulus",
+     r"BulkModulus is -5 MPa; give 0 \(50 x the matrix shear modulus\) or a positive value",
+     "FEBioWriter", dict(BulkModulus=-5.0)),
+    ("febio_static_model_nan_bulk_modulus", r"BulkModulus is not a number; set a finite value",
+     "FEBioWriter", dict(BulkModulus=float("nan"))),
+    ("abaqus_static_model_zero_strain", r"Strain is 0; give a fibre strain", "AbaqusWriter",
+     dict(Strain=0.0)),
+])
 
 
 def model_proxy():
     import numpy as np
-    from ligament_modeling import statismo
+    from shape_model_testing import model_polydata
     pts, tris = lt().cylinder(0.0, 5.0, 60.0, 12, 6)
     n = len(pts)
     basis = np.zeros((3 * n, 1))
     basis[0, 0] = 1.0
-    return lt().producer(statismo.model_polydata(pts, tris, basis, np.array([4.0])))
+    return lt().producer(model_polydata(pts, tris, basis, np.array([4.0])))
 
 
-@case("error", r"(folder|directory|cannot (create|write|open)|No such file)")
-def shape_model_writer_unwritable_folder(tmp):
-    no_folder(tmp)
-    return write_with("ShapeModelWriter", model_proxy(),
-                      os.path.join(tmp, "out", "not_a_folder", "m.h5"))
+table_cases(unwritable_folder_case, [
+    ("shape_model_writer_unwritable_folder",
+     r"(folder|directory|cannot (create|write|open)|No such file)", "ShapeModelWriter",
+     model_proxy, "m.h5"),
+    ("landmark_writer_unwritable_folder",
+     r"(folder|directory|cannot (create|write|open)|No such file)", "LandmarkWriter",
+     lambda: lt().producer(demo_landmarks()), "lm.csv"),
+])
 
 
 @case("error", r"(Mode0|mode|Variance|empty)")
 def shape_model_writer_no_modes(tmp):
     return write_with("ShapeModelWriter", lt().producer(demo_bone()),
                       os.path.join(out_dir(tmp), "m.h5"))
-
-
-@case("error", r"(folder|directory|cannot (create|write|open)|No such file)")
-def landmark_writer_unwritable_folder(tmp):
-    no_folder(tmp)
-    return write_with("LandmarkWriter", lt().producer(demo_landmarks()),
-                      os.path.join(tmp, "out", "not_a_folder", "lm.csv"))
 
 
 @case("error", r"(no landmarks|empty|at least one)")
@@ -864,20 +744,11 @@ def cli_case(pattern, status=2):
     return register
 
 
-def write_vtp(data, path):
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
-    w = vtkXMLPolyDataWriter()
-    w.SetInputData(data)
-    w.SetFileName(path)
-    w.SetDataModeToBinary()
-    w.Write()
-
-
 def cli_bone(tmp, fn):
     """A modified demo BoneA written to tmp/bone.vtp (needs VTK: made in the parent, which
     runs under pvpython)."""
     p = os.path.join(tmp, "bone.vtp")
-    write_vtp(with_points(demo_bone(), fn), p)
+    lt().write_vtp(with_points(demo_bone(), fn), p)
     return ["--bone-a", p, "--ligaments", "CB"]
 
 
@@ -886,20 +757,11 @@ def cli_bone_missing_file(tmp):
     return ["--bone-a", os.path.join(tmp, "none.vtp")]
 
 
-@cli_case(r"BoneA \(radius\).*(XML|parse).*complete .*\.vtp")
-def cli_bone_garbage_vtp(tmp):
-    p = os.path.join(tmp, "bone.vtp")
-    with open(p, "wb") as f:
-        f.write(b"<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\">" + garbage(800, 5))
-    return ["--bone-a", p]
 
 
 @cli_case(r"BoneA.*(NaN|finite)")
 def cli_bone_nan(tmp):
-    def f(p):
-        p[10] = float("nan")
-        return p
-    return cli_bone(tmp, f)
+    return cli_bone(tmp, with_value(10, float("nan")))
 
 
 @cli_case(r"BoneA.*(metre|centimetre).*scale")
@@ -907,29 +769,23 @@ def cli_bone_metre_scaled(tmp):
     return cli_bone(tmp, lambda p: p / 1000.0)
 
 
-@cli_case(r"lm\.mrk\.json.*(line|column|syntax)")
-def cli_landmarks_bad_json(tmp):
-    p = os.path.join(tmp, "lm.mrk.json")
-    with open(p, "w") as f:
-        f.write('{"markups": [')
-    return ["--landmarks", p]
+def demo_csv_without(label):
+    with open(DEMO_CSV) as f:
+        lines = [l for l in f.read().splitlines() if not l.startswith(label + ",")]
+    return "\n".join(lines) + "\n"
 
 
-@cli_case(r"lacks the landmarks.*CBP_R")
-def cli_landmarks_missing_label(tmp):
-    p = os.path.join(tmp, "lm.csv")
-    lines = [l for l in open(DEMO_CSV).read().splitlines() if not l.startswith("CBP_R,")]
-    with open(p, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    return ["--landmarks", p]
-
-
-@cli_case(r"def\.json: not valid JSON \(line 1, column")
-def cli_definition_bad_json(tmp):
-    p = os.path.join(tmp, "def.json")
-    with open(p, "w") as f:
-        f.write('{"ligaments": [}')
-    return ["--definition", p]
+table_cases(lambda tmp, option, name, content: [option, write_file(tmp, name, content)], [
+    # (name, pattern, the option, its file's name and content)
+    ("cli_bone_garbage_vtp", r"BoneA \(radius\).*(XML|parse).*complete .*\.vtp", "--bone-a",
+     "bone.vtp", b"<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\">" + garbage(800, 5)),
+    ("cli_landmarks_bad_json", r"lm\.mrk\.json.*(line|column|syntax)", "--landmarks",
+     "lm.mrk.json", '{"markups": ['),
+    ("cli_landmarks_missing_label", r"lacks the landmarks.*CBP_R", "--landmarks", "lm.csv",
+     lambda: demo_csv_without("CBP_R")),
+    ("cli_definition_bad_json", r"def\.json: not valid JSON \(line 1, column", "--definition",
+     "def.json", '{"ligaments": [}'),
+], expected=("exit", 2), kind="cli")
 
 
 @cli_case(r"--ligaments: unknown XYZ")

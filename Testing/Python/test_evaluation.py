@@ -6,54 +6,21 @@ import csv
 import json
 import os
 import shutil
-import sys
 import tempfile
 
 import numpy as np
 
-SRC = os.environ.get("LIGAMENT_SOURCE_DIR",
-                     os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
-sys.path.insert(0, os.path.join(SRC, "Python"))
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ligament_testing import (SOURCE_DIR, check, run_tool, close, run_main, setup, points_of,
+                              polydata, read_vtp, with_points, write_vtp)
+from ligament_modeling import evaluation as ev
+from ligament_modeling.definition import load_definition
+import ligament_evaluate
 
-from ligament_testing import check, run_tool, close, run_main, setup, polydata  # noqa: E402
-import ligament_modeling as lm  # noqa: E402
-from ligament_modeling import evaluation as ev  # noqa: E402
-from ligament_modeling.definition import load_definition  # noqa: E402
-import ligament_evaluate  # noqa: E402
-
-COHORT = os.path.join(SRC, "Data", "demo", "cohort")
-
-
-def write_vtp(pd, path):
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
-    w = vtkXMLPolyDataWriter()
-    w.SetFileName(path)
-    w.SetInputData(pd)
-    w.SetDataModeToBinary()
-    check(w.Write() == 1, "writing %s" % path)
-    return path
-
-
-def read_vtp(path):
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
-    r = vtkXMLPolyDataReader()
-    r.SetFileName(path)
-    r.Update()
-    return r.GetOutput()
+COHORT = os.path.join(SOURCE_DIR, "Data", "demo", "cohort")
 
 
 def shifted(pd, v):
-    from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-    from vtkmodules.vtkCommonCore import vtkPoints
-    from vtkmodules.vtkCommonDataModel import vtkPolyData
-    out = vtkPolyData()
-    out.DeepCopy(pd)
-    p = vtk_to_numpy(pd.GetPoints().GetData()).astype(float) + np.asarray(v, float)
-    pts = vtkPoints()
-    pts.SetData(numpy_to_vtk(p, deep=True))
-    out.SetPoints(pts)
-    return out
+    return with_points(pd, points_of(pd) + np.asarray(v, float))
 
 
 def grid(n, h, z=0.0):
@@ -78,7 +45,7 @@ def read_csv(path):
 
 def main():
     setup()
-    definition = load_definition(os.path.join(SRC, "Data", "iom_definition.json"))
+    definition = load_definition(os.path.join(SOURCE_DIR, "Data", "iom_definition.json"))
     tmp = tempfile.mkdtemp(prefix="test_evaluation-")
     try:
         # 1. two grids offset by d along their normal: every metric is exactly d

@@ -6,7 +6,6 @@ plugin's C++ reader and writer (each reads what the other wrote, bit for bit); e
 Run by CTest under pvpython (LIGAMENT_PLUGIN, PYTHONPATH set)."""
 
 import os
-import sys
 import tempfile
 
 import ligament_testing as lt
@@ -15,13 +14,7 @@ simple = lt.setup()
 import ligament_modeling as lm  # noqa: E402
 from ligament_modeling import landmarks as lmio  # noqa: E402
 
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok:
-        failures.append(what)
+check = lt.SoftChecks()
 
 
 def labelled(data):
@@ -205,7 +198,4 @@ try:
 except lmio.LandmarkError as e:
     check("NaN" in str(e), "Python refuses NaN: %s" % e)
 
-if failures:
-    print("%d FAILED:\n  %s" % (len(failures), "\n  ".join(failures)))
-    sys.exit(1)
-print("all landmark file checks passed")
+check.finish("all landmark file checks passed")

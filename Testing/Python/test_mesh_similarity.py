@@ -5,12 +5,11 @@ Run by CTest under pvpython (LIGAMENT_PLUGIN, LIGAMENT_BONE_DATA, PYTHONPATH set
 
 import math
 import os
-import sys
 
 import numpy as np
 
 import ligament_modeling as lm
-from ligament_testing import producer
+from ligament_testing import SoftChecks, expect_ligament_error, points_of, producer, with_points
 
 lm.load_plugin()
 from paraview.simple import *  # noqa: E402,F401,F403
@@ -23,13 +22,7 @@ from vtkmodules.vtkCommonCore import reference as vtk_reference  # noqa: E402
 
 DATA = os.path.join(os.environ["LIGAMENT_BONE_DATA"], "manske")
 RTOL = 1e-9
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok:
-        failures.append(what)
+check = SoftChecks()
 
 
 def close(a, b, what, rtol=RTOL):
@@ -49,13 +42,7 @@ def read(name):
 
 
 def translated_copy(data, offset):
-    out = vtkPolyData()
-    out.DeepCopy(data)
-    pts = vtk_to_numpy(out.GetPoints().GetData()).astype(np.float64) + offset
-    p = vtkPoints()
-    p.SetData(numpy_to_vtk(np.ascontiguousarray(pts), deep=True))
-    out.SetPoints(p)
-    return out
+    return with_points(data, points_of(data) + offset)
 
 
 def compare_with_vtk(mesh_src, mesh, ref_src, ref, label):
@@ -172,14 +159,7 @@ for name in ("HausdorffDistance", "AverageSymmetricSurfaceDistance", "Hausdorff9
 def expect_error(mesh, ref, method, words, what):
     s = simple.MeshSimilarity(Mesh=mesh, Reference=ref)
     s.TargetDistanceMethod = method
-    try:
-        lm.fetch(s, "MeshSimilarity")
-    except lm.LigamentError as e:
-        msg = str(e)
-        check(all(w in msg for w in words), "%s: LigamentError '%s'" % (what, msg))
-    else:
-        check(False, what + ": no LigamentError")
-    simple.Delete(s)
+    expect_ligament_error(s, words, what, "MeshSimilarity", check)
 
 
 empty_src = producer(vtkPolyData())
@@ -206,7 +186,4 @@ s = simple.MeshSimilarity(Mesh=cs1_src, Reference=cloud_src)
 check(lm.fetch(s).GetNumberOfPoints() == cs1.GetNumberOfPoints(),
       "point-to-point works on a point cloud without triangles")
 
-if failures:
-    print("%d check(s) failed" % len(failures))
-    sys.exit(1)
-print("all MeshSimilarity checks passed")
+check.finish("all MeshSimilarity checks passed")

@@ -17,8 +17,9 @@ from vtkmodules.vtkCommonDataModel import vtkPolyData
 from vtkmodules.vtkFiltersCore import vtkPolyDataNormals
 
 import ligament_modeling as lm
-from ligament_testing import (check, landmarks, points_of, polydata, producer, read_bone,
-                              run_main, setup, triangles_of)
+from ligament_testing import (affine, check, expect_ligament_error, landmarks, points_of,
+                              polydata, producer, read_bone, rotation, run_main, setup,
+                              triangles_of)
 
 TOL = 1e-6
 simple = setup()
@@ -28,21 +29,6 @@ BONES = [
     ("OpenSim radius_lv", "opensim/radius_lv.vtp", 1000.0, 3),
     ("manske CS1 radius", "manske/ControlSample1_R_Radius_Mesh.vtp", 1.0, 0),
 ]
-
-
-def rotation(deg, axis):
-    axis = np.asarray(axis, dtype=float)
-    axis /= np.linalg.norm(axis)
-    a = np.radians(deg)
-    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * K @ K
-
-
-def affine(linear, t):
-    A = np.eye(4)
-    A[:3, :3] = linear
-    A[:3, 3] = t
-    return A
 
 
 MIRROR_X = np.diag([-1.0, 1.0, 1.0])
@@ -141,18 +127,8 @@ def check_recovered(name, bone, bone_src, A, **props):
 
 
 def expect_error(moving, fixed_src, words, what, **props):
-    f = simple.RigidAlign(Moving=producer(moving), Fixed=fixed_src)
-    for k, v in props.items():
-        setattr(f, k, v)
-    try:
-        lm.fetch(f, "RigidAlign")
-    except lm.LigamentError as e:
-        msg = str(e)
-        check(all(w in msg for w in words), "%s: message '%s' lacks %s" % (what, msg, words))
-        print("   %s: %s" % (what, msg))
-    else:
-        check(False, what + ": no LigamentError")
-    simple.Delete(f)
+    expect_ligament_error(simple.RigidAlign(Moving=producer(moving), Fixed=fixed_src, **props),
+                          words, what, "RigidAlign")
 
 
 def main():

@@ -8,13 +8,13 @@ Run by CTest under pvpython (LIGAMENT_PLUGIN, PYTHONPATH set)."""
 
 import numpy as np
 
-from ligament_testing import check, producer, run_main, setup
+from ligament_testing import check, expect_ligament_error, multiblock, producer, run_main, setup
 import ligament_modeling as lm
 
 simple = setup()
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkCommonCore import vtkPoints  # noqa: E402
-from vtkmodules.vtkCommonDataModel import (vtkMultiBlockDataSet, vtkPartitionedDataSet,  # noqa: E402
+from vtkmodules.vtkCommonDataModel import (vtkPartitionedDataSet,  # noqa: E402
                                            vtkPartitionedDataSetCollection, vtkPolyData)
 from vtkmodules.vtkFiltersSources import vtkSphereSource  # noqa: E402
 
@@ -62,13 +62,6 @@ def landmarks_of(pd):
     return landmark_set({k: pts[i] for k, i in LM_IDS.items()})
 
 
-def multiblock(items):
-    mb = vtkMultiBlockDataSet()
-    for i, d in enumerate(items):
-        mb.SetBlock(i, d)
-    return mb
-
-
 def pdc(items):
     c = vtkPartitionedDataSetCollection()
     for i, d in enumerate(items):
@@ -87,16 +80,7 @@ def field(data, name):
 
 
 def expect_error(make, words, what):
-    proxy = make()
-    try:
-        lm.fetch(proxy, what)
-    except lm.LigamentError as e:
-        msg = str(e)
-        check(all(w in msg for w in words), "%s: message %r lacks %r" % (what, msg, words))
-        print("ok   %s: %s" % (what, msg))
-    else:
-        check(False, what + ": no LigamentError")
-    simple.Delete(proxy)
+    expect_ligament_error(make(), words, what)
 
 
 FAST = dict(Rank=40, IterationCounts=[10, 15, 20, 30])

@@ -8,7 +8,6 @@ Run by CTest under pvpython (LIGAMENT_PLUGIN, PYTHONPATH set)."""
 import os
 import re
 import subprocess
-import sys
 import tempfile
 
 import numpy as np
@@ -30,18 +29,12 @@ def hdf5_maps():
 maps_before = hdf5_maps()
 simple = lt.setup()  # loads the plugin
 from paraview import servermanager as sm  # noqa: E402
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
-from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkIntArray, vtkStringArray  # noqa: E402
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 
 import ligament_modeling as lm  # noqa: E402
+import shape_model_testing as smt  # noqa: E402
 
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok:
-        failures.append(what)
+check = lt.SoftChecks()
 
 
 def f32(a):
@@ -67,37 +60,14 @@ q, _ = np.linalg.qr(rng.normal(size=(3 * n, 2)))
 basis = q  # (3N, 2), orthonormal columns
 variance = np.array([9.0, 2.25])
 noise = 0.04
-mesh = lt.polydata(pts, tris)
-for j in range(2):
-    mode = (basis[:, j] * np.sqrt(variance[j])).reshape(n, 3)
-    arr = numpy_to_vtk(np.ascontiguousarray(mode), deep=True)
-    arr.SetName("Mode%d" % j)
-    mesh.GetPointData().AddArray(arr)
-fd = mesh.GetFieldData()
-var_arr = numpy_to_vtk(variance.copy(), deep=True)
-var_arr.SetName("Variance")
-fd.AddArray(var_arr)
-noise_arr = vtkDoubleArray()
-noise_arr.SetName("NoiseVariance")
-noise_arr.InsertNextValue(noise)
-fd.AddArray(noise_arr)
-bt = vtkStringArray()
-bt.SetName("BuildTime")
-bt.InsertNextValue("2026-12-13T02:00:00Z")
-fd.AddArray(bt)
-labels = vtkStringArray()
-labels.SetName("LandmarkLabels")
-ids = vtkIntArray()
-ids.SetName("LandmarkPointIds")
-lm_pos = vtkDoubleArray()
-lm_pos.SetName("LandmarkPositions")
-lm_pos.SetNumberOfComponents(3)
-for label, pid in (("top_rim", 5 * 16 + 3), ("bottom_centre", n - 2)):
-    labels.InsertNextValue(label)
-    ids.InsertNextValue(pid)
-    lm_pos.InsertNextTuple(pts[pid])
-for a in (labels, ids, lm_pos):
-    fd.AddArray(a)
+# the Shape Model Writer's input: point arrays Mode<j> = basis_j sqrt(var_j), field data
+# Variance, NoiseVariance, BuildTime and the landmarks (labels, point ids, positions)
+mesh = smt.model_polydata(pts, tris, basis, variance, noise_variance=noise,
+                          landmarks={"top_rim": 5 * 16 + 3, "bottom_centre": n - 2},
+                          build_time="2026-12-13T02:00:00Z")
+check(mesh.GetPointData().GetArray("Mode1").GetNumberOfComponents() == 3 and
+      mesh.GetFieldData().GetAbstractArray("BuilderName") is None,
+      "writer input: (N, 3) mode arrays, no BuilderName")
 src = lt.producer(mesh)
 
 path = os.path.join(tmp, "cylinder_model.h5")
@@ -160,15 +130,8 @@ check(same, "reader output (weights 0) saved again is byte-identical to the orig
 
 # --- 4. Errors: LigamentError with the message ---------------------------------------------
 def expect_error(filename, words, what):
-    r = simple.ShapeModelReader(FileName=filename)
-    try:
-        lm.fetch(r, "ShapeModelReader")
-    except lm.LigamentError as e:
-        msg = str(e)
-        check(all(w in msg for w in words), "%s: LigamentError '%s'" % (what, msg))
-    else:
-        check(False, what + ": no LigamentError")
-    simple.Delete(r)
+    lt.expect_ligament_error(simple.ShapeModelReader(FileName=filename), words, what,
+                             "ShapeModelReader", check)
 
 
 garbage = os.path.join(tmp, "garbage.h5")
@@ -193,29 +156,27 @@ except lm.LigamentError as e:
     check("no field data array Variance" in str(e), "writer without Variance: '%s'" % e)
 check(not os.path.exists(os.path.join(tmp, "bad.h5")), "nothing written on error")
 
-# --- 5. The numpy helpers (ligament_modeling.statismo) -------------------------------------
-from ligament_modeling import statismo  # noqa: E402
-
+# --- 5. The numpy helpers of the tests (shape_model_testing) -------------------------------
 p3 = os.path.join(tmp, "helper.h5")
-statismo.save_model(p3, pts, tris, basis, variance, noise_variance=noise,
+smt.save_model(p3, pts, tris, basis, variance, noise_variance=noise,
                     landmarks={"top_rim": 5 * 16 + 3, "free": (1.0, 2.0, 3.0)},
                     build_time="2026-12-13T02:00:00Z", builder_name="test")
-model = statismo.load_model(p3)
+model = smt.load_model(p3)
 check(np.array_equal(model["mean_points"], f32(pts)) and
-      np.array_equal(model["triangles"], tris), "statismo.load_model: mean and triangles")
+      np.array_equal(model["triangles"], tris), "load_model: mean and triangles")
 check(np.max(np.abs(model["basis"] - basis32)) < 1e-12 and
-      np.array_equal(model["variance"], var32), "statismo.load_model: basis and variance")
+      np.array_equal(model["variance"], var32), "load_model: basis and variance")
 check(model["landmarks"]["top_rim"][0] == 5 * 16 + 3 and model["landmarks"]["free"][0] == -1,
-      "statismo.load_model: landmarks with point ids")
+      "load_model: landmarks with point ids")
 check(model["builder_name"] == "test" and model["build_time"] == "2026-12-13T02:00:00Z",
-      "statismo.load_model: builder info")
-check(np.max(np.abs(statismo.instance(model, weights) - expected)) < 1e-9,
-      "statismo.instance equals the reader's instance")
+      "load_model: builder info")
+check(np.max(np.abs(smt.instance(model, weights) - expected)) < 1e-9,
+      "instance equals the reader's instance")
 try:
-    statismo.save_model(os.path.join(tmp, "neg.h5"), pts, tris, basis, [1.0, -1.0])
+    smt.save_model(os.path.join(tmp, "neg.h5"), pts, tris, basis, [1.0, -1.0])
     check(False, "negative variance: no LigamentError")
 except lm.LigamentError as e:
-    check("Variance of mode 1" in str(e), "statismo.save_model negative variance: '%s'" % e)
+    check("Variance of mode 1" in str(e), "save_model negative variance: '%s'" % e)
 
 # --- 6. One HDF5: the plugin brings no second copy -------------------------------------------
 maps_after = hdf5_maps()
@@ -248,9 +209,7 @@ h5syms = [l for l in syms.splitlines() if re.search(r"\sH5[A-Za-z]+open", l)]
 check(h5syms and all("HDF5_MPI_" in l for l in h5syms),
       "plugin binds the HDF5_MPI-versioned symbols (never the serial build's HDF5_SERIAL_)")
 
-if failures:
-    print("%d check(s) failed; files kept in %s" % (len(failures), tmp))
-    sys.exit(1)
-import shutil  # noqa: E402
-shutil.rmtree(tmp)
-print("all shape-model file checks passed")
+if not check.failures:
+    import shutil
+    shutil.rmtree(tmp)
+check.finish("all shape-model file checks passed", "; files kept in %s" % tmp)

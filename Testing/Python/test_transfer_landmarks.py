@@ -12,11 +12,11 @@ import tempfile
 
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
 
 import ligament_modeling as lm
-from ligament_testing import (check, landmarks, points_of, polydata, producer, read_bone,
-                              run_main, setup, triangles_of)
+from ligament_testing import (check, expect_ligament_error, landmarks, multiblock, points_of,
+                              polydata, producer, read_bone, rotation, run_main, setup,
+                              triangles_of)
 
 simple = setup()
 
@@ -53,21 +53,8 @@ def deformed(c):
     return p
 
 
-def rotation(axis, angle):
-    axis = np.asarray(axis, float) / np.linalg.norm(axis)
-    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
-
-
 def lm_set(points):
     return landmarks({k: points[i] for k, i in LM_IDS.items()})
-
-
-def multiblock(items):
-    mb = vtkMultiBlockDataSet()
-    for i, d in enumerate(items):
-        mb.SetBlock(i, d)
-    return mb
 
 
 def array(data, name):
@@ -97,16 +84,7 @@ def errors(out, truth):
 
 
 def expect_error(make, words, what):
-    proxy = make()
-    try:
-        lm.fetch(proxy, what)
-    except lm.LigamentError as e:
-        msg = str(e)
-        check(all(w in msg for w in words), "%s: message %r lacks %r" % (what, msg, words))
-        print("ok   %s: %s" % (what, msg))
-    else:
-        check(False, what + ": no LigamentError")
-    simple.Delete(proxy)
+    expect_ligament_error(make(), words, what)
 
 
 def main():
@@ -120,7 +98,7 @@ def main():
     check(model.GetFieldData().GetAbstractArray("LandmarkLabels") is not None, "model has landmarks")
 
     # The patient: deformed (inside the training span), mirrored, rotated, translated.
-    R = rotation((1, -2, 0.5), 0.7)
+    R = rotation(np.degrees(0.7), (1, -2, 0.5))
     M = np.diag([-1.0, 1.0, 1.0])
     truth = (deformed((1.5, -0.03, -1.0)) - CENTRE) @ (R @ M).T + np.array([40.0, -25.0, 80.0])
     patient = producer(polydata(truth, TRIS[:, ::-1]))  # mirrored: flip the triangles back outward

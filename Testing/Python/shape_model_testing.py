@@ -1,14 +1,12 @@
-"""Statismo shape-model files (.h5, layout 0.9) from pvpython / pvbatch with numpy.
+"""Statismo shape-model files (.h5, layout 0.9) with numpy, for the tests and benchmarks (the
+tools build and read their models through the filters themselves).
 
 Thin helpers over the plugin's Shape Model Reader and Writer (docs/ShapeModelFiles.md)::
 
-    import ligament_modeling as lm
-    from ligament_modeling import statismo
-    lm.load_plugin()
-    statismo.save_model("m.h5", mean_points, triangles, basis, variance,
-                        landmarks={"CBP_R": 123})
-    model = statismo.load_model("m.h5")      # dict of numpy arrays
-    shape = statismo.instance(model, [1.5, -2.0])
+    import shape_model_testing as smt
+    smt.save_model("m.h5", mean_points, triangles, basis, variance, landmarks={"CBP_R": 123})
+    model = smt.load_model("m.h5")      # dict of numpy arrays
+    shape = smt.instance(model, [1.5, -2.0])
 
 Shapes: mean_points (N, 3) mm, triangles (M, 3), basis (3N, k) with orthonormal columns
 (interleaved x0 y0 z0 x1 ...), variance (k,). Values are float32 in the file.
@@ -16,7 +14,8 @@ Shapes: mean_points (N, 3) mm, triangles (M, 3), basis (3N, k) with orthonormal 
 
 import numpy as np
 
-from . import LigamentError, fetch, load_plugin, update
+from ligament_modeling import LigamentError, fetch, load_plugin, update
+from ligament_testing import polydata, producer
 
 __all__ = ["model_polydata", "save_model", "load_model", "instance"]
 
@@ -27,9 +26,7 @@ def model_polydata(mean_points, triangles, basis, variance, noise_variance=0.0, 
     Mode<j> = basis_j * sqrt(variance_j) as (N, 3), field data Variance, NoiseVariance, ...
     `landmarks`: {label: point id} (attached to a vertex) or {label: (x, y, z)}."""
     from vtkmodules.util.numpy_support import numpy_to_vtk
-    from vtkmodules.vtkCommonCore import (vtkDoubleArray, vtkIntArray, vtkPoints,
-                                          vtkStringArray)
-    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+    from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkIntArray, vtkStringArray
 
     mean_points = np.asarray(mean_points, dtype=float)
     triangles = np.asarray(triangles, dtype=np.int64)
@@ -37,20 +34,13 @@ def model_polydata(mean_points, triangles, basis, variance, noise_variance=0.0, 
     variance = np.asarray(variance, dtype=float).reshape(-1)
     n = len(mean_points)
     if mean_points.shape != (n, 3) or triangles.ndim != 2 or triangles.shape[1] != 3:
-        raise LigamentError("statismo.model_polydata: mean_points must be (N, 3) and "
+        raise LigamentError("model_polydata: mean_points must be (N, 3) and "
                             "triangles (M, 3)")
     if basis.shape != (3 * n, len(variance)):
-        raise LigamentError("statismo.model_polydata: basis is %s, expected (%d, %d) = "
+        raise LigamentError("model_polydata: basis is %s, expected (%d, %d) = "
                             "(3 x points, one column per variance)"
                             % (basis.shape, 3 * n, len(variance)))
-    pd = vtkPolyData()
-    pts = vtkPoints()
-    pts.SetData(numpy_to_vtk(np.ascontiguousarray(mean_points), deep=True))
-    pd.SetPoints(pts)
-    cells = vtkCellArray()
-    for t in triangles:
-        cells.InsertNextCell(3, [int(i) for i in t])
-    pd.SetPolys(cells)
+    pd = polydata(mean_points, triangles)
     for j in range(len(variance)):
         mode = numpy_to_vtk(np.ascontiguousarray(
             (basis[:, j] * np.sqrt(max(variance[j], 0.0))).reshape(n, 3)), deep=True)
@@ -94,8 +84,7 @@ def save_model(path, mean_points, triangles, basis, variance, **kwargs):
     Raises LigamentError with the writer's message on failure."""
     load_plugin()
     from paraview import simple
-    from .ligaments import producer
-    src = producer(simple, model_polydata(mean_points, triangles, basis, variance, **kwargs))
+    src = producer(model_polydata(mean_points, triangles, basis, variance, **kwargs))
     writer = simple.CreateWriter(path, src)
     if writer is None or writer.GetXMLName() != "ShapeModelWriter":
         raise LigamentError("no Shape Model Writer for %s: give the file the .h5 extension" % path)
