@@ -1,7 +1,6 @@
 """Helpers shared by the benchmark scripts: the real manske meshes, clustering to a target
 resolution, and a one-line description of the machine for RESULTS.md."""
 
-import math
 import os
 import platform
 import subprocess
@@ -10,6 +9,8 @@ import numpy as np
 
 from vtkmodules.vtkFiltersCore import vtkQuadricClustering, vtkTriangleFilter
 from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+
+from ligament_testing import affine, rotation, with_points  # noqa: F401 (used by the benchmarks)
 
 MANSKE = os.path.join(os.environ.get("LIGAMENT_BONE_DATA", ""), "manske")
 
@@ -108,37 +109,9 @@ def fast_polydata(points, triangles):
     return pd
 
 
-def with_points(data, points):
-    """A copy of `data` (triangles and arrays) with other point coordinates (float64)."""
-    from vtkmodules.util.numpy_support import numpy_to_vtk
-    from vtkmodules.vtkCommonCore import vtkPoints
-    from vtkmodules.vtkCommonDataModel import vtkPolyData
-    out = vtkPolyData()
-    out.DeepCopy(data)
-    p = vtkPoints()
-    p.SetData(numpy_to_vtk(np.ascontiguousarray(points, dtype=np.float64), deep=True))
-    out.SetPoints(p)
-    return out
-
-
 def transformed(data, A):
     """`data` moved by the 4x4 affine A."""
     return with_points(data, pts(data) @ A[:3, :3].T + A[:3, 3])
-
-
-def rotation(deg, axis):
-    """Rotation matrix of `deg` degrees about `axis` (Rodrigues)."""
-    axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
-    a = math.radians(deg)
-    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + math.sin(a) * K + (1 - math.cos(a)) * K @ K
-
-
-def affine(R, t):
-    A = np.eye(4)
-    A[:3, :3] = R
-    A[:3, 3] = t
-    return A
 
 
 def smooth_field(points, rng, centres=12, sigma=30.0, amplitude=2.0):
@@ -175,6 +148,39 @@ def write_ply(data, path):
                  "property list uchar int vertex_indices\nend_header\n" % (len(p), len(t))).encode())
         f.write(np.ascontiguousarray(p, dtype="<f8").tobytes())
         f.write(faces.tobytes())
+
+
+def rerun(algorithm):
+    """A function that runs the vtkAlgorithm itself again (Modified(); Update()): how the
+    benchmarks time each method, ours (a proxy's client-side object) and the VTK peers alike."""
+    def run():
+        algorithm.Modified()
+        algorithm.Update()
+    return run
+
+
+def update_times(algorithm, repeats):
+    """Wall times (s) of `repeats` updates of the vtkAlgorithm, each after Modified() (outside
+    the timing)."""
+    import time
+    times = []
+    for _ in range(repeats):
+        algorithm.Modified()
+        t0 = time.perf_counter()
+        algorithm.Update()
+        times.append(time.perf_counter() - t0)
+    return times
+
+
+def vtk_hausdorff(a, b, point_to_cell=False):
+    """VTK's vtkHausdorffDistancePointSetFilter on the meshes a and b: point to point, or
+    point to cell (vtkCellLocator)."""
+    from vtkmodules.vtkFiltersModeling import vtkHausdorffDistancePointSetFilter
+    h = vtkHausdorffDistancePointSetFilter()
+    h.SetInputData(0, a)
+    h.SetInputData(1, b)
+    h.SetTargetDistanceMethod(1 if point_to_cell else 0)
+    return h
 
 
 def vtk_icp(source, target):

@@ -24,11 +24,11 @@ import numpy as np
 import ligament_modeling as lm
 
 lm.load_plugin()
-from bench_common import decimated, machine, pts, read_manske, subdivided, with_points  # noqa: E402
+from bench_common import (decimated, machine, pts, read_manske, rerun, subdivided,  # noqa: E402
+                          vtk_hausdorff, with_points)
 from ligament_testing import producer  # noqa: E402
 from paraview import simple  # noqa: E402
 from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
-from vtkmodules.vtkFiltersModeling import vtkHausdorffDistancePointSetFilter  # noqa: E402
 
 REPEATS = int(sys.argv[1]) if len(sys.argv) > 1 else 5
 RTOL = 1e-9
@@ -61,25 +61,14 @@ def bench(label, a, b):
     def run_ours(threads):
         sim.NumberOfThreads = threads
         sim.UpdateVTKObjects()
-
-        def run():  # the vtkAlgorithm itself, as for VTK's filter below
-            algo.Modified()
-            algo.Update()
-        return timed(run)
+        return timed(rerun(algo))  # the vtkAlgorithm itself, as for VTK's filter below
 
     ours2 = run_ours(0)
     ours1 = run_ours(1)
     out = algo.GetOutputDataObject(0)
 
-    h = vtkHausdorffDistancePointSetFilter()
-    h.SetInputData(0, a)
-    h.SetInputData(1, b)
-    h.SetTargetDistanceMethodToPointToPoint()
-
-    def run_vtk():
-        h.Modified()
-        h.Update()
-    vtk_t = timed(run_vtk)
+    h = vtk_hausdorff(a, b)
+    vtk_t = timed(rerun(h))
 
     fa, fb, fo = (h.GetOutput(0).GetFieldData(), h.GetOutput(1).GetFieldData(),
                   out.GetFieldData())
@@ -136,21 +125,11 @@ def bench_surface(label, a, b, vtk_repeats):
     algo = sim.GetClientSideObject()
     lm.update(sim, "MeshSimilarity point-to-surface " + label)
 
-    def run():
-        algo.Modified()
-        algo.Update()
-    ours = timed(run)
+    ours = timed(rerun(algo))
     out = algo.GetOutputDataObject(0)
-    h = vtkHausdorffDistancePointSetFilter()
-    h.SetInputData(0, a)
-    h.SetInputData(1, b)
-    h.SetTargetDistanceMethodToPointToCell()
-
-    def run_vtk():
-        h.Modified()
-        h.Update()
+    h = vtk_hausdorff(a, b, point_to_cell=True)
     saved, REPEATS = REPEATS, vtk_repeats
-    vtk_t = timed(run_vtk)
+    vtk_t = timed(rerun(h))
     REPEATS = saved
     d_vtk = vtk_to_numpy(h.GetOutput(0).GetPointData().GetArray("Distance"))
     d_ours = vtk_to_numpy(out.GetPointData().GetArray("Distance"))

@@ -14,12 +14,11 @@ Exit status 1 if a run fails or ends outside 2,400..3,600 vertices.
 
 import statistics
 import sys
-import time
 
 import ligament_modeling as lm
 
 lm.load_plugin()
-from bench_common import machine, read_manske  # noqa: E402
+from bench_common import machine, read_manske, update_times  # noqa: E402
 from ligament_testing import producer  # noqa: E402
 from paraview import simple  # noqa: E402
 
@@ -40,12 +39,7 @@ def main():
     for method, label in ((1, "isotropic remeshing"), (2, "decimation")):
         proxy = simple.PrepareBone(Input=src, BoneType=0, ResolutionMethod=method)
         alg = proxy.GetClientSideObject()
-        times = []
-        for _ in range(repeats):
-            alg.Modified()
-            t0 = time.perf_counter()
-            alg.Update()
-            times.append(time.perf_counter() - t0)
+        times = update_times(alg, repeats)
         out = alg.GetOutput()
         n = out.GetNumberOfPoints()
         if n == 0 or not 2400 <= n <= 3600:

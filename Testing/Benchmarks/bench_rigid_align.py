@@ -31,8 +31,8 @@ import numpy as np
 import ligament_modeling as lm
 
 lm.load_plugin()
-from bench_common import (affine, decimated, machine, pts, read_manske, rotation,  # noqa: E402
-                          transformed, vtk_icp)
+from bench_common import (affine, decimated, machine, pts, read_manske, rerun,  # noqa: E402
+                          rotation, transformed, vtk_icp)
 from ligament_testing import producer  # noqa: E402
 from paraview import simple  # noqa: E402
 from vtkmodules.vtkCommonCore import reference as vtk_reference  # noqa: E402
@@ -94,11 +94,7 @@ def bench(label, moving, original, A):
     def ours(threads):
         f.NumberOfThreads = threads
         f.UpdateVTKObjects()
-
-        def run():
-            algo.Modified()
-            algo.Update()
-        t = timed(run, REPEATS)
+        t = timed(rerun(algo), REPEATS)
         out = algo.GetOutputDataObject(0)
         fd = out.GetFieldData()
         T = np.array([fd.GetArray("Transform").GetComponent(0, k) for k in range(16)]).reshape(4, 4)
@@ -109,11 +105,7 @@ def bench(label, moving, original, A):
     check_same = float(np.abs(T2 - T1).max())
 
     icp = vtk_icp(moving, fixed)
-
-    def run_vtk():
-        icp.Modified()
-        icp.Update()
-    tv = timed(run_vtk, VTK_REPEATS)
+    tv = timed(rerun(icp), VTK_REPEATS)
     M = icp.GetMatrix()
     TV = np.array([[M.GetElement(i, j) for j in range(4)] for i in range(4)])
 

@@ -17,7 +17,7 @@ import numpy as np
 import ligament_modeling as lm
 
 lm.load_plugin()
-from bench_common import machine, smooth_field, with_points  # noqa: E402
+from bench_common import machine, smooth_field, update_times, with_points  # noqa: E402
 from ligament_testing import producer  # noqa: E402
 from paraview import simple  # noqa: E402
 from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
@@ -85,12 +85,7 @@ def main():
     target = with_points(bone, pts + smooth_field(pts, rng))
     reg = simple.RegisterShapeModel(Reference=producer(bone), Target=producer(target), Rank=100)
     algo = reg.GetClientSideObject()
-    runs = []
-    for _ in range(REPEATS):
-        algo.Modified()
-        t0 = time.perf_counter()
-        algo.Update()
-        runs.append(time.perf_counter() - t0)
+    runs = update_times(algo, REPEATS)
     out = algo.GetOutput()
     reg_row = (min(runs), float(np.median(runs)), field(out, "LowRankSeconds")[0],
                field(out, "FittingSeconds")[0], field(out, "MeanDistance")[0],

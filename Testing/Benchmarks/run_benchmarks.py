@@ -31,14 +31,13 @@ import ligament_modeling as lm
 
 lm.load_plugin()
 from bench_common import (affine, decimated, fast_polydata, machine, pts, read_manske,  # noqa: E402
-                          rotation, smooth_field, subdivided, transformed, tris, vtk_icp,
-                          with_points, write_ply)
+                          rerun, rotation, smooth_field, subdivided, transformed, tris,
+                          vtk_hausdorff, vtk_icp, with_points, write_ply)
 from ligament_testing import cylinder, landmarks, producer  # noqa: E402
 from paraview import simple  # noqa: E402
 from shape_model_testing import model_polydata  # noqa: E402
 from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet  # noqa: E402
-from vtkmodules.vtkFiltersModeling import vtkHausdorffDistancePointSetFilter  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -125,14 +124,19 @@ def field(data, name, i=0):
     return data.GetFieldData().GetArray(name).GetTuple1(i)
 
 
-def bare_update(proxy):
-    """The vtkAlgorithm update alone (Modified + Update), as for the VTK peers."""
+def timed_update(T, proxy, what, max_repeats=None):
+    """Update `proxy` once (lm.update: a filter error raises), then time the vtkAlgorithm's
+    update alone (Modified + Update, as for the VTK peers); returns (timing, its output)."""
+    lm.update(proxy, what)
     algo = proxy.GetClientSideObject()
+    t = T.time(rerun(algo), max_repeats)
+    return t, algo.GetOutputDataObject(0)
 
-    def run():
-        algo.Modified()
-        algo.Update()
-    return run, algo
+
+def level_bone(ctx, level):
+    """The level's radius and the start of its result row."""
+    bone = ctx.meshes.get(1, level)
+    return bone, dict(level=level, n=bone.GetNumberOfPoints())
 
 
 # --- meshes -------------------------------------------------------------------------------
@@ -188,35 +192,25 @@ def bench_similarity(ctx, level):
     def ours(method, threads):
         sim = simple.MeshSimilarity(Mesh=pa, Reference=pb, TargetDistanceMethod=method,
                                     NumberOfThreads=threads)
-        lm.update(sim, "MeshSimilarity")
-        run, algo = bare_update(sim)
-        t = T.time(run)
-        out = algo.GetOutputDataObject(0)
+        t, out = timed_update(T, sim, "MeshSimilarity")
         t["hd"] = field(out, "HausdorffDistance")
         t["mean"] = field(out, "MeanDistanceMeshToReference")
         simple.Delete(sim)
         return t
 
-    def vtk(mode):
-        h = vtkHausdorffDistancePointSetFilter()
-        h.SetInputData(0, a)
-        h.SetInputData(1, b)
-        h.SetTargetDistanceMethod(mode)
-
-        def run():
-            h.Modified()
-            h.Update()
-        t = T.time(run)
+    def vtk(point_to_cell):
+        h = vtk_hausdorff(a, b, point_to_cell)
+        t = T.time(rerun(h))
         t["hd"] = field(h.GetOutput(0), "HausdorffDistance")
         t["mean"] = float(np.mean(vtk_to_numpy(h.GetOutput(0).GetPointData().GetArray("Distance"))))
         return t
 
     row["ours_p2p"] = T.capped("MeshSimilarity p2p", n, lambda: ours("Point to Point", 0))
     row["ours_p2p_1"] = T.capped("MeshSimilarity p2p 1 thread", n, lambda: ours("Point to Point", 1))
-    row["vtk_p2p"] = T.capped("VTK point-to-point", n, lambda: vtk(0))
+    row["vtk_p2p"] = T.capped("VTK point-to-point", n, lambda: vtk(False))
     row["ours_p2s"] = T.capped("MeshSimilarity p2s", n, lambda: ours("Point to Surface", 0))
     row["ours_p2s_1"] = T.capped("MeshSimilarity p2s 1 thread", n, lambda: ours("Point to Surface", 1))
-    row["vtk_p2c"] = T.capped("VTK point-to-cell", n, lambda: vtk(1))
+    row["vtk_p2c"] = T.capped("VTK point-to-cell", n, lambda: vtk(True))
 
     def cgal():
         fa, fb = os.path.join(ctx.tmp, "a.ply"), os.path.join(ctx.tmp, "b.ply")
@@ -276,21 +270,15 @@ def bench_rigid_pair(ctx, label, moving, fixed, A, key_suffix=""):
 
     def ours():
         f = simple.RigidAlign(Moving=pm, Fixed=pf)
-        lm.update(f, "RigidAlign")
-        run, algo = bare_update(f)
-        t = T.time(run)
-        fd = algo.GetOutputDataObject(0).GetFieldData()
+        t, out = timed_update(T, f, "RigidAlign")
+        fd = out.GetFieldData()
         t["T"] = np.array([fd.GetArray("Transform").GetComponent(0, k) for k in range(16)]).reshape(4, 4)
         simple.Delete(f)
         return t
 
     def vtk():
         icp = vtk_icp(moving, fixed)
-
-        def run():
-            icp.Modified()
-            icp.Update()
-        t = T.time(run, max_repeats=min(T.max_repeats, 3))
+        t = T.time(rerun(icp), max_repeats=min(T.max_repeats, 3))
         M = icp.GetMatrix()
         t["T"] = np.array([[M.GetElement(i, j) for j in range(4)] for i in range(4)])
         return t
@@ -355,10 +343,8 @@ def pca_model(bone, rng, shapes=10):
 
 def bench_transfer(ctx, level):
     T = ctx.timer
-    bone = ctx.meshes.get(1, level)
-    n = bone.GetNumberOfPoints()
+    bone, row = level_bone(ctx, level)
     rng = np.random.default_rng(7)
-    row = dict(level=level, n=n)
 
     def run_it():
         model, basis, variance, ids = pca_model(bone, rng)
@@ -368,10 +354,7 @@ def bench_transfer(ctx, level):
         patient = patient @ A[:3, :3].T + A[:3, 3]
         pm, pb = producer(model), producer(fast_polydata(patient, tris(bone)))
         tr = simple.TransferLandmarks(Model=pm, Bone=pb)
-        out = lm.fetch(tr, "TransferLandmarks")
-        run, algo = bare_update(tr)
-        t = T.time(run, max_repeats=min(T.max_repeats, 3))
-        out = algo.GetOutputDataObject(0)
+        t, out = timed_update(T, tr, "TransferLandmarks", min(T.max_repeats, 3))
         labels = out.GetPointData().GetAbstractArray("Label")
         err = [float(np.linalg.norm(np.array(out.GetPoint(i)) - patient[ids[labels.GetValue(i)]]))
                for i in range(out.GetNumberOfPoints())]
@@ -380,7 +363,7 @@ def bench_transfer(ctx, level):
         for q in (tr, pm, pb):
             simple.Delete(q)
         return t
-    row["ours"] = T.capped("TransferLandmarks", n, run_it)
+    row["ours"] = T.capped("TransferLandmarks", row["n"], run_it)
     print("  transfer %s: %s, max landmark error %s mm" % (level, fmt_t(row["ours"]),
                                                            row["ours"].get("err")), flush=True)
     return row
@@ -390,25 +373,20 @@ def bench_transfer(ctx, level):
 
 def bench_register(ctx, level):
     T = ctx.timer
-    bone = ctx.meshes.get(1, level)
-    n = bone.GetNumberOfPoints()
+    bone, row = level_bone(ctx, level)
     rng = np.random.default_rng(11)
-    row = dict(level=level, n=n)
 
     def run_it():
         target = with_points(bone, pts(bone) + smooth_field(pts(bone), rng))
         pr, pt = producer(bone), producer(target)
         reg = simple.RegisterShapeModel(Reference=pr, Target=pt, Rank=100)
-        lm.update(reg, "RegisterShapeModel")
-        run, algo = bare_update(reg)
-        t = T.time(run, max_repeats=min(T.max_repeats, 3))
-        out = algo.GetOutputDataObject(0)
+        t, out = timed_update(T, reg, "RegisterShapeModel", min(T.max_repeats, 3))
         t.update(lowrank=field(out, "LowRankSeconds"), fitting=field(out, "FittingSeconds"),
                  mean=field(out, "MeanDistance"))
         for q in (reg, pr, pt):
             simple.Delete(q)
         return t
-    row["ours"] = T.capped("RegisterShapeModel", n, run_it)
+    row["ours"] = T.capped("RegisterShapeModel", row["n"], run_it)
     print("  register %s: %s" % (level, fmt_t(row["ours"])), flush=True)
     return row
 
@@ -443,10 +421,7 @@ def bench_tetgen(ctx, label, samples):
         # AutoRemesh off: the same surface and switches as the direct TetGen call (the quality
         # remeshing would mesh a remeshed surface a second time).
         tets = simple.TetrahedralizeLigament(Input=solid, MaxRadiusEdgeRatio=1.5, AutoRemesh=0)
-        lm.update(tets, "TetrahedralizeLigament")
-        run, algo = bare_update(tets)
-        t = T.time(run, max_repeats=min(T.max_repeats, 3))
-        out = algo.GetOutputDataObject(0)
+        t, out = timed_update(T, tets, "TetrahedralizeLigament", min(T.max_repeats, 3))
         t["tets"] = out.GetNumberOfCells()
         t["switches"] = out.GetFieldData().GetAbstractArray("TetGenSwitches").GetValue(0)
         simple.Delete(tets)
@@ -580,184 +555,173 @@ def write_report(ctx, res, out_dir):
       "analytic cylinders with n x n sheet samples.")
     w("")
 
-    # headline
-    w("## Headline")
-    w("")
-    w("| Stage | Peer | Case | Ours [s] | Peer [s] | Ratio | Goal |")
-    w("|---|---|---|---|---|---|---|")
-    for h in res["headline"]:
-        w("| %s |" % " | ".join(h))
-    w("")
+    def section(title, *paragraphs):
+        w("## " + title)
+        w("")
+        for p in paragraphs:
+            w(p)
+            w("")
+
+    def table(header, rows):
+        w("| %s |" % " | ".join(header))
+        w("|" + "---|" * len(header))
+        for cells in rows:
+            w("| %s |" % " | ".join(cells))
+        w("")
+
+    def figure(name, alt, title, xlabel, series):
+        plot(os.path.join(plots, name + ".png"), title, xlabel, series)
+        w("![%s](plots/%s.png)" % (alt, name))
+        w("")
+
+    def opt(fmt, d, key):
+        return fmt % d[key] if d and key in d else "-"
+
+    section("Headline")
+    table(("Stage", "Peer", "Case", "Ours [s]", "Peer [s]", "Ratio", "Goal"), res["headline"])
 
     sim = res.get("similarity", [])
     if sim:
-        w("## Similarity metrics: MeshSimilarity vs VTK and CGAL")
-        w("")
-        w("MeshSimilarity `Point to Point` (nanoflann k-d tree; all threads and 1 thread) against "
-          "`vtkHausdorffDistancePointSetFilter` `PointToPoint`; MeshSimilarity `Point to Surface` "
-          "(CGAL AABB tree) against VTK's `PointToCell` (`vtkCellLocator`) and CGAL PMP "
-          "`approximate_Hausdorff_distance<Sequential_tag>` in both directions sampling the "
-          "vertices only (`do_sample_vertices`, no edge/face samples: exactly the vertex-to-surface "
-          "Hausdorff distance MeshSimilarity reports; each call builds its own AABB tree). All "
-          "compute per-vertex distances in both directions; VTK and CGAL run on 1 thread. "
-          "Agreement: relative difference of the Hausdorff distance.")
-        w("")
-        w("| Vertices M / R | ours p2p [s] | ours p2p 1 thr [s] | VTK p2p [s] | ratio (1 thr) | "
-          "ours p2s [s] | ours p2s 1 thr [s] | VTK p2c [s] | ratio | CGAL [s] | ratio (1 thr) | "
-          "Hausdorff agreement |")
-        w("|---|---|---|---|---|---|---|---|---|---|---|---|")
-        for r in sim:
-            w("| %d / %d | %s | %s | %s | %s (%s) | %s | %s | %s | %s | %s | %s (%s) | %s |" % (
-                r["na"], r["nb"], fmt_t(r["ours_p2p"]), fmt_t(r["ours_p2p_1"]), fmt_t(r["vtk_p2p"]),
-                ratio(r["vtk_p2p"], r["ours_p2p"]), ratio(r["vtk_p2p"], r["ours_p2p_1"]),
+        section(
+            "Similarity metrics: MeshSimilarity vs VTK and CGAL",
+            "MeshSimilarity `Point to Point` (nanoflann k-d tree; all threads and 1 thread) against "
+            "`vtkHausdorffDistancePointSetFilter` `PointToPoint`; MeshSimilarity `Point to Surface` "
+            "(CGAL AABB tree) against VTK's `PointToCell` (`vtkCellLocator`) and CGAL PMP "
+            "`approximate_Hausdorff_distance<Sequential_tag>` in both directions sampling the "
+            "vertices only (`do_sample_vertices`, no edge/face samples: exactly the vertex-to-surface "
+            "Hausdorff distance MeshSimilarity reports; each call builds its own AABB tree). All "
+            "compute per-vertex distances in both directions; VTK and CGAL run on 1 thread. "
+            "Agreement: relative difference of the Hausdorff distance.")
+        table(("Vertices M / R", "ours p2p [s]", "ours p2p 1 thr [s]", "VTK p2p [s]", "ratio (1 thr)",
+               "ours p2s [s]", "ours p2s 1 thr [s]", "VTK p2c [s]", "ratio", "CGAL [s]",
+               "ratio (1 thr)", "Hausdorff agreement"),
+              [("%d / %d" % (r["na"], r["nb"]), fmt_t(r["ours_p2p"]), fmt_t(r["ours_p2p_1"]),
+                fmt_t(r["vtk_p2p"]),
+                "%s (%s)" % (ratio(r["vtk_p2p"], r["ours_p2p"]), ratio(r["vtk_p2p"], r["ours_p2p_1"])),
                 fmt_t(r["ours_p2s"]), fmt_t(r["ours_p2s_1"]), fmt_t(r["vtk_p2c"]),
-                ratio(r["vtk_p2c"], r["ours_p2s"]), fmt_t(r["cgal"]), ratio(r["cgal"], r["ours_p2s"]),
-                ratio(r["cgal"], r["ours_p2s_1"]),
-                "; ".join("%s %.1e%s" % (k, d, "" if ok else " **FAIL**") for k, d, ok in r["checks"])))
-        w("")
+                ratio(r["vtk_p2c"], r["ours_p2s"]), fmt_t(r["cgal"]),
+                "%s (%s)" % (ratio(r["cgal"], r["ours_p2s"]), ratio(r["cgal"], r["ours_p2s_1"])),
+                "; ".join("%s %.1e%s" % (k, d, "" if ok else " **FAIL**") for k, d, ok in r["checks"]))
+               for r in sim])
         ns = [r["na"] for r in sim]
-        plot(os.path.join(plots, "similarity.png"), "Similarity metrics vs vertex count", "vertices per mesh", [
-            ("MeshSimilarity p2p", ns, [tmin(r["ours_p2p"]) for r in sim]),
-            ("VTK point-to-point", ns, [tmin(r["vtk_p2p"]) for r in sim]),
-            ("MeshSimilarity p2s", ns, [tmin(r["ours_p2s"]) for r in sim]),
-            ("VTK point-to-cell", ns, [tmin(r["vtk_p2c"]) for r in sim]),
-            ("CGAL approximate_Hausdorff_distance", ns, [tmin(r["cgal"]) for r in sim])])
-        w("![similarity scaling](plots/similarity.png)")
-        w("")
+        figure("similarity", "similarity scaling", "Similarity metrics vs vertex count",
+               "vertices per mesh", [
+                   ("MeshSimilarity p2p", ns, [tmin(r["ours_p2p"]) for r in sim]),
+                   ("VTK point-to-point", ns, [tmin(r["vtk_p2p"]) for r in sim]),
+                   ("MeshSimilarity p2s", ns, [tmin(r["ours_p2s"]) for r in sim]),
+                   ("VTK point-to-cell", ns, [tmin(r["vtk_p2c"]) for r in sim]),
+                   ("CGAL approximate_Hausdorff_distance", ns, [tmin(r["cgal"]) for r in sim])])
 
     rig = res.get("rigid", [])
     if rig:
-        w("## Rigid alignment: RigidAlign vs vtkIterativeClosestPointTransform")
-        w("")
-        w("RigidAlign defaults (principal-axis candidates + input pose, trimmed point-to-plane ICP, "
-          "all threads) against VTK's ICP (rigid body, 100 iterations, 3000 landmarks, "
-          "StartByMatchingCentroids, mean-distance check off). Final RMS for both: the moved "
-          "Moving vertices to the Fixed surface (closest point on the triangles). Error: largest "
-          "vertex displacement against the true transform. The scaling rows align a level's mesh "
-          "onto the same mesh moved by 20 degrees about (1, 2, 3) and (8, -5, 12) mm.")
-        w("")
-        w("RMS is evaluated up to %d vertices (the evaluation itself is slow above). CPU: "
-          "process CPU time of the fastest run (RigidAlign uses both threads, VTK one)."
-          % RMS_EVALUATION_LIMIT)
-        w("")
-        w("| Case | Vertices Moving / Fixed | RigidAlign [s] | CPU [s] | RMS [mm] | error [mm] | VTK ICP [s] | "
-          "CPU [s] | RMS [mm] | error [mm] | ratio | >= 5x at equal or lower RMS |")
-        w("|---|---|---|---|---|---|---|---|---|---|---|---|")
-        for r in rig:
-            o, v = r["ours"], r["vtk"]
-            goal = "-"
+        section(
+            "Rigid alignment: RigidAlign vs vtkIterativeClosestPointTransform",
+            "RigidAlign defaults (principal-axis candidates + input pose, trimmed point-to-plane ICP, "
+            "all threads) against VTK's ICP (rigid body, 100 iterations, 3000 landmarks, "
+            "StartByMatchingCentroids, mean-distance check off). Final RMS for both: the moved "
+            "Moving vertices to the Fixed surface (closest point on the triangles). Error: largest "
+            "vertex displacement against the true transform. The scaling rows align a level's mesh "
+            "onto the same mesh moved by 20 degrees about (1, 2, 3) and (8, -5, 12) mm.",
+            "RMS is evaluated up to %d vertices (the evaluation itself is slow above). CPU: "
+            "process CPU time of the fastest run (RigidAlign uses both threads, VTK one)."
+            % RMS_EVALUATION_LIMIT)
+
+        def goal(o, v):
             if "rms" in o and "rms" in v:
-                goal = "yes" if v["min"] / o["min"] >= 5 and o["rms"] <= v["rms"] + 1e-4 else "NO"
-            elif "err" in o and "err" in v:
-                goal = "yes (error)" if v["min"] / o["min"] >= 5 and o["err"] <= v["err"] + 1e-4 else "NO (error)"
-            w("| %s | %d / %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
-                r["label"], r["nm"], r["nf"], fmt_t(o), cpu(o), "%.4f" % o["rms"] if "rms" in o else "-",
-                "%.4f" % o["err"] if "err" in o else "-", fmt_t(v, 3), cpu(v),
-                "%.4f" % v["rms"] if "rms" in v else "-", "%.4f" % v["err"] if "err" in v else "-",
-                ratio(v, o), goal))
-        w("")
+                return "yes" if v["min"] / o["min"] >= 5 and o["rms"] <= v["rms"] + 1e-4 else "NO"
+            if "err" in o and "err" in v:
+                return "yes (error)" if v["min"] / o["min"] >= 5 and o["err"] <= v["err"] + 1e-4 else "NO (error)"
+            return "-"
+        table(("Case", "Vertices Moving / Fixed", "RigidAlign [s]", "CPU [s]", "RMS [mm]", "error [mm]",
+               "VTK ICP [s]", "CPU [s]", "RMS [mm]", "error [mm]", "ratio",
+               ">= 5x at equal or lower RMS"),
+              [(r["label"], "%d / %d" % (r["nm"], r["nf"]), fmt_t(r["ours"]), cpu(r["ours"]),
+                opt("%.4f", r["ours"], "rms"), opt("%.4f", r["ours"], "err"), fmt_t(r["vtk"], 3),
+                cpu(r["vtk"]), opt("%.4f", r["vtk"], "rms"), opt("%.4f", r["vtk"], "err"),
+                ratio(r["vtk"], r["ours"]), goal(r["ours"], r["vtk"]))
+               for r in rig])
         sc = [r for r in rig if r["label"] in dict(LEVELS)]
         ns = [r["nm"] for r in sc]
-        plot(os.path.join(plots, "rigid.png"), "Rigid alignment vs vertex count", "vertices (Moving = Fixed)", [
+        figure("rigid", "rigid scaling", "Rigid alignment vs vertex count", "vertices (Moving = Fixed)", [
             ("RigidAlign", ns, [tmin(r["ours"]) for r in sc]),
             ("VTK ICP (3000 landmarks)", ns, [tmin(r["vtk"]) for r in sc])])
-        w("![rigid scaling](plots/rigid.png)")
-        w("")
 
     tr = res.get("transfer", [])
     reg = res.get("register", [])
     if tr or reg:
-        w("## Landmark transfer and model fitting")
-        w("")
-        w("TransferLandmarks end to end (rigid alignment of the model mean, pose and shape "
-          "fitted jointly, landmarks to the nearest bone vertex, posterior covariances): a PCA model (9 "
-          "modes) on the level's radius made from 10 smooth random deformations with known "
-          "correspondence (no registration, built outside the timing) and 5 landmarks; the "
-          "patient is a model instance (coefficients N(0,1) clipped to +-2) moved by 15 degrees "
-          "and 24 mm. RegisterShapeModel: rank-100 GPMM registration (default kernel and "
-          "schedule) of the level's radius onto itself deformed by a smooth random field "
-          "(low-rank approximation + fitting). No peer: the usual tools for this (Scalismo, "
-          "Statismo, ShapeWorks) are not Debian packages; RESULTS.md has the history.")
-        w("")
-        w("CPU: process CPU time of the fastest run (both threads counted; less sensitive to "
-          "other jobs than wall time).")
-        w("")
-        w("| Vertices | TransferLandmarks [s] | CPU [s] | max landmark error [mm] | fit RMS [mm] | "
-          "RegisterShapeModel rank 100 [s] | CPU [s] | low-rank [s] | fitting [s] | mean distance [mm] |")
-        w("|---|---|---|---|---|---|---|---|---|---|")
+        section(
+            "Landmark transfer and model fitting",
+            "TransferLandmarks end to end (rigid alignment of the model mean, pose and shape "
+            "fitted jointly, landmarks to the nearest bone vertex, posterior covariances): a PCA model (9 "
+            "modes) on the level's radius made from 10 smooth random deformations with known "
+            "correspondence (no registration, built outside the timing) and 5 landmarks; the "
+            "patient is a model instance (coefficients N(0,1) clipped to +-2) moved by 15 degrees "
+            "and 24 mm. RegisterShapeModel: rank-100 GPMM registration (default kernel and "
+            "schedule) of the level's radius onto itself deformed by a smooth random field "
+            "(low-rank approximation + fitting). No peer: the usual tools for this (Scalismo, "
+            "Statismo, ShapeWorks) are not Debian packages; RESULTS.md has the history.",
+            "CPU: process CPU time of the fastest run (both threads counted; less sensitive to "
+            "other jobs than wall time).")
         regs = {r["level"]: r for r in reg}
+        rows = []
         for r in tr:
             o = r["ours"]
             g = regs.get(r["level"], {}).get("ours")
-            w("| %d | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
-                r["n"], fmt_t(o, 3), cpu(o), "%.3f" % o["err"] if "err" in o else "-",
-                "%.4f" % o["rms"] if "rms" in o else "-", fmt_t(g, 3), cpu(g),
-                "%.3f" % g["lowrank"] if g and "lowrank" in g else "-",
-                "%.3f" % g["fitting"] if g and "fitting" in g else "-",
-                "%.4f" % g["mean"] if g and "mean" in g else "-"))
-        w("")
-        plot(os.path.join(plots, "fitting.png"), "Landmark transfer and registration vs vertex count",
-             "vertices", [("TransferLandmarks (PCA model, 9 modes)", [r["n"] for r in tr],
-                           [tmin(r["ours"]) for r in tr]),
-                          ("RegisterShapeModel (GPMM rank 100)", [r["n"] for r in reg],
-                           [tmin(r["ours"]) for r in reg])])
-        w("![fitting scaling](plots/fitting.png)")
-        w("")
+            rows.append(("%d" % r["n"], fmt_t(o, 3), cpu(o), opt("%.3f", o, "err"), opt("%.4f", o, "rms"),
+                         fmt_t(g, 3), cpu(g), opt("%.3f", g, "lowrank"), opt("%.3f", g, "fitting"),
+                         opt("%.4f", g, "mean")))
+        table(("Vertices", "TransferLandmarks [s]", "CPU [s]", "max landmark error [mm]", "fit RMS [mm]",
+               "RegisterShapeModel rank 100 [s]", "CPU [s]", "low-rank [s]", "fitting [s]",
+               "mean distance [mm]"), rows)
+        figure("fitting", "fitting scaling", "Landmark transfer and registration vs vertex count",
+               "vertices", [("TransferLandmarks (PCA model, 9 modes)", [r["n"] for r in tr],
+                             [tmin(r["ours"]) for r in tr]),
+                            ("RegisterShapeModel (GPMM rank 100)", [r["n"] for r in reg],
+                             [tmin(r["ours"]) for r in reg])])
 
     tg = res.get("tetgen", [])
     if tg:
-        w("## TetGen meshing: TetrahedralizeLigament vs the TetGen library")
-        w("")
-        w("TetrahedralizeLigament (`MaxRadiusEdgeRatio` 1.5, `AutoRemesh` off: validation, CGAL self-intersection "
-          "test, TetGen, node labels, quality statistics, VTK output) against TetGen 1.5's own "
-          "`tetrahedralize(switches, in, out)` called directly on the same closed surface with "
-          "the same switches (in `ligament_bench_core`). The tet counts must be equal.")
-        w("")
-        w("| Sheet samples | Surface vertices | TetrahedralizeLigament [s] | tets | TetGen library [s] | "
-          "tets | overhead (ours / direct) |")
-        w("|---|---|---|---|---|---|---|")
-        for r in tg:
-            o, d = r["ours"], r["direct"]
-            w("| %s | %d | %s | %s | %s | %s | %s |" % (
-                r["samples"], r["n"], fmt_t(o), o.get("tets", "-"), fmt_t(d), d.get("tets", "-"),
-                "%.2fx" % (o["min"] / d["min"]) if "min" in o and "min" in d else "-"))
-        w("")
+        section(
+            "TetGen meshing: TetrahedralizeLigament vs the TetGen library",
+            "TetrahedralizeLigament (`MaxRadiusEdgeRatio` 1.5, `AutoRemesh` off: validation, CGAL self-intersection "
+            "test, TetGen, node labels, quality statistics, VTK output) against TetGen 1.5's own "
+            "`tetrahedralize(switches, in, out)` called directly on the same closed surface with "
+            "the same switches (in `ligament_bench_core`). The tet counts must be equal.")
+        table(("Sheet samples", "Surface vertices", "TetrahedralizeLigament [s]", "tets", "TetGen library [s]",
+               "tets", "overhead (ours / direct)"),
+              [(r["samples"], "%d" % r["n"], fmt_t(r["ours"]), str(r["ours"].get("tets", "-")),
+                fmt_t(r["direct"]), str(r["direct"].get("tets", "-")),
+                "%.2fx" % (r["ours"]["min"] / r["direct"]["min"])
+                if "min" in r["ours"] and "min" in r["direct"] else "-")
+               for r in tg])
         ns = [r["n"] for r in tg]
-        plot(os.path.join(plots, "tetgen.png"), "TetGen meshing vs surface vertex count", "surface vertices", [
+        figure("tetgen", "tetgen scaling", "TetGen meshing vs surface vertex count", "surface vertices", [
             ("TetrahedralizeLigament", ns, [tmin(r["ours"]) for r in tg]),
             ("TetGen library tetrahedralize()", ns, [tmin(r["direct"]) for r in tg])])
-        w("![tetgen scaling](plots/tetgen.png)")
-        w("")
 
     bs, bv = res.get("build_shapes", []), res.get("build_vertices", [])
     if bs or bv:
-        w("## Model building: BuildShapeModel")
-        w("")
-        w("BuildShapeModel (rigid alignment, GP model on the reference, one registration per "
-          "shape, PCA), 1 run each. Training sets: the level's radius and copies deformed by "
-          "independent smooth random fields (12 Gaussian bumps, sigma 30 mm, N(0, 2 mm) weights) "
-          "and moved rigidly (up to 6 degrees, N(0, 2 mm)). Settings (kept affordable at 200 "
-          "shapes): Rank %d, IterationCounts %s, the other parameters default. No peer in "
-          "Debian (see above)." % (SMALL_BUILD["Rank"], SMALL_BUILD["IterationCounts"]))
-        w("")
-        w("| Shapes | Vertices | Time [s] | per shape [s] | modes | mean registration distance [mm] |")
-        w("|---|---|---|---|---|---|")
-        for r in bs + bv:
-            o = r["ours"]
-            w("| %d | %d | %s | %s | %s | %s |" % (
-                r["shapes"], r["n"], fmt_t(o, 2), "%.3f" % (o["min"] / r["shapes"]) if "min" in o else "-",
-                o.get("modes", "-"), "%.4f" % o["reg_mean"] if "reg_mean" in o else "-"))
-        w("")
+        section(
+            "Model building: BuildShapeModel",
+            "BuildShapeModel (rigid alignment, GP model on the reference, one registration per "
+            "shape, PCA), 1 run each. Training sets: the level's radius and copies deformed by "
+            "independent smooth random fields (12 Gaussian bumps, sigma 30 mm, N(0, 2 mm) weights) "
+            "and moved rigidly (up to 6 degrees, N(0, 2 mm)). Settings (kept affordable at 200 "
+            "shapes): Rank %d, IterationCounts %s, the other parameters default. No peer in "
+            "Debian (see above)." % (SMALL_BUILD["Rank"], SMALL_BUILD["IterationCounts"]))
+        table(("Shapes", "Vertices", "Time [s]", "per shape [s]", "modes", "mean registration distance [mm]"),
+              [("%d" % r["shapes"], "%d" % r["n"], fmt_t(r["ours"], 2),
+                "%.3f" % (r["ours"]["min"] / r["shapes"]) if "min" in r["ours"] else "-",
+                str(r["ours"].get("modes", "-")), opt("%.4f", r["ours"], "reg_mean"))
+               for r in bs + bv])
         if bs:
-            plot(os.path.join(plots, "build_shapes.png"), "BuildShapeModel vs training-set size (%d vertices)" % bs[0]["n"],
-                 "shapes", [("BuildShapeModel", [r["shapes"] for r in bs], [tmin(r["ours"]) for r in bs])])
-            w("![model building vs shapes](plots/build_shapes.png)")
-            w("")
+            figure("build_shapes", "model building vs shapes",
+                   "BuildShapeModel vs training-set size (%d vertices)" % bs[0]["n"], "shapes",
+                   [("BuildShapeModel", [r["shapes"] for r in bs], [tmin(r["ours"]) for r in bs])])
         if bv:
-            plot(os.path.join(plots, "build_vertices.png"), "BuildShapeModel vs vertex count (%d shapes)" % bv[0]["shapes"],
-                 "vertices", [("BuildShapeModel", [r["n"] for r in bv], [tmin(r["ours"]) for r in bv])])
-            w("![model building vs vertices](plots/build_vertices.png)")
-            w("")
+            figure("build_vertices", "model building vs vertices",
+                   "BuildShapeModel vs vertex count (%d shapes)" % bv[0]["shapes"], "vertices",
+                   [("BuildShapeModel", [r["n"] for r in bv], [tmin(r["ours"]) for r in bv])])
 
     prof = os.path.join(HERE, "profiling.md")
     if os.path.exists(prof):
