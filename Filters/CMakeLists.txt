@@ -15,6 +15,16 @@ vtk_module_add_module(LigamentModeling::Filters
   SOURCES MeshConversion.cxx ControllerProcessGroup.cxx
   PRIVATE_HEADERS MeshConversion.h ControllerProcessGroup.h)
 vtk_module_link(LigamentModeling::Filters PRIVATE LigamentCore)
+# Each filter holds its core options struct (vtkRigidAlign: ligament::RigidAlignmentOptions
+# Options): the core's headers and Eigen are on the public include path (headers only; the
+# core's compile and sanitizer options stay private).
+vtk_module_link(LigamentModeling::Filters PUBLIC $<BUILD_INTERFACE:Eigen3::Eigen>)
+vtk_module_include(LigamentModeling::Filters PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core/common>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core/mesh>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core/ligament>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core/shapemodel>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core/io>)
 # vtkIOMLigaments finds the shipped definition in the source tree (or installed beside the plugin).
 vtk_module_definitions(LigamentModeling::Filters PRIVATE
   LIGAMENT_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/Data")

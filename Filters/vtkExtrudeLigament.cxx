@@ -23,14 +23,6 @@ vtkExtrudeLigament::vtkExtrudeLigament()
 {
   this->SetPortTypes({ "vtkPolyData", "vtkPolyData?", "vtkPolyData?" },
     { "vtkPolyData", "vtkPolyData", "vtkPolyData" });
-  this->Centered = ligament::ExtrusionOptions().centered;
-}
-
-void vtkExtrudeLigament::PrintSelf(ostream& os, vtkIndent indent)
-{
-  this->Superclass::PrintSelf(os, indent);
-  os << indent << "Thickness: " << this->Thickness << " mm\n";
-  os << indent << "Centered: " << this->Centered << "\n";
 }
 
 int vtkExtrudeLigament::RequestLigamentData(
@@ -40,9 +32,7 @@ int vtkExtrudeLigament::RequestLigamentData(
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   const ligament::TriMesh sheet = ligament::vtk::toTriMesh(input, "ExtrudeLigament input sheet");
 
-  ligament::ExtrusionOptions opt;
-  opt.thickness = this->Thickness;
-  opt.centered = this->Centered;
+  ligament::ExtrusionOptions opt = this->Options;
   // Optional bones (ports 1 and 2): conform the solid to them.
   auto optional = [&](int port) -> vtkPolyData* {
     return inputVector[port]->GetNumberOfInformationObjects() > 0
@@ -145,7 +135,7 @@ int vtkExtrudeLigament::RequestLigamentData(
   }
 
   output->GetFieldData()->ShallowCopy(input->GetFieldData());
-  ligament::vtk::addField(output->GetFieldData(), "Thickness", this->Thickness);
+  ligament::vtk::addField(output->GetFieldData(), "Thickness", this->Options.thickness);
   ligament::vtk::addField(output->GetFieldData(), "SheetArea", ligament::surfaceArea(sheet));
   ligament::vtk::addField(output->GetFieldData(), "Volume", ligament::signedVolume(solid.surface));
   ligament::vtk::addField(output->GetFieldData(), "MeasuredThickness", solid.thicknessMedian);

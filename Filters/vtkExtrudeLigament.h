@@ -21,30 +21,32 @@
 
 #include "vtkLigamentAlgorithm.h"
 
+#ifndef __VTK_WRAP__
+#include "Extrusion.h"
+#endif
+
 class LIGAMENTMODELINGFILTERS_EXPORT vtkExtrudeLigament : public vtkLigamentAlgorithm
 {
 public:
   static vtkExtrudeLigament* New();
   vtkTypeMacro(vtkExtrudeLigament, vtkLigamentAlgorithm);
-  void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Ligament thickness in mm (default 1.3, Noda et al. 2009 for the IOM central band).
-  vtkSetMacro(Thickness, double);
-  vtkGetMacro(Thickness, double);
+  vtkLigamentOptionMacro(Thickness, double, Options.thickness);
 
   /// Off (default): the sheet is the bottom face, so bone-contact nodes stay on bone vertices.
   /// On: the sheet is the mid-surface.
-  vtkSetMacro(Centered, bool);
-  vtkGetMacro(Centered, bool);
-  vtkBooleanMacro(Centered, bool);
+  vtkLigamentOptionBooleanMacro(Centered, Options.centered);
 
 protected:
   vtkExtrudeLigament();
   ~vtkExtrudeLigament() override = default;
   int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  double Thickness = 1.3;
-  bool Centered;
+#ifndef __VTK_WRAP__
+  /// The properties (defaults: the core's).
+  ligament::ExtrusionOptions Options;
+#endif
 
 private:
   vtkExtrudeLigament(const vtkExtrudeLigament&) = delete;

@@ -4,6 +4,16 @@
 
 #include <vtkInformation.h>
 
+void vtkLigamentPrintedProperties::Print(ostream& os, vtkIndent indent) const
+{
+  for (const auto& e : this->Entries)
+  {
+    os << indent << e.first << ": ";
+    e.second(os);
+    os << "\n";
+  }
+}
+
 vtkLigamentAlgorithm::vtkLigamentAlgorithm() = default;
 vtkLigamentAlgorithm::~vtkLigamentAlgorithm() = default;
 
@@ -13,6 +23,7 @@ void vtkLigamentAlgorithm::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "ErrorText: " << this->ErrorText << "\n";
   os << indent << "WarningText: " << this->WarningText << "\n";
+  this->PrintedProperties.Print(os, indent);
 }
 
 int vtkLigamentAlgorithm::RequestData(

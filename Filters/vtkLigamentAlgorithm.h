@@ -27,6 +27,78 @@
 #include <string>
 #include <vector>
 
+/**
+ * One property of a filter held in a member of its core options struct (`Options.mirror`):
+ * Set<name> (Modified when the value changes) and Get<name>, converting between the
+ * property's type and the member's (an enum member behind an int property); PrintSelf prints
+ * it. The core's options struct is the one source of the defaults.
+ * vtkLigamentOptionMacro(Mirror, int, Options.mirror);
+ * vtkLigamentOptionClampMacro(Thickness, double, Options.thickness, 0.01, 100.0);
+ * vtkLigamentOptionBooleanMacro(AllowScaling, Options.allowScaling); // also On/Off
+ * vtkLigamentStringMacro(LabelArrayName, LabelArrayName); // a std::string, as const char*
+ * A member of the filter itself works as well (vtkLigamentOptionMacro(Centered, bool, Centered)).
+ * The wrappers (vtkParse defines __VTK_WRAP__) see the plain declarations.
+ */
+#ifdef __VTK_WRAP__
+#define vtkLigamentOptionMacro(name, type, member)                                              \
+  virtual void Set##name(type _arg);                                                            \
+  virtual type Get##name()
+#define vtkLigamentOptionClampMacro(name, type, member, min, max)                               \
+  vtkLigamentOptionMacro(name, type, member)
+#define vtkLigamentOptionBooleanMacro(name, member)                                             \
+  vtkLigamentOptionMacro(name, bool, member);                                                   \
+  virtual void name##On();                                                                      \
+  virtual void name##Off()
+#define vtkLigamentStringMacro(name, member)                                                    \
+  virtual void Set##name(const char* _arg);                                                     \
+  virtual const char* Get##name()
+#else
+#define vtkLigamentOptionAccessors(name, type, member, value)                                   \
+  virtual void Set##name(type _arg)                                                             \
+  {                                                                                             \
+    const auto _v = static_cast<decltype(this->member)>(value);                                 \
+    if (this->member != _v)                                                                     \
+    {                                                                                           \
+      this->member = _v;                                                                        \
+      this->Modified();                                                                         \
+    }                                                                                           \
+  }                                                                                             \
+  virtual type Get##name() { return static_cast<type>(this->member); }                         \
+  const bool Printed##name = this->PrintedProperties.Add(#name, [this](ostream& _os) { _os << this->Get##name(); })
+#define vtkLigamentOptionMacro(name, type, member)                                              \
+  vtkLigamentOptionAccessors(name, type, member, _arg)
+#define vtkLigamentOptionClampMacro(name, type, member, min, max)                               \
+  vtkLigamentOptionAccessors(name, type, member, (_arg < (min) ? (min) : (_arg > (max) ? (max) : _arg)))
+#define vtkLigamentOptionBooleanMacro(name, member)                                             \
+  vtkLigamentOptionMacro(name, bool, member);                                                   \
+  virtual void name##On() { this->Set##name(true); }                                            \
+  virtual void name##Off() { this->Set##name(false); }
+#define vtkLigamentStringMacro(name, member)                                                    \
+  virtual void Set##name(const char* _arg)                                                      \
+  {                                                                                             \
+    const std::string _v = _arg ? _arg : "";                                                    \
+    if (this->member != _v)                                                                     \
+    {                                                                                           \
+      this->member = _v;                                                                        \
+      this->Modified();                                                                         \
+    }                                                                                           \
+  }                                                                                             \
+  virtual const char* Get##name() { return this->member.c_str(); }                             \
+  const bool Printed##name = this->PrintedProperties.Add(#name, [this](ostream& _os) { _os << this->Get##name(); })
+/// The properties a filter prints in PrintSelf, registered by the vtkLigament*Macro
+/// (vtkLigamentAlgorithm and vtkLigamentWriter print them after their own).
+struct LIGAMENTMODELINGFILTERS_EXPORT vtkLigamentPrintedProperties
+{
+  bool Add(const char* name, std::function<void(ostream&)> print)
+  {
+    this->Entries.emplace_back(name, std::move(print));
+    return true;
+  }
+  void Print(ostream& os, vtkIndent indent) const; ///< one line each: "Name: value"
+  std::vector<std::pair<const char*, std::function<void(ostream&)>>> Entries;
+};
+#endif
+
 class LIGAMENTMODELINGFILTERS_EXPORT vtkLigamentAlgorithm : public vtkDataObjectAlgorithm
 {
 public:
@@ -73,6 +145,9 @@ protected:
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int NumberOfThreads = 0;
+#ifndef __VTK_WRAP__
+  vtkLigamentPrintedProperties PrintedProperties;
+#endif
   std::vector<std::string> InputTypes;
   std::vector<std::string> OutputTypes;
   std::string ErrorText;

@@ -64,42 +64,8 @@ ligament::TetMesh toTetMesh(vtkUnstructuredGrid* ug, const std::string& what)
 }
 } // namespace
 
-vtkLigamentFEWriter::vtkLigamentFEWriter()
-{
-  const ligament::FEMaterial m;
-  this->FiberModulus = m.fiberModulus;
-  this->TransverseModulus = m.transverseModulus;
-  this->AxialPoissonRatio = m.axialPoissonRatio;
-  this->TransversePoissonRatio = m.transversePoissonRatio;
-  this->AxialShearModulus = m.axialShearModulus;
-  this->FiberToeStretch = m.fiberToeStretch;
-  this->FiberToeExponent = m.fiberToeExponent;
-  this->BulkModulus = m.bulkModulus;
-  this->Strain = ligament::FEStaticModel().strain;
-  this->SurfaceName = ligament::FEExportOptions().surfaceName;
-}
-
+vtkLigamentFEWriter::vtkLigamentFEWriter() = default;
 vtkLigamentFEWriter::~vtkLigamentFEWriter() = default;
-
-void vtkLigamentFEWriter::PrintSelf(ostream& os, vtkIndent indent)
-{
-  this->Superclass::PrintSelf(os, indent);
-  os << indent << "LabelArrayName: " << this->LabelArrayName << "\n";
-  os << indent << "BoneAName: " << this->BoneAName << "\n";
-  os << indent << "BoneBName: " << this->BoneBName << "\n";
-  os << indent << "PartName: " << this->PartName << "\n";
-  os << indent << "SurfaceName: " << this->SurfaceName << "\n";
-  os << indent << "FEModel: " << (this->FEModel ? "static" : "mesh") << "\n";
-  os << indent << "Strain: " << this->Strain << "\n";
-  os << indent << "FiberModulus: " << this->FiberModulus << " MPa\n";
-  os << indent << "TransverseModulus: " << this->TransverseModulus << " MPa\n";
-  os << indent << "AxialPoissonRatio: " << this->AxialPoissonRatio << "\n";
-  os << indent << "TransversePoissonRatio: " << this->TransversePoissonRatio << "\n";
-  os << indent << "AxialShearModulus: " << this->AxialShearModulus << " MPa\n";
-  os << indent << "FiberToeStretch: " << this->FiberToeStretch << "\n";
-  os << indent << "FiberToeExponent: " << this->FiberToeExponent << "\n";
-  os << indent << "BulkModulus: " << this->BulkModulus << " MPa\n";
-}
 
 int vtkLigamentFEWriter::FillInputPortInformation(int, vtkInformation* info)
 {
@@ -148,15 +114,6 @@ void vtkLigamentFEWriter::WriteLigamentData()
         this->LabelArrayName + "' of bone-contact labels (1 bone A, 2 bone B); a complete "
         "model needs them for its boundary conditions and fibre direction; tetrahedralize a "
         "LigamentSheet solid, or set FEModel to Mesh");
-    ligament::FEMaterial mat;
-    mat.fiberModulus = this->FiberModulus;
-    mat.transverseModulus = this->TransverseModulus;
-    mat.axialPoissonRatio = this->AxialPoissonRatio;
-    mat.transversePoissonRatio = this->TransversePoissonRatio;
-    mat.axialShearModulus = this->AxialShearModulus;
-    mat.fiberToeStretch = this->FiberToeStretch;
-    mat.fiberToeExponent = this->FiberToeExponent;
-    mat.bulkModulus = this->BulkModulus;
     std::vector<ligament::Vec3> fibers;
     vtkDataArray* fa = input->GetCellData()->GetArray("FiberDirection");
     if (fa && fa->GetNumberOfComponents() == 3 &&
@@ -166,7 +123,7 @@ void vtkLigamentFEWriter::WriteLigamentData()
       for (vtkIdType i = 0; i < fa->GetNumberOfTuples(); ++i)
         fa->GetTuple(i, fibers[static_cast<std::size_t>(i)].data());
     }
-    model = ligament::makeStaticModel(mesh, labels, mat, this->Strain, fibers, why);
+    model = ligament::makeStaticModel(mesh, labels, this->Material, this->Strain, fibers, why);
     opt.model = &model;
     opt.heading = "LigamentModeling static model of ligament " + opt.partName +
       " (mm, N, MPa)";

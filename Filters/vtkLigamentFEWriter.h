@@ -23,50 +23,38 @@
 
 #include "vtkLigamentWriter.h"
 
+#ifndef __VTK_WRAP__
+#include "FEExport.h"
+#endif
+
 #include <string>
 
 class LIGAMENTMODELINGFILTERS_EXPORT vtkLigamentFEWriter : public vtkLigamentWriter
 {
 public:
   vtkTypeMacro(vtkLigamentFEWriter, vtkLigamentWriter);
-  void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  vtkSetStdStringFromCharMacro(LabelArrayName);
-  vtkGetCharFromStdStringMacro(LabelArrayName);
-  vtkSetStdStringFromCharMacro(BoneAName);
-  vtkGetCharFromStdStringMacro(BoneAName);
-  vtkSetStdStringFromCharMacro(BoneBName);
-  vtkGetCharFromStdStringMacro(BoneBName);
-  vtkSetStdStringFromCharMacro(PartName);
-  vtkGetCharFromStdStringMacro(PartName);
-  vtkSetStdStringFromCharMacro(SurfaceName);
-  vtkGetCharFromStdStringMacro(SurfaceName);
+  vtkLigamentStringMacro(LabelArrayName, LabelArrayName);
+  vtkLigamentStringMacro(BoneAName, BoneAName);
+  vtkLigamentStringMacro(BoneBName, BoneBName);
+  vtkLigamentStringMacro(PartName, PartName);
+  vtkLigamentStringMacro(SurfaceName, SurfaceName);
 
   /// 0: the mesh only (default); 1: a complete static model.
-  vtkSetClampMacro(FEModel, int, 0, 1);
-  vtkGetMacro(FEModel, int);
+  vtkLigamentOptionClampMacro(FEModel, int, FEModel, 0, 1);
   /// Fibre strain by which bone B's contact nodes are displaced along their fibres.
-  vtkSetMacro(Strain, double);
-  vtkGetMacro(Strain, double);
+  vtkLigamentOptionMacro(Strain, double, Strain);
   /// Material (MPa): E1 along the fibres, E2 = E3 across, nu12 = nu13, nu23, G12 = G13.
-  vtkSetMacro(FiberModulus, double);
-  vtkGetMacro(FiberModulus, double);
-  vtkSetMacro(TransverseModulus, double);
-  vtkGetMacro(TransverseModulus, double);
-  vtkSetMacro(AxialPoissonRatio, double);
-  vtkGetMacro(AxialPoissonRatio, double);
-  vtkSetMacro(TransversePoissonRatio, double);
-  vtkGetMacro(TransversePoissonRatio, double);
-  vtkSetMacro(AxialShearModulus, double);
-  vtkGetMacro(AxialShearModulus, double);
+  vtkLigamentOptionMacro(FiberModulus, double, Material.fiberModulus);
+  vtkLigamentOptionMacro(TransverseModulus, double, Material.transverseModulus);
+  vtkLigamentOptionMacro(AxialPoissonRatio, double, Material.axialPoissonRatio);
+  vtkLigamentOptionMacro(TransversePoissonRatio, double, Material.transversePoissonRatio);
+  vtkLigamentOptionMacro(AxialShearModulus, double, Material.axialShearModulus);
   /// FEBio's fibre toe region: lam_max and the exponent c4.
-  vtkSetMacro(FiberToeStretch, double);
-  vtkGetMacro(FiberToeStretch, double);
-  vtkSetMacro(FiberToeExponent, double);
-  vtkGetMacro(FiberToeExponent, double);
+  vtkLigamentOptionMacro(FiberToeStretch, double, Material.fiberToeStretch);
+  vtkLigamentOptionMacro(FiberToeExponent, double, Material.fiberToeExponent);
   /// FEBio's bulk modulus k (MPa); 0 (default): 50 x the matrix shear modulus.
-  vtkSetMacro(BulkModulus, double);
-  vtkGetMacro(BulkModulus, double);
+  vtkLigamentOptionMacro(BulkModulus, double, Material.bulkModulus);
 
 protected:
   vtkLigamentFEWriter();
@@ -77,21 +65,17 @@ protected:
   /// Which format: 0 FEBio, 1 Abaqus.
   virtual int Format() const = 0;
 
+#ifndef __VTK_WRAP__
   std::string LabelArrayName = "BoneContact";
   std::string BoneAName;
   std::string BoneBName;
   std::string PartName;
-  std::string SurfaceName;
+  std::string SurfaceName = ligament::FEExportOptions().surfaceName;
   int FEModel = 0;
-  double Strain;
-  double FiberModulus;
-  double TransverseModulus;
-  double AxialPoissonRatio;
-  double TransversePoissonRatio;
-  double AxialShearModulus;
-  double FiberToeStretch;
-  double FiberToeExponent;
-  double BulkModulus;
+  double Strain = ligament::FEStaticModel().strain;
+  /// The material of FEModel 1 (defaults: the core's).
+  ligament::FEMaterial Material;
+#endif
 
 private:
   vtkLigamentFEWriter(const vtkLigamentFEWriter&) = delete;

@@ -19,6 +19,7 @@ void vtkLigamentWriter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
   os << indent << "ErrorText: " << this->ErrorText << "\n";
   os << indent << "WarningText: " << this->WarningText << "\n";
+  this->PrintedProperties.Print(os, indent);
 }
 
 void vtkLigamentWriter::WriteData()

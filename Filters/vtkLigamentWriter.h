@@ -12,6 +12,8 @@
 
 #include "LigamentModelingFiltersModule.h"
 
+#include "vtkLigamentAlgorithm.h" // vtkLigamentOptionMacro
+
 #include <vtkWriter.h>
 
 #include <string>
@@ -44,6 +46,9 @@ protected:
   char* FileName = nullptr;
   std::string ErrorText;
   std::string WarningText;
+#ifndef __VTK_WRAP__
+  vtkLigamentPrintedProperties PrintedProperties;
+#endif
 
 private:
   vtkLigamentWriter(const vtkLigamentWriter&) = delete;

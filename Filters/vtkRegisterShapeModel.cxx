@@ -29,7 +29,7 @@ vtkRegisterShapeModel::vtkRegisterShapeModel()
 {
   this->SetPortTypes({ "vtkPolyData", "vtkPolyData", "vtkPointSet?", "vtkPointSet?" },
     { "vtkPolyData" });
-  this->AlignRigidly = 0;
+  this->Options.alignRigidly = false;
 }
 
 void vtkRegisterShapeModel::PrintSelf(ostream& os, vtkIndent indent)

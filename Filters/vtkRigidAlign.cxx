@@ -92,29 +92,7 @@ vtkRigidAlign::vtkRigidAlign()
 {
   this->SetPortTypes({ "vtkPolyData", "vtkPolyData", "vtkPointSet?", "vtkPointSet?" },
     { "vtkPolyData" });
-  const ligament::RigidAlignmentOptions d;
-  this->Mirror = static_cast<int>(d.mirror);
-  this->AllowScaling = d.allowScaling;
-  this->UsePrincipalAxes = d.usePrincipalAxes;
-  this->MaximumIterations = d.maxIterations;
-  this->TrimFraction = d.trimFraction;
-  this->LandmarkWeight = d.landmarkWeight;
-  this->Tolerance = d.tolerance;
-  this->ExactClosestPoints = d.exactClosestPoints;
-  this->NumberOfThreads = d.threads;
-}
-
-void vtkRigidAlign::PrintSelf(ostream& os, vtkIndent indent)
-{
-  this->Superclass::PrintSelf(os, indent);
-  os << indent << "Mirror: " << this->Mirror << "\n";
-  os << indent << "AllowScaling: " << this->AllowScaling << "\n";
-  os << indent << "UsePrincipalAxes: " << this->UsePrincipalAxes << "\n";
-  os << indent << "MaximumIterations: " << this->MaximumIterations << "\n";
-  os << indent << "TrimFraction: " << this->TrimFraction << "\n";
-  os << indent << "LandmarkWeight: " << this->LandmarkWeight << "\n";
-  os << indent << "Tolerance: " << this->Tolerance << " mm\n";
-  os << indent << "ExactClosestPoints: " << this->ExactClosestPoints << "\n";
+  this->NumberOfThreads = this->Options.threads;
 }
 
 int vtkRigidAlign::RequestLigamentData(
@@ -128,24 +106,16 @@ int vtkRigidAlign::RequestLigamentData(
     throw ligament::InputError("RigidAlign input Fixed is missing: connect the surface to "
                                "align to (the target) to the Fixed input");
   }
-  if (this->Mirror < MIRROR_OFF || this->Mirror > MIRROR_AUTO)
+  if (this->GetMirror() < MIRROR_OFF || this->GetMirror() > MIRROR_AUTO)
   {
-    throw ligament::InputError("RigidAlign: Mirror is " + std::to_string(this->Mirror) +
+    throw ligament::InputError("RigidAlign: Mirror is " + std::to_string(this->GetMirror()) +
       "; use 0 (off), 1 (mirror Moving first, left <-> right) or 2 (automatic)");
   }
   const ligament::TriMesh m = ligament::vtk::toTriMesh(moving, "RigidAlign input Moving");
   const ligament::TriMesh f = ligament::vtk::toTriMesh(fixed, "RigidAlign input Fixed");
   this->UpdateProgress(0.05);
 
-  ligament::RigidAlignmentOptions opt;
-  opt.mirror = static_cast<ligament::MirrorMode>(this->Mirror);
-  opt.allowScaling = this->AllowScaling;
-  opt.usePrincipalAxes = this->UsePrincipalAxes;
-  opt.maxIterations = this->MaximumIterations;
-  opt.trimFraction = this->TrimFraction;
-  opt.landmarkWeight = this->LandmarkWeight;
-  opt.tolerance = this->Tolerance;
-  opt.exactClosestPoints = this->ExactClosestPoints;
+  ligament::RigidAlignmentOptions opt = this->Options;
   opt.threads = this->NumberOfThreads;
   readLandmarkPairs(vtkPointSet::GetData(inputVector[2], 0),
     vtkPointSet::GetData(inputVector[3], 0), opt.movingLandmarks, opt.fixedLandmarks);

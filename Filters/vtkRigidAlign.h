@@ -25,12 +25,15 @@
 
 #include "vtkLigamentAlgorithm.h"
 
+#ifndef __VTK_WRAP__
+#include "RigidAlignment.h"
+#endif
+
 class LIGAMENTMODELINGFILTERS_EXPORT vtkRigidAlign : public vtkLigamentAlgorithm
 {
 public:
   static vtkRigidAlign* New();
   vtkTypeMacro(vtkRigidAlign, vtkLigamentAlgorithm);
-  void PrintSelf(ostream& os, vtkIndent indent) override;
 
   enum MirrorModes
   {
@@ -40,42 +43,31 @@ public:
   };
 
   /// 0 = off (default), 1 = mirror Moving first (left <-> right), 2 = try both.
-  vtkSetMacro(Mirror, int);
-  vtkGetMacro(Mirror, int);
+  vtkLigamentOptionMacro(Mirror, int, Options.mirror);
 
   /// Also estimate a uniform scale (similarity transform). Default off.
-  vtkSetMacro(AllowScaling, bool);
-  vtkGetMacro(AllowScaling, bool);
-  vtkBooleanMacro(AllowScaling, bool);
+  vtkLigamentOptionBooleanMacro(AllowScaling, Options.allowScaling);
 
   /// Coarse alignment by principal axes (trying the axis sign candidates). Default on.
-  vtkSetMacro(UsePrincipalAxes, bool);
-  vtkGetMacro(UsePrincipalAxes, bool);
-  vtkBooleanMacro(UsePrincipalAxes, bool);
+  vtkLigamentOptionBooleanMacro(UsePrincipalAxes, Options.usePrincipalAxes);
 
   /// Maximum ICP iterations (default 100, at least 1).
-  vtkSetMacro(MaximumIterations, int);
-  vtkGetMacro(MaximumIterations, int);
+  vtkLigamentOptionMacro(MaximumIterations, int, Options.maxIterations);
 
   /// Fraction of closest correspondences kept, in (0, 1] (default 1: full overlap).
-  vtkSetMacro(TrimFraction, double);
-  vtkGetMacro(TrimFraction, double);
+  vtkLigamentOptionMacro(TrimFraction, double, Options.trimFraction);
 
   /// With landmarks: weight of the landmark pairs in every ICP step (landmark-weighted ICP:
   /// the mean squared point-to-plane distance plus this times the landmarks' mean squared
   /// distance). 0 (default): the landmarks only start ICP.
-  vtkSetMacro(LandmarkWeight, double);
-  vtkGetMacro(LandmarkWeight, double);
+  vtkLigamentOptionMacro(LandmarkWeight, double, Options.landmarkWeight);
 
   /// Convergence: stop when the RMS distance changes by less than this, mm (default 1e-6).
-  vtkSetMacro(Tolerance, double);
-  vtkGetMacro(Tolerance, double);
+  vtkLigamentOptionMacro(Tolerance, double, Options.tolerance);
 
   /// Exact closest points on the whole Fixed surface (CGAL AABB tree) instead of around the
   /// nearest Fixed vertex (k-d tree). Default off.
-  vtkSetMacro(ExactClosestPoints, bool);
-  vtkGetMacro(ExactClosestPoints, bool);
-  vtkBooleanMacro(ExactClosestPoints, bool);
+  vtkLigamentOptionBooleanMacro(ExactClosestPoints, Options.exactClosestPoints);
 
   // NumberOfThreads: see vtkLigamentAlgorithm.
 
@@ -95,14 +87,10 @@ protected:
   ~vtkRigidAlign() override = default;
   int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int Mirror;
-  bool AllowScaling;
-  bool UsePrincipalAxes;
-  int MaximumIterations;
-  double TrimFraction;
-  double LandmarkWeight;
-  double Tolerance;
-  bool ExactClosestPoints;
+  /// The properties (defaults: the core's); landmarks, threads and progress are set per run.
+#ifndef __VTK_WRAP__
+  ligament::RigidAlignmentOptions Options;
+#endif
 
 private:
   vtkRigidAlign(const vtkRigidAlign&) = delete;

@@ -14,69 +14,58 @@
 
 #include "vtkLigamentAlgorithm.h"
 
+#ifndef __VTK_WRAP__
+#include "ShapeModelBuilder.h"
+#endif
+
 #include <vector>
 
 class LIGAMENTMODELINGFILTERS_EXPORT vtkShapeModelAlgorithm : public vtkLigamentAlgorithm
 {
 public:
   vtkTypeMacro(vtkShapeModelAlgorithm, vtkLigamentAlgorithm);
-  void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// Variance (mm^2) of the fine, landmark-scale Gaussian kernel term. Default 4.0.
-  vtkSetMacro(LandmarkScale, double);
-  vtkGetMacro(LandmarkScale, double);
+  vtkLigamentOptionMacro(LandmarkScale, double, Options.kernel.landmarkScale);
   /// Length scale (mm) of the fine kernel term. Default 15.0.
-  vtkSetMacro(LandmarkSigma, double);
-  vtkGetMacro(LandmarkSigma, double);
+  vtkLigamentOptionMacro(LandmarkSigma, double, Options.kernel.landmarkSigma);
   /// Variance (mm^2) of the coarse, bone-scale kernel term. Default 25.0.
-  vtkSetMacro(BoneScale, double);
-  vtkGetMacro(BoneScale, double);
+  vtkLigamentOptionMacro(BoneScale, double, Options.kernel.boneScale);
   /// Length scale (mm) of the coarse kernel term. Default 80.0.
-  vtkSetMacro(BoneSigma, double);
-  vtkGetMacro(BoneSigma, double);
+  vtkLigamentOptionMacro(BoneSigma, double, Options.kernel.boneSigma);
   /// Rank of the low-rank Gaussian process approximation. Default 100.
-  vtkSetMacro(Rank, int);
-  vtkGetMacro(Rank, int);
+  vtkLigamentOptionMacro(Rank, int, Options.lowRank.rank);
   /// 0 = pivoted Cholesky, 1 = Nystrom (farthest-point subset). Default 0.
-  vtkSetMacro(LowRankMethod, int);
-  vtkGetMacro(LowRankMethod, int);
+  vtkLigamentOptionMacro(LowRankMethod, int, Options.lowRank.method);
   /// Bound on every model coefficient (standard deviations). Default 5.0.
-  vtkSetMacro(CoefficientBound, double);
-  vtkGetMacro(CoefficientBound, double);
+  vtkLigamentOptionMacro(CoefficientBound, double, Options.fitting.coefficientBound);
   /// Weight of the landmark term relative to the surface term. Default 1.0.
-  vtkSetMacro(LandmarkWeight, double);
-  vtkGetMacro(LandmarkWeight, double);
+  vtkLigamentOptionMacro(LandmarkWeight, double, Options.fitting.landmarkWeight);
   /// Rigidly align before the non-rigid registration (default set by each filter).
-  vtkSetMacro(AlignRigidly, int);
-  vtkGetMacro(AlignRigidly, int);
+  vtkLigamentOptionMacro(AlignRigidly, int, Options.alignRigidly);
   /// Regularisation weights of the coarse-to-fine fitting stages (default 0.1 0.01 1e-4 1e-6).
   void AddRegularisationWeight(double w);
   void RemoveAllRegularisationWeights();
-  int GetNumberOfRegularisationWeights() const { return static_cast<int>(this->RegularisationWeights.size()); }
-  double GetRegularisationWeight(int i) const { return this->RegularisationWeights.at(static_cast<std::size_t>(i)); }
+  int GetNumberOfRegularisationWeights() const { return static_cast<int>(this->Options.fitting.regularisation.size()); }
+  double GetRegularisationWeight(int i) const { return this->Options.fitting.regularisation.at(static_cast<std::size_t>(i)); }
   /// L-BFGS-B iterations of the stages (default 20 30 40 50), as many as weights.
   void AddIterationCount(int n);
   void RemoveAllIterationCounts();
-  int GetNumberOfIterationCounts() const { return static_cast<int>(this->IterationCounts.size()); }
-  int GetIterationCount(int i) const { return this->IterationCounts.at(static_cast<std::size_t>(i)); }
+  int GetNumberOfIterationCounts() const { return static_cast<int>(this->Options.fitting.iterations.size()); }
+  int GetIterationCount(int i) const { return this->Options.fitting.iterations.at(static_cast<std::size_t>(i)); }
 
   ///@{ Building a model from a collection (BuildShapeModel, CrossValidateShapeModel).
   /// Index of the reference shape in the collection. Default 0.
-  vtkSetMacro(ReferenceIndex, int);
-  vtkGetMacro(ReferenceIndex, int);
+  vtkLigamentOptionMacro(ReferenceIndex, int, Options.referenceIndex);
   /// Noise variance (mm^2) of the PCA model. Default 0.0.
-  vtkSetMacro(NoiseVariance, double);
-  vtkGetMacro(NoiseVariance, double);
+  vtkLigamentOptionMacro(NoiseVariance, double, Options.noiseVariance);
   /// Modes kept in the PCA model; 0 = all. Default 0.
-  vtkSetMacro(NumberOfModes, int);
-  vtkGetMacro(NumberOfModes, int);
+  vtkLigamentOptionMacro(NumberOfModes, int, Options.maxModes);
   /// With landmarks: refine their Kabsch fit by landmark-weighted ICP on the surfaces.
   /// Default on.
-  vtkSetMacro(SurfaceAlignment, int);
-  vtkGetMacro(SurfaceAlignment, int);
+  vtkLigamentOptionMacro(SurfaceAlignment, int, Options.surfaceAlignment);
   /// Weight of the landmarks against the surfaces in that ICP (> 0). Default 1.
-  vtkSetMacro(AlignmentLandmarkWeight, double);
-  vtkGetMacro(AlignmentLandmarkWeight, double);
+  vtkLigamentOptionMacro(AlignmentLandmarkWeight, double, Options.alignmentLandmarkWeight);
   ///@}
 
 protected:
@@ -84,22 +73,10 @@ protected:
   vtkShapeModelAlgorithm();
   ~vtkShapeModelAlgorithm() override = default;
 
-  double LandmarkScale;
-  double LandmarkSigma;
-  double BoneScale;
-  double BoneSigma;
-  int Rank;
-  int LowRankMethod;
-  double CoefficientBound;
-  double LandmarkWeight;
-  int AlignRigidly;
-  std::vector<double> RegularisationWeights;
-  std::vector<int> IterationCounts;
-  int ReferenceIndex;
-  double NoiseVariance;
-  int NumberOfModes;
-  int SurfaceAlignment;
-  double AlignmentLandmarkWeight;
+#ifndef __VTK_WRAP__
+  /// The properties (defaults: the core's); threads and progress are set per run.
+  ligament::ModelBuildingOptions Options;
+#endif
 
 private:
   vtkShapeModelAlgorithm(const vtkShapeModelAlgorithm&) = delete;

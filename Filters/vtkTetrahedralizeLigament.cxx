@@ -26,14 +26,6 @@ vtkStandardNewMacro(vtkTetrahedralizeLigament);
 vtkTetrahedralizeLigament::vtkTetrahedralizeLigament()
 {
   this->SetPortTypes({ "vtkPolyData" }, { "vtkUnstructuredGrid" });
-  const ligament::TetrahedralizeOptions d;
-  this->MaxRadiusEdgeRatio = d.maxRadiusEdgeRatio;
-  this->MinDihedralAngle = d.minDihedralAngle;
-  this->MaxVolume = d.maxVolume;
-  this->PreserveBoundary = d.preserveBoundary;
-  this->TargetEdgeLength = d.targetEdgeLength;
-  this->AutoRemesh = d.autoRemesh;
-  this->MaxShareAboveBound = d.maxShareAboveBound;
 }
 
 namespace
@@ -69,20 +61,6 @@ std::vector<int> intValues(vtkDataArray* a)
 }
 } // namespace
 
-void vtkTetrahedralizeLigament::PrintSelf(ostream& os, vtkIndent indent)
-{
-  this->Superclass::PrintSelf(os, indent);
-  os << indent << "MaxRadiusEdgeRatio: " << this->MaxRadiusEdgeRatio << "\n";
-  os << indent << "MinDihedralAngle: " << this->MinDihedralAngle << " deg\n";
-  os << indent << "MaxVolume: " << this->MaxVolume << " mm^3\n";
-  os << indent << "PreserveBoundary: " << this->PreserveBoundary << "\n";
-  os << indent << "TargetEdgeLength: " << this->TargetEdgeLength << " mm\n";
-  os << indent << "AutoRemesh: " << this->AutoRemesh << "\n";
-  os << indent << "MaxShareAboveBound: " << this->MaxShareAboveBound << "\n";
-  os << indent << "ComputeFiberDirection: " << this->ComputeFiberDirection << "\n";
-  os << indent << "LabelArrayName: " << this->LabelArrayName << "\n";
-}
-
 int vtkTetrahedralizeLigament::RequestLigamentData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -98,14 +76,7 @@ int vtkTetrahedralizeLigament::RequestLigamentData(
   if (labelArray && labelArray->GetNumberOfComponents() == 1 && isIntegral(labelArray))
     labels = intValues(labelArray);
 
-  ligament::TetrahedralizeOptions opt;
-  opt.maxRadiusEdgeRatio = this->MaxRadiusEdgeRatio;
-  opt.minDihedralAngle = this->MinDihedralAngle;
-  opt.maxVolume = this->MaxVolume;
-  opt.preserveBoundary = this->PreserveBoundary;
-  opt.targetEdgeLength = this->TargetEdgeLength;
-  opt.autoRemesh = this->AutoRemesh;
-  opt.maxShareAboveBound = this->MaxShareAboveBound;
+  ligament::TetrahedralizeOptions opt = this->Options;
   if (vtkDataArray* th = input->GetFieldData()->GetArray("Thickness"))
     if (th->GetNumberOfTuples() > 0 && th->GetComponent(0, 0) > 0)
       opt.thickness = th->GetComponent(0, 0);
@@ -155,14 +126,14 @@ int vtkTetrahedralizeLigament::RequestLigamentData(
   addIntField(fd, "TetrahedraAboveRadiusEdgeBound", static_cast<long long>(r.quality.aboveBound));
   addField(fd, "ShareAboveRadiusEdgeBound", r.quality.shareAboveBound());
   addIntField(fd, "SurfaceRemeshed", r.remeshing.used ? 1 : 0);
-  addField(fd, "RemeshEdgeLength", r.remeshing.used ? r.remeshing.edgeLength : this->TargetEdgeLength);
+  addField(fd, "RemeshEdgeLength", r.remeshing.used ? r.remeshing.edgeLength : this->Options.targetEdgeLength);
   addField(fd, "FirstPassShareAboveBound",
     r.remeshing.tried ? r.remeshing.firstShare : r.quality.shareAboveBound());
   if (r.remeshing.tried && !r.remeshing.used)
   {
     std::ostringstream os;
     os << "TetrahedralizeLigament: " << 100.0 * r.remeshing.firstShare
-       << " % of the tetrahedra exceed the radius-edge bound " << this->MaxRadiusEdgeRatio
+       << " % of the tetrahedra exceed the radius-edge bound " << this->Options.maxRadiusEdgeRatio
        << "; quality remeshing at " << r.remeshing.edgeLength << " mm did not help ("
        << r.remeshing.note << "); the first mesh is kept";
     this->Warn(os.str());

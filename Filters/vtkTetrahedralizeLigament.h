@@ -28,6 +28,10 @@
 
 #include "vtkLigamentAlgorithm.h"
 
+#ifndef __VTK_WRAP__
+#include "Tetrahedralize.h"
+#endif
+
 #include <string>
 
 class LIGAMENTMODELINGFILTERS_EXPORT vtkTetrahedralizeLigament : public vtkLigamentAlgorithm
@@ -35,62 +39,45 @@ class LIGAMENTMODELINGFILTERS_EXPORT vtkTetrahedralizeLigament : public vtkLigam
 public:
   static vtkTetrahedralizeLigament* New();
   vtkTypeMacro(vtkTetrahedralizeLigament, vtkLigamentAlgorithm);
-  void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// TetGen -q: maximum circumradius / shortest edge (default 1.5; 0 = no quality refinement).
-  vtkSetMacro(MaxRadiusEdgeRatio, double);
-  vtkGetMacro(MaxRadiusEdgeRatio, double);
+  vtkLigamentOptionMacro(MaxRadiusEdgeRatio, double, Options.maxRadiusEdgeRatio);
 
   /// TetGen -q.../d: minimum dihedral angle in degrees (default 0 = TetGen's default).
-  vtkSetMacro(MinDihedralAngle, double);
-  vtkGetMacro(MinDihedralAngle, double);
+  vtkLigamentOptionMacro(MinDihedralAngle, double, Options.minDihedralAngle);
 
   /// TetGen -a: maximum tetrahedron volume in mm^3 (default 0 = none).
-  vtkSetMacro(MaxVolume, double);
-  vtkGetMacro(MaxVolume, double);
+  vtkLigamentOptionMacro(MaxVolume, double, Options.maxVolume);
 
   /// TetGen -Y: keep the boundary triangles unchanged (default off).
-  vtkSetMacro(PreserveBoundary, bool);
-  vtkGetMacro(PreserveBoundary, bool);
-  vtkBooleanMacro(PreserveBoundary, bool);
+  vtkLigamentOptionBooleanMacro(PreserveBoundary, Options.preserveBoundary);
 
   /// Isotropic surface remeshing before TetGen, target edge length in mm (default 0 = none).
-  vtkSetMacro(TargetEdgeLength, double);
-  vtkGetMacro(TargetEdgeLength, double);
+  vtkLigamentOptionMacro(TargetEdgeLength, double, Options.targetEdgeLength);
 
   /// Remesh and tetrahedralize again when too many tetrahedra exceed the bound (default on).
-  vtkSetMacro(AutoRemesh, bool);
-  vtkGetMacro(AutoRemesh, bool);
-  vtkBooleanMacro(AutoRemesh, bool);
+  vtkLigamentOptionBooleanMacro(AutoRemesh, Options.autoRemesh);
 
   /// The share (0..1) of tetrahedra above MaxRadiusEdgeRatio accepted without remeshing
   /// (default 0.01).
-  vtkSetMacro(MaxShareAboveBound, double);
-  vtkGetMacro(MaxShareAboveBound, double);
+  vtkLigamentOptionMacro(MaxShareAboveBound, double, Options.maxShareAboveBound);
 
   /// Compute the cell array FiberDirection (default on; needs contact labels 1 and 2).
-  vtkSetMacro(ComputeFiberDirection, bool);
-  vtkGetMacro(ComputeFiberDirection, bool);
-  vtkBooleanMacro(ComputeFiberDirection, bool);
+  vtkLigamentOptionBooleanMacro(ComputeFiberDirection, ComputeFiberDirection);
 
   /// The integer point array whose nonzero vertices stay fixed when remeshing (default
   /// "BoneContact"); missing arrays are fine (nothing is fixed).
-  vtkSetStdStringFromCharMacro(LabelArrayName);
-  vtkGetCharFromStdStringMacro(LabelArrayName);
+  vtkLigamentStringMacro(LabelArrayName, LabelArrayName);
 
 protected:
-  /// The defaults of ligament::TetrahedralizeOptions (Filters/Core/ligament/Tetrahedralize.h).
   vtkTetrahedralizeLigament();
   ~vtkTetrahedralizeLigament() override = default;
   int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  double MaxRadiusEdgeRatio;
-  double MinDihedralAngle;
-  double MaxVolume;
-  bool PreserveBoundary;
-  double TargetEdgeLength;
-  bool AutoRemesh;
-  double MaxShareAboveBound;
+#ifndef __VTK_WRAP__
+  /// The properties (defaults: the core's); the thickness is read per run.
+  ligament::TetrahedralizeOptions Options;
+#endif
   bool ComputeFiberDirection = true;
   std::string LabelArrayName = "BoneContact";
 

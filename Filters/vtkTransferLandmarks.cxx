@@ -60,21 +60,6 @@ vtkTransferLandmarks::vtkTransferLandmarks()
 {
   this->SetPortTypes({ "vtkPolyData", "vtkPolyData", "vtkPointSet?" },
     { "vtkPolyData", "vtkPolyData" });
-  const ligament::LandmarkTransferOptions d;
-  this->Mirror = static_cast<int>(d.rigid.mirror);
-  this->ObservationNoise = d.observationNoise;
-  this->PoseEstimation = static_cast<int>(d.poseEstimation);
-  this->MaximumPoseRefinements = d.poseRefinements;
-}
-
-void vtkTransferLandmarks::PrintSelf(ostream& os, vtkIndent indent)
-{
-  this->Superclass::PrintSelf(os, indent);
-  os << indent << "Mirror: " << this->Mirror << "\n";
-  os << indent << "ObservationNoise: " << this->ObservationNoise << "\n";
-  os << indent << "PoseEstimation: " << this->PoseEstimation << "\n";
-  os << indent << "MaximumPoseRefinements: " << this->MaximumPoseRefinements << "\n";
-  os << indent << "EstimateScale: " << this->EstimateScale << "\n";
 }
 
 int vtkTransferLandmarks::RequestLigamentData(
@@ -129,10 +114,10 @@ int vtkTransferLandmarks::RequestLigamentData(
       model.landmarks.push_back(l);
     }
   }
-  LandmarkTransferOptions to;
+  LandmarkTransferOptions to = this->TransferOptions;
   // Sides from the field data (BuildShapeModel / ShapeModelReader: the training shapes'
   // side; PrepareBone: the bone's) decide Automatic mirroring (ligament::decideMirror).
-  const MirrorDecision side = decideMirror(static_cast<MirrorMode>(this->Mirror),
+  const MirrorDecision side = decideMirror(this->TransferOptions.rigid.mirror,
     lvtk::stringField(modelIn, "Side"), lvtk::stringField(boneIn, "Side"), kWhat);
   if (!side.warning.empty())
     this->Warn(side.warning);
@@ -140,11 +125,8 @@ int vtkTransferLandmarks::RequestLigamentData(
   const std::string& mirrorReason = side.reason;
   to.rigid.threads = opt.threads;
   to.fitting = opt.fitting;
-  to.observationNoise = this->ObservationNoise;
   to.progress = this->Progress(isModel ? 0.0 : 0.2, 1.0);
   to.alignRigidly = opt.alignRigidly;
-  to.poseEstimation = static_cast<ligament::PoseEstimation>(this->PoseEstimation);
-  to.poseRefinements = this->MaximumPoseRefinements;
   // Scale: automatic = on for a Gaussian process built here on a plain reference surface
   // (its kernel has no uniform scale), off for a shape model (PCA models of bones of
   // different lengths carry the length as modes).
@@ -206,7 +188,7 @@ int vtkTransferLandmarks::RequestLigamentData(
   lvtk::addField(fd, "FittingIterations", static_cast<double>(r.fittingIterations));
   lvtk::addField(fd, "FittingEvaluations", static_cast<double>(r.fittingEvaluations));
   static const char* const poseNames[] = { "joint", "alternating", "off" };
-  lvtk::addField(fd, "PoseEstimation", std::string(poseNames[this->PoseEstimation]));
+  lvtk::addField(fd, "PoseEstimation", std::string(poseNames[this->GetPoseEstimation()]));
   std::vector<double> T;
   for (int a = 0; a < 4; ++a)
     for (int b = 0; b < 4; ++b)

@@ -27,46 +27,44 @@
 
 #include "vtkShapeModelAlgorithm.h"
 
+#ifndef __VTK_WRAP__
+#include "LandmarkTransfer.h"
+#endif
+
 class LIGAMENTMODELINGFILTERS_EXPORT vtkTransferLandmarks : public vtkShapeModelAlgorithm
 {
 public:
   static vtkTransferLandmarks* New();
   vtkTypeMacro(vtkTransferLandmarks, vtkShapeModelAlgorithm);
-  void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// 0 off, 1 mirror the model first (left <-> right), 2 try both. Default 0.
-  vtkSetClampMacro(Mirror, int, 0, 2);
-  vtkGetMacro(Mirror, int);
+  vtkLigamentOptionClampMacro(Mirror, int, TransferOptions.rigid.mirror, 0, 2);
   /// Standard deviation (mm) of the surface observations in the posterior; <= 0 (default):
   /// the RMS fit distance, at least 0.05 mm.
-  vtkSetMacro(ObservationNoise, double);
-  vtkGetMacro(ObservationNoise, double);
+  vtkLigamentOptionMacro(ObservationNoise, double, TransferOptions.observationNoise);
   /// How the pose is estimated after the rigid alignment of the mean: 0 joint (the six rigid
   /// parameters optimised with the shape coefficients), 1 alternating (refits at a fixed pose
   /// and rigid re-alignments, at most MaximumPoseRefinements; default), 2 off (the mean's
   /// rigid pose). Defaults: ligament::LandmarkTransferOptions.
-  vtkSetClampMacro(PoseEstimation, int, 0, 2);
-  vtkGetMacro(PoseEstimation, int);
+  vtkLigamentOptionClampMacro(PoseEstimation, int, TransferOptions.poseEstimation, 0, 2);
   /// Alternating pose estimation only: at most this many rigid re-alignments of the fitted
   /// model, each followed by a refit. Default 10; 0 = align the mean only.
-  vtkSetClampMacro(MaximumPoseRefinements, int, 0, 100);
-  vtkGetMacro(MaximumPoseRefinements, int);
+  vtkLigamentOptionClampMacro(MaximumPoseRefinements, int, TransferOptions.poseRefinements, 0, 100);
   /// One uniform scale estimated with the pose (similarity model -> bone): 0 off, 1 on,
   /// 2 automatic (default): on when the Model is a plain reference surface (the Gaussian
   /// process built on it has no length variation), off for a shape model (a PCA model of
   /// bones of different lengths has its length modes). Field data Scale, ScaleEstimation.
-  vtkSetClampMacro(EstimateScale, int, 0, 2);
-  vtkGetMacro(EstimateScale, int);
+  vtkLigamentOptionClampMacro(EstimateScale, int, EstimateScale, 0, 2);
 
 protected:
   vtkTransferLandmarks();
   ~vtkTransferLandmarks() override = default;
   int RequestLigamentData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int Mirror;
-  double ObservationNoise;
-  int PoseEstimation;
-  int MaximumPoseRefinements;
+#ifndef __VTK_WRAP__
+  /// The transfer properties (defaults: the core's); the rest is set per run.
+  ligament::LandmarkTransferOptions TransferOptions;
+#endif
   int EstimateScale = 2;
 
 private:

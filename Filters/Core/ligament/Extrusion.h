@@ -13,7 +13,9 @@ class Bone;
 
 struct ExtrusionOptions
 {
-  double thickness = 1.0; ///< mm, > 0
+  /// mm, > 0. Default 1.3 mm: the mean thickness of the interosseous membrane's central band
+  /// (Noda et al. 2009); the ExtrudeLigament filter takes its default from here.
+  double thickness = 1.3;
   /// false: the sheet is the bottom face (its bone-contact vertices stay exactly on the bone
   /// vertices) and the top face is offset by +thickness along the normals;
   /// true: the sheet is the mid-surface (offsets -t/2 and +t/2).
