@@ -21,10 +21,6 @@ vtkCrossValidateShapeModel::vtkCrossValidateShapeModel()
   this->SetPortTypes({ "vtkDataObject", "vtkDataObject?" }, { "vtkTable" });
 }
 
-void vtkCrossValidateShapeModel::PrintSelf(ostream& os, vtkIndent indent)
-{
-  this->Superclass::PrintSelf(os, indent);
-}
 
 int vtkCrossValidateShapeModel::RequestLigamentData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)

@@ -21,7 +21,6 @@ class LIGAMENTMODELINGFILTERS_EXPORT vtkCrossValidateShapeModel : public vtkShap
 public:
   static vtkCrossValidateShapeModel* New();
   vtkTypeMacro(vtkCrossValidateShapeModel, vtkShapeModelAlgorithm);
-  void PrintSelf(ostream& os, vtkIndent indent) override;
 
   // Kernel, low-rank, fitting and model-building parameters: see vtkShapeModelAlgorithm.
 

@@ -53,8 +53,10 @@
   virtual void Set##name(const char* _arg);                                                     \
   virtual const char* Get##name()
 #else
-#define vtkLigamentOptionAccessors(name, type, member, value)                                   \
-  virtual void Set##name(type _arg)                                                             \
+/// Set<name>(settype) storing `value` (of _arg) into `member`, Get<name>() returning
+/// `result`, and the PrintSelf line.
+#define vtkLigamentAccessors(name, settype, gettype, member, value, result)                     \
+  virtual void Set##name(settype _arg)                                                          \
   {                                                                                             \
     const auto _v = static_cast<decltype(this->member)>(value);                                 \
     if (this->member != _v)                                                                     \
@@ -63,28 +65,20 @@
       this->Modified();                                                                         \
     }                                                                                           \
   }                                                                                             \
-  virtual type Get##name() { return static_cast<type>(this->member); }                         \
+  virtual gettype Get##name() { return result; }                                                \
   const bool Printed##name = this->PrintedProperties.Add(#name, [this](ostream& _os) { _os << this->Get##name(); })
 #define vtkLigamentOptionMacro(name, type, member)                                              \
-  vtkLigamentOptionAccessors(name, type, member, _arg)
+  vtkLigamentAccessors(name, type, type, member, _arg, static_cast<type>(this->member))
 #define vtkLigamentOptionClampMacro(name, type, member, min, max)                               \
-  vtkLigamentOptionAccessors(name, type, member, (_arg < (min) ? (min) : (_arg > (max) ? (max) : _arg)))
+  vtkLigamentAccessors(name, type, type, member,                                                \
+    (_arg < (min) ? (min) : (_arg > (max) ? (max) : _arg)), static_cast<type>(this->member))
 #define vtkLigamentOptionBooleanMacro(name, member)                                             \
   vtkLigamentOptionMacro(name, bool, member);                                                   \
   virtual void name##On() { this->Set##name(true); }                                            \
   virtual void name##Off() { this->Set##name(false); }
 #define vtkLigamentStringMacro(name, member)                                                    \
-  virtual void Set##name(const char* _arg)                                                      \
-  {                                                                                             \
-    const std::string _v = _arg ? _arg : "";                                                    \
-    if (this->member != _v)                                                                     \
-    {                                                                                           \
-      this->member = _v;                                                                        \
-      this->Modified();                                                                         \
-    }                                                                                           \
-  }                                                                                             \
-  virtual const char* Get##name() { return this->member.c_str(); }                             \
-  const bool Printed##name = this->PrintedProperties.Add(#name, [this](ostream& _os) { _os << this->Get##name(); })
+  vtkLigamentAccessors(name, const char*, const char*, member, std::string(_arg ? _arg : ""),  \
+    this->member.c_str())
 /// The properties a filter prints in PrintSelf, registered by the vtkLigament*Macro
 /// (vtkLigamentAlgorithm and vtkLigamentWriter print them after their own).
 struct LIGAMENTMODELINGFILTERS_EXPORT vtkLigamentPrintedProperties
