@@ -1,8 +1,4 @@
 <!DOCTYPE PickedPoints>
 <PickedPoints>
- <DocumentData>
-  <DataFileName name="" />
-  <templateName name="" />
- </DocumentData>
  <point x="0.0" y="0.0" z="0.0" active="1" name="A" />
 </PickedPoints>
