@@ -1,40 +1,40 @@
-"""Reader and validator of ligament definition files (Data/iom_definition.json).
+"""The ligament definition (Data/iom_definition.json) as Python objects.
 
 A definition names the two bones (BoneA, BoneB), the ligaments, and for each ligament its
 landmarks (label, bone, anatomical position as a percentage of bone length from the distal
 end, source), how its end points are given (four landmarks, or one mid-point per bone plus a
-width), its width and thickness in mm and the sheet sample counts. Plain Python (json), no
-ParaView needed::
+width), its width and thickness in mm and the sheet sample counts.
+
+The file is read and validated by the plugin's LigamentDefinitionReader (the C++
+ligament::parseLigamentDefinition, Filters/Core/ligament/LigamentDefinition*): this module
+only turns its table (one row per ligament) and field data into objects, so it needs
+pvpython / pvbatch (also connected to a pvserver; the plugin is loaded when needed)::
 
     from ligament_modeling.definition import load_definition
     d = load_definition()                 # the project's Data/iom_definition.json
     for lig in d.ligaments: print(lig.name, lig.mode, lig.labels())
 
-    python3 -m ligament_modeling.definition [FILE]   # validate and list
+    pvpython -m ligament_modeling.definition [FILE]   # validate and list (PYTHONPATH=Python)
 
-Every problem raises DefinitionError naming the file and the field, for example
-``iom_definition.json: ligaments[2].landmarks[0].percent_of_length: must be a number in
-0..100, got "62%"``.
+Every problem raises DefinitionError with the reader's message, naming the file and the
+field, for example ``iom_definition.json: ligaments[2].landmarks[0].percent_of_length: must
+be a number, got "62%"``.
 """
 
-import json
 import os
 import sys
 from dataclasses import dataclass, field
 
-try:
-    from . import LigamentError
-except ImportError:  # run as a plain script
-    class LigamentError(RuntimeError):
-        pass
+if __package__ in (None, ""):  # run as a plain script: import the package beside it
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    __package__ = "ligament_modeling"
+
+from . import LigamentError  # noqa: E402
 
 __all__ = ["DefinitionError", "Landmark", "Ligament", "Definition", "default_path",
-           "load_definition", "parse_definition", "MODES"]
+           "load_definition", "MODES"]
 
 MODES = {"four_landmarks": 0, "mid_point_width": 1}   # value = LigamentSheet EndPointMode
-ROLES = {"four_landmarks": ("BoneA1", "BoneA2", "BoneB1", "BoneB2"),
-         "mid_point_width": ("BoneAMid", "BoneBMid")}
-BONE_ROLES = ("BoneA", "BoneB")
 
 
 class DefinitionError(LigamentError):
@@ -64,6 +64,10 @@ class Ligament:
     inter_samples: int
     width_source: str = ""
     thickness_source: str = ""
+    samples_source: str = ""
+    width_note: str = ""
+    thickness_note: str = ""
+    samples_note: str = ""
 
     @property
     def end_point_mode(self):
@@ -103,8 +107,7 @@ class Definition:
     name: str
     bones: dict                  # {"BoneA": "radius", "BoneB": "ulna"}
     ligaments: list              # of Ligament
-    sources: dict = field(default_factory=dict)
-    raw: dict = field(default_factory=dict)
+    sources: dict = field(default_factory=dict)   # key -> {"citation": ..., "doi": ...}
 
     def ligament(self, name):
         for lig in self.ligaments:
@@ -139,168 +142,80 @@ def default_path():
     return os.path.join(os.path.dirname(os.path.dirname(here)), "Data", "iom_definition.json")
 
 
-def load_definition(path=None):
-    """Read and validate a definition file (default: the project's IOM definition)."""
-    path = path or default_path()
-    name = os.path.basename(path)
+def _read_table(path):
+    """The LigamentDefinitionReader's output for `path` (a vtkTable); DefinitionError with
+    the reader's message (naming the file and the field) when it refuses the file."""
+    import contextlib
+    from . import fetch, is_remote, load_plugin, local_pipelines, status_text
     try:
-        with open(path, "r", encoding="utf-8") as f:
-            text = f.read()
-    except OSError as e:
-        raise DefinitionError("%s: cannot read ligament definition: %s" % (path, e.strerror))
+        load_plugin()
+        from paraview import simple
+    except ImportError:
+        raise DefinitionError("%s: reading a ligament definition needs ParaView: run with "
+                              "pvpython or pvbatch" % path)
+    reader = simple.LigamentDefinitionReader(FileName=path)
+    # every process reads the whole file itself (under MPI ParaView's update would give the
+    # table to piece 0 only); connected to a pvserver, the server reads it
+    whole = contextlib.nullcontext() if is_remote() else local_pipelines()
     try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise DefinitionError("%s: not valid JSON (line %d, column %d: %s)"
-                              % (name, e.lineno, e.colno, e.msg))
-    return parse_definition(data, path)
+        try:
+            with whole:
+                return fetch(reader, "LigamentDefinitionReader")
+        except LigamentError as e:
+            raise DefinitionError(status_text(reader, "ErrorText") or str(e)) from None
+    finally:
+        simple.Delete(reader)
 
 
-class _Checker:
-    def __init__(self, source):
-        self.source = source
+def _from_table(table, path):
+    fd = table.GetFieldData()
 
-    def fail(self, where, message):
-        raise DefinitionError("%s: %s: %s" % (self.source, where, message))
+    def field_text(name):
+        return fd.GetAbstractArray(name).GetValue(0)
 
-    def get(self, obj, key, where, kind, required=True, default=None):
-        path = "%s.%s" % (where, key) if where else key
-        if not isinstance(obj, dict):
-            self.fail(where or "(top level)", "must be an object")
-        if key not in obj:
-            if required:
-                self.fail(path, "missing")
-            return default
-        v = obj[key]
-        if kind == "number":
-            if isinstance(v, bool) or not isinstance(v, (int, float)):
-                self.fail(path, "must be a number, got %s" % json.dumps(v))
-            return float(v)
-        if kind == "int":
-            if isinstance(v, bool) or not isinstance(v, int):
-                self.fail(path, "must be an integer, got %s" % json.dumps(v))
-            return v
-        if kind == "str":
-            if not isinstance(v, str) or not v.strip():
-                self.fail(path, "must be a non-empty string, got %s" % json.dumps(v))
-            return v
-        if kind == "list":
-            if not isinstance(v, list):
-                self.fail(path, "must be a list, got %s" % json.dumps(v)[:60])
-            return v
-        if kind == "dict":
-            if not isinstance(v, dict):
-                self.fail(path, "must be an object, got %s" % json.dumps(v)[:60])
-            return v
-        return v
+    def strings(name):
+        a = fd.GetAbstractArray(name)
+        return [a.GetValue(k) for k in range(a.GetNumberOfValues())]
 
-
-def parse_definition(data, source="<definition>"):
-    """Validate a definition already parsed from JSON; returns a Definition."""
-    c = _Checker(os.path.basename(source) if source else "<definition>")
-    if not isinstance(data, dict):
-        c.fail("(top level)", "must be a JSON object")
-    version = c.get(data, "format_version", "", "int")
-    if version != 1:
-        c.fail("format_version", "unsupported version %r (this reader knows 1)" % version)
-    name = c.get(data, "name", "", "str")
-    bones_raw = c.get(data, "bones", "", "dict")
-    bones = {}
-    for role in BONE_ROLES:
-        b = c.get(bones_raw, role, "bones", "dict")
-        bones[role] = c.get(b, "name", "bones.%s" % role, "str")
-    if bones["BoneA"] == bones["BoneB"]:
-        c.fail("bones", "BoneA and BoneB must be different bones")
-    sources = c.get(data, "sources", "", "dict", required=False, default={})
-    defaults = c.get(data, "defaults", "", "dict", required=False, default={})
-    d_intra = c.get(defaults, "intra_bone_samples", "defaults", "int", False, 10)
-    d_inter = c.get(defaults, "inter_bone_samples", "defaults", "int", False, 12)
-    d_thick = c.get(defaults, "thickness_mm", "defaults", "number", False, None)
-
-    def check_source(obj, key, where):
-        s = c.get(obj, key, where, "str", required=False, default="")
-        if s and sources and s not in sources:
-            c.fail("%s.%s" % (where, key), "unknown source %r (sources: %s)"
-                   % (s, ", ".join(sorted(sources))))
-        return s
-
-    ligs_raw = c.get(data, "ligaments", "", "list")
-    if not ligs_raw:
-        c.fail("ligaments", "must list at least one ligament")
-    ligaments, seen_names, seen_labels = [], set(), {}
-    for i, lr in enumerate(ligs_raw):
-        w = "ligaments[%d]" % i
-        lname = c.get(lr, "name", w, "str")
-        if lname in seen_names:
-            c.fail(w + ".name", "duplicate ligament name %r" % lname)
-        seen_names.add(lname)
-        mode = c.get(lr, "end_point_mode", w, "str")
-        if mode not in MODES:
-            c.fail(w + ".end_point_mode", "must be one of %s, got %r"
-                   % (", ".join(MODES), mode))
-        lms_raw = c.get(lr, "landmarks", w, "list")
-        lms = []
-        for k, lmr in enumerate(lms_raw):
-            wk = "%s.landmarks[%d]" % (w, k)
-            role = c.get(lmr, "role", wk, "str")
-            label = c.get(lmr, "label", wk, "str")
-            bone = c.get(lmr, "bone", wk, "str")
-            if bone not in BONE_ROLES:
-                c.fail(wk + ".bone", "must be BoneA or BoneB, got %r" % bone)
-            pct = c.get(lmr, "percent_of_length", wk, "number")
-            if not 0.0 <= pct <= 100.0:
-                c.fail(wk + ".percent_of_length", "must be in 0..100, got %g" % pct)
-            if role not in ROLES[mode]:
-                c.fail(wk + ".role", "must be one of %s for end_point_mode %s, got %r"
-                       % (", ".join(ROLES[mode]), mode, role))
-            if not role.startswith(bone):
-                c.fail(wk + ".bone", "role %s is on %s, not %s" % (role, role[:5], bone))
-            if label in seen_labels:
-                c.fail(wk + ".label", "duplicate landmark label %r (also %s)"
-                       % (label, seen_labels[label]))
-            seen_labels[label] = wk
-            lms.append(Landmark(role, label, bone, pct, check_source(lmr, "source", wk),
-                                lmr.get("note", "") if isinstance(lmr.get("note", ""), str)
-                                else ""))
-        roles = [lm.role for lm in lms]
-        if sorted(roles) != sorted(ROLES[mode]):
-            c.fail(w + ".landmarks", "%s needs exactly the roles %s, got %s"
-                   % (mode, ", ".join(ROLES[mode]), ", ".join(roles) or "none"))
-        width = c.get(lr, "width_mm", w, "number", required=(mode == "mid_point_width"),
-                      default=float("nan"))
-        wa = c.get(lr, "bone_a_width_mm", w, "number", False, width)
-        wb = c.get(lr, "bone_b_width_mm", w, "number", False, width)
-        for key, v in (("width_mm", width), ("bone_a_width_mm", wa), ("bone_b_width_mm", wb)):
-            if v == v and not 0.0 < v <= 100.0:
-                c.fail("%s.%s" % (w, key), "must be in (0, 100] mm, got %g" % v)
-        thick = c.get(lr, "thickness_mm", w, "number", required=d_thick is None,
-                      default=d_thick)
-        if not 0.0 < thick <= 10.0:
-            c.fail(w + ".thickness_mm", "must be in (0, 10] mm, got %g" % thick)
-        intra = c.get(lr, "intra_bone_samples", w, "int", False, d_intra)
-        inter = c.get(lr, "inter_bone_samples", w, "int", False, d_inter)
-        for key, v in (("intra_bone_samples", intra), ("inter_bone_samples", inter)):
-            if not 2 <= v <= 1000:
-                c.fail("%s.%s" % (w, key), "must be an integer in 2..1000, got %d" % v)
-        check_source(lr, "samples_source", w)
+    bones = {"BoneA": field_text("BoneAName"), "BoneB": field_text("BoneBName")}
+    sources = {k: {"citation": c, "doi": doi} for k, c, doi in
+               zip(strings("SourceKeys"), strings("SourceCitations"), strings("SourceDOIs"))}
+    ligaments = []
+    for i in range(table.GetNumberOfRows()):
+        def cell(col):
+            return table.GetColumnByName(col).GetValue(i)
+        lms = [Landmark(role, cell(role), role[:5], float(cell(role + "Percent")),
+                        cell(role + "Source"), cell(role + "Note"))
+               for role in cell("LandmarkRoles").split(",")]
         ligaments.append(Ligament(
-            name=lname, full_name=c.get(lr, "full_name", w, "str", False, lname), mode=mode,
-            landmarks=lms, width_a=wa, width_b=wb, thickness=thick, intra_samples=intra,
-            inter_samples=inter, width_source=check_source(lr, "width_source", w),
-            thickness_source=check_source(lr, "thickness_source", w)))
-    return Definition(path=source, name=name, bones=bones, ligaments=ligaments,
-                      sources=sources, raw=data)
+            name=cell("Name"), full_name=cell("FullName"), mode=cell("Mode"), landmarks=lms,
+            width_a=float(cell("WidthA")), width_b=float(cell("WidthB")),
+            thickness=float(cell("Thickness")), intra_samples=int(cell("IntraBoneSamples")),
+            inter_samples=int(cell("InterBoneSamples")), width_source=cell("WidthSource"),
+            thickness_source=cell("ThicknessSource"), samples_source=cell("SamplesSource"),
+            width_note=cell("WidthNote"), thickness_note=cell("ThicknessNote"),
+            samples_note=cell("SamplesNote")))
+    return Definition(path=path, name=field_text("DefinitionName"), bones=bones,
+                      ligaments=ligaments, sources=sources)
+
+
+def load_definition(path=None):
+    """Read and validate a definition file (default: the project's IOM definition) with the
+    plugin's LigamentDefinitionReader; DefinitionError names the file and the field."""
+    path = path or default_path()
+    return _from_table(_read_table(path), path)
 
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     if argv and argv[0] in ("-h", "--help"):
-        print("usage: python3 -m ligament_modeling.definition [FILE]\n"
-              "Validate a ligament definition (default Data/iom_definition.json) and list it.")
+        print("usage: pvpython -m ligament_modeling.definition [FILE]\n"
+              "Validate a ligament definition (default Data/iom_definition.json) with the "
+              "plugin's LigamentDefinitionReader and list it.")
         return 0
     try:
         print(load_definition(argv[0] if argv else None).describe())
-    except DefinitionError as e:
+    except LigamentError as e:
         print("error: %s" % e, file=sys.stderr)
         return 1
     return 0

@@ -1,5 +1,6 @@
-"""Checks of Data/iom_definition.json and its reader/validator
-(Python/ligament_modeling/definition.py). Plain Python; runs under pvpython."""
+"""Checks of Data/iom_definition.json and of Python/ligament_modeling/definition.py, whose
+objects come from the plugin's LigamentDefinitionReader (the C++ validation): a broken file
+is a DefinitionError with the reader's message, naming the file and the field. pvpython."""
 import copy
 import json
 import os
@@ -11,8 +12,7 @@ SRC = os.environ.get("LIGAMENT_SOURCE_DIR",
                      os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 sys.path.insert(0, os.path.join(SRC, "Python"))
 from ligament_modeling import LigamentError  # noqa: E402
-from ligament_modeling.definition import (DefinitionError, load_definition,  # noqa: E402
-                                          parse_definition)
+from ligament_modeling.definition import DefinitionError, load_definition  # noqa: E402
 
 PATH = os.path.join(SRC, "Data", "iom_definition.json")
 
@@ -33,6 +33,7 @@ class Definition(unittest.TestCase):
         self.assertEqual(d.names(), ["CB", "AB", "DOAC", "DOB", "POC"])
         self.assertEqual(d.bones, {"BoneA": "radius", "BoneB": "ulna"})
         self.assertIn("10.1016/j.jhsa.2008.10.025", json.dumps(d.sources))
+        self.assertEqual(d.sources["noda2009"]["doi"], self.raw["sources"]["noda2009"]["doi"])
         got = {lm.label: lm.percent for lig in d.ligaments for lm in lig.landmarks}
         self.assertEqual(got, {k: float(v) for k, v in NODA.items()})
         for lig in d.ligaments:
@@ -59,6 +60,9 @@ class Definition(unittest.TestCase):
         self.assertIn("EXPERIMENTAL", raw["AB"]["width_note"])
         self.assertIn("ASSUMPTION", raw["POC"]["width_note"])
         self.assertEqual(raw["POC"]["width_source"], "project")
+        for lig in d.ligaments:   # the reader's notes and sources, as in the file
+            self.assertEqual(lig.width_note, raw[lig.name].get("width_note", ""), lig.name)
+            self.assertEqual(lig.width_source, raw[lig.name].get("width_source", ""), lig.name)
         self.assertIn("CB", d.describe())
         with self.assertRaises(DefinitionError):
             d.ligament("XYZ")
@@ -66,8 +70,12 @@ class Definition(unittest.TestCase):
     def broken(self, mutate):
         data = copy.deepcopy(self.raw)
         mutate(data)
-        with self.assertRaises(DefinitionError) as cm:
-            parse_definition(data, "/some/where/iom_definition.json")
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "iom_definition.json")
+            with open(path, "w") as f:
+                json.dump(data, f)
+            with self.assertRaises(DefinitionError) as cm:
+                load_definition(path)
         return str(cm.exception)
 
     def test_rejects_broken(self):
@@ -102,6 +110,9 @@ class Definition(unittest.TestCase):
             msg = self.broken(mutate)
             self.assertTrue(msg.startswith("iom_definition.json: "), msg)
             self.assertIn(field, msg)
+        # the file and the field of the C++ messages, word for word
+        self.assertIn("iom_definition.json: ligaments[2].landmarks[0].percent_of_length: must be "
+                      "a number, got \"62%\"", self.broken(cases[0][0]))
 
     def test_file_errors(self):
         with tempfile.TemporaryDirectory() as tmp:

@@ -93,7 +93,7 @@ for k in range(keys.GetNumberOfValues()):
     check(cites.GetValue(k) == src["citation"], "citation of %s" % keys.GetValue(k))
     check(dois.GetValue(k) == (src["doi"] or ""), "doi of %s" % keys.GetValue(k))
 
-# The Python reader agrees on what both give.
+# definition.py's objects are built from this reader's table: the same values.
 from ligament_modeling import definition  # noqa: E402
 d = definition.load_definition(PATH)
 check([l.name for l in d.ligaments] == [cell("Name", i) for i in range(rows)], "names as definition.py")

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -122,7 +123,14 @@ LigamentDefinition parseLigamentDefinition(const std::string& text, const std::s
   }
   catch (const json::parse_error& e)
   {
-    throw InputError(c.source + ": not valid JSON: " + e.what());
+    // "not valid JSON (line L, column C: what)", the position as nlohmann-json gives it
+    const std::string what = e.what();
+    static const std::regex at(R"(at line (\d+), column (\d+): (.*))");
+    std::smatch m;
+    if (std::regex_search(what, m, at))
+      throw InputError(c.source + ": not valid JSON (line " + m[1].str() + ", column " + m[2].str() +
+        ": " + m[3].str() + ")");
+    throw InputError(c.source + ": not valid JSON (" + what + ")");
   }
   if (!data.is_object())
     c.fail("(top level)", "must be a JSON object");
