@@ -194,7 +194,7 @@ class Job:
         for role in ("BoneA", "BoneB"):
             proxy, data = read_polydata(simple, self.paths[role],
                                         "%s (%s)" % (role, bones[role]))
-            check_bone(data, "%s (%s)" % (role, bones[role]), self.paths[role])
+            check_bone(simple, proxy, "%s (%s)" % (role, bones[role]), self.paths[role])
             self.bone_proxies[role], self.bone_data[role] = proxy, data
             log("%s = %s: %s (%d vertices, %d cells)" % (role, bones[role], self.paths[role],
                                                           data.GetNumberOfPoints(),

@@ -82,13 +82,29 @@ def _definition_labels(definition, bone):
     return [lab for lab, b, _ in definition.landmark_specs() if b.lower() == bone.lower()]
 
 
+def _training_error(error, items, side, bone):
+    """BuildShapeModel's refusal of mixed units (the core's rule, kMaxTrainingExtentRatio in
+    Filters/Core/shapemodel/ShapeModelBuilder.h, naming the shapes by their index) as an
+    InputError naming the training files; any other error as it is."""
+    msg = str(error)
+    if "mixed units" not in msg:
+        return error
+
+    def named(m):
+        i = int(m.group(1))
+        return "%s (%s)" % (m.group(0), items[i]["mesh"]) if i < len(items) else m.group(0)
+    return InputError("training meshes of %s %s: %s" % (side, bone,
+                                                        re.sub(r"shape (\d+)", named, msg)))
+
+
 def _read_training_group(simple, items, needed, definition, bone, side, training_dir, log):
     """Read one (bone, side) group of training meshes and landmark files: (shapes, landmark
-    polydata, extents, label sets, common labels). Refuses missing labels and mixed units."""
+    polydata, extents, label sets, common labels). Refuses bad bones (Check Bone) and missing
+    labels; mixed units are BuildShapeModel's refusal (_training_error)."""
     shapes, lmsets, extents, label_sets = [], [], [], []
     for it in items:
-        _, data = read_polydata(simple, it["mesh"], "training mesh", MESH_EXTENSIONS)
-        extents.append(check_units(data, it["mesh"], "training mesh"))
+        reader, data = read_polydata(simple, it["mesh"], "training mesh", MESH_EXTENSIONS)
+        extents.append(check_units(reader, it["mesh"], "training mesh").max_extent)
         _, pts = read_landmarks(simple, it["landmarks"])
         if it.get("mirror"):  # a bone of the other side, pooled (build_atlas pool_sides)
             from .realbones import mirrored_polydata
@@ -103,12 +119,6 @@ def _read_training_group(simple, items, needed, definition, bone, side, training
                                 os.path.basename(definition.path), bone,
                                 ", ".join(pts) or "none"))
         label_sets.append(pts)
-    if max(extents) > 5.0 * min(extents):
-        i, j = extents.index(min(extents)), extents.index(max(extents))
-        raise InputError("training meshes of %s %s have mixed units: %s is %.4g long, "
-                         "%s %.4g; scale them all to millimetres"
-                         % (side, bone, items[i]["mesh"], extents[i], items[j]["mesh"],
-                            extents[j]))
     # Labels carried in the model: those every landmark file of the group has.
     common = [l for l in label_sets[0] if all(l in s for s in label_sets[1:])]
     dropped = sorted({l for s in label_sets for l in s} - set(common))
@@ -198,12 +208,15 @@ def build_atlas(training_dir, output_dir, definition=None, bones=None, progress=
                 inputs = dict(Shapes=producer(simple, _multiblock(shapes)),
                               Landmarks=producer(simple, _multiblock(lmsets)))
             build = simple.BuildShapeModel(**inputs, **props)
-            if size > 1:
-                from . import update
-                update(build, "BuildShapeModel %s %s" % (side, bone))
-                model = local_output(build)  # rank 0: the model (builtin under MPI)
-            else:
-                model = fetch(build, "BuildShapeModel %s %s" % (side, bone))
+            try:
+                if size > 1:
+                    from . import update
+                    update(build, "BuildShapeModel %s %s" % (side, bone))
+                    model = local_output(build)  # rank 0: the model (builtin under MPI)
+                else:
+                    model = fetch(build, "BuildShapeModel %s %s" % (side, bone))
+            except LigamentError as e:
+                raise _training_error(e, items, side, bone) from None
             var = model.GetFieldData().GetArray("Variance")
             variance = [float(var.GetValue(i)) for i in range(var.GetNumberOfTuples())] \
                 if var is not None else []

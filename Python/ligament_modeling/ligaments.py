@@ -123,40 +123,7 @@ def read_polydata(simple, path, what, extensions=(".vtp",)):
     return reader, data
 
 
-# Plausible bone extents in mm (largest bounding-box side). Below: metre/centimetre-scaled.
-MIN_EXTENT_MM, MAX_EXTENT_MM = 10.0, 1500.0
-
-
-def check_bone(data, what, path):
-    """Bad bones are bad input (InputError: exit 2, nothing written), found before any work:
-    the checks of the filters' requireBoneSurface (Filters/Core/mesh/MeshChecks) that need no
-    topology: triangles present, finite coordinates, millimetres. Returns the largest extent."""
-    import numpy as np
-    from vtkmodules.util.numpy_support import vtk_to_numpy
-    if data.GetNumberOfPolys() == 0:
-        raise InputError("%s has no triangles (%d points, %d cells of other types): %s; give a "
-                         "triangle surface" % (what, data.GetNumberOfPoints(),
-                                               data.GetNumberOfCells(), path))
-    p = vtk_to_numpy(data.GetPoints().GetData()).astype(float)
-    bad = np.nonzero(~np.isfinite(p).all(axis=1))[0]
-    if len(bad):
-        raise InputError("%s: point %d has a non-finite coordinate (NaN or Inf): %s; fix or "
-                         "remove it" % (what, bad[0], path))
-    if np.abs(p).max() > 1e6:
-        raise InputError("%s: coordinates up to %g mm from the origin (limit 1e6 mm): %s is "
-                         "not in millimetres of a patient frame" % (what, np.abs(p).max(), path))
-    e = float((p.max(axis=0) - p.min(axis=0)).max())
-    if e < MIN_EXTENT_MM:
-        factor = "x1000 (metres)" if e < 1.0 else "x10 (centimetres) or x1000 (metres)"
-        raise InputError("%s %s is only %.4g units long in its largest extent: LigamentModeling "
-                         "works in millimetres and this looks metre- or centimetre-scaled; "
-                         "scale the mesh %s (e.g. ParaView's Transform filter) and try again"
-                         % (what, path, e, factor))
-    if e > MAX_EXTENT_MM:
-        raise InputError("%s %s is %.4g units long in its largest extent: more than %g mm, not a "
-                         "bone in millimetres (micrometres? scale it by 0.001)"
-                         % (what, path, e, MAX_EXTENT_MM))
-    return e
+from .bones import check_bone  # noqa: E402,F401  (the bone checks: bones.py, Check Bone)
 
 
 def landmark_polydata(labels, points):

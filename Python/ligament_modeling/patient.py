@@ -97,15 +97,10 @@ def _rigid(simple, moving, fixed, mirror, scaling=False):
     return rms, scale
 
 
-def _length(data):
-    """Extent of a mesh along its principal axis (mm)."""
-    import numpy as np
-    from vtkmodules.util.numpy_support import vtk_to_numpy
-    p = vtk_to_numpy(data.GetPoints().GetData()).astype(float)
-    c = p - p.mean(axis=0)
-    axis = np.linalg.svd(c, full_matrices=False)[2][0]
-    s = c @ axis
-    return float(s.max() - s.min())
+def _length(simple, source):
+    """Extent of a bone (proxy) along its principal axis (mm): Check Bone's MainAxisLength."""
+    from .bones import main_axis_length
+    return main_axis_length(simple, source)
 
 
 _BUILT = [0]
@@ -168,9 +163,8 @@ def _check_swapped(simple, names, given, data, bones, readers, log):
     as given."""
     import math
     a, b = names
-    mean = {n: fetch(readers[n], "the %s model" % n) for n in names}
-    model_ratio = math.log(_length(mean[a]) / _length(mean[b]))
-    ratio = math.log(_length(data[a]) / _length(data[b]))
+    model_ratio = math.log(_length(simple, readers[a]) / _length(simple, readers[b]))
+    ratio = math.log(_length(simple, bones[a]) / _length(simple, bones[b]))
     if abs(model_ratio) > math.log(1.03):
         log("bone check: length %s / %s %.3f (atlas means %.3f)"
             % (a, b, math.exp(ratio), math.exp(model_ratio)))

@@ -42,9 +42,11 @@ def _definition(definition):
     return definition
 
 
-def check_units(data, path, what):
-    """The bone checks of ligaments.check_bone (triangles, finite, millimetres)."""
-    return check_bone(data, what, path)
+def check_units(bone, path, what):
+    """The bone checks of bones.check_bone (Check Bone: triangles, finite, millimetres) on a
+    bone proxy or vtkPolyData; returns its BoneSize (max_extent, main_axis_length, mm)."""
+    from paraview import simple
+    return check_bone(simple, bone, what, path)
 
 
 def _proxy_props(proxy_xml_name, options, defaults):

@@ -348,7 +348,7 @@ def prepare_bone(simple, path, what, bone_type="radius", side=None, props=None, 
     for w in warnings:
         log("%s: warning: %s%s" % (what, w, _hint(w, option_prefix)))
     try:
-        check_bone(data, "prepared %s" % what, path)
+        check_bone(simple, prep, "prepared %s" % what, path)
     except InputError as e:
         raise InputError("%s (PrepareBone took the units as %s, x%s: check --units / "
                          "--scale-factor)" % (e, field(data, "Units"), field(data, "UnitScale")))

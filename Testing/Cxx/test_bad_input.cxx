@@ -92,7 +92,17 @@ TEST(BadInput, BonesInMetresAndMicrometresAreRefused)
     requireBoneSurface(transformed(bone, 1e3, Vec3::Zero()), "BoneA", nullptr);
   });
   EXPECT_TRUE(contains(um, "micrometres")) << um;
+  EXPECT_TRUE(contains(um, "not a bone in millimetres")) << um;
   EXPECT_NO_THROW(requireBoneSurface(transformed(bone, 40.0, Vec3::Zero()), "BoneA", nullptr));
+  // the factor to apply: below 1 unit only metres, below 10 centimetres or metres
+  const std::string m = messageOf([&] {
+    requireBoneSurface(transformed(bone, 1e-3, Vec3::Zero()), "BoneA", nullptr);
+  });
+  EXPECT_TRUE(contains(m, "Scale the mesh x1000 (metres) (for example")) << m;
+  const std::string cm = messageOf([&] {
+    requireBoneSurface(transformed(bone, 0.1, Vec3::Zero()), "BoneA", nullptr);
+  });
+  EXPECT_TRUE(contains(cm, "Scale the mesh x10 (centimetres) or x1000 (metres)")) << cm;
 }
 
 TEST(BadInput, BoundaryFacesRefusesNodesOutsideTheMesh)

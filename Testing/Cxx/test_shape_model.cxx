@@ -508,6 +508,29 @@ TEST(ShapeModelBuilder, Errors)
   EXPECT_TRUE(contains(messageOf([&] { GaussianKernel(1.0, -2.0); }), "sigma"));
 }
 
+TEST(ShapeModelBuilder, MixedUnitsAreRefusedNamingTheShapes)
+{
+  // one rule, kMaxUnitsRatio (8x, as RigidAlign's): 7.9x apart is one unit, 8.1x is not
+  const TriMesh a = boneLike(2);
+  auto scaled = [&](double k) {
+    TriMesh m = a;
+    for (auto& p : m.points)
+      p *= k;
+    return m;
+  };
+  EXPECT_EQ(kMaxUnitsRatio, 8.0);
+  EXPECT_NO_THROW(requireComparableExtents({ a, scaled(7.9), scaled(2.0) }, "shape model"));
+  const std::string msg =
+    messageOf([&] { requireComparableExtents({ scaled(2.0), a, scaled(8.1 * 2.0) }, "shape model"); });
+  EXPECT_TRUE(contains(msg, "shape model: mixed units: shape 1 is ")) << msg;
+  EXPECT_TRUE(contains(msg, "mm in its largest extent and shape 2 ")) << msg;
+  EXPECT_TRUE(contains(msg, "more than 8x apart")) << msg;
+  EXPECT_TRUE(contains(msg, "scale them all to millimetres")) << msg;
+  // buildShapeModel applies it before any work (cm beside mm)
+  const std::string built = messageOf([&] { buildShapeModel({ a, a, scaled(0.1) }, {}); });
+  EXPECT_TRUE(contains(built, "mixed units: shape 2 is")) << built;
+}
+
 TEST(ShapeAlignment, RecoversARigidMotion)
 {
   const TriMesh fixed = boneLike(3);

@@ -132,6 +132,19 @@ def field_data_checks():
     expect_error(lambda: simple.BuildShapeModel(Shapes=producer(multiblock(prepared)), **FAST),
                  ["shape(s) 0 were normalised", "shape(s) 1, 2, 3 were measured", "not comparable"],
                  "normalised mixed with measured")
+    # Mixed units (the core's kMaxUnitsRatio, 8x): shape 2 ten times larger (800 mm, a bone
+    # in mm itself), named by index against the smallest
+    big = vtkPolyData()
+    big.DeepCopy(SHAPES[2])
+    pts = vtk_to_numpy(big.GetPoints().GetData())
+    pts *= 10.0
+    big.GetPoints().Modified()
+    mixed_units = producer(multiblock(SHAPES[:2] + [big] + SHAPES[3:]))
+    for f in ("BuildShapeModel", "CrossValidateShapeModel"):
+        expect_error(lambda: getattr(simple, f)(Shapes=mixed_units, **FAST),
+                     ["shape model: mixed units: shape 0 is 8", "mm in its largest extent and "
+                      "shape 2 ", "more than 8x apart", "scale them all to millimetres"],
+                     "%s with mixed units" % f)
     # Left shapes mirrored by RigidAlign (Mirrored = 1) count as right; all normalised: a
     # warning, and the model is built.
     ok = [with_fields(s, Side=d, Mirrored=1.0 if d == "left" else 0.0, Units="normalised",

@@ -206,18 +206,20 @@ void requireMillimetreExtent(double extent, const std::string& what)
   {
     std::ostringstream os;
     os << what << ": the bone is " << extent << " units long in its largest extent, larger "
-       << "than any bone in millimetres (limit " << kMaxBoneExtentMM << " mm); this looks like "
-       << "micrometres (scale by 0.001) or a wrong scale factor. Scale the mesh to millimetres "
-       << "and try again";
+       << "than any bone in millimetres (limit " << kMaxBoneExtentMM << " mm): not a bone in "
+       << "millimetres; this looks like micrometres (scale by 0.001) or a wrong scale factor. "
+       << "Scale the mesh to millimetres and try again";
     throw InputError(os.str());
   }
   if (extent < kMinBoneExtentMM)
   {
     std::ostringstream os;
+    // below 1 unit no bone is in centimetres: only the metre factor is advised
+    const char* factor = extent < 1.0 ? "x1000 (metres)" : "x10 (centimetres) or x1000 (metres)";
     os << what << ": the bone is only " << extent
        << " units long in its largest extent; LigamentModeling works in millimetres and "
        << "this looks like metres (scale by 1000) or centimetres (scale by 10). Scale the mesh "
-       << "to millimetres (for example with the Transform filter) and try again";
+       << factor << " (for example with the Transform filter) and try again";
     throw InputError(os.str());
   }
 }

@@ -27,9 +27,6 @@ namespace
 const char* const kMovingName = "RigidAlign input Moving";
 const char* const kFixedName = "RigidAlign input Fixed";
 
-/// A size ratio beyond which two meshes are taken to be in different units (mm vs cm: 10).
-constexpr double kUnitsRatio = 8.0;
-
 using detail::threadCount;
 using detail::WorkPool;
 
@@ -526,7 +523,7 @@ RigidAlignmentResult alignRigid(
   const double extentFixed = requireAlignableSurface(fixed, kFixedName);
   const double ratio =
     std::max(extentMoving, extentFixed) / std::min(extentMoving, extentFixed);
-  if (ratio > kUnitsRatio)
+  if (ratio > kMaxUnitsRatio)
   {
     std::ostringstream os;
     os << kMovingName << " is " << extentMoving << " and " << kFixedName << " "

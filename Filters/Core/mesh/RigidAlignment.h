@@ -30,6 +30,13 @@ enum class MirrorMode
   Auto = 2, ///< try both (8 principal-axis candidates) and keep the better fit
 };
 
+/// The mixed-units rule: bone surfaces whose largest extents differ by more than this factor
+/// are taken to be in different units (mm against cm: 10, or m), not surfaces of one bone.
+/// RigidAlign refuses such a pair (a warning with AllowScaling), BuildShapeModel and
+/// CrossValidateShapeModel such a training collection (requireComparableExtents,
+/// shapemodel/ShapeModelBuilder.h), and with them the atlas tool.
+constexpr double kMaxUnitsRatio = 8.0;
+
 struct RigidAlignmentOptions
 {
   MirrorMode mirror = MirrorMode::Off;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -235,6 +236,33 @@ void shareRegistrations(ProcessGroup& group, const TriMesh& reference, int ref,
 
 } // namespace
 
+void requireComparableExtents(const std::vector<TriMesh>& shapes, const std::string& what)
+{
+  std::size_t small = 0, large = 0;
+  std::vector<double> extents;
+  for (const TriMesh& s : shapes)
+  {
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const Vec3& p : s.points)
+    {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    extents.push_back(s.points.empty() ? 0.0 : (hi - lo).maxCoeff());
+    if (extents.back() < extents[small])
+      small = extents.size() - 1;
+    if (extents.back() > extents[large])
+      large = extents.size() - 1;
+  }
+  if (!extents.empty() && extents[large] > kMaxUnitsRatio * extents[small])
+  {
+    throw InputError(what + ": mixed units: shape " + std::to_string(small) + " is " +
+      num(extents[small]) + " mm in its largest extent and shape " + std::to_string(large) + " " +
+      num(extents[large]) + " mm (more than " + num(kMaxUnitsRatio) +
+      "x apart); scale them all to millimetres");
+  }
+}
+
 ModelBuildingResult buildShapeModel(const std::vector<TriMesh>& shapes,
   const std::vector<LandmarkSet>& landmarks, const ModelBuildingOptions& o)
 {
@@ -259,6 +287,7 @@ ModelBuildingResult buildShapeModel(const std::vector<TriMesh>& shapes,
   {
     requireValidSurface(shapes[static_cast<std::size_t>(s)], "shape model training shape " + std::to_string(s));
   }
+  requireComparableExtents(shapes, "shape model");
   if (o.surfaceAlignment && !(o.alignmentLandmarkWeight > 0 && std::isfinite(o.alignmentLandmarkWeight)))
   {
     throw InputError("shape model: the alignment landmark weight must be > 0 (got " +

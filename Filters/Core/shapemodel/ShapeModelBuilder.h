@@ -6,6 +6,7 @@
 
 #include "GaussianProcess.h"
 #include "ProcessGroup.h"
+#include "RigidAlignment.h"
 #include "ShapeAlignment.h"
 #include "ShapeModel.h"
 #include "ShapeModelFitting.h"
@@ -19,6 +20,12 @@ namespace ligament
 
 /// Labelled landmarks of one shape: (label, position in mm).
 using LandmarkSet = std::vector<std::pair<std::string, Vec3>>;
+
+/// The mixed-units rule (kMaxUnitsRatio, mesh/RigidAlignment.h) on a training collection:
+/// throws InputError when the largest extents (mm) of `shapes` differ by more than that
+/// factor: "<what>: mixed units: shape i is X mm in its largest extent and shape j Y mm (more
+/// than 8x apart); scale them all to millimetres" (i the smallest, j the largest shape).
+void requireComparableExtents(const std::vector<TriMesh>& shapes, const std::string& what);
 
 struct PcaOptions
 {
@@ -92,8 +99,9 @@ struct ModelBuildingResult
 /// (the landmarks' Kabsch fit when >= 3 are given, else principal axes + ICP); the
 /// multi-scale GP on the reference, low-rank approximated; fitting it to every shape (landmark terms when landmarks are
 /// given); PCA of the registered meshes. `landmarks` is empty or has one set per shape, each
-/// with every label of the reference set. Throws InputError for < 2 shapes, bad kernel
-/// parameters, impossible ranks, landmark sets missing or missing labels.
+/// with every label of the reference set. Throws InputError for < 2 shapes, mixed units
+/// (requireComparableExtents), bad kernel parameters, impossible ranks, landmark sets missing
+/// or missing labels.
 ModelBuildingResult buildShapeModel(const std::vector<TriMesh>& shapes,
   const std::vector<LandmarkSet>& landmarks, const ModelBuildingOptions& options = {});
 
