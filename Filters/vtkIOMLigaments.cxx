@@ -11,7 +11,10 @@
 #include <vtkAppendPolyData.h>
 #include <vtkCommand.h>
 #include <vtkCompositeDataSet.h>
+#include <vtkDataArray.h>
 #include <vtkDataArraySelection.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
 #include <vtkExecutive.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
@@ -20,9 +23,14 @@
 #include <vtkPointSet.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
+#include <vtkTable.h>
 #include <vtksys/SystemTools.hxx>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
 #include <cctype>
 #include <dlfcn.h>
 #include <map>
@@ -90,8 +98,8 @@ void throwIfAborted(vtkAlgorithm* self, const std::string& where)
 
 /// Updates `last` (the end of an inner pipeline) and throws the first error of any of
 /// `filters` as an InputError prefixed with `context`; warnings go to the outer filter.
-void run(vtkIOMLigaments* self, vtkAlgorithm* last, const std::vector<vtkAlgorithm*>& filters,
-  double from, double to, const std::string& context)
+std::vector<std::string> run(vtkIOMLigaments* self, vtkAlgorithm* last,
+  const std::vector<vtkAlgorithm*>& filters, double from, double to, const std::string& context)
 {
   vtkNew<InnerWatcher> w;
   w->Outer = self;
@@ -121,7 +129,30 @@ void run(vtkIOMLigaments* self, vtkAlgorithm* last, const std::vector<vtkAlgorit
   throwIfAborted(self, "(" + context + ")");
   if (!w->Error.empty())
     throw ligament::InputError(kWhat + ": " + context + ": " + w->Error);
+  return w->Warnings;
 }
+
+/// The first value of a numeric field-data array, NaN when absent.
+double numericField(vtkDataObject* data, const std::string& name)
+{
+  vtkFieldData* fd = data ? data->GetFieldData() : nullptr;
+  vtkDataArray* a = fd ? fd->GetArray(name.c_str()) : nullptr;
+  if (!a || a->GetNumberOfTuples() == 0)
+    return std::numeric_limits<double>::quiet_NaN();
+  return a->GetComponent(0, 0);
+}
+
+// The Summary table's numeric columns from each step's field data (after Seconds,
+// SheetPoints, SheetCells and RadiusEdgeBound).
+const std::vector<std::string> kSheetFields = { "WidthA", "WidthB", "Length",
+  "IntraBoneSamples", "MaxContactShift" };
+const std::vector<std::string> kSolidFields = { "SheetArea", "Volume", "MeasuredThickness",
+  "MinThickness", "MaxThickness" };
+const std::vector<std::string> kTetFields = { "NumberOfTetrahedra", "MinRadiusEdgeRatio",
+  "MaxRadiusEdgeRatio", "ShareAboveRadiusEdgeBound", "TetrahedraAboveRadiusEdgeBound",
+  "MinDihedralAngle", "MaxDihedralAngle", "InvertedTetrahedra", "SurfaceRemeshed",
+  "RemeshEdgeLength", "FirstPassShareAboveBound", "FiberLength" };
+
 
 template <class T>
 vtkSmartPointer<T> copyOf(T* in)
@@ -135,10 +166,11 @@ vtkSmartPointer<T> copyOf(T* in)
 vtkIOMLigaments::vtkIOMLigaments()
 {
   // Outputs: the ligaments, the landmarks, the radius and the ulna with every ligament's
-  // contact vertices.
+  // contact vertices, the sheets, the solids, the summary.
   this->SetPortTypes(
     { "vtkPolyData", "vtkPolyData", "vtkPointSet?", "vtkPolyData?", "vtkPolyData?" },
-    { "vtkMultiBlockDataSet", "vtkPolyData", "vtkPolyData", "vtkPolyData" });
+    { "vtkMultiBlockDataSet", "vtkPolyData", "vtkPolyData", "vtkPolyData",
+      "vtkMultiBlockDataSet", "vtkMultiBlockDataSet", "vtkTable" });
   this->UpdateLigamentInfo();
 }
 
@@ -151,7 +183,19 @@ void vtkIOMLigaments::PrintSelf(ostream& os, vtkIndent indent)
      << indent << "Tetrahedralize: " << this->Tetrahedralize << "\n"
      << indent << "MaxRadiusEdgeRatio: " << this->MaxRadiusEdgeRatio << "\n"
      << indent << "Mirror: " << this->Mirror << "\n"
-     << indent << "LandmarksOntoCrest: " << this->LandmarksOntoCrest << "\n";
+     << indent << "LandmarksOntoCrest: " << this->LandmarksOntoCrest << "\n"
+     << indent << "ContinueOnFailure: " << this->ContinueOnFailure << "\n";
+}
+
+const std::vector<std::string>& vtkIOMLigaments::SummaryColumns()
+{
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c = { "Seconds", "SheetPoints", "SheetCells", "RadiusEdgeBound" };
+    for (const auto* list : { &kSheetFields, &kSolidFields, &kTetFields })
+      c.insert(c.end(), list->begin(), list->end());
+    return c;
+  }();
+  return columns;
 }
 
 std::string vtkIOMLigaments::DefaultDefinitionFile()
@@ -253,6 +297,14 @@ int vtkIOMLigaments::RequestLigamentData(
   using ligament::InputError;
   auto* output = vtkMultiBlockDataSet::GetData(outputVector, 0);
   auto* landmarksOut = vtkPolyData::GetData(outputVector, 1);
+  // No ligament's progress text before or after the run, however it ends (an observer of the
+  // next run must not see the last ligament of this one).
+  struct ClearText
+  {
+    vtkAlgorithm* Self;
+    ~ClearText() { this->Self->SetProgressText(nullptr); }
+  } clearText{ this };
+  this->SetProgressText(nullptr);
   this->UpdateProgress(0.0);
 
   const std::string file = this->GetResolvedDefinitionFile();
@@ -355,13 +407,38 @@ int vtkIOMLigaments::RequestLigamentData(
   }
   landmarksOut->ShallowCopy(landmarks);
 
-  output->SetNumberOfBlocks(static_cast<unsigned int>(chosen.size()));
-  const double span = (1.0 - start) / static_cast<double>(chosen.size());
-  for (std::size_t i = 0; i < chosen.size(); ++i)
+  auto* sheetsOut = vtkMultiBlockDataSet::GetData(outputVector, 4);
+  auto* solidsOut = vtkMultiBlockDataSet::GetData(outputVector, 5);
+  auto* summary = vtkTable::GetData(outputVector, 6);
+  const auto n = static_cast<unsigned int>(chosen.size());
+  for (auto* mb : { output, sheetsOut, solidsOut })
+    mb->SetNumberOfBlocks(n);
+  vtkNew<vtkStringArray> colName, colStatus, colError, colWarnings;
+  colName->SetName("Name");
+  colStatus->SetName("Status");
+  colError->SetName("Error");
+  colWarnings->SetName("Warnings");
+  std::map<std::string, vtkSmartPointer<vtkDoubleArray>> numbers;
+  for (const auto& c : SummaryColumns())
   {
-    throwIfAborted(this,
-      "after " + std::to_string(i) + " of " + std::to_string(chosen.size()) + " ligaments");
+    numbers[c] = vtkSmartPointer<vtkDoubleArray>::New();
+    numbers[c]->SetName(c.c_str());
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double span = (1.0 - start) / static_cast<double>(chosen.size());
+  for (unsigned int i = 0; i < n; ++i)
+  {
     const ligament::LigamentSpec& s = *chosen[i];
+    for (auto* mb : { output, sheetsOut, solidsOut })
+      mb->GetMetaData(i)->Set(vtkCompositeDataSet::NAME(), s.name.c_str());
+    // The stop point between ligaments: a progress observer sees the new text (the ligament
+    // about to be built) with the first progress event of that ligament and may Abort.
+    const double from = start + span * static_cast<double>(i);
+    this->SetProgressText(("ligament " + s.name + " (" + std::to_string(i + 1) + " of " +
+      std::to_string(n) + ")").c_str());
+    this->UpdateProgress(from);
+    throwIfAborted(this, "after " + std::to_string(i) + " of " + std::to_string(n) + " ligaments");
+    const auto t0 = std::chrono::steady_clock::now();
     vtkNew<vtkLigamentSheet> sheet;
     sheet->SetInputData(0, radius);
     sheet->SetInputData(1, ulna);
@@ -400,16 +477,68 @@ int vtkIOMLigaments::RequestLigamentData(
     std::vector<vtkAlgorithm*> steps = { sheet, solid };
     if (this->Tetrahedralize)
       steps.push_back(tets);
-    const double from = start + span * static_cast<double>(i);
-    run(this, last, steps, from, start + span * static_cast<double>(i + 1), "ligament " + s.name);
-    auto block = copyOf(vtkDataObject::SafeDownCast(last->GetOutputDataObject(0)));
-    output->SetBlock(static_cast<unsigned int>(i), block);
-    output->GetMetaData(static_cast<unsigned int>(i))->Set(vtkCompositeDataSet::NAME(), s.name.c_str());
+    std::vector<std::string> warnings;
+    std::string error;
+    try
+    {
+      warnings = run(this, last, steps, from, from + span, "ligament " + s.name);
+    }
+    catch (const ligament::InputError& e)
+    {
+      // Aborts are AlgorithmErrors: they always end the run.
+      if (!this->ContinueOnFailure)
+        throw;
+      error = e.what();
+      this->Warn(error + " (ContinueOnFailure: the next ligaments are still built)");
+    }
+    const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    colName->InsertNextValue(s.name);
+    colStatus->InsertNextValue(error.empty() ? "ok" : "failed");
+    colError->InsertNextValue(error);
+    std::string joined;
+    for (const auto& w : warnings)
+      joined += (joined.empty() ? "" : "\n") + w;
+    colWarnings->InsertNextValue(joined);
+    numbers["Seconds"]->InsertNextValue(seconds);
+    if (!error.empty())
+    {
+      // Empty blocks; the next ligament takes the bones as refined before this one.
+      for (auto* mb : { output, sheetsOut, solidsOut })
+        mb->SetBlock(i, nullptr);
+      for (const auto& c : SummaryColumns())
+      {
+        if (c != "Seconds")
+          numbers[c]->InsertNextValue(nan);
+      }
+      continue;
+    }
+    auto* sheetData = vtkPolyData::SafeDownCast(sheet->GetOutputDataObject(0));
+    auto* solidData = solid->GetOutputDataObject(0);
+    vtkDataObject* tetData = this->Tetrahedralize ? tets->GetOutputDataObject(0) : nullptr;
+    numbers["SheetPoints"]->InsertNextValue(static_cast<double>(sheetData->GetNumberOfPoints()));
+    numbers["SheetCells"]->InsertNextValue(static_cast<double>(sheetData->GetNumberOfCells()));
+    numbers["RadiusEdgeBound"]->InsertNextValue(this->Tetrahedralize ? this->MaxRadiusEdgeRatio : nan);
+    for (const auto& f : kSheetFields)
+      numbers[f]->InsertNextValue(numericField(sheetData, f));
+    for (const auto& f : kSolidFields)
+      numbers[f]->InsertNextValue(numericField(solidData, f));
+    for (const auto& f : kTetFields)
+      numbers[f]->InsertNextValue(numericField(tetData, f));
+    output->SetBlock(i, copyOf(vtkDataObject::SafeDownCast(last->GetOutputDataObject(0))));
+    sheetsOut->SetBlock(i, copyOf(vtkDataObject::SafeDownCast(sheetData)));
+    solidsOut->SetBlock(i, copyOf(solidData));
     // The next ligament inserts its contact points into the bones refined so far (their
     // vertex ids stay valid: refinement only appends vertices).
     radius = copyOf(vtkPolyData::SafeDownCast(solid->GetOutputDataObject(1)));
     ulna = copyOf(vtkPolyData::SafeDownCast(solid->GetOutputDataObject(2)));
   }
+  summary->AddColumn(colName);
+  summary->AddColumn(colStatus);
+  summary->AddColumn(colError);
+  summary->AddColumn(colWarnings);
+  for (const auto& c : SummaryColumns())
+    summary->AddColumn(numbers[c]);
   vtkPolyData::GetData(outputVector, 2)->ShallowCopy(radius);
   vtkPolyData::GetData(outputVector, 3)->ShallowCopy(ulna);
   ligament::vtk::addField(output->GetFieldData(), "DefinitionFile", file);

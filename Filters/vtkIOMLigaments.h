@@ -15,7 +15,20 @@
  * solid, or its tetrahedra). Output 1: the landmarks used (both bones). Outputs 2 and 3: the
  * radius and the ulna with the contact points of every ligament inserted as vertices
  * (ContactVertices 0; point array LigamentContact), the conforming bones of an FE model.
- * Progress is reported across the ligaments; Abort stops between and inside the steps.
+ * Output 4 (Sheets) and 5 (Solids): vtkMultiBlockDataSets with one block per chosen ligament,
+ * named after it: its Ligament Sheet output (field data WidthA, WidthB, Length,
+ * IntraBoneSamples, ...) and its Extrude Ligament output (SheetArea, Volume,
+ * MeasuredThickness, ...); the blocks of a failed ligament are empty. Output 6 (Summary): a
+ * vtkTable with one row per chosen ligament: Name, Status ("ok" / "failed"), Error, Warnings
+ * (one a line), Seconds, SheetPoints, SheetCells and every numeric field of the sheet, the
+ * solid and the tetrahedra (NaN where absent, see SummaryColumns()).
+ * ContinueOnFailure (default off): a failed ligament is a row with Status failed and its
+ * message (and a warning), the next ligaments go on with the bones refined so far; off, the
+ * first failure fails the filter as before.
+ * Progress is reported across the ligaments; the progress text is "ligament NAME (k of n)"
+ * while the k-th is built. Abort stops between and inside the steps: an Abort set by a
+ * progress observer at the start of a ligament (the first progress event with its text)
+ * stops the run before that ligament is built.
  */
 #pragma once
 
@@ -25,6 +38,7 @@
 #include <vtkNew.h>
 
 #include <string>
+#include <vector>
 
 class vtkDataArraySelection;
 class vtkStringArray;
@@ -78,6 +92,18 @@ public:
   vtkGetMacro(LandmarksOntoCrest, bool);
   vtkBooleanMacro(LandmarksOntoCrest, bool);
 
+  /// Keep going after a failed ligament (its blocks empty, Status failed in the summary, its
+  /// message as a warning). Default off: the first failure fails the filter.
+  vtkSetMacro(ContinueOnFailure, bool);
+  vtkGetMacro(ContinueOnFailure, bool);
+  vtkBooleanMacro(ContinueOnFailure, bool);
+
+  /// The numeric columns of the Summary table after Name, Status, Error, Warnings: Seconds,
+  /// SheetPoints, SheetCells, then the field data of the sheet (WidthA, WidthB, Length,
+  /// IntraBoneSamples), the solid (SheetArea, Volume, MeasuredThickness) and the tetrahedra
+  /// (NumberOfTetrahedra, MinRadiusEdgeRatio, MaxRadiusEdgeRatio, ...).
+  static const std::vector<std::string>& SummaryColumns();
+
   vtkMTimeType GetMTime() override;
 
 protected:
@@ -92,6 +118,7 @@ protected:
   double MaxLandmarkDistance = 5.0;
   int Mirror = 0;
   bool LandmarksOntoCrest = true;
+  bool ContinueOnFailure = false;
   vtkNew<vtkDataArraySelection> LigamentSelection; // the user's choice
   vtkNew<vtkDataArraySelection> LigamentInfo;      // the definition's ligaments
   bool ExplicitSelection = false;                  // LigamentSelection holds the choice

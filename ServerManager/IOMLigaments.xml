@@ -14,8 +14,15 @@
         thickness) and, with Tetrahedralize on, Tetrahedralize Ligament: the same filters and
         settings as when applied one by one. Output 0: a multiblock with one block per
         ligament named after it (the closed solid, or its tetrahedra); output 1: the
-        landmarks used. Progress runs across the ligaments; a missing landmark or an unknown
-        ligament is refused with a message naming the ligament.
+        landmarks used; outputs 2 and 3: the radius and the ulna with every ligament's
+        contact vertices; outputs 4 (Sheets) and 5 (Solids): one named block per ligament
+        with its sheet and its solid (and their field data: widths, length, area, volume,
+        measured thickness); output 6 (Summary): a table with one row per ligament (Name,
+        Status ok / failed, Error, Warnings, Seconds and the numbers of the sheet, the solid
+        and the tetrahedra). Progress runs across the ligaments (the progress text names the
+        ligament being built); a missing landmark or an unknown ligament is refused with a
+        message naming the ligament; with Continue On Failure a failed ligament is a failed
+        row (and a warning) and the others are still built.
       </Documentation>
       <StringVectorProperty name="ErrorText" command="GetErrorText" information_only="1">
         <Documentation>The message of the last failed run; empty after a success.</Documentation>
@@ -27,6 +34,9 @@
       <OutputPort name="Landmarks" index="1" />
       <OutputPort name="Radius" index="2" />
       <OutputPort name="Ulna" index="3" />
+      <OutputPort name="Sheets" index="4" />
+      <OutputPort name="Solids" index="5" />
+      <OutputPort name="Summary" index="6" />
       <InputProperty name="Radius" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
           <Group name="sources" />
@@ -140,10 +150,16 @@
         <BooleanDomain name="bool" />
         <Documentation>Atlas mode: move every transferred landmark onto its bone's crest facing the other bone, at its transferred height (Place Landmarks By Percentage with AtHeightsOf). Off: the nearest bone vertex of the fit (the paper).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="ContinueOnFailure" command="SetContinueOnFailure"
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>Keep going after a ligament fails: its blocks stay empty, the Summary row has Status failed and the message, the message is also a warning, and the next ligaments are built with the bones as refined so far. Off (default): the first failure fails the filter with its message (Output Messages), so nothing half-built looks like a result; the command-line tools turn it on.</Documentation>
+      </IntVectorProperty>
 
       <PropertyGroup label="Definition">
         <Property name="DefinitionFile" />
         <Property name="Ligaments" />
+        <Property name="ContinueOnFailure" />
       </PropertyGroup>
       <PropertyGroup label="Landmarks">
         <Property name="MaxLandmarkDistance" />

@@ -7,7 +7,11 @@ bones (outputs 2 and 3) hold every contact node as a vertex:
 same names, point and cell counts, coordinates, cell connectivity; the ligament list comes
 from the definition file (the property's domain); progress runs across the ligaments and
 Abort stops the run; an unknown ligament, a missing landmark, a bad definition file and
-missing landmarks are refused with messages.
+missing landmarks are refused with messages. The Sheets and Solids outputs (4, 5) equal the
+separate Ligament Sheet and Extrude Ligament outputs with their field data, and the Summary
+table (6) holds their numbers; ContinueOnFailure turns a failed ligament into a failed row
+while the others are built; the progress text names each ligament and an Abort set when it
+changes stops the run between ligaments.
 """
 
 import json
@@ -21,6 +25,7 @@ from vtkmodules.vtkCommonCore import vtkStringArray
 
 import ligament_testing as lt
 import ligament_modeling as lm
+import ligament_modeling.ligaments  # noqa: F401  (lm.ligaments.field)
 from ligament_modeling.definition import default_path, load_definition
 
 simple = lt.setup()
@@ -49,6 +54,21 @@ def blocks(data):
     for i in range(data.GetNumberOfBlocks()):
         out[data.GetMetaData(i).Get(data.NAME())] = data.GetBlock(i)
     return out
+
+
+def table_rows(table):
+    """{Name: {column: value}} of the Summary table."""
+    out = {}
+    cols = [table.GetColumn(c) for c in range(table.GetNumberOfColumns())]
+    for r in range(table.GetNumberOfRows()):
+        row = {c.GetName(): (c.GetValue(r) if c.IsA("vtkStringArray") else c.GetTuple1(r))
+               for c in cols}
+        out[row["Name"]] = row
+    return out
+
+
+def blocks_field(bl, name, field):
+    return lm.ligaments.field(bl[name], field)
 
 
 def same(a, b, what):
@@ -97,18 +117,48 @@ def main():
           "progress is not monotone from 0 to 1: %s" % progress[:20])
     print("progress events: %d" % len(progress))
 
+    # Outputs 4 to 6: the sheets, the solids, the summary table.
+    sheets = blocks(lm.fetch(iom, "IOMLigaments Sheets", port=4))
+    solids = blocks(lm.fetch(iom, "IOMLigaments Solids", port=5))
+    summary = table_rows(lm.fetch(iom, "IOMLigaments Summary", port=6))
+    check(list(sheets) == list(solids) == list(summary) == definition.names(),
+          "Sheets %s, Solids %s, Summary %s" % (list(sheets), list(solids), list(summary)))
+
     # The separate filters, chained as IOM Ligaments chains them: every ligament's sheet takes
     # the bones refined by the ligaments before it (Extrude Ligament's outputs 1 and 2).
     bone_a, bone_b = radius, ulna
     made = []
     for lig in definition.ligaments:
-        props = lig.sheet_properties()
-        sheet = simple.LigamentSheet(BoneA=bone_a, BoneB=bone_b, Landmarks=marks, **props)
-        solid = simple.ExtrudeLigament(Input=sheet, BoneA=simple.OutputPort(sheet, 1),
-                                       BoneB=simple.OutputPort(sheet, 2), Thickness=lig.thickness)
-        tets = simple.TetrahedralizeLigament(Input=solid)
+        sheet, solid, tets = lt.separate_chain(simple, bone_a, bone_b, marks, lig)
         direct = lm.fetch(tets, "separate filters %s" % lig.name)
         same(got[lig.name], direct, lig.name)
+        d_sheet = lm.fetch(sheet, "separate LigamentSheet %s" % lig.name)
+        d_solid = lm.fetch(solid, "separate ExtrudeLigament %s" % lig.name)
+        same(sheets[lig.name], d_sheet, "%s sheet (output 4)" % lig.name)
+        same(solids[lig.name], d_solid, "%s solid (output 5)" % lig.name)
+        row = summary[lig.name]
+        check(row["Status"] == "ok" and row["Error"] == "" and row["Seconds"] > 0,
+              "%s summary row %s" % (lig.name, row))
+        check(row["SheetPoints"] == d_sheet.GetNumberOfPoints()
+              and row["SheetCells"] == d_sheet.GetNumberOfCells(), "%s sheet size" % lig.name)
+        for data, names in ((d_sheet, ("WidthA", "WidthB", "Length", "IntraBoneSamples")),
+                            (d_solid, ("SheetArea", "Volume", "MeasuredThickness")),
+                            (direct, ("NumberOfTetrahedra", "MinRadiusEdgeRatio",
+                                      "MaxRadiusEdgeRatio", "ShareAboveRadiusEdgeBound",
+                                      "TetrahedraAboveRadiusEdgeBound", "MinDihedralAngle",
+                                      "InvertedTetrahedra", "SurfaceRemeshed",
+                                      "RemeshEdgeLength", "FirstPassShareAboveBound",
+                                      "FiberLength"))):
+            for n in names:
+                want = lm.ligaments.field(data, n)
+                check(want is not None and row[n] == want and blocks_field(
+                    sheets if data is d_sheet else solids if data is d_solid else got,
+                    lig.name, n) == want,
+                      "%s: %s summary %r, block %r, separate filter %r"
+                      % (lig.name, n, row[n], blocks_field(
+                          sheets if data is d_sheet else solids if data is d_solid else got,
+                          lig.name, n), want))
+        check(row["RadiusEdgeBound"] == 1.5, "%s RadiusEdgeBound %r" % (lig.name, row["RadiusEdgeBound"]))
         check(got[lig.name].GetNumberOfCells() > 50, "%s: too few tetrahedra" % lig.name)
         print("%-5s %5d nodes %6d tets: equal to the separate filters"
               % (lig.name, direct.GetNumberOfPoints(), direct.GetNumberOfCells()))
@@ -177,6 +227,25 @@ def main():
     before_end = [p for p in seen if p < 1.0]  # the executive reports 1.0 when RequestData returns
     check(max(before_end) < 0.7, "the run went on after Abort (progress %g)" % max(before_end))
 
+    # The stop point between ligaments: an Abort set when the progress text names the second
+    # ligament stops the run before it is built.
+    texts = []
+
+    def stop_at_second(o, e):
+        t = o.GetProgressText() or ""
+        if not texts or texts[-1] != t:
+            texts.append(t)
+        if t.startswith("ligament AB "):
+            o.SetAbortExecute(1)
+    algo.Modified()   # run again (the aborted run above left the pipeline as it was)
+    iom.SMProxy.MarkModified(iom.SMProxy)
+    tag = algo.AddObserver("ProgressEvent", stop_at_second)
+    expect_error(lambda: lm.update(iom, "IOMLigaments"), ["aborted", "after 1 of 5 ligaments"],
+                 "abort between ligaments")
+    algo.RemoveObserver(tag)
+    named = [t for t in texts if t.startswith("ligament ")]
+    check(named == ["ligament CB (1 of 5)", "ligament AB (2 of 5)"], "progress texts %s" % texts)
+
     # Errors.
     tmp = tempfile.mkdtemp(prefix="iom_")
     try:
@@ -192,6 +261,31 @@ def main():
         iom.Ligaments = ["CB2"]
         expect_error(lambda: lm.update(iom), ["ligament CB2", "CBP_R_X", "not in the Landmarks"],
                      "missing landmark")
+        # ContinueOnFailure: the failing CB2 first, then the real CB (on the bones as they
+        # were: CB2 refined nothing), equal to the chain's CB.
+        both = dict(bad, ligaments=bad["ligaments"] + [raw["ligaments"][0]])
+        path2 = os.path.join(tmp, "one_bad.json")
+        json.dump(both, open(path2, "w"))
+        iom.DefinitionFile = path2
+        iom.Ligaments = ["CB2", "CB"]
+        iom.ContinueOnFailure = 1
+        warned = []
+        data = lm.fetch(iom, "IOMLigaments ContinueOnFailure", warnings=warned)
+        rows = table_rows(lm.fetch(iom, "IOMLigaments Summary", port=6))
+        check(rows["CB2"]["Status"] == "failed" and "CBP_R_X" in rows["CB2"]["Error"]
+              and rows["CB"]["Status"] == "ok" and rows["CB"]["Error"] == "",
+              "ContinueOnFailure rows %s" % rows)
+        check(np.isnan(rows["CB2"]["WidthA"]) and rows["CB"]["WidthA"] == summary["CB"]["WidthA"],
+              "failed row numbers %s" % rows["CB2"])
+        check(any("CBP_R_X" in w and "ContinueOnFailure" in w for w in warned),
+              "the failure is a warning: %s" % warned)
+        out = blocks(data)
+        check(list(out) == ["CB2", "CB"] and out["CB2"] is None, "blocks %s" % out)
+        for port in (4, 5):
+            check(blocks(lm.fetch(iom, port=port))["CB2"] is None, "port %d CB2 block" % port)
+        same(out["CB"], got["CB"], "CB after a failed ligament (ContinueOnFailure)")
+        iom.ContinueOnFailure = 0
+        print("ContinueOnFailure: CB2 failed (%s), CB built" % rows["CB2"]["Error"])
         iom.DefinitionFile = os.path.join(tmp, "nowhere.json")
         expect_error(lambda: lm.update(iom), ["nowhere.json", "cannot read"], "missing definition")
         broken = os.path.join(tmp, "broken.json")
