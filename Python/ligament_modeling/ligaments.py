@@ -35,7 +35,7 @@ from .files import save_data, write_text, writer_for
 
 __all__ = ["InputError", "Interrupted", "MESH_EXTENSIONS", "METRIC_COLUMNS", "FE_MODELS",
            "fe_model_value", "read_polydata",
-           "landmark_polydata", "producer", "read_landmarks", "field", "radius_edge_ratios",
+           "landmark_polydata", "producer", "read_landmarks", "field",
            "fetch_with_warnings", "fmt", "LigamentBuilder", "write_metrics", "select_ligaments"]
 
 # Surface formats read through ParaView's readers (lower case, with the dot).
@@ -296,32 +296,6 @@ def field(data, name):
     return float(arr.GetComponent(0, 0))
 
 
-def radius_edge_ratios(grid):
-    """Circumradius / shortest edge of every tetrahedron (numpy), for grids whose field data
-    lacks the ratios."""
-    import numpy as np
-    from vtkmodules.util.numpy_support import vtk_to_numpy
-    if grid.GetNumberOfCells() == 0:
-        return np.zeros(0)
-    pts = vtk_to_numpy(grid.GetPoints().GetData()).astype(float)
-    types = vtk_to_numpy(grid.GetCellTypesArray())
-    conn = vtk_to_numpy(grid.GetCells().GetConnectivityArray())
-    offs = vtk_to_numpy(grid.GetCells().GetOffsetsArray())
-    tets = np.array([conn[offs[i]:offs[i] + 4] for i in np.nonzero(types == 10)[0]])
-    if len(tets) == 0:
-        return np.zeros(0)
-    a, b, c, d = (pts[tets[:, i]] for i in range(4))
-    ba, ca, da = b - a, c - a, d - a
-    num = (np.einsum("ij,ij->i", ba, ba)[:, None] * np.cross(ca, da)
-           + np.einsum("ij,ij->i", ca, ca)[:, None] * np.cross(da, ba)
-           + np.einsum("ij,ij->i", da, da)[:, None] * np.cross(ba, ca))
-    den = 2.0 * np.einsum("ij,ij->i", ba, np.cross(ca, da))
-    r = np.linalg.norm(num, axis=1) / np.abs(den)
-    edges = [b - a, c - a, d - a, c - b, d - b, d - c]
-    emin = np.min([np.linalg.norm(e, axis=1) for e in edges], axis=0)
-    return r / emin
-
-
 def fetch_with_warnings(proxy, what):
     """fetch(), also collecting the filter's own warnings (returned, and so not printed as
     console WARN lines; the tools print them as progress lines and notes)."""
@@ -346,23 +320,32 @@ def fmt(v, digits=3):
 CONTACT_MODES = {"insert": 0, "snap": 1, "project": 2}
 
 
+def _number(v):
+    """A Summary table value: None for NaN (absent)."""
+    return None if v is None or (isinstance(v, float) and math.isnan(v)) else v
+
+
 class LigamentBuilder:
     """Builds ligaments of `definition` between two bone proxies {"BoneA", "BoneB"} from a
-    landmark proxy (string point array Label) and writes their files into `out`.
+    landmark proxy (string point array Label) with the plugin's IOM Ligaments filter (one
+    proxy for all of them: Ligament Sheet -> Extrude Ligament -> Tetrahedralize Ligament per
+    ligament, in C++) and writes their files into `out` from the filter's outputs.
 
-    contact: LigamentSheet ContactVertices ("insert": the contact points are inserted into the
-    bones, and every ligament takes the bones as refined by the ligaments before it, so that
+    contact: ContactVertices ("insert": the contact points are inserted into the bones, and
+    every ligament takes the bones as refined by the ligaments before it, so that
     refined_bones() ends with every ligament's contact vertices; "snap": snapped to existing
-    bone vertices, the paper's method; "project"); the solids conform to the bones
-    (ExtrudeLigament with the sheet's bones); tetrahedralize: run TetrahedralizeLigament (and
+    bone vertices, the paper's method; "project"); tetrahedralize: also the tetrahedra (and
     the FE writers in fe_formats, e.g. ("feb", "inp")); fe_model: "static" (default: complete
     static models, the writers' FEModel Static) or "mesh" (the mesh only); fe_options: other
     writer properties (Strain, FiberModulus, ...); max_radius_edge_ratio: TetGen bound
-    (None = the filter's default); log: a function of one string (progress lines)."""
+    (None = the filter's default); log: a function of one string (progress lines);
+    on_ligament: a function of no argument called for every ligament the filter has finished
+    (from its progress, while it runs, in a VTK observer: a signal it sends is deferred and
+    stops the filter before the next ligament; the LIGAMENT_TEST_INTERRUPT_AFTER hook)."""
 
     def __init__(self, simple, bone_proxies, landmarks, definition, out, contact="insert",
                  tetrahedralize=True, fe_formats=("feb", "inp"), max_radius_edge_ratio=None,
-                 log=print, fe_model=None, fe_options=None):
+                 log=print, fe_model=None, fe_options=None, on_ligament=None):
         if contact not in CONTACT_MODES:
             raise InputError("contact must be one of %s, got %r"
                              % (", ".join(CONTACT_MODES), contact))
@@ -378,9 +361,13 @@ class LigamentBuilder:
         self.log = log
         self.fe_model = FE_MODELS[fe_model_value(fe_model)]
         self.fe_options = dict(fe_options or {})
+        self.on_ligament = on_ligament
+        self.iom = None   # the IOM Ligaments proxy of the last build_all
+        self._blocks = {}  # its multiblock outputs: {port: {name: data}}
 
     def sheet(self, lig, landmarks=None, contact=None):
-        """The LigamentSheet proxy of one ligament (landmarks: default the builder's)."""
+        """A Ligament Sheet proxy of one ligament between the input bones (landmarks: default
+        the builder's), e.g. for a check with other landmarks (ligament_single_subject)."""
         contact = self.contact if contact is None else contact
         props = lig.sheet_properties()
         props.update(BoneA=self.bone_proxies["BoneA"], BoneB=self.bone_proxies["BoneB"],
@@ -390,101 +377,175 @@ class LigamentBuilder:
 
     def refined_bones(self):
         """{"BoneA": proxy, "BoneB": proxy}: the bones with the contact vertices of every
-        ligament built so far (the input bones when none was built)."""
-        return dict(self.bone_proxies)
+        ligament built (IOM Ligaments outputs 2 and 3; the input bones before build_all)."""
+        if self.iom is None:
+            return dict(self.bone_proxies)
+        s = self.simple
+        return {"BoneA": s.OutputPort(self.iom, 2), "BoneB": s.OutputPort(self.iom, 3)}
 
     def write_refined_bones(self):
         """Writes <bone>_refined.vtp for both bones (the bones sharing nodes with the
         ligaments); returns the file names."""
         names = []
-        for role, proxy in self.bone_proxies.items():
+        for role, proxy in self.refined_bones().items():
             name = "%s_refined.vtp" % self.definition.bones[role]
             save_data(self.simple, self.path(name), proxy)
             names.append(name)
         return names
 
-    def tetrahedralize(self, solid):
-        tets = self.simple.TetrahedralizeLigament(Input=solid)
-        if self.max_radius_edge_ratio is not None:
-            names = tets.ListProperties()
-            for cand in ("MaxRadiusEdgeRatio", "RadiusEdgeRatio", "QualityBound"):
-                if cand in names:
-                    tets.SetPropertyWithName(cand, self.max_radius_edge_ratio)
-                    break
-            else:
-                raise InputError("TetrahedralizeLigament has no radius-edge ratio property "
-                                 "(properties: %s)" % ", ".join(names))
-        return tets
-
-    @staticmethod
-    def radius_edge_bound(tets):
-        for cand in ("MaxRadiusEdgeRatio",):
-            if cand in tets.ListProperties():
-                return float(tets.GetPropertyValue(cand))
-        return None
-
     def path(self, name):
         return os.path.join(self.out, name)
 
-    def build(self, lig, extra=None):
-        """Build one ligament and write its files; returns (metrics row, solid proxy).
-        extra(lig, solid, row), if given, runs after the files (e.g. similarity checks)."""
+    def block(self, port, name):
+        """A source proxy serving the block `name` of IOM Ligaments output `port` (fetched once
+        per build_all; producer(): in this process, or rebuilt on the pvserver), for the
+        writers and the extra() hook."""
+        if port not in self._blocks:
+            from . import fetch
+            data = fetch(self.simple.OutputPort(self.iom, port), "IOMLigaments output %d" % port)
+            self._blocks[port] = {data.GetMetaData(i).Get(data.NAME()): data.GetBlock(i)
+                                  for i in range(data.GetNumberOfBlocks())}
+        return producer(self.simple, self._blocks[port][name])
+
+    def _filter(self, ligaments):
+        s = self.simple
+        props = dict(Radius=self.bone_proxies["BoneA"], Ulna=self.bone_proxies["BoneB"],
+                     Landmarks=self.landmarks, DefinitionFile=self.definition.path,
+                     ContactVertices=CONTACT_MODES[self.contact],
+                     Tetrahedralize=int(self.has_tets), ContinueOnFailure=1)
+        if self.max_radius_edge_ratio is not None:
+            props["MaxRadiusEdgeRatio"] = self.max_radius_edge_ratio
+        iom = s.IOMLigaments(**props)
+        iom.Ligaments = [lig.name for lig in ligaments]
+        return iom
+
+    def _run(self, iom, count):
+        """Update the filter; on_ligament for each finished ligament (from the progress text
+        "ligament NAME (k of n)"), a deferred signal aborting it before the next ligament.
+        Returns the filter's warnings."""
+        from . import _PENDING_SIGNAL, _local_object, is_remote, observer, update
+        done = [0]
+        current = [None]
+
+        @observer
+        def on_progress(obj, event):
+            text = obj.GetProgressText() or ""
+            if text.startswith("ligament ") and text != current[0]:
+                if current[0] is not None:
+                    done[0] += 1
+                    if self.on_ligament is not None:
+                        self.on_ligament()
+                current[0] = text
+            if _PENDING_SIGNAL[0] is not None:
+                obj.SetAbortExecute(1)   # the filter stops before this ligament
+
+        obj, tag = None, None
+        if not is_remote():
+            obj = _local_object(iom)
+            tag = obj.AddObserver("ProgressEvent", on_progress)
+        warnings = []
+        try:
+            update(iom, "IOMLigaments", warnings=warnings)
+        finally:
+            if obj is not None:
+                obj.RemoveObserver(tag)
+        if self.on_ligament is not None and obj is not None:
+            for _ in range(count - done[0]):   # the last one(s): after the filter
+                self.on_ligament()
+        return warnings
+
+    def build_all(self, ligaments, extra=None):
+        """Build the ligaments with one IOM Ligaments filter (ContinueOnFailure) and write
+        every ligament's files; a failure becomes a row with status "failed" and its message,
+        the others are still built. extra(lig, solid, row), if given, runs after each built
+        ligament's files (e.g. similarity checks; solid: a proxy of its solid). Returns
+        (rows, names of the failed ligaments)."""
+        from . import fetch
+        s = self.simple
+        ligaments = list(ligaments)
+        rows, failed = [], []
+        if not ligaments:
+            return rows, failed
+        self.iom = iom = self._filter(ligaments)
+        self._blocks = {}
+        try:
+            warnings = self._run(iom, len(ligaments))
+            table = fetch(s.OutputPort(iom, 6), "IOMLigaments summary")
+        except Interrupted:
+            raise
+        except LigamentError as e:   # the filter as a whole (definition, landmarks, ...)
+            for lig in ligaments:
+                failed.append(lig.name)
+                self.log("%s: FAILED: %s" % (lig.name, e))
+                rows.append({"ligament": lig.name, "mode": lig.mode, "status": "failed",
+                             "thickness_mm": lig.thickness, "note": str(e)})
+            return rows, failed
+        for w in warnings:
+            if not w.startswith("IOMLigaments: ligament "):
+                self.log("warning: %s" % w)
+        summary = {}
+        names = [table.GetColumn(c).GetName() for c in range(table.GetNumberOfColumns())]
+        for r in range(table.GetNumberOfRows()):
+            summary[table.GetValueByName(r, "Name").ToString()] = {
+                n: (table.GetValueByName(r, n).ToString()
+                    if n in ("Name", "Status", "Error", "Warnings")
+                    else _number(table.GetValueByName(r, n).ToDouble())) for n in names}
+        for lig in ligaments:
+            t = summary.get(lig.name)
+            if t is None:
+                raise LigamentError("IOMLigaments: no summary row for %s" % lig.name)
+            if t["Status"] != "ok":
+                failed.append(lig.name)
+                self.log("%s: FAILED: %s" % (lig.name, t["Error"]))
+                rows.append({"ligament": lig.name, "mode": lig.mode, "status": "failed",
+                             "thickness_mm": lig.thickness, "note": t["Error"],
+                             "seconds": round(t["Seconds"] or 0.0, 3)})
+                continue
+            rows.append(self._files(lig, t, extra))
+        return rows, failed
+
+    def _files(self, lig, t, extra):
+        """The files of one built ligament and its metrics row, from its Summary row `t`."""
         s = self.simple
         log = self.log
-        row = {"ligament": lig.name, "mode": lig.mode, "thickness_mm": lig.thickness,
-               "samples": "%dx%d" % (lig.intra_samples, lig.inter_samples),
-               "status": "ok", "note": ""}
         t0 = time.time()
-        sheet = self.sheet(lig)
-        sd, warnings = fetch_with_warnings(sheet, "LigamentSheet %s" % lig.name)
+        warnings = [w for w in t["Warnings"].split("\n") if w.strip()]
         for w in warnings:
             log("%s: warning: %s" % (lig.name, w))
-        used = sd.GetFieldData().GetArray("IntraBoneSamples")
-        if used is not None:  # the samples LigamentSheet used (fewer on coarse bones)
-            row["samples"] = "%dx%d" % (int(used.GetValue(0)), lig.inter_samples)
-        row["note"] = "; ".join(warnings)
-        row.update(width_a_mm=field(sd, "WidthA"), width_b_mm=field(sd, "WidthB"),
-                   length_mm=field(sd, "Length"))
+        used = t["IntraBoneSamples"]
+        row = {"ligament": lig.name, "mode": lig.mode, "thickness_mm": lig.thickness,
+               "samples": "%dx%d" % (int(used) if used is not None else lig.intra_samples,
+                                     lig.inter_samples),
+               "status": "ok", "note": "; ".join(warnings),
+               "width_a_mm": t["WidthA"], "width_b_mm": t["WidthB"], "length_mm": t["Length"],
+               "sheet_area_mm2": t["SheetArea"], "solid_volume_mm3": t["Volume"],
+               "thickness_measured_mm": t["MeasuredThickness"]}
+        sheet = self.block(4, lig.name)
         save_data(s, self.path("%s_sheet.vtp" % lig.name), sheet)
         log("%s: sheet %d points, %d triangles, width %.1f / %.1f mm, length %.1f mm"
-            % (lig.name, sd.GetNumberOfPoints(), sd.GetNumberOfCells(), row["width_a_mm"],
+            % (lig.name, int(t["SheetPoints"]), int(t["SheetCells"]), row["width_a_mm"],
                row["width_b_mm"], row["length_mm"]))
-
-        solid = s.ExtrudeLigament(Input=sheet, BoneA=s.OutputPort(sheet, 1),
-                                  BoneB=s.OutputPort(sheet, 2), Thickness=lig.thickness)
-        so = fetch(solid, "ExtrudeLigament %s" % lig.name)
-        row.update(sheet_area_mm2=field(so, "SheetArea"), solid_volume_mm3=field(so, "Volume"),
-                   thickness_measured_mm=field(so, "MeasuredThickness"))
+        solid = self.block(5, lig.name)
         save_data(s, self.path("%s_solid.vtp" % lig.name), solid)
         log("%s: solid %.1f mm thick, area %.1f mm^2, volume %.1f mm^3"
             % (lig.name, lig.thickness, row["sheet_area_mm2"], row["solid_volume_mm3"]))
-
         if self.has_tets:
-            tets = self.tetrahedralize(solid)
-            td = fetch(tets, "TetrahedralizeLigament %s" % lig.name)
-            ntet = field(td, "NumberOfTetrahedra")
-            rmin, rmax = field(td, "MinRadiusEdgeRatio"), field(td, "MaxRadiusEdgeRatio")
-            if ntet is None or rmin is None or rmax is None:
-                ratios = radius_edge_ratios(td)
-                ntet = len(ratios) if ntet is None else ntet
-                if len(ratios):
-                    rmin = float(ratios.min()) if rmin is None else rmin
-                    rmax = float(ratios.max()) if rmax is None else rmax
-            share = field(td, "ShareAboveRadiusEdgeBound")
-            row.update(tetrahedra=int(ntet), min_radius_edge_ratio=rmin,
-                       max_radius_edge_ratio=rmax,
+            ntet = int(t["NumberOfTetrahedra"])
+            rmin, rmax = t["MinRadiusEdgeRatio"], t["MaxRadiusEdgeRatio"]
+            share = t["ShareAboveRadiusEdgeBound"]
+            row.update(tetrahedra=ntet, min_radius_edge_ratio=rmin, max_radius_edge_ratio=rmax,
                        share_above_bound_pct=None if share is None else 100.0 * share,
-                       min_dihedral_deg=field(td, "MinDihedralAngle"),
-                       fiber_length_mm=field(td, "FiberLength"))
+                       min_dihedral_deg=t["MinDihedralAngle"], fiber_length_mm=t["FiberLength"])
             row["quality"] = {
-                "tetrahedra": int(ntet), "radius_edge_bound": self.radius_edge_bound(tets),
-                "above_bound": field(td, "TetrahedraAboveRadiusEdgeBound"),
+                "tetrahedra": ntet, "radius_edge_bound": t["RadiusEdgeBound"],
+                "above_bound": t["TetrahedraAboveRadiusEdgeBound"],
                 "share_above_bound": share, "max_radius_edge_ratio": rmax,
-                "min_dihedral_deg": field(td, "MinDihedralAngle"),
-                "inverted": field(td, "InvertedTetrahedra"),
-                "surface_remeshed": bool(field(td, "SurfaceRemeshed") or 0),
-                "remesh_edge_length_mm": field(td, "RemeshEdgeLength"),
-                "first_pass_share_above_bound": field(td, "FirstPassShareAboveBound")}
+                "min_dihedral_deg": t["MinDihedralAngle"],
+                "inverted": t["InvertedTetrahedra"],
+                "surface_remeshed": bool(t["SurfaceRemeshed"] or 0),
+                "remesh_edge_length_mm": t["RemeshEdgeLength"],
+                "first_pass_share_above_bound": t["FirstPassShareAboveBound"]}
+            tets = self.block(0, lig.name)
             save_data(s, self.path("%s_tets.vtu" % lig.name), tets)
             written = ["%s_tets.vtu" % lig.name]
             for ext in self.fe_formats:
@@ -497,32 +558,15 @@ class LigamentBuilder:
                     written.append(os.path.basename(path))
             log("%s: %d tetrahedra, radius-edge ratio %s..%s (%s %% above the bound%s), min "
                 "dihedral %s deg -> %s%s"
-                % (lig.name, int(ntet), fmt(rmin), fmt(rmax), fmt(row["share_above_bound_pct"], 2),
+                % (lig.name, ntet, fmt(rmin), fmt(rmax), fmt(row["share_above_bound_pct"], 2),
                    ", surface remeshed" if row["quality"]["surface_remeshed"] else "",
                    fmt(row["min_dihedral_deg"], 1), ", ".join(written),
                    " (%s models)" % self.fe_model if len(written) > 1 else ""))
         if extra is not None:
             extra(lig, solid, row)
-        # The next ligament inserts its contact points into the bones refined so far.
-        self.bone_proxies = {"BoneA": s.OutputPort(solid, 1), "BoneB": s.OutputPort(solid, 2)}
-        log("%s: done in %.1f s" % (lig.name, time.time() - t0))
-        return row, solid
-
-    def build_all(self, ligaments, extra=None):
-        """Build each ligament; a failure becomes a row with status "failed" and its message.
-        Returns (rows, names of the failed ligaments)."""
-        rows, failed = [], []
-        for lig in ligaments:
-            try:
-                rows.append(self.build(lig, extra)[0])
-            except Interrupted:
-                raise
-            except LigamentError as e:
-                failed.append(lig.name)
-                self.log("%s: FAILED: %s" % (lig.name, e))
-                rows.append({"ligament": lig.name, "mode": lig.mode, "status": "failed",
-                             "thickness_mm": lig.thickness, "note": str(e)})
-        return rows, failed
+        row["seconds"] = round(t["Seconds"] + time.time() - t0, 3)
+        log("%s: done in %.1f s" % (lig.name, row["seconds"]))
+        return row
 
 
 def write_metrics(out, rows, definition, title, lines=()):

@@ -383,21 +383,13 @@ def model_patient(atlas, bone_paths, side, output_dir, definition=None, ligament
         lmio.save_landmarks(os.path.join(partial, "landmarks.mrk.json"), lm_proxy)
 
         t0 = time.time()
-        def after(lig, solid, row):
-            _test_hook_interrupt()
-
         builder = LigamentBuilder(
             simple, {"BoneA": bones[roles["BoneA"]], "BoneB": bones[roles["BoneB"]]}, lm_proxy,
             definition, partial, contact=contact, tetrahedralize=tetrahedralize,
-            fe_formats=fe_formats, max_radius_edge_ratio=max_rer, log=log, fe_model=fe_model)
-        per_lig = {}
-        rows, failed = [], []
-        for lig in ligs:
-            tl0 = time.time()
-            r, f = builder.build_all([lig], after)
-            rows += r
-            failed += f
-            per_lig[lig.name] = round(time.time() - tl0, 3)
+            fe_formats=fe_formats, max_radius_edge_ratio=max_rer, log=log, fe_model=fe_model,
+            on_ligament=_test_hook_interrupt)
+        rows, failed = builder.build_all(ligs)
+        per_lig = {r["ligament"]: r.get("seconds", 0.0) for r in rows}
         timings["ligaments"] = per_lig
         refined = builder.write_refined_bones() if contact == "insert" else []
         for name in refined:
