@@ -325,6 +325,19 @@ def _number(v):
     return None if v is None or (isinstance(v, float) and math.isnan(v)) else v
 
 
+def _failure_note(name, error):
+    """IOM Ligaments' "IOMLigaments: ligament CB: LigamentSheet: ..." -> "LigamentSheet CB
+    failed: LigamentSheet: ..." (the step's own message, as the tools have always written)."""
+    prefix = "IOMLigaments: ligament %s: " % name
+    if not error.startswith(prefix):
+        return error
+    message = error[len(prefix):]
+    step = message.split(":", 1)[0]
+    if step in ("LigamentSheet", "ExtrudeLigament", "TetrahedralizeLigament"):
+        return "%s %s failed: %s" % (step, name, message)
+    return message
+
+
 class LigamentBuilder:
     """Builds ligaments of `definition` between two bone proxies {"BoneA", "BoneB"} from a
     landmark proxy (string point array Label) with the plugin's IOM Ligaments filter (one
@@ -407,10 +420,48 @@ class LigamentBuilder:
                                   for i in range(data.GetNumberOfBlocks())}
         return producer(self.simple, self._blocks[port][name])
 
+    def _definition_file(self):
+        """The file IOM Ligaments reads: the definition's own, or, when the in-memory
+        definition differs from it (e.g. a subject's true widths, cohort.subject_definition),
+        a copy with its values (widths, thickness, samples) in a temporary folder that is
+        removed when the process ends."""
+        from .definition import load_definition
+        d = self.definition
+        def values(ligs):   # what the filter takes from the file (NaN: absent)
+            return [(l.name, l.mode, l.labels(), l.thickness, l.intra_samples, l.inter_samples)
+                    + tuple(None if v is None or math.isnan(v) else v
+                            for v in (l.width_a, l.width_b)) for l in ligs]
+        try:
+            if values(load_definition(d.path).ligaments) == values(d.ligaments):
+                return d.path
+        except Exception:   # noqa: BLE001 -- unreadable: write what we have
+            pass
+        import atexit
+        import copy
+        import json
+        import shutil
+        import tempfile
+        raw = copy.deepcopy(d.raw)
+        mine = {lig.name: lig for lig in d.ligaments}
+        for entry in raw.get("ligaments", []):
+            lig = mine.get(entry.get("name"))
+            if lig is not None:
+                entry.update(thickness_mm=lig.thickness, intra_bone_samples=lig.intra_samples,
+                             inter_bone_samples=lig.inter_samples)
+                for key, v in (("bone_a_width_mm", lig.width_a), ("bone_b_width_mm", lig.width_b)):
+                    if v is not None and not math.isnan(v):
+                        entry[key] = v
+        folder = tempfile.mkdtemp(prefix="ligament_definition_")
+        atexit.register(shutil.rmtree, folder, True)
+        path = os.path.join(folder, os.path.basename(d.path) or "definition.json")
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(raw, f, indent=1)
+        return path
+
     def _filter(self, ligaments):
         s = self.simple
         props = dict(Radius=self.bone_proxies["BoneA"], Ulna=self.bone_proxies["BoneB"],
-                     Landmarks=self.landmarks, DefinitionFile=self.definition.path,
+                     Landmarks=self.landmarks, DefinitionFile=self._definition_file(),
                      ContactVertices=CONTACT_MODES[self.contact],
                      Tetrahedralize=int(self.has_tets), ContinueOnFailure=1)
         if self.max_radius_edge_ratio is not None:
@@ -496,9 +547,10 @@ class LigamentBuilder:
                 raise LigamentError("IOMLigaments: no summary row for %s" % lig.name)
             if t["Status"] != "ok":
                 failed.append(lig.name)
-                self.log("%s: FAILED: %s" % (lig.name, t["Error"]))
+                note = _failure_note(lig.name, t["Error"])
+                self.log("%s: FAILED: %s" % (lig.name, note))
                 rows.append({"ligament": lig.name, "mode": lig.mode, "status": "failed",
-                             "thickness_mm": lig.thickness, "note": t["Error"],
+                             "thickness_mm": lig.thickness, "note": note,
                              "seconds": round(t["Seconds"] or 0.0, 3)})
                 continue
             rows.append(self._files(lig, t, extra))
