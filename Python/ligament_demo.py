@@ -394,15 +394,10 @@ def lmio_read(path):
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
+    import ligament_single_subject
     if "--single-subject" in argv:
-        import ligament_single_subject
         return ligament_single_subject.main([x for x in argv if x != "--single-subject"])
-    from ligament_modeling.cli import run_tool
-    args = parse_args(argv)
-    status = run_tool("demo", Job(args).run)
-    if status == 0:
-        log("finished")
-    return status
+    return ligament_single_subject.run_job(Job(parse_args(argv)))
 
 
 if __name__ == "__main__":

@@ -49,10 +49,10 @@ from ligament_modeling.ligaments import (InputError, LigamentBuilder, fetch_with
                                          check_bone,
                                          write_metrics, METRIC_COLUMNS)
 
-ROOT = lm.project_root()
+from ligament_modeling.cli import progress_logger  # noqa: E402
 
-def log(message):
-    print("[demo] %s" % message, flush=True)
+ROOT = lm.project_root()
+log = progress_logger("demo")
 
 
 def parse_args(argv):
@@ -309,13 +309,18 @@ class Job:
                                    % (len(failed), len(rows), ", ".join(failed)))
 
 
-def main(argv=None):
+def run_job(job):
+    """Run job.run() as the [demo] tool (exit status of cli.run_tool; "finished" on success);
+    shared with ligament_demo.py."""
     from ligament_modeling.cli import run_tool
-    args = parse_args(sys.argv[1:] if argv is None else argv)
-    status = run_tool("demo", Job(args).run)
+    status = run_tool("demo", job.run)
     if status == 0:
         log("finished")
     return status
+
+
+def main(argv=None):
+    return run_job(Job(parse_args(sys.argv[1:] if argv is None else argv)))
 
 
 if __name__ == "__main__":

@@ -9,9 +9,16 @@ import sys
 
 from . import LigamentError
 
-__all__ = ["run_tool", "numbers", "add_server_argument", "connect", "EXIT_OK", "EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERRUPTED"]
+__all__ = ["run_tool", "progress_logger", "numbers", "add_server_argument", "connect", "EXIT_OK", "EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERRUPTED"]
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+def progress_logger(prefix):
+    """The progress-line function of a tool: log(message) prints "[prefix] message" (flushed)."""
+    def log(message):
+        print("[%s] %s" % (prefix, message), flush=True)
+    return log
 
 
 def numbers(text, kind=int):

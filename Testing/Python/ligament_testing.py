@@ -249,3 +249,15 @@ def tet_quality(grid):
     edges = [p[:, i] - p[:, j] for i, j in ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3))]
     shortest = np.min([np.linalg.norm(e, axis=1) for e in edges], axis=0)
     return det / 6.0, radius / shortest
+
+
+def separate_chain(simple, bone_a, bone_b, landmarks, lig):
+    """One ligament of a definition through the separate filters, as IOM Ligaments chains
+    them: Ligament Sheet (the definition's properties) -> Extrude Ligament with the sheet's
+    refined bones -> Tetrahedralize Ligament. Returns the (sheet, solid, tets) proxies; the next
+    ligament takes OutputPort(solid, 1) and OutputPort(solid, 2) as its bones."""
+    sheet = simple.LigamentSheet(BoneA=bone_a, BoneB=bone_b, Landmarks=landmarks,
+                                 **lig.sheet_properties())
+    solid = simple.ExtrudeLigament(Input=sheet, BoneA=simple.OutputPort(sheet, 1),
+                                   BoneB=simple.OutputPort(sheet, 2), Thickness=lig.thickness)
+    return sheet, solid, simple.TetrahedralizeLigament(Input=solid)

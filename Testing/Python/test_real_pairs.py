@@ -32,7 +32,7 @@ import ligament_modeling as lm
 from ligament_modeling import realbones
 from ligament_modeling.definition import load_definition
 from ligament_modeling.placement import place_iom_landmarks
-from ligament_testing import check, points_of, run_main, setup, tet_quality
+from ligament_testing import check, points_of, run_main, separate_chain, setup, tet_quality
 
 PAIRS = [("arm_r", False), ("r", False), ("plain", False), ("lv", False), ("openforge", False),
          ("arm_r", True), ("lv", True), ("openforge", True)]
@@ -105,11 +105,7 @@ def check_pair(simple, definition, name, mirrored):
     bone_a, bone_b = radius, ulna
     built = []
     for lig in definition.ligaments:
-        props = lig.sheet_properties()
-        sheet = simple.LigamentSheet(BoneA=bone_a, BoneB=bone_b, Landmarks=landmarks, **props)
-        solid = simple.ExtrudeLigament(Input=sheet, BoneA=simple.OutputPort(sheet, 1),
-                                       BoneB=simple.OutputPort(sheet, 2), Thickness=lig.thickness)
-        tets = simple.TetrahedralizeLigament(Input=solid)
+        sheet, solid, tets = separate_chain(simple, bone_a, bone_b, landmarks, lig)
         s = lm.fetch(sheet, "%s %s sheet" % (tag, lig.name))
         so = lm.fetch(solid, "%s %s solid" % (tag, lig.name))
         t = lm.fetch(tets, "%s %s tetrahedra" % (tag, lig.name))
