@@ -1,12 +1,11 @@
 """Building the ligaments of a definition between two bones, and their files (pvpython/pvbatch).
 
 Shared by the main job (Python/ligament_demo.py) and the patient pipeline
-(ligament_modeling.pipeline). For one ligament of a definition::
-
-    LigamentSheet (bones + landmarks) -> ExtrudeLigament (thickness)
-        -> TetrahedralizeLigament -> FEBio .feb / Abaqus .inp writers
-
-written into a folder as ``<LIG>_sheet.vtp``, ``<LIG>_solid.vtp``, ``<LIG>_tets.vtu`` (VTK XML,
+(ligament_modeling.pipeline). The plugin's IOM Ligaments filter computes every ligament of a
+definition in one step (in C++: LigamentSheet (bones + landmarks) -> ExtrudeLigament
+(thickness) -> TetrahedralizeLigament per ligament); this module orchestrates it and writes,
+from its outputs (blocks and the Summary table), each ligament's files (FEBio .feb / Abaqus
+.inp through the plugin's writers), written into a folder as ``<LIG>_sheet.vtp``, ``<LIG>_solid.vtp``, ``<LIG>_tets.vtu`` (VTK XML,
 inline binary), ``<LIG>.feb``, ``<LIG>.inp`` (every file atomically, ligament_modeling.files),
 and one metrics row per ligament (widths, length, area, volume, tetrahedra and their quality),
 written as ``metrics.csv`` and ``metrics.md`` by write_metrics(). With the default contact mode
@@ -20,7 +19,7 @@ the bones with every ligament's contact vertices are written as ``<bone>_refined
     ...
     builder = LigamentBuilder(simple, {"BoneA": radius, "BoneB": ulna}, landmarks_proxy,
                               definition, "out")
-    row, solid = builder.build(definition.ligament("CB"))
+    rows, failed = builder.build_all([definition.ligament("CB")])
 """
 
 import csv
