@@ -246,6 +246,34 @@ def main():
     named = [t for t in texts if t.startswith("ligament ")]
     check(named == ["ligament CB (1 of 5)", "ligament AB (2 of 5)"], "progress texts %s" % texts)
 
+    # The Python stop point (LigamentBuilder, as the tools run it): a SIGTERM sent by the
+    # on_ligament hook after the first ligament is deferred inside the progress observer and
+    # aborts the filter before the second; Interrupted, no files.
+    import signal
+    from ligament_modeling.ligaments import LigamentBuilder
+    out = tempfile.mkdtemp(prefix="iom_stop_")
+    calls = []
+
+    def hook():
+        calls.append(1)
+        if len(calls) == 1:
+            os.kill(os.getpid(), signal.SIGTERM)
+    old = lm.install_signal_handlers()
+    try:
+        builder = LigamentBuilder(simple, {"BoneA": radius, "BoneB": ulna}, marks, definition,
+                                  out, tetrahedralize=False, on_ligament=hook)
+        builder.build_all(definition.ligaments)
+        raise AssertionError("LigamentBuilder: not interrupted")
+    except lm.Interrupted as e:
+        print("LigamentBuilder interrupted as expected: %s" % e)
+    finally:
+        lm.restore_signal_handlers(old)
+    check(calls == [1], "on_ligament after the interruption: %d calls" % len(calls))
+    check(os.listdir(out) == [], "files after the interruption: %s" % os.listdir(out))
+    status = lm.status_text(builder.iom, "ErrorText")
+    check("after 1 of 5 ligaments" in status, "the filter stopped between ligaments: %r" % status)
+    shutil.rmtree(out)
+
     # Errors.
     tmp = tempfile.mkdtemp(prefix="iom_")
     try:
