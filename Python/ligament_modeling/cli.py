@@ -10,7 +10,8 @@ import sys
 from . import LigamentError
 
 __all__ = ["run_tool", "parser", "arguments", "numbers", "add_threads_argument",
-           "add_server_argument", "connect", "EXIT_OK", "EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERRUPTED"]
+           "add_server_argument", "connect", "progress_logger", "EXIT_OK", "EXIT_FAILED",
+           "EXIT_INPUT", "EXIT_INTERRUPTED"]
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 EXIT_EPILOG = "Exit status: 0 ok, 1 a step failed, 2 bad arguments or input, 130 interrupted."
@@ -25,6 +26,13 @@ def parser(tool, description, epilog=EXIT_EPILOG, show_defaults=True):
         prog="pvpython Python/%s.py" % tool, description=description, epilog=epilog,
         formatter_class=(argparse.ArgumentDefaultsHelpFormatter if show_defaults
                          else argparse.HelpFormatter))
+
+
+def progress_logger(prefix):
+    """The progress-line function of a tool: log(message) prints "[prefix] message" (flushed)."""
+    def log(message):
+        print("[%s] %s" % (prefix, message), flush=True)
+    return log
 
 
 def numbers(text, kind=int):
