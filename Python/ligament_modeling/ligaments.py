@@ -403,11 +403,13 @@ class LigamentBuilder:
         except Exception:   # noqa: BLE001 -- unreadable: write what we have
             pass
         import atexit
-        import copy
         import json
         import shutil
         import tempfile
-        raw = copy.deepcopy(d.raw)
+        # The file's entries as they are (load_definition has read and validated it through
+        # LigamentDefinitionReader); only the values below are replaced.
+        with open(d.path, encoding="utf-8") as f:
+            raw = json.load(f)
         mine = {lig.name: lig for lig in d.ligaments}
         for entry in raw.get("ligaments", []):
             lig = mine.get(entry.get("name"))
